@@ -1,0 +1,248 @@
+"""Parameter sets of a parachute system: one frozen, validated dataclass.
+
+Every field is SI (kg, m, s) except the aerodynamic fit of Eqs. (9)-(10), whose
+slopes are printed per degree in the paper (Tables 1 and 5) and whose trim angle is
+printed in degrees.  Those three keep the paper's units in their names
+(``cn_alpha``, ``ct_alpha`` in 1/deg, ``alpha_trim_deg``) and are converted to
+radians exactly once, in :mod:`parachute.aero`.
+
+The names of the fields are the public vocabulary of the package: the command line
+(``--set NAME=VALUE``), the TOML parameter files and the documentation use them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from dataclasses import dataclass, fields
+from pathlib import Path
+
+__all__ = ["Parachute", "load_toml", "save_toml", "FIELD_DOCS", "with_updates"]
+
+
+@dataclass(frozen=True)
+class Parachute:
+    """Mass, geometry, apparent-inertia and aerodynamic parameters of one system.
+
+    The body frame has its origin O at the canopy centre of pressure and its z axis
+    down the parachute axis, towards the payload (paper, Fig. 1).  Moments of
+    inertia are about O.
+
+    Parameters
+    ----------
+    mass : float
+        m, total system mass [kg] (Table 1; Table 4).
+    diameter : float
+        D_P, projected canopy diameter [m] (Tables 1 and 4 print the unit as m^2: a typo).
+    density : float
+        rho, air density at the canopy used by the analyses [kg/m^3] (Table 1).
+    gravity : float
+        g, gravitational acceleration used by the analyses [m/s^2] (Table 1).
+    k11, k33 : float
+        K_11 (= K_22) and K_33, translational apparent-inertia coefficients, Eq. (4).
+    k55 : float
+        K_55 (= K_44), rotational apparent-inertia coefficient, Eq. (5).
+    k15 : float
+        K_15 (= -K_24), coupling coefficient, Eq. (6); Eaton and the paper take 0.
+    ai_scale : float
+        k, scale factor applied to every A_ij, Eq. (23).
+    cn_alpha : float
+        C_N_alpha, slope of C_N at trim [1/deg], Eq. (9).
+    ct_trim : float
+        C_T_t (= C_T_0 in Eqs. (13), (15)), tangential coefficient at trim, Eq. (10).
+    ct_alpha : float
+        C_T_alpha, slope of C_T at trim [1/deg], Eq. (10).
+    alpha_trim_deg : float
+        alpha_t, trim angle of attack where C_N = 0 [deg], Eq. (9).
+    z_cg : float
+        z_CG, distance from O to the centre of mass along body z [m].
+    first_moment : float or None
+        K_1, first moment of the system mass about O [kg m].  ``None`` (the default)
+        means the rigid-body value m * z_CG, which keeps the mass matrix and the
+        gravity moment consistent.
+    ixx, iyy, izz : float
+        Moments of inertia of the system about O [kg m^2].
+    """
+
+    mass: float  # m [kg]
+    diameter: float  # D_P [m]
+    density: float  # rho [kg/m^3]
+    gravity: float  # g [m/s^2]
+    k11: float  # K_11 [-], Eq. (4)
+    k33: float  # K_33 [-], Eq. (4)
+    k55: float  # K_55 [-], Eq. (5)
+    k15: float  # K_15 [-], Eq. (6)
+    ai_scale: float  # k [-], Eq. (23)
+    cn_alpha: float  # C_N_alpha [1/deg], Eq. (9)
+    ct_trim: float  # C_T_t [-], Eq. (10)
+    ct_alpha: float  # C_T_alpha [1/deg], Eq. (10)
+    alpha_trim_deg: float  # alpha_t [deg], Eq. (9)
+    z_cg: float  # z_CG [m]
+    ixx: float  # I_xx about O [kg m^2]
+    iyy: float  # I_yy about O [kg m^2]
+    izz: float  # I_zz about O [kg m^2]
+    first_moment: float | None = None  # K_1 [kg m]; None -> m * z_CG
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if value is None and f.name == "first_moment":
+                continue
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise ValueError(
+                    f"{f.name} must be a real number, got {value!r}"
+                )
+            if not math.isfinite(value):
+                raise ValueError(f"{f.name} must be finite, got {value!r}")
+        for name in ("mass", "diameter", "density", "gravity"):
+            _require(name, getattr(self, name), "> 0", getattr(self, name) > 0)
+        for name in ("k11", "k33", "k55", "ai_scale"):
+            _require(name, getattr(self, name), ">= 0", getattr(self, name) >= 0)
+        for name in ("ixx", "iyy", "izz"):
+            _require(name, getattr(self, name), "> 0", getattr(self, name) > 0)
+        _require("ct_trim", self.ct_trim, "> 0", self.ct_trim > 0)
+        _require(
+            "alpha_trim_deg",
+            self.alpha_trim_deg,
+            "in (0, 90) deg",
+            0 < self.alpha_trim_deg < 90,
+        )
+
+    @property
+    def k1(self) -> float:
+        """K_1, first moment of mass about O [kg m] (m z_CG unless given)."""
+        return self.mass * self.z_cg if self.first_moment is None else self.first_moment
+
+    @property
+    def area(self) -> float:
+        """Reference area pi D_P^2 / 4 [m^2] (Eq. 13)."""
+        return math.pi * self.diameter**2 / 4.0
+
+    def replace(self, **changes: float) -> "Parachute":
+        """Return a copy with some fields changed (``dataclasses.replace``)."""
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, float | None]:
+        """The fields as a plain dict (names as in the command line)."""
+        return dataclasses.asdict(self)
+
+
+def _require(name: str, value: float, rule: str, ok: bool) -> None:
+    if not ok:
+        raise ValueError(f"{name} must be {rule}, got {value!r}")
+
+
+#: One-line description (symbol, unit) of every field, for the CLI and the docs.
+FIELD_DOCS: dict[str, str] = {
+    "mass": "m, system mass [kg]",
+    "diameter": "D_P, projected diameter [m]",
+    "density": "rho, density at the canopy [kg/m^3]",
+    "gravity": "g, gravitational acceleration [m/s^2]",
+    "k11": "K_11 = K_22, Eq. (4) [-]",
+    "k33": "K_33, Eq. (4) [-]",
+    "k55": "K_55 = K_44, Eq. (5) [-]",
+    "k15": "K_15 = -K_24, Eq. (6) [-]",
+    "ai_scale": "k, apparent-inertia scale, Eq. (23) [-]",
+    "cn_alpha": "C_N_alpha at trim [1/deg]",
+    "ct_trim": "C_T at trim [-]",
+    "ct_alpha": "C_T_alpha at trim [1/deg]",
+    "alpha_trim_deg": "alpha_t, trim angle of attack [deg]",
+    "z_cg": "z_CG, O to centre of mass [m]",
+    "first_moment": "K_1, first moment about O [kg m] (default m z_CG)",
+    "ixx": "I_xx about O [kg m^2]",
+    "iyy": "I_yy about O [kg m^2]",
+    "izz": "I_zz about O [kg m^2]",
+}
+
+
+def with_updates(params: Parachute, updates: dict[str, object]) -> Parachute:
+    """Apply ``{name: value}`` updates, with errors that name the field.
+
+    Parameters
+    ----------
+    params : Parachute
+        The starting parameter set.
+    updates : dict
+        Field names (see :data:`FIELD_DOCS`) to new values (numbers or strings
+        that parse as numbers).
+
+    Returns
+    -------
+    Parachute
+        A validated copy.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name (the message lists the known ones), a value that does
+        not parse, or a value out of its range.
+    """
+    known = {f.name for f in fields(Parachute)}
+    parsed: dict[str, float | None] = {}
+    for name, raw in updates.items():
+        if name not in known:
+            raise ValueError(
+                f"unknown parameter {name!r}; known parameters: {', '.join(sorted(known))}"
+            )
+        if isinstance(raw, str):
+            if name == "first_moment" and raw.strip().lower() in ("none", "auto", ""):
+                parsed[name] = None
+                continue
+            try:
+                parsed[name] = float(raw)
+            except ValueError:
+                raise ValueError(
+                    f"parameter {name!r}: value {raw!r} is not a number"
+                ) from None
+        else:
+            parsed[name] = raw  # type: ignore[assignment]
+    return dataclasses.replace(params, **parsed)
+
+
+def load_toml(path: str | Path, base: Parachute | None = None) -> Parachute:
+    """Read a parameter set from a TOML file.
+
+    The file holds ``name = value`` pairs at top level or in a ``[parachute]``
+    table.  Keys missing from the file are taken from ``base`` (when given); a file
+    without ``base`` must give every field except ``first_moment``.
+
+    Raises
+    ------
+    ValueError
+        If the file is missing, is not valid TOML, or holds unknown or invalid values.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ValueError(f"parameter file {str(path)!r} cannot be read: {exc.strerror}") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ValueError(f"parameter file {str(path)!r} is not valid TOML: {exc}") from None
+    data = data.get("parachute", data) if isinstance(data.get("parachute"), dict) else data
+    if base is not None:
+        return with_updates(base, data)
+    known = {f.name for f in fields(Parachute)}
+    unknown = set(data) - known
+    if unknown:
+        raise ValueError(
+            f"unknown parameter {sorted(unknown)[0]!r} in {str(path)!r}; "
+            f"known parameters: {', '.join(sorted(known))}"
+        )
+    missing = [f.name for f in fields(Parachute) if f.name not in data and f.name != "first_moment"]
+    if missing:
+        raise ValueError(f"parameter file {str(path)!r} lacks {', '.join(missing)}")
+    try:
+        return Parachute(**data)
+    except TypeError as exc:  # pragma: no cover - guarded by the checks above
+        raise ValueError(str(exc)) from None
+
+
+def save_toml(params: Parachute, path: str | Path) -> None:
+    """Write a parameter set as a TOML file that :func:`load_toml` reads back."""
+    import tomli_w
+
+    data = {k: v for k, v in params.to_dict().items() if v is not None}
+    Path(path).write_text(tomli_w.dumps({"parachute": data}), encoding="utf-8")

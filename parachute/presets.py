@@ -1,0 +1,214 @@
+"""The paper's cases as presets, each naming the tables it comes from.
+
+The paper leaves gaps (no I_xx, I_yy, I_zz, K_1 or K_55 for the baseline; no I_xx or
+K_55 for the ringsail) and Table 4 contradicts itself.  Every value chosen to fill a
+gap is set here, with its reasoning, and is an ordinary field that ``--set`` can
+change.  ``book/assumptions.md`` lists the same choices and shows how much the
+results move with them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+from .environment import MARS_ATMOSPHERE, MARS_GRAVITY, Environment
+from .inertia import ellipsoid_estimate, lamb_coefficients
+from .params import Parachute
+
+__all__ = ["Preset", "PRESETS", "get_preset", "lumped_inertia", "BASELINE", "MARS_RINGSAIL"]
+
+
+def lumped_inertia(
+    mass: float,
+    z_cg: float,
+    canopy_mass: float,
+    canopy_radius: float,
+    payload_radius: float = 0.0,
+) -> tuple[float, float]:
+    """Transverse and axial moments of inertia about O of a two-body system.
+
+    The canopy (with its lines) is a thin hemispherical shell of mass
+    ``canopy_mass`` centred on O; the payload is a solid sphere of radius
+    ``payload_radius`` at the distance L on the axis that puts the centre of mass at
+    ``z_cg``: L = m z_CG / (m − m_c).
+
+    Returns
+    -------
+    (float, float)
+        ``(I_transverse, I_axial)`` about O [kg m^2]: I_t = m_p L² + (2/3) m_c R² +
+        (2/5) m_p r², I_z = (2/3) m_c R² + (2/5) m_p r².
+    """
+    if not 0 <= canopy_mass < mass:
+        raise ValueError(f"canopy_mass must be in [0, mass), got {canopy_mass!r}")
+    mp = mass - canopy_mass
+    length = mass * z_cg / mp
+    shell = 2.0 / 3.0 * canopy_mass * canopy_radius**2
+    ball = 0.4 * mp * payload_radius**2
+    return mp * length**2 + shell + ball, shell + ball
+
+
+#: Table 6 ringsail ellipsoid, used for the K_55 estimates of both presets.
+_TABLE6 = ellipsoid_estimate(12.3, 16.6)
+#: K_55 from Lamb's rotational coefficient of the Table 6 spheroid, halved like Kidane's
+#: K_11 for a canopy open at its base.  An estimate, not a paper value.
+K55_ESTIMATE = 0.5 * lamb_coefficients(12.3, 16.6).k55
+
+_BASE_M, _BASE_Z, _BASE_D = 105.8, 7.587, 6.5
+#: Canopy + lines mass assumed for Eaton's 6.5 m (projected) circular parachute [kg].
+BASELINE_CANOPY_MASS = 10.0
+#: Payload radius assumed for the baseline [m].
+BASELINE_PAYLOAD_RADIUS = 0.3
+_BASE_IT, _BASE_IZ = lumped_inertia(
+    _BASE_M, _BASE_Z, BASELINE_CANOPY_MASS, _BASE_D / 2, BASELINE_PAYLOAD_RADIUS
+)
+
+BASELINE = Parachute(
+    mass=_BASE_M,  # Table 1
+    diameter=_BASE_D,  # Table 1 (printed unit m^2 is a typo for m)
+    density=1.225,  # Table 1
+    gravity=9.81,  # Table 1
+    k11=0.25,  # Table 1
+    k33=0.4,  # Table 1
+    k55=K55_ESTIMATE,  # gap: Lamb spheroid estimate (module docstring)
+    k15=0.0,  # Eaton and the paper neglect A_15
+    ai_scale=1.0,  # Eq. (23), k = 1
+    cn_alpha=0.4,  # Table 1 [1/deg] (confirmed by Table 2)
+    ct_trim=0.7,  # Table 1 (C_T0)
+    ct_alpha=-0.1,  # Table 1, per degree (confirmed by Table 2)
+    alpha_trim_deg=25.0,  # Table 1
+    z_cg=_BASE_Z,  # Table 1
+    ixx=_BASE_IT,  # gap: lumped_inertia, 10 kg canopy shell + 95.8 kg payload
+    iyy=_BASE_IT,  # gap: as ixx (axisymmetric)
+    izz=_BASE_IZ,  # gap: lumped_inertia
+    first_moment=None,  # gap: K_1 = m z_CG, the rigid-body identity
+)
+"""Table 1 baseline (Eaton's subsonic circular parachute), Table 2's equilibrium.
+
+Gaps filled (none of these is printed in the paper):
+
+* ``first_moment`` K_1 = m z_CG = 802.7 kg m: for a rigid body this is an identity,
+  not a choice; any other value would put the centre of mass of the mass matrix
+  somewhere else than the gravity moment's lever arm.
+* ``ixx = iyy`` = 6797 kg m^2 and ``izz`` = 74 kg m^2 from :func:`lumped_inertia`:
+  a 10 kg canopy-and-lines hemispherical shell of radius D_P/2 at O and a 95.8 kg
+  payload sphere of radius 0.3 m at L = 8.38 m, which puts the centre of mass at
+  the printed z_CG.  All mass at the centre of mass (I = m z_CG^2 = 6090 kg m^2) is
+  the lower bound; the chosen value is 1.12 times it.
+* ``k55`` = 0.052: Lamb's rotational coefficient of the Table 6 ringsail spheroid,
+  halved as Kidane halves K_11.  A_55 is small next to I_yy either way (77 vs 6797
+  kg m^2 at 1.225 kg/m^3).
+
+Section IV's minimum C_Nα at 1 kg/m^3 (printed 0.012 /deg) is a result of these
+choices; nothing here was fitted to it (see ``book/assumptions.md``).
+"""
+
+_MARS_M = 3354.0
+_MARS_K1 = 1.575e5
+_MARS_H0 = 8000.0
+
+MARS_RINGSAIL = Parachute(
+    mass=_MARS_M,  # Table 4
+    diameter=14.944,  # Table 4 (printed unit m^2 is a typo for m)
+    density=MARS_ATMOSPHERE.density(_MARS_H0),  # at the Table 7 altitude, 8 km
+    gravity=MARS_GRAVITY.acceleration(_MARS_H0),  # inverse-square Mars gravity at 8 km
+    k11=round(_TABLE6.k11, 3),  # Table 6 (0.398)
+    k33=round(_TABLE6.k33, 3),  # Table 6 (0.468)
+    k55=K55_ESTIMATE,  # gap: Lamb spheroid estimate
+    k15=0.0,  # neglected, as in the paper
+    ai_scale=1.0,
+    cn_alpha=0.00483,  # Table 5 [1/deg]
+    ct_trim=0.636,  # Table 5
+    ct_alpha=0.00582,  # Table 5 [1/deg]
+    alpha_trim_deg=8.90,  # Table 5
+    z_cg=_MARS_K1 / _MARS_M,  # erratum: K_1/m = 46.96 m, not the printed -9.186 m
+    ixx=7.470e6,  # gap: = I_yy (axisymmetric)
+    iyy=7.470e6,  # Table 4
+    izz=5040.5,  # Table 4
+    first_moment=_MARS_K1,  # Table 4
+)
+"""MSL-class ringsail on Mars: Tables 4 (mass), 5 (aerodynamics), 6 (K_11, K_33).
+
+Table 4 is not consistent with itself: its K_1 = 1.575e5 kg m and m = 3354 kg put
+the centre of mass K_1/m = 46.96 m below the canopy, and its I_yy = 7.470e6 kg m^2
+agrees with that (m (K_1/m)^2 = 7.396e6 kg m^2, leaving 7.4e4 kg m^2 of own
+inertia), while its z_CG = -9.186 m puts the centre of mass 9.2 m *above* the canopy,
+which no parachute system hangs like and which is incompatible with K_1 = m z_CG.
+This preset keeps K_1 and I_yy and sets z_CG = K_1/m; ``--set z_cg=-9.186`` restores
+the printed value.  ``ixx`` is not printed: it equals I_yy by axisymmetry.  ``k55`` is
+the same Lamb estimate as the baseline's.  ``density`` and ``gravity`` are those of
+the exponential atmosphere and inverse-square gravity at the Table 7 altitude; the
+simulations take them from the altitude instead.
+"""
+
+
+@dataclass(frozen=True)
+class Preset:
+    """A named case of the paper: parameters, where they come from, how to fly them.
+
+    Attributes
+    ----------
+    name : str
+    params : Parachute
+    tables : str
+        The paper's tables the values come from.
+    description : str
+    initial : dict
+        Starting state for simulations (``"equilibrium"`` or explicit values with
+        ``u, v, w`` [m/s], ``p, q, r`` [rad/s], ``phi_deg, theta_deg, psi_deg``, ``h`` [m]).
+    environment : callable
+        Builds the :class:`~parachute.environment.Environment` for simulations.
+    """
+
+    name: str
+    params: Parachute
+    tables: str
+    description: str
+    initial: dict = field(default_factory=dict)
+    environment: Callable[[Parachute], Environment] = field(
+        default=lambda p: Environment.constant(p.density, p.gravity)
+    )
+
+
+PRESETS: dict[str, Preset] = {
+    "baseline": Preset(
+        name="baseline",
+        params=BASELINE,
+        tables="Tables 1-2",
+        description="Eaton's subsonic circular parachute; gaps filled (see docstring)",
+        initial={"equilibrium": True, "h": 1000.0},
+    ),
+    "mars-ringsail": Preset(
+        name="mars-ringsail",
+        params=MARS_RINGSAIL,
+        tables="Tables 4-7",
+        description="MSL-class ringsail on Mars, exponential density, 1/r^2 gravity",
+        initial={"u": 35.0, "v": 20.0, "w": 405.0, "phi_deg": 0.5, "theta_deg": 50.0, "h": 8000.0},
+        environment=lambda p: Environment.mars(),
+    ),
+    "eaton-comparison": Preset(
+        name="eaton-comparison",
+        params=BASELINE,
+        tables="Tables 1 and 3",
+        description="Baseline flown from Table 3 (u=-3, w=5 m/s, theta=30 deg), Figs. 18-20",
+        initial={"u": -3.0, "w": 5.0, "theta_deg": 30.0, "h": 1000.0},
+    ),
+}
+
+
+def get_preset(name: str) -> Preset:
+    """The preset called ``name``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name (the message lists the known ones).
+    """
+    try:
+        return PRESETS[name]
+    except KeyError:
+        raise ValueError(
+            f"unknown preset {name!r}; known presets: {', '.join(PRESETS)}"
+        ) from None
+
+

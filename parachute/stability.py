@@ -1,0 +1,216 @@
+"""Stability: eigenvalues, the longitudinal boundary (minimum C_Nα), the lateral rule.
+
+* Longitudinal (Section III.B): the equilibrium moves with C_Nα, so the boundary
+  is found by recomputing the equilibrium at each trial C_Nα and solving
+  max Re λ(A_long) = 0 with a bracketing root search (``scipy.optimize.brentq``).
+* Lateral (Section III.C): A_lat over (v', p', r', φ', ψ') always has two zero
+  eigenvalues (ψ' does not appear in any rate, so its column is zero: heading is
+  arbitrary; ṙ' = 0, Eq. 37, so its row is zero: the spin about the symmetry axis
+  is conserved).  The other three decide: unstable for A_33 > A_11, neutral for
+  equality, asymptotically stable below.  The reason is that Eqs. (14) and (16)
+  give C_N0 q S = −(A_33 − A_11) u0 w0 / z_CG, so the side-force damping term of
+  Eq. (33) changes sign with A_33 − A_11 (``parachute.symbolic`` proves it).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import brentq
+
+from .aero import AeroModel
+from .equilibrium import Equilibrium, NoEquilibriumError, eaton_equilibrium
+from .inertia import apparent_terms
+from .linear import LinearModel, Mode, appendix_a, linearize, modes
+from .params import Parachute
+
+__all__ = [
+    "StabilityReport",
+    "analyze",
+    "max_real_long",
+    "min_cn_alpha",
+    "boundary",
+    "lateral_criterion",
+    "BoundaryNotFoundError",
+]
+
+
+#: Growth rate [1/s] assigned to trial C_N_alpha values that have no glide, so that the
+#: bracketing search treats them as unstable (brentq needs only the sign).
+_NO_GLIDE = 1e3
+
+
+class BoundaryNotFoundError(RuntimeError):
+    """No sign change of max Re λ(A_long) was found in the C_Nα search range."""
+
+
+@dataclass(frozen=True)
+class StabilityReport:
+    """Equilibrium, linear model and modes of one parameter set."""
+
+    equilibrium: Equilibrium
+    linear: LinearModel
+    long_modes: list[Mode]
+    lat_modes: list[Mode]
+
+    @property
+    def long_eigenvalues(self) -> np.ndarray:
+        """Eigenvalues of A_long [1/s]."""
+        return np.linalg.eigvals(self.linear.a_long)
+
+    @property
+    def lat_eigenvalues(self) -> np.ndarray:
+        """Eigenvalues of A_lat [1/s]."""
+        return np.linalg.eigvals(self.linear.a_lat)
+
+    @property
+    def long_stable(self) -> bool:
+        """All eigenvalues of A_long have negative real part."""
+        return bool(np.max(self.long_eigenvalues.real) < 0)
+
+    @property
+    def lat_stable(self) -> bool:
+        """All non-zero eigenvalues of A_lat have negative real part."""
+        return all(m.stable for m in self.lat_modes if m.kind != "zero")
+
+    def to_dict(self) -> dict:
+        """The ``parachute stability --json`` record."""
+
+        def block(eigs, ms, stable):
+            return {
+                "eigenvalues": [[float(z.real), float(z.imag)] for z in sorted(eigs, key=lambda z: (-z.real, -z.imag))],
+                "stable": bool(stable),
+                "modes": [m.to_dict() for m in ms],
+            }
+
+        return {
+            "equilibrium": self.equilibrium.to_dict(),
+            "longitudinal": block(self.long_eigenvalues, self.long_modes, self.long_stable),
+            "lateral": {
+                **block(self.lat_eigenvalues, self.lat_modes, self.lat_stable),
+                "criterion": lateral_criterion(self.equilibrium.params),
+            },
+        }
+
+
+def analyze(params: Parachute, aero: AeroModel | None = None, method: str = "jacobian") -> StabilityReport:
+    """Equilibrium, linearization and modes.
+
+    Parameters
+    ----------
+    params : Parachute
+    aero : AeroModel, optional
+    method : {"jacobian", "appendix-a"}
+        Complex-step Jacobian of the nonlinear model or the paper's Eqs. (32)-(40).
+
+    Raises
+    ------
+    NoEquilibriumError
+        When no glide exists.
+    ValueError
+        For an unknown method.
+    """
+    eq = eaton_equilibrium(params, aero)
+    if method == "jacobian":
+        lin = linearize(eq, aero)
+    elif method == "appendix-a":
+        lin = appendix_a(eq, aero)
+    else:
+        raise ValueError(f"method must be 'jacobian' or 'appendix-a', got {method!r}")
+    return StabilityReport(eq, lin, modes(lin.a_long), modes(lin.a_lat))
+
+
+def max_real_long(params: Parachute) -> float:
+    """max Re λ(A_long) at the Eaton equilibrium of ``params`` [1/s] (Appendix A)."""
+    eq = eaton_equilibrium(params)
+    return float(np.max(np.linalg.eigvals(appendix_a(eq).a_long).real))
+
+
+def min_cn_alpha(
+    params: Parachute,
+    lo: float = 1e-4,
+    hi: float = 1.0,
+    n_scan: int = 48,
+    xtol: float = 1e-10,
+) -> float:
+    """Minimum C_Nα [1/deg] for longitudinal stability (Figs. 6-7).
+
+    Parameters
+    ----------
+    params : Parachute
+        Every field but ``cn_alpha`` is held.
+    lo, hi : float
+        Search range [1/deg].
+    n_scan : int
+        Geometric scan points used only to bracket the root.
+    xtol : float
+        Tolerance on C_Nα [1/deg] for ``brentq``.
+
+    Returns
+    -------
+    float
+        The smallest C_Nα above which max Re λ(A_long) < 0.
+
+    Raises
+    ------
+    BoundaryNotFoundError
+        If max Re λ does not change sign from + to − in [lo, hi].
+
+    Notes
+    -----
+    At each trial C_Nα the equilibrium is recomputed (Eqs. 14-17), as Section III.B
+    requires.  Trial values without a gliding equilibrium count as unstable.
+    """
+
+    def f(c):
+        try:
+            return max_real_long(params.replace(cn_alpha=float(c)))
+        except NoEquilibriumError:
+            return _NO_GLIDE
+
+    grid = np.geomspace(lo, hi, n_scan)
+    vals = [f(c) for c in grid]
+    for i in range(len(grid) - 1):
+        if vals[i] > 0 and vals[i + 1] < 0:
+            return float(brentq(f, grid[i], grid[i + 1], xtol=xtol))
+    raise BoundaryNotFoundError(
+        f"max Re(lambda) of A_long does not change sign for C_N_alpha in [{lo}, {hi}] /deg"
+    )
+
+
+def boundary(params: Parachute, vary: str, values) -> pd.DataFrame:
+    """Minimum C_Nα against ``density`` (Fig. 6) or ``ai_scale`` (Fig. 7).
+
+    Parameters
+    ----------
+    params : Parachute
+    vary : {"density", "ai_scale"}
+    values : sequence of float
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``[vary, "cn_alpha_min"]`` (1/deg).
+
+    Raises
+    ------
+    ValueError
+        For another ``vary`` or an invalid value.
+    """
+    if vary not in ("density", "ai_scale"):
+        raise ValueError(f"vary must be 'density' or 'ai_scale', got {vary!r}")
+    rows = [
+        {vary: float(v), "cn_alpha_min": min_cn_alpha(params.replace(**{vary: float(v)}))}
+        for v in values
+    ]
+    return pd.DataFrame(rows, columns=[vary, "cn_alpha_min"])
+
+
+def lateral_criterion(params: Parachute) -> str:
+    """Section III.C: ``"unstable"`` (A_33 > A_11), ``"neutral"`` or ``"stable"``."""
+    t = apparent_terms(params)
+    if np.isclose(t.a33, t.a11, rtol=1e-12, atol=0.0):
+        return "neutral"
+    return "unstable" if t.a33 > t.a11 else "stable"
