@@ -147,7 +147,7 @@ def white_wolf_equilibrium(params: Parachute, aero: AeroModel | None = None) -> 
     at = aero.alpha_trim
     _, ct = aero.coefficients(at)
     if not ct > 0:
-        raise NoEquilibriumError(f"C_T at trim is {ct!r}; a glide needs C_T > 0")
+        raise NoEquilibriumError(f"no gliding equilibrium: C_T at trim is {ct!r}; a glide needs C_T > 0")
     v = math.sqrt(2.0 * params.mass * params.gravity / (params.density * params.area * ct))
     return Equilibrium(
         u=v * math.sin(at), w=v * math.cos(at), theta=0.0, alpha=at,
@@ -204,7 +204,10 @@ def eaton_equilibrium(
     alpha = min(roots, key=lambda a: abs(a - at))
     cn, ct = aero.coefficients(alpha)
     if not ct > 0:
-        raise NoEquilibriumError(f"the glide root at alpha = {alpha / DEG:.3f} deg has C_T = {ct:.3g} <= 0")
+        raise NoEquilibriumError(
+            f"no gliding equilibrium: the glide root at alpha = {alpha / DEG:.3f} deg has "
+            f"C_T = {ct:.3g} <= 0 (the aerodynamic fit pushes instead of drags there)"
+        )
     qs = params.mass * params.gravity / math.hypot(cn, ct)
     v = math.sqrt(2.0 * qs / (params.density * params.area))
     theta = math.atan2(-cn, ct)

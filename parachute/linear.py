@@ -270,11 +270,14 @@ class Mode:
         }
 
 
-def modes(a: np.ndarray, zero_tol: float = 1e-9) -> list[Mode]:
+def modes(a: np.ndarray, zero_tol: float = 1e-6) -> list[Mode]:
     """Eigen-decomposition of ``a`` into :class:`Mode` records (like ``control.damp``).
 
     Complex pairs are reported once (Im λ > 0).  Eigenvalues with |λ| below
-    ``zero_tol`` times the matrix norm are the ``"zero"`` modes.
+    ``zero_tol`` times the matrix norm are ``"zero"`` modes.  The tolerance is far
+    above machine precision on purpose: A_lat's zero eigenvalue is defective (a
+    Jordan chain through r' and ψ'), and rounding splits such an eigenvalue into
+    ±√ε-sized values (about 4e-8 for the baseline).
     """
     lam = np.linalg.eigvals(a)
     scale = max(np.linalg.norm(a), 1.0)

@@ -10,6 +10,12 @@
   equality, asymptotically stable below.  The reason is that Eqs. (14) and (16)
   give C_N0 q S = −(A_33 − A_11) u0 w0 / z_CG, so the side-force damping term of
   Eq. (33) changes sign with A_33 − A_11 (``parachute.symbolic`` proves it).
+
+  The paper's rule is incomplete on the stable side.  Zero is a triple eigenvalue,
+  so the live pair solves λ² − T λ + c₂ = 0: the rule fixes the sign of the trace T,
+  but stability also needs c₂ > 0, which for K_1 = m z_CG reads
+  A_11 m g z_CG cos θ0 > (A_11 − A_33) A_33 w0².  It fails for steep glides with
+  A_33 well below A_11 (a real divergence, found by the property test).
 """
 
 from __future__ import annotations
@@ -33,6 +39,8 @@ __all__ = [
     "min_cn_alpha",
     "boundary",
     "lateral_criterion",
+    "lateral_margin",
+    "lateral_verdict",
     "BoundaryNotFoundError",
 ]
 
@@ -91,6 +99,8 @@ class StabilityReport:
             "lateral": {
                 **block(self.lat_eigenvalues, self.lat_modes, self.lat_stable),
                 "criterion": lateral_criterion(self.equilibrium.params),
+                "verdict": lateral_verdict(self.equilibrium),
+                "c2": lateral_margin(self.equilibrium),
             },
         }
 
@@ -214,3 +224,39 @@ def lateral_criterion(params: Parachute) -> str:
     if np.isclose(t.a33, t.a11, rtol=1e-12, atol=0.0):
         return "neutral"
     return "unstable" if t.a33 > t.a11 else "stable"
+
+
+def lateral_margin(eq: Equilibrium) -> float:
+    """c₂, the product of the live lateral eigenvalues [1/s²] (closed form).
+
+    Notes
+    -----
+    c₂ = N / (z_CG det), N = (A_33 − A_11) w0² [z_CG (m + A_33) − K]
+    + m g z_CG cos θ0 [z_CG (m + A_11) − K], K = K_1 + A_15, det = (m + A_11)(I_xx + A_55) − K²
+    (``parachute.symbolic.lateral_minor_sum_closed_form``).  Negative c₂ means a
+    real lateral divergence whatever the sign of A_33 − A_11.
+    """
+    p = eq.params
+    t = apparent_terms(p)
+    k = p.k1 + t.a15
+    zc, m, w0 = p.z_cg, p.mass, eq.w
+    det = (m + t.a11) * (p.ixx + t.a55) - k * k
+    n = (t.a33 - t.a11) * w0**2 * (zc * (m + t.a33) - k) + m * p.gravity * zc * np.cos(
+        eq.theta
+    ) * (zc * (m + t.a11) - k)
+    return float(n / (zc * det))
+
+
+def lateral_verdict(eq: Equilibrium) -> str:
+    """The complete lateral verdict: the paper's rule plus the c₂ > 0 condition.
+
+    Returns
+    -------
+    str
+        ``"unstable"`` (A_33 > A_11), ``"neutral"`` (equal), ``"stable"`` or
+        ``"divergent"`` (A_33 < A_11 but c₂ < 0).
+    """
+    rule = lateral_criterion(eq.params)
+    if rule == "stable" and lateral_margin(eq) < 0:
+        return "divergent"
+    return rule

@@ -1,0 +1,434 @@
+"""Nonlinear 6-DoF simulation (Sections IV and V): ``simulate`` and the paper's runs.
+
+Integration uses ``scipy.integrate.solve_ivp`` with the 8th-order Dormand-Prince
+method ``DOP853`` (smooth right-hand side, tight tolerances) and defaults
+rtol = 1e-9, atol = 1e-9; output is taken from the dense interpolant every ``dt``.
+A terminal event stops a run when the altitude reaches the ground (h = 0).
+Attitude is integrated as the 3-2-1 Euler angles of :mod:`parachute.dynamics`,
+the convention whose linearization is the paper's Eqs. (38)-(40); the runs here
+stay far from θ = ±90°.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy.integrate import solve_ivp
+
+from .aero import DEG, AeroModel, PolynomialAero, TabulatedAero
+from .dynamics import IDX, N_STATE, STATE, Model
+from .equilibrium import eaton_equilibrium
+from .io import atomic_path
+from .params import Parachute
+from .presets import Preset, get_preset
+
+__all__ = [
+    "Trajectory",
+    "IntegrationError",
+    "simulate",
+    "initial_state",
+    "DISTURBANCES",
+    "run_preset",
+    "pitching_runs",
+    "coning_run",
+    "eaton_standin_aero",
+    "eaton_comparison",
+    "mars_descent",
+    "OUTPUT_COLUMNS",
+]
+
+#: Names accepted by ``--disturb`` and :func:`initial_state`, with their units.
+DISTURBANCES = {
+    "u": "m/s", "v": "m/s", "w": "m/s", "p": "rad/s", "q": "rad/s", "r": "rad/s",
+    "phi_deg": "deg", "theta_deg": "deg", "psi_deg": "deg", "h": "m",
+}  # fmt: skip
+
+#: Columns of :meth:`Trajectory.to_frame`, in order.
+OUTPUT_COLUMNS = (
+    "t", "h", "V", "u", "v", "w", "p", "q", "r", "phi_deg", "theta_deg", "psi_deg",
+    "alpha_deg", "cone_deg", "omega_deg_s", "north", "east",
+)  # fmt: skip
+
+
+class IntegrationError(RuntimeError):
+    """The integrator failed (step-size collapse or a non-finite state)."""
+
+    def __init__(self, message: str, t: float, state: np.ndarray):
+        super().__init__(
+            f"{message} at t = {t:.6g} s, state "
+            + ", ".join(f"{n}={x:.6g}" for n, x in zip(STATE, state))
+        )
+        self.t = t
+        self.state = state
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A simulated path, sampled every ``dt``.
+
+    Attributes
+    ----------
+    t : numpy.ndarray, shape (n,)
+        Time [s].
+    x : numpy.ndarray, shape (n, 12)
+        States (see :data:`parachute.dynamics.STATE`).
+    reason : str
+        ``"ground"`` or ``"duration"``.
+    label : str
+        Name of the run (used by plots, the viewer and the CLI).
+    params : Parachute
+    solution : object
+        The raw ``solve_ivp`` result (with ``sol``, the dense interpolant).
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    reason: str
+    label: str
+    params: Parachute = field(repr=False)
+    solution: object = field(repr=False, default=None)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.x[:, IDX[name]]
+
+    @property
+    def V(self) -> np.ndarray:  # noqa: N802
+        """Speed of O [m/s]."""
+        return np.sqrt(np.sum(self.x[:, :3] ** 2, axis=1))
+
+    @property
+    def alpha(self) -> np.ndarray:
+        """Total angle of attack atan2(√(u²+v²), w) [rad]."""
+        return np.arctan2(np.hypot(self["u"], self["v"]), self["w"])
+
+    @property
+    def cone(self) -> np.ndarray:
+        """Angle between the body z axis and the local vertical [rad]: acos(cos φ cos θ)."""
+        return np.arccos(np.clip(np.cos(self["phi"]) * np.cos(self["theta"]), -1.0, 1.0))
+
+    @property
+    def omega(self) -> np.ndarray:
+        """Total rotation rate √(p²+q²+r²) [rad/s], Eq. (31)."""
+        return np.sqrt(np.sum(self.x[:, 3:6] ** 2, axis=1))
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per sample with :data:`OUTPUT_COLUMNS` (angles in degrees)."""
+        d = {
+            "t": self.t,
+            "h": self["h"],
+            "V": self.V,
+            **{n: self[n] for n in ("u", "v", "w", "p", "q", "r")},
+            "phi_deg": self["phi"] / DEG,
+            "theta_deg": self["theta"] / DEG,
+            "psi_deg": self["psi"] / DEG,
+            "alpha_deg": self.alpha / DEG,
+            "cone_deg": self.cone / DEG,
+            "omega_deg_s": self.omega / DEG,
+            "north": self["north"],
+            "east": self["east"],
+        }
+        return pd.DataFrame(d, columns=list(OUTPUT_COLUMNS))
+
+    def summary(self) -> dict:
+        """``t_end, reason, V_end, cone_deg_max, omega_deg_s_{min,median,max}``."""
+        om = self.omega / DEG
+        return {
+            "t_end": float(self.t[-1]),
+            "reason": self.reason,
+            "V_end": float(self.V[-1]),
+            "cone_deg_max": float(np.max(self.cone) / DEG),
+            "omega_deg_s_min": float(np.min(om)),
+            "omega_deg_s_median": float(np.median(om)),
+            "omega_deg_s_max": float(np.max(om)),
+        }
+
+    def write(self, path: str | Path) -> Path:
+        """Write CSV or Parquet (by suffix), atomically.
+
+        Raises
+        ------
+        ValueError
+            For another suffix or a missing folder.
+        """
+        path = Path(path)
+        suffix = path.suffix.lower()
+        if suffix not in (".csv", ".parquet"):
+            raise ValueError(f"output file {str(path)!r}: suffix must be .csv or .parquet")
+        df = self.to_frame()
+        with atomic_path(path) as tmp:
+            if suffix == ".csv":
+                df.to_csv(tmp, index=False)
+            else:
+                df.to_parquet(tmp, index=False)
+        return path
+
+    @classmethod
+    def read_frame(cls, path: str | Path) -> pd.DataFrame:
+        """Read a CSV or Parquet file written by :meth:`write` (checks the columns)."""
+        path = Path(path)
+        if path.suffix.lower() == ".csv":
+            df = pd.read_csv(path)
+        elif path.suffix.lower() == ".parquet":
+            df = pd.read_parquet(path)
+        else:
+            raise ValueError(f"trajectory file {str(path)!r}: suffix must be .csv or .parquet")
+        missing = [c for c in OUTPUT_COLUMNS if c not in df.columns]
+        if missing:
+            raise ValueError(f"trajectory file {str(path)!r} lacks columns {missing}")
+        return df
+
+
+def simulate(
+    model: Model,
+    x0: np.ndarray,
+    duration: float = 60.0,
+    dt: float = 0.05,
+    *,
+    rtol: float = 1e-9,
+    atol: float = 1e-9,
+    method: str = "DOP853",
+    ground: bool = True,
+    label: str = "",
+    progress: bool | None = None,
+) -> Trajectory:
+    """Integrate the 6-DoF equations from ``x0``.
+
+    Parameters
+    ----------
+    model : Model
+        Parameters, aerodynamics and environment.
+    x0 : array_like, shape (12,)
+        Initial state (see :data:`parachute.dynamics.STATE`).
+    duration : float
+        Longest time to run [s].
+    dt : float
+        Output interval [s].
+    rtol, atol : float
+        ``solve_ivp`` tolerances.
+    method : str
+        ``solve_ivp`` method.
+    ground : bool
+        Stop at h = 0.
+    label : str
+        Name of the run.
+    progress : bool, optional
+        Show a progress bar on stderr; default: when stderr is a terminal.
+
+    Returns
+    -------
+    Trajectory
+
+    Raises
+    ------
+    ValueError
+        For a non-positive ``duration`` or ``dt``, or a non-finite ``x0``.
+    IntegrationError
+        If the integrator fails or the state stops being finite.
+    """
+    x0 = np.asarray(x0, dtype=float)
+    if x0.shape != (N_STATE,):
+        raise ValueError(f"x0 must have shape ({N_STATE},), got {x0.shape}")
+    if not np.all(np.isfinite(x0)):
+        raise ValueError("x0 must be finite")
+    if not (math.isfinite(duration) and duration > 0):
+        raise ValueError(f"duration must be > 0, got {duration!r}")
+    if not (math.isfinite(dt) and 0 < dt <= duration):
+        raise ValueError(f"dt must be in (0, duration], got {dt!r}")
+    if progress is None:
+        progress = sys.stderr.isatty()
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=round(duration, 3), unit="s", desc=label or "simulate", file=sys.stderr)
+
+    def fun(t, y):
+        if bar is not None and t > bar.n:
+            bar.update(round(t - bar.n, 3))
+        return model.rhs(t, y)
+
+    def hit_ground(t, y):
+        return y[11]
+
+    hit_ground.terminal = True
+    hit_ground.direction = -1
+    events = [hit_ground] if ground else None
+    try:
+        sol = solve_ivp(
+            fun, (0.0, duration), x0, method=method, rtol=rtol, atol=atol,
+            dense_output=True, events=events,
+        )  # fmt: skip
+    finally:
+        if bar is not None:
+            bar.close()
+    if sol.status == -1 or not np.all(np.isfinite(sol.y[:, -1])):
+        raise IntegrationError(sol.message, float(sol.t[-1]), sol.y[:, -1])
+    t_end = float(sol.t[-1])
+    reason = "ground" if sol.status == 1 else "duration"
+    n = int(math.floor(t_end / dt + 1e-9))
+    t = np.arange(n + 1) * dt
+    if t_end - t[-1] > 1e-9:
+        t = np.append(t, t_end)
+    x = sol.sol(t).T
+    x[0] = x0
+    x[-1] = sol.y[:, -1]
+    return Trajectory(t=t, x=x, reason=reason, label=label, params=model.params, solution=sol)
+
+
+def initial_state(
+    preset: Preset, params: Parachute | None = None, disturb: dict[str, float] | None = None
+) -> np.ndarray:
+    """The preset's starting state plus disturbances.
+
+    ``baseline`` starts on its Eaton equilibrium (recomputed for ``params``),
+    ``mars-ringsail`` from Table 7, ``eaton-comparison`` from Table 3.
+
+    Parameters
+    ----------
+    preset : Preset
+    params : Parachute, optional
+        Parameters the equilibrium is computed for (default ``preset.params``).
+    disturb : dict, optional
+        Additions by name (see :data:`DISTURBANCES`: ``phi_deg`` etc. in degrees,
+        rates in rad/s).
+
+    Raises
+    ------
+    ValueError
+        For an unknown disturbance name.
+    NoEquilibriumError
+        If the preset starts on an equilibrium that does not exist.
+    """
+    params = preset.params if params is None else params
+    init = dict(preset.initial)
+    x = np.zeros(N_STATE)
+    if init.pop("equilibrium", False):
+        x = eaton_equilibrium(params).state()
+    for name, val in init.items():
+        _add(x, name, val)
+    for name, val in (disturb or {}).items():
+        if name not in DISTURBANCES:
+            raise ValueError(
+                f"unknown disturbance {name!r}; known: {', '.join(DISTURBANCES)}"
+            )
+        _add(x, name, val)
+    return x
+
+
+def _add(x: np.ndarray, name: str, val: float) -> None:
+    if name.endswith("_deg"):
+        x[IDX[name[:-4]]] += val * DEG
+    else:
+        x[IDX[name]] += val
+
+
+def run_preset(
+    name: str,
+    params: Parachute | None = None,
+    disturb: dict[str, float] | None = None,
+    duration: float = 60.0,
+    dt: float = 0.05,
+    aero: AeroModel | None = None,
+    label: str | None = None,
+    **kwargs,
+) -> Trajectory:
+    """Simulate a preset from its own starting state (the CLI's ``simulate``)."""
+    preset = get_preset(name)
+    params = preset.params if params is None else params
+    env = preset.environment(params)
+    model = Model(params, aero, env)
+    x0 = initial_state(preset, params, disturb)
+    return simulate(model, x0, duration, dt, label=label or name, **kwargs)
+
+
+# ------------------------------------------------------------------ paper runs
+#: Section IV: baseline at constant density 1 kg/m^3.
+SECTION4_DENSITY = 1.0
+
+
+def _section4_params(cn_alpha: float) -> Parachute:
+    return get_preset("baseline").params.replace(density=SECTION4_DENSITY, cn_alpha=cn_alpha)
+
+
+def pitching_runs(duration: float = 60.0, dt: float = 0.05) -> dict[str, Trajectory]:
+    """Figs. 8-11: θ' = 1° and 10° at C_Nα = 0.015 and 0.010 /deg, ρ = 1 kg/m^3.
+
+    Returns
+    -------
+    dict
+        Keys ``"fig8"`` (1°, 0.015), ``"fig9"`` (1°, 0.010), ``"fig10"`` (10°, 0.015),
+        ``"fig11"`` (10°, 0.010).
+    """
+    cases = {"fig8": (1.0, 0.015), "fig9": (1.0, 0.010), "fig10": (10.0, 0.015), "fig11": (10.0, 0.010)}
+    out = {}
+    for key, (dth, cna) in cases.items():
+        p = _section4_params(cna)
+        x0 = eaton_equilibrium(p).state(h=10_000.0)
+        x0[IDX["theta"]] += dth * DEG
+        out[key] = simulate(
+            Model(p), x0, duration, dt, ground=False,
+            label=f"{key}: theta'={dth:g} deg, C_Na={cna:g}/deg",
+        )  # fmt: skip
+    return out
+
+
+def coning_run(duration: float = 60.0, dt: float = 0.05) -> Trajectory:
+    """Fig. 12: φ' = 1° at C_Nα = 0.015 /deg, ρ = 1 kg/m^3."""
+    p = _section4_params(0.015)
+    x0 = eaton_equilibrium(p).state(h=10_000.0)
+    x0[IDX["phi"]] += 1.0 * DEG
+    return simulate(Model(p), x0, duration, dt, ground=False, label="fig12: phi'=1 deg")
+
+
+def eaton_standin_aero(params: Parachute | None = None, step_deg: float = 2.5) -> TabulatedAero:
+    """A STAND-IN for Eaton's tabulated canopy aerodynamics (ref. 10, not printed).
+
+    The paper's Table 3 comparison used measured data for a non-porous circular
+    canopy, which it does not print.  This stand-in tabulates Eqs. (9)-(10) with the
+    Table 1 values every ``step_deg`` from 0° to 90° and interpolates the table, so
+    the run goes through the tabulated interface; it is *not* Eaton's data.
+    """
+    params = get_preset("baseline").params if params is None else params
+    poly = PolynomialAero.from_params(params)
+    a = np.arange(0.0, 90.0 + step_deg / 2, step_deg)
+    cn, ct = poly.coefficients(a * DEG)
+    return TabulatedAero(a, cn, ct, label="STAND-IN: Eqs. (9)-(10), Table 1, tabulated")
+
+
+def eaton_comparison(duration: float = 20.0, dt: float = 0.02) -> Trajectory:
+    """Table 3 / Figs. 18-20: the baseline from u = −3, w = 5 m/s, θ = 30°.
+
+    Uses :func:`eaton_standin_aero` (labelled stand-in) at the Table 1 density;
+    payload drag and Eaton's empirical damping moment are not modelled.
+    """
+    preset = get_preset("eaton-comparison")
+    return run_preset(
+        "eaton-comparison", duration=duration, dt=dt, aero=eaton_standin_aero(preset.params),
+        label="Table 3 (stand-in aerodynamics)", ground=False,
+    )  # fmt: skip
+
+
+def mars_descent(
+    apparent_inertia: bool = True, duration: float = 400.0, dt: float = 0.05, **kwargs
+) -> Trajectory:
+    """Figs. 14-17: the MSL-class ringsail from Table 7 to the ground.
+
+    Parameters
+    ----------
+    apparent_inertia : bool
+        ``False`` sets k = 0 (Eq. 23), the paper's comparison case.
+    duration : float
+        Upper bound [s]; the run ends at the ground.
+    """
+    p = get_preset("mars-ringsail").params
+    if not apparent_inertia:
+        p = p.replace(ai_scale=0.0)
+    label = "with apparent inertia" if apparent_inertia else "without apparent inertia (k = 0)"
+    return run_preset("mars-ringsail", params=p, duration=duration, dt=dt, label=label, **kwargs)
+
+

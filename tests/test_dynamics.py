@@ -1,0 +1,128 @@
+"""Kirchhoff's equations: invariants, the reduction to Eqs. (7)-(8), kinematics."""
+
+import numpy as np
+import pytest
+import sympy as sp
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from scipy.spatial.transform import Rotation
+
+from parachute.aero import NoAero
+from parachute.dynamics import IDX, Model, euler_rates, euler_to_dcm
+from parachute.environment import ConstantDensity, ConstantGravity, Environment
+from parachute.inertia import apparent_terms
+from parachute.presets import BASELINE, MARS_RINGSAIL
+from parachute.simulate import simulate
+from parachute.symbolic import SYMBOLS, paper_eq7_8
+
+angles = st.floats(-1.2, 1.2)
+
+
+def _free_model(params):
+    env = Environment(ConstantDensity(params.density), ConstantGravity(0.0))
+    return Model(params, NoAero(), env)
+
+
+@pytest.mark.parametrize("params", [BASELINE, MARS_RINGSAIL], ids=["baseline", "mars"])
+def test_energy_and_impulse_conserved_without_loads(params):
+    """Aerodynamics and gravity off: T = ½ νᵀMν and the NED impulse stay constant."""
+    model = _free_model(params.replace(density=1.0))
+    x0 = np.zeros(12)
+    x0[:6] = [3.0, -1.0, 8.0, 0.3, -0.2, 0.5]
+    x0[6:9] = [0.2, 0.1, -0.3]
+    x0[11] = 1000.0
+    tr = simulate(model, x0, duration=200.0, dt=1.0, rtol=1e-11, atol=1e-11, ground=False)
+    e = np.array([model.energy(x) for x in tr.x])
+    p = np.array([model.impulse_ned(x) for x in tr.x])
+    assert np.ptp(e) / e[0] < 1e-8
+    assert np.max(np.ptp(p, axis=0)) / np.linalg.norm(p[0]) < 1e-7
+
+
+def _numeric_eq7_8(params, x, nudot):
+    """Eqs. (7)-(8) with the errata corrected, evaluated numerically."""
+    t = apparent_terms(params)
+    subs = {
+        SYMBOLS["m"]: params.mass, SYMBOLS["A_11"]: t.a11, SYMBOLS["A_33"]: t.a33,
+        SYMBOLS["A_55"]: t.a55, SYMBOLS["A_15"]: t.a15, SYMBOLS["K_1"]: params.k1,
+        SYMBOLS["I_xx"]: params.ixx, SYMBOLS["I_yy"]: params.iyy, SYMBOLS["I_zz"]: params.izz,
+    }  # fmt: skip
+    for name, val in zip("uvwpqr", x[:6]):
+        subs[SYMBOLS[name]] = val
+    for name, val in zip(["\\dot{u}", "\\dot{v}", "\\dot{w}", "\\dot{p}", "\\dot{q}", "\\dot{r}"], nudot):
+        subs[SYMBOLS[name]] = val
+    return np.array([float(e.subs(subs)) for e in paper_eq7_8(corrected=True)])
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.lists(st.floats(-5, 5), min_size=6, max_size=6), angles, angles)
+def test_model_satisfies_corrected_eq7_8(nu, phi, theta):
+    """The 6x6 Kirchhoff model reproduces Eqs. (7)-(8) (errata corrected) with the loads."""
+    params = BASELINE.replace(k15=0.02)
+    model = Model(params)
+    x = np.zeros(12)
+    x[:6] = nu
+    x[2] += 8.0
+    x[6], x[7] = phi, theta
+    xdot = model.rhs(0.0, x)
+    force, moment = model.loads(x, params.density, params.gravity)
+    lhs = _numeric_eq7_8(params, x, xdot[:6])
+    np.testing.assert_allclose(lhs, np.r_[force, moment[:2]], rtol=1e-9, atol=1e-8)
+    # and the yaw equation the paper omits: I_zz r_dot = 0 for an axisymmetric system
+    assert xdot[IDX["r"]] == pytest.approx(0.0, abs=1e-12)
+
+
+def test_printed_eq7_8_are_wrong_in_the_ur_terms():
+    """As printed, Eq. (7) row 2 and Eq. (8) row 1 differ from Kirchhoff by the u r terms."""
+    from parachute.symbolic import eq7_8_errata
+
+    err = eq7_8_errata()
+    m, a11, k1, a15 = (SYMBOLS[n] for n in ("m", "A_11", "K_1", "A_15"))
+    u, r = SYMBOLS["u"], SYMBOLS["r"]
+    assert set(err) == {"F_y", "M_x", "N"}
+    assert sp.simplify(err["F_y"] - 2 * (m + a11) * u * r) == 0
+    assert sp.simplify(err["M_x"] + 2 * (k1 + a15) * u * r) == 0
+
+
+@settings(max_examples=50, deadline=None)
+@given(angles, angles, st.floats(-3.1, 3.1))
+def test_dcm_matches_scipy_zyx(phi, theta, psi):
+    r = Rotation.from_euler("ZYX", [psi, theta, phi]).as_matrix()
+    np.testing.assert_allclose(euler_to_dcm(phi, theta, psi), r, atol=1e-14)
+
+
+@settings(max_examples=30, deadline=None)
+@given(angles, angles, st.floats(-3.1, 3.1), st.lists(st.floats(-1, 1), min_size=3, max_size=3))
+def test_euler_rates_match_rotation_derivative(phi, theta, psi, w):
+    """d/dt of the DCM equals R [ω]x for the Euler rates of euler_rates."""
+    rates = euler_rates(*w, phi, theta)
+    h = 1e-6
+    r0 = euler_to_dcm(phi, theta, psi)
+    r1 = euler_to_dcm(phi + h * rates[0], theta + h * rates[1], psi + h * rates[2])
+    r_m = euler_to_dcm(phi - h * rates[0], theta - h * rates[1], psi - h * rates[2])
+    rdot = (r1 - r_m) / (2 * h)
+    wx = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+    np.testing.assert_allclose(rdot, r0 @ wx, atol=1e-7)
+
+
+def test_euler_rates_linearize_to_eqs38_40():
+    th0 = 0.3
+    p, r = 1e-3, 2e-3
+    rates = euler_rates(p, 0.0, r, 0.0, th0)
+    assert rates[0] == pytest.approx(p + r * np.tan(th0))
+    assert rates[2] == pytest.approx(r / np.cos(th0))
+
+
+def test_gravity_moment_and_altitude_rate(baseline):
+    model = Model(baseline)
+    x = np.zeros(12)
+    x[IDX["theta"]] = 0.2
+    x[IDX["w"]] = 5.0
+    f, m = model.loads(x, baseline.density, baseline.gravity)
+    assert m[1] == pytest.approx(-baseline.z_cg * baseline.mass * baseline.gravity * np.sin(0.2))
+    # w along a pitched-forward body axis: h falls at w cos(theta)
+    assert model.rhs(0, x)[IDX["h"]] == pytest.approx(-5.0 * np.cos(0.2))
+
+
+def test_model_rejects_non_positive_definite(baseline):
+    with pytest.raises(ValueError, match="positive definite"):
+        Model(baseline.replace(ixx=10.0, iyy=10.0))

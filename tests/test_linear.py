@@ -1,0 +1,167 @@
+"""Linearization: complex step vs Appendix A vs finite differences; modes; lateral rule."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from parachute.aero import TabulatedAero
+from parachute.dynamics import Model
+from parachute.equilibrium import NoEquilibriumError, eaton_equilibrium
+from parachute.linear import appendix_a, jacobian, linearize, modes
+from parachute.presets import BASELINE, MARS_RINGSAIL
+from parachute.stability import (
+    analyze,
+    boundary,
+    lateral_criterion,
+    lateral_margin,
+    lateral_verdict,
+    min_cn_alpha,
+)
+
+
+@pytest.mark.parametrize(
+    "params",
+    [BASELINE, BASELINE.replace(density=1.0, cn_alpha=0.015), MARS_RINGSAIL, BASELINE.replace(k15=0.05)],
+    ids=["baseline", "section4", "mars", "k15"],
+)
+def test_jacobian_equals_appendix_a(params):
+    eq = eaton_equilibrium(params)
+    lj, la = linearize(eq), appendix_a(eq)
+    scale = np.max(np.abs(lj.a))
+    np.testing.assert_allclose(lj.a_long, la.a_long, rtol=0, atol=1e-12 * scale)
+    np.testing.assert_allclose(lj.a_lat, la.a_lat, rtol=0, atol=1e-12 * scale)
+    assert lj.coupling < 1e-12 * scale  # Section III.B: the two motions decouple
+
+
+def test_complex_step_matches_central_differences(section4):
+    eq = eaton_equilibrium(section4)
+    model = Model(section4)
+    x0 = eq.state()
+    jc = jacobian(model, x0)
+    jf = np.empty((9, 9))
+    for j in range(9):
+        h = 1e-6 * max(1.0, abs(x0[j]))
+        xp, xm = x0.copy(), x0.copy()
+        xp[j] += h
+        xm[j] -= h
+        jf[:, j] = (model.rhs(0, xp)[:9] - model.rhs(0, xm)[:9]) / (2 * h)
+    np.testing.assert_allclose(jc, jf, rtol=1e-5, atol=1e-6)
+
+
+def test_tabulated_aero_linearizes_like_polynomial(section4):
+    """The complex step goes through the PCHIP table too (dense table ~ polynomial)."""
+    from parachute.aero import PolynomialAero
+
+    poly = PolynomialAero.from_params(section4)
+    a = np.linspace(0, 60, 241)
+    cn, ct = poly.coefficients(np.radians(a))
+    tab = TabulatedAero(a, cn, ct)
+    eq = eaton_equilibrium(section4, tab)
+    e0 = eaton_equilibrium(section4)
+    assert eq.alpha == pytest.approx(e0.alpha, rel=1e-6)
+    np.testing.assert_allclose(linearize(eq, tab).a_long, linearize(e0).a_long, rtol=1e-4, atol=1e-6)
+
+
+def test_lateral_zero_modes(section4):
+    """A_lat: zero r' row (Eq. 37), zero psi' column, and the axial-turn null vector."""
+    eq = eaton_equilibrium(section4)
+    a = linearize(eq).a_lat
+    np.testing.assert_allclose(a[2], 0, atol=1e-14)  # r' row (rounding only)
+    assert not np.any(a[:, 4])  # psi' column
+    null = np.array([-eq.u, 0, 0, np.tan(eq.theta), 1 / np.cos(eq.theta)])
+    np.testing.assert_allclose(a @ null, 0, atol=1e-12)
+    ms = modes(a)
+    assert sum(m.kind == "zero" for m in ms) == 3
+    (pair,) = [m for m in ms if m.kind == "oscillatory"]
+    assert pair.eigenvalue.real == pytest.approx(np.trace(a) / 2, rel=1e-9)
+
+
+lat_st = st.builds(
+    lambda k11, k33, cna, rho, it: BASELINE.replace(
+        k11=k11, k33=k33, cn_alpha=cna, density=rho, ixx=it, iyy=it
+    ),
+    st.floats(0.05, 1.0), st.floats(0.05, 1.0), st.floats(0.01, 0.5),
+    st.floats(0.05, 2.0), st.floats(6200.0, 20000.0),
+)  # fmt: skip
+
+
+@settings(max_examples=80, deadline=None)
+@given(lat_st)
+def test_lateral_criterion_a33_vs_a11(params):
+    """Section III.C over random parameter sets: unstable iff A33 > A11, stable iff A33 < A11."""
+    try:
+        rep = analyze(params)
+    except NoEquilibriumError:
+        return
+    live = [m for m in rep.lat_modes if m.kind != "zero"]
+    verdict = lateral_verdict(rep.equilibrium)
+    re = max(m.eigenvalue.real for m in live)
+    lam = np.linalg.eigvals(rep.linear.a_lat)
+    lam = lam[np.argsort(-np.abs(lam))][:2]  # the live pair
+    assert np.real(np.prod(lam)) == pytest.approx(lateral_margin(rep.equilibrium), rel=1e-6, abs=1e-9)
+    if verdict == "unstable":
+        assert lateral_criterion(params) == "unstable" and re > 0
+    elif verdict == "stable":
+        assert re < 0
+    elif verdict == "divergent":  # the paper's rule says stable; a real root is positive
+        assert lateral_criterion(params) == "stable" and re > 0
+        assert all(m.kind == "real" for m in live)
+    else:
+        assert abs(re) < 1e-9
+
+
+def test_paper_rule_fails_for_steep_glides(baseline):
+    """Counterexample to 'A33 < A11 => asymptotically stable' (found by hypothesis)."""
+    p = baseline.replace(density=1.0, k11=0.8125, k33=0.125, cn_alpha=0.046875, ixx=6200.0, iyy=6200.0)
+    rep = analyze(p)
+    assert lateral_criterion(p) == "stable"
+    assert lateral_verdict(rep.equilibrium) == "divergent"
+    assert rep.equilibrium.theta_deg < -80
+    assert max(m.eigenvalue.real for m in rep.lat_modes if m.kind != "zero") > 0.1
+
+
+def test_lateral_neutral_when_equal(baseline):
+    p = baseline.replace(k33=baseline.k11)
+    assert lateral_criterion(p) == "neutral"
+    re = max(m.eigenvalue.real for m in analyze(p).lat_modes if m.kind != "zero")
+    assert abs(re) < 1e-10
+
+
+def test_modes_records():
+    a = np.array([[0.0, 1.0], [-4.0, -0.4]])
+    (m,) = modes(a)
+    assert m.wn == pytest.approx(2.0)
+    assert m.zeta == pytest.approx(0.1)
+    assert m.period == pytest.approx(2 * np.pi / np.sqrt(4 - 0.04))
+    assert m.time_to_double_or_half == pytest.approx(np.log(2) / 0.2)
+    assert m.stable
+
+
+def test_boundary_rises_with_density_and_ai_scale(baseline):
+    """Figs. 6 and 7: less stable as density or apparent inertia grow."""
+    d = boundary(baseline, "density", [0.25, 1.0, 2.0])
+    assert list(d.columns) == ["density", "cn_alpha_min"]
+    assert np.all(np.diff(d.cn_alpha_min) > 0)
+    k = boundary(baseline.replace(density=1.0), "ai_scale", [0.0, 0.5, 1.0, 1.5])
+    assert np.all(np.diff(k.cn_alpha_min) > 0)
+    assert 0 < k.cn_alpha_min[0] < k.cn_alpha_min[2] / 3  # small but non-zero at k = 0
+
+
+def test_min_cn_alpha_is_a_root(baseline):
+    from parachute.stability import max_real_long
+
+    p = baseline.replace(density=1.0)
+    c = min_cn_alpha(p)
+    assert max_real_long(p.replace(cn_alpha=c * (1 - 1e-6))) > 0
+    assert max_real_long(p.replace(cn_alpha=c * (1 + 1e-6))) < 0
+
+
+def test_boundary_bad_vary(baseline):
+    with pytest.raises(ValueError, match="vary must be"):
+        boundary(baseline, "mass", [1.0])
+
+
+def test_analyze_bad_method(baseline):
+    with pytest.raises(ValueError, match="method must be"):
+        analyze(baseline, method="nope")
