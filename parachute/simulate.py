@@ -250,7 +250,12 @@ def simulate(
     def fun(t, y):
         if bar is not None and t > bar.n:
             bar.update(round(t - bar.n, 3))
-        return model.rhs(t, y)
+        with np.errstate(all="ignore"):
+            dy = model.rhs(t, y)
+        if not np.all(np.isfinite(dy)):
+            # solve_ivp would shrink the step forever on NaN: stop here, naming the place
+            raise IntegrationError("non-finite state derivative", float(t), np.asarray(y))
+        return dy
 
     def hit_ground(t, y):
         return y[11]

@@ -1,0 +1,50 @@
+# Two commands do all the set-up on a fresh machine:
+#   make book   build the executable book into _build/html (warnings are errors)
+#   make test   create or update .venv and run every test (unit tests + nbval)
+PYTHON ?= python3
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed-stamp
+MATHJAX_DIR := _build/.mathjax
+JOBS   ?= 2
+
+.PHONY: venv test test-fast book book-full book-clean bench clean
+
+$(STAMP): pyproject.toml requirements-lock.txt
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -r requirements-lock.txt
+	$(PY) -m pip install -q --no-deps --no-build-isolation -e .
+	touch $(STAMP)
+
+venv: $(STAMP)
+
+## unit, property, CLI and acceptance tests, then every notebook under nbval
+test: venv
+	$(PY) -m pytest -n $(JOBS) tests
+	$(PY) -m pytest -n $(JOBS) --nbval-lax -p no:randomly notebooks
+
+## the fast tier only (no slow simulations, no notebooks)
+test-fast: venv
+	$(PY) -m pytest -m "not slow" tests
+
+$(MATHJAX_DIR)/tex-chtml.js:
+	mkdir -p $(MATHJAX_DIR)
+	cd $(MATHJAX_DIR) && npm install --silent --no-audit --no-fund --no-save --prefix . mathjax@3 >/dev/null
+	cp -r $(MATHJAX_DIR)/node_modules/mathjax/es5/. $(MATHJAX_DIR)/
+
+## build the book; notebooks re-execute only when changed (jupyter-cache)
+book: venv $(MATHJAX_DIR)/tex-chtml.js
+	$(PY) -m jupyter_book build . --builder html -W -n --keep-going
+
+## force a full re-execution of every notebook
+book-full: book-clean book
+
+book-clean:
+	rm -rf _build/html _build/jupyter_execute _build/.jupyter_cache _build/.doctrees
+
+bench: venv
+	$(PY) benchmarks/bench_simulate.py
+
+clean:
+	rm -rf _build .pytest_cache .hypothesis

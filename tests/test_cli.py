@@ -1,0 +1,142 @@
+"""The command line: outputs and every bad input (exit 2), no glide (exit 3)."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from parachute.cli import main
+from parachute.paper import matches
+
+
+def run(capsys, *argv):
+    rc = main(list(argv))
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def test_equilibrium_json_table2(capsys):
+    rc, out, _ = run(capsys, "equilibrium", "--json")
+    assert rc == 0
+    d = json.loads(out)
+    assert set(d) == {"u", "w", "V", "alpha_deg", "theta_deg"}
+    for k, v in d.items():
+        assert matches(f"table2.eaton.{k}", v)
+    rc, out, _ = run(capsys, "equilibrium", "--model", "white-wolf", "--json")
+    for k, v in json.loads(out).items():
+        assert matches(f"table2.white_wolf.{k}", v)
+
+
+def test_equilibrium_table(capsys):
+    rc, out, _ = run(capsys, "equilibrium")
+    assert rc == 0 and "alpha_deg" in out and "24.8356" in out
+
+
+def test_apparent_inertia_table6(capsys):
+    rc, out, _ = run(capsys, "apparent-inertia", "--a", "12.3", "--c", "16.6", "--json")
+    d = json.loads(out)
+    assert set(d) == {"beta0", "gamma0", "K11", "K33"}
+    assert matches("table6.K11", d["K11"]) and matches("table6.K33", d["K33"])
+    rc, out2, _ = run(capsys, "apparent-inertia", "--a", "12.3", "--c", "16.6", "--b", "12.3", "--json")
+    assert json.loads(out2) == d
+
+
+def test_stability_json(capsys):
+    rc, out, _ = run(capsys, "stability", "--set", "density=1", "--set", "cn_alpha=0.015", "--json")
+    d = json.loads(out)
+    assert d["longitudinal"]["stable"] is True
+    assert d["lateral"]["stable"] is False
+    assert d["lateral"]["criterion"] == "unstable"
+    assert all(len(e) == 2 for e in d["longitudinal"]["eigenvalues"])
+    assert len(d["lateral"]["eigenvalues"]) == 5
+
+
+def test_stability_methods_agree(capsys):
+    _, a, _ = run(capsys, "stability", "--json")
+    _, b, _ = run(capsys, "stability", "--json", "--method", "appendix-a")
+    ea = json.loads(a)["longitudinal"]["eigenvalues"]
+    eb = json.loads(b)["longitudinal"]["eigenvalues"]
+    import numpy as np
+
+    np.testing.assert_allclose(ea, eb, rtol=1e-9, atol=1e-12)
+
+
+def test_boundary_json(capsys):
+    rc, out, _ = run(capsys, "boundary", "--vary", "density", "--values", "1.0", "--json")
+    (row,) = json.loads(out)
+    assert set(row) == {"density", "cn_alpha_min"}
+    assert matches("sec4.cn_alpha_min", row["cn_alpha_min"])
+    rc, out, _ = run(capsys, "boundary", "--vary", "ai_scale", "--values", "0,1", "--set", "density=1", "--json")
+    assert [r["ai_scale"] for r in json.loads(out)] == [0.0, 1.0]
+
+
+def test_presets(capsys):
+    rc, out, _ = run(capsys, "presets", "--json")
+    names = [p["name"] for p in json.loads(out)]
+    assert names == ["baseline", "mars-ringsail", "eaton-comparison"]
+
+
+def test_params_file(capsys, tmp_path):
+    from parachute.params import save_toml
+    from parachute.presets import BASELINE
+
+    f = tmp_path / "p.toml"
+    save_toml(BASELINE, f)
+    rc, out, _ = run(capsys, "equilibrium", "--params", str(f), "--json")
+    assert rc == 0 and matches("table2.eaton.u", json.loads(out)["u"])
+    part = tmp_path / "part.toml"
+    part.write_text("mass = 120\n")
+    rc, out, _ = run(capsys, "equilibrium", "--preset", "baseline", "--params", str(part), "--json")
+    assert rc == 0 and json.loads(out)["V"] > 8.5
+
+
+BAD = [
+    (["equilibrium", "--set", "foo=1"], "unknown parameter 'foo'; known parameters"),
+    (["equilibrium", "--set", "mass=abc"], "'mass': value 'abc' is not a number"),
+    (["equilibrium", "--set", "mass"], "--set expects NAME=VALUE"),
+    (["equilibrium", "--set", "mass=0"], "mass must be > 0, got 0.0"),
+    (["equilibrium", "--set", "mass=-5"], "mass must be > 0"),
+    (["equilibrium", "--set", "diameter=0"], "diameter must be > 0"),
+    (["equilibrium", "--set", "density=-1"], "density must be > 0"),
+    (["equilibrium", "--set", "k33=-0.2"], "k33 must be >= 0"),
+    (["equilibrium", "--set", "k11=-0.2"], "k11 must be >= 0"),
+    (["equilibrium", "--preset", "nope"], "unknown preset 'nope'; known presets"),
+    (["equilibrium", "--params", "/no/such/file.toml"], "cannot be read"),
+    (["equilibrium", "--model", "nope"], "invalid choice"),
+    (["boundary", "--vary", "density", "--values", "a,b"], "not a comma-separated list"),
+    (["boundary", "--vary", "density", "--values", "-1"], "density must be > 0"),
+    (["boundary", "--vary", "mass", "--values", "1"], "invalid choice"),
+    (["apparent-inertia", "--a", "-1", "--c", "2"], "--a must be > 0"),
+    (["apparent-inertia", "--a", "x", "--c", "2"], "--a: 'x' is not a number"),
+    (["nope"], "invalid choice"),
+    ([], "required"),
+]
+
+
+@pytest.mark.parametrize("argv,msg", BAD, ids=[" ".join(a) or "empty" for a, _ in BAD])
+def test_bad_input_exit_2(capsys, argv, msg):
+    rc, out, err = run(capsys, *argv)
+    assert rc == 2
+    assert msg in err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert out == ""
+
+
+def test_malformed_params_file(capsys, tmp_path):
+    f = tmp_path / "bad.toml"
+    f.write_text("mass = [\n")
+    rc, _, err = run(capsys, "equilibrium", "--params", str(f))
+    assert rc == 2 and "not valid TOML" in err and err.count("\n") == 1
+
+
+def test_no_equilibrium_exit_3(capsys):
+    rc, out, err = run(capsys, "equilibrium", "--set", "cn_alpha=0.0001")
+    assert rc == 3 and "too small for the couple" in err and out == ""
+
+
+def test_console_script_and_module():
+    r = subprocess.run([sys.executable, "-m", "parachute", "equilibrium", "--json"], capture_output=True, text=True)
+    assert r.returncode == 0 and json.loads(r.stdout)["alpha_deg"] == pytest.approx(24.8356, abs=1e-4)
+    r = subprocess.run([sys.executable, "-m", "parachute", "equilibrium", "--set", "mass=-1"], capture_output=True, text=True)
+    assert r.returncode == 2 and r.stderr.strip().startswith("parachute: error: mass must be > 0")

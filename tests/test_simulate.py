@@ -1,0 +1,208 @@
+"""Nonlinear simulation: validation against the linear model, invariants, outputs."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from parachute.aero import DEG
+from parachute.cli import main
+from parachute.dynamics import IDX, Model
+from parachute.equilibrium import eaton_equilibrium
+from parachute.linear import linearize
+from parachute.presets import get_preset
+from parachute.simulate import (
+    OUTPUT_COLUMNS,
+    IntegrationError,
+    Trajectory,
+    coning_run,
+    eaton_comparison,
+    initial_state,
+    mars_descent,
+    pitching_runs,
+    simulate,
+)
+
+
+def test_equilibrium_stays_put(section4):
+    eq = eaton_equilibrium(section4)
+    tr = simulate(Model(section4), eq.state(h=5000.0), duration=60.0, ground=False, rtol=1e-12, atol=1e-12)
+    drift = np.max(np.abs(tr.x[:, :9] - eq.state()[:9]), axis=0)
+    assert np.max(drift) < 1e-8  # the residual is 1e-14; the rest is solver tolerance
+
+
+@pytest.mark.parametrize("cna", [0.015, 0.010], ids=["stable", "unstable"])
+def test_small_disturbance_follows_linear_model(cna, section4):
+    """theta' = 0.01 deg: the nonlinear run tracks expm(A t) x0 and grows/decays at Re(lambda)."""
+    from scipy.linalg import expm
+
+    p = section4.replace(cn_alpha=cna)
+    eq = eaton_equilibrium(p)
+    x0 = eq.state(h=5000.0)
+    d0 = 0.01 * DEG
+    x0[IDX["theta"]] += d0
+    tr = simulate(Model(p), x0, duration=30.0, dt=0.1, ground=False, rtol=1e-11, atol=1e-13)
+    lin = linearize(eq)
+    il = [IDX[n] for n in ("u", "w", "q", "theta")]
+    xl = np.array([expm(lin.a_long * t) @ np.r_[0, 0, 0, d0] for t in tr.t])
+    dev = tr.x[:, il] - eq.state()[il]
+    scale = np.max(np.abs(xl[:, 3]))
+    assert np.max(np.abs(dev[:, 3] - xl[:, 3])) < 1e-3 * scale
+    # growth/decay rate of the envelope matches the leading eigenvalue
+    lam = max(np.linalg.eigvals(lin.a_long), key=lambda z: z.real)
+    env = np.abs(dev[:, 3])
+    early, late = env[(tr.t > 2) & (tr.t < 8)].max(), env[(tr.t > 22) & (tr.t < 28)].max()
+    rate = np.log(late / early) / 20.0
+    assert rate == pytest.approx(lam.real, abs=0.02)
+    assert np.sign(rate) == np.sign(lam.real)
+
+
+def test_energy_conserved_long_run():
+    """Already covered at 200 s in test_dynamics; here through run parameters of Section IV."""
+    from parachute.aero import NoAero
+    from parachute.environment import ConstantDensity, ConstantGravity, Environment
+
+    p = get_preset("baseline").params.replace(density=1.0)
+    m = Model(p, NoAero(), Environment(ConstantDensity(1.0), ConstantGravity(0.0)))
+    x0 = np.zeros(12)
+    x0[[0, 2, 3, 5]] = [1.0, 8.0, 0.2, 0.4]
+    x0[11] = 100.0
+    tr = simulate(m, x0, duration=600.0, dt=5.0, rtol=1e-11, atol=1e-11, ground=False)
+    e = np.array([m.energy(x) for x in tr.x])
+    assert np.ptp(e) / e[0] < 1e-8
+
+
+def test_pitching_runs_figs8_11():
+    runs = pitching_runs(duration=60.0)
+    assert set(runs) == {"fig8", "fig9", "fig10", "fig11"}
+
+    def late_amp(tr):
+        th = tr["theta"][tr.t > 45] / DEG
+        return 0.5 * (th.max() - th.min())
+
+    assert late_amp(runs["fig8"]) < 0.05 and late_amp(runs["fig10"]) < 0.5  # decay
+    assert late_amp(runs["fig9"]) > 20 and late_amp(runs["fig11"]) > 30  # growth to the limit cycle
+
+
+def test_coning_run_fig12():
+    tr = coning_run(duration=60.0)
+    cone = tr.cone / DEG
+    eq_cone = abs(tr["theta"][0]) / DEG
+    assert np.max(np.abs(tr["phi"][tr.t < 5])) / DEG < 2.0  # small while linear
+    assert cone.max() > 20.0  # then cones
+    assert tr.V[-1] > tr.V[0]  # "the total velocity increases"
+    assert eq_cone < 5.0
+
+
+def test_eaton_comparison_standin():
+    tr = eaton_comparison(duration=20.0)
+    assert tr["theta"][0] == pytest.approx(30 * DEG)
+    # settles on the mirror glide (u < 0) of Table 2
+    eq = eaton_equilibrium(get_preset("baseline").params)
+    assert tr["u"][-1] == pytest.approx(-eq.u, rel=1e-2)
+    assert tr["theta"][-1] == pytest.approx(-eq.theta, rel=2e-2)
+
+
+@pytest.mark.slow
+def test_mars_descent_figs14_17():
+    with_ai, without = mars_descent(True), mars_descent(False)
+    for tr in (with_ai, without):
+        assert tr.reason == "ground"
+        assert abs(tr["h"][-1]) < 1e-6
+        assert 80 < tr.V[-1] < 150  # near terminal speed at the ground
+    # Section V.B: apparent inertia makes the rotation rate much higher
+    assert np.median(with_ai.omega) > 2.5 * np.median(without.omega)
+    # similar overall velocity
+    assert with_ai.V[-1] == pytest.approx(without.V[-1], rel=0.05)
+
+
+def test_initial_states():
+    x = initial_state(get_preset("mars-ringsail"))
+    assert x[IDX["w"]] == 405.0 and x[IDX["theta"]] == pytest.approx(50 * DEG) and x[IDX["h"]] == 8000.0
+    x = initial_state(get_preset("baseline"), disturb={"theta_deg": 1.0, "q": 0.1})
+    eq = eaton_equilibrium(get_preset("baseline").params)
+    assert x[IDX["theta"]] == pytest.approx(eq.theta + DEG)
+    assert x[IDX["q"]] == 0.1
+    with pytest.raises(ValueError, match="unknown disturbance 'zz'"):
+        initial_state(get_preset("baseline"), disturb={"zz": 1.0})
+
+
+def test_bad_simulate_args(section4):
+    m = Model(section4)
+    x0 = eaton_equilibrium(section4).state(h=10.0)
+    with pytest.raises(ValueError, match="duration must be > 0"):
+        simulate(m, x0, duration=0.0)
+    with pytest.raises(ValueError, match="dt must be"):
+        simulate(m, x0, duration=1.0, dt=2.0)
+    with pytest.raises(ValueError, match="x0 must have shape"):
+        simulate(m, x0[:5])
+    bad = x0.copy()
+    bad[0] = np.nan
+    with pytest.raises(ValueError, match="x0 must be finite"):
+        simulate(m, bad)
+
+
+def test_integration_error_names_time_and_state(section4):
+    m = Model(section4)
+    x0 = eaton_equilibrium(section4).state(h=1e6)
+    x0[IDX["w"]] = 1e155  # dynamic pressure overflows to inf
+    with pytest.raises(IntegrationError, match=r"non-finite state derivative at t = 0 s, state u="):
+        simulate(m, x0, duration=5.0, ground=False)
+
+
+def test_trajectory_frame_and_files(tmp_path, section4):
+    eq = eaton_equilibrium(section4)
+    tr = simulate(Model(section4), eq.state(h=50.0), duration=10.0, dt=0.5)
+    df = tr.to_frame()
+    assert list(df.columns) == list(OUTPUT_COLUMNS)
+    assert tr.reason == "ground" and tr.t[-1] < 10.0
+    for suffix in ("csv", "parquet"):
+        f = tmp_path / f"t.{suffix}"
+        tr.write(f)
+        back = Trajectory.read_frame(f)
+        pd.testing.assert_frame_equal(back, df, check_exact=False, rtol=1e-12)
+    with pytest.raises(ValueError, match="suffix must be"):
+        tr.write(tmp_path / "t.txt")
+    with pytest.raises(ValueError, match="does not exist"):
+        tr.write(tmp_path / "no" / "t.csv")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv", "t.parquet"]  # no temp left
+
+
+def test_cli_simulate(tmp_path, capsys):
+    out = tmp_path / "m.csv"
+    rc = main(["simulate", "--preset", "baseline", "--set", "density=1", "--set", "cn_alpha=0.015",
+               "--disturb", "theta_deg=1", "--duration", "5", "--dt", "0.1", "--out", str(out), "--json"])  # fmt: skip
+    o, _ = capsys.readouterr()
+    assert rc == 0
+    s = json.loads(o)
+    assert set(s) == {"t_end", "reason", "V_end", "cone_deg_max", "omega_deg_s_min",
+                      "omega_deg_s_median", "omega_deg_s_max"}  # fmt: skip
+    assert s["reason"] == "duration" and s["t_end"] == pytest.approx(5.0)
+    df = pd.read_csv(out)
+    assert len(df) == 51 and list(df.columns) == list(OUTPUT_COLUMNS)
+
+
+@pytest.mark.parametrize(
+    "argv,msg",
+    [
+        (["--disturb", "zz=1"], "unknown name 'zz'"),
+        (["--disturb", "u=abc"], "is not a number"),
+        (["--duration", "-1"], "--duration must be a positive number"),
+        (["--dt", "0"], "--dt must be a positive number"),
+        (["--duration", "1", "--dt", "2"], "must not exceed"),
+        (["--out", "x.txt"], "suffix must be one of .csv, .parquet"),
+    ],
+)
+def test_cli_simulate_bad_input(capsys, argv, msg):
+    rc = main(["simulate", *argv])
+    _, err = capsys.readouterr()
+    assert rc == 2 and msg in err and err.count("\n") == 1
+
+
+def test_cli_integration_failure_exit_4(capsys, tmp_path):
+    out = tmp_path / "f.csv"
+    rc = main(["simulate", "--disturb", "w=1e155", "--duration", "5", "--out", str(out)])
+    _, err = capsys.readouterr()
+    assert rc == 4 and "integration failed" in err and "at t =" in err
+    assert not out.exists() and list(tmp_path.iterdir()) == []
