@@ -1,0 +1,182 @@
+"""3D coning and pitching in the rerun viewer (optional extra ``[viz]``).
+
+Only this module imports ``rerun``.  A recording holds, per run, under
+``runs/<name>/``:
+
+* ``world`` axes declared north-east-down (``ViewCoordinates.FRD``: x forward =
+  north, y right = east, z down), so "down" is down in the viewer;
+* ``body``: a transform per sample (translation = NED position of O, rotation =
+  the 3-2-1 attitude as an xyzw quaternion, rerun's order), with children drawn
+  from the run's parameters: the canopy shell (an ellipsoid of semi-axes a, a, c;
+  for presets without Table 6 shape, a hemisphere-like shell of diameter D_P),
+  the suspension lines to the payload at z_CG, the payload, and body axes;
+* ``velocity``: the velocity vector of O in NED;
+* ``trail``: the path so far (static line strip);
+* ``plots/<name>``: φ, θ, ψ, α, cone angle, Ω, V, h, one sample per output row,
+  on the timeline ``time`` (seconds).
+
+A blueprint puts the 3D view beside the time series.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Mapping
+
+import numpy as np
+import pandas as pd
+import rerun as rr
+import rerun.blueprint as rrb
+from scipy.spatial.transform import Rotation
+
+from .io import atomic_path
+
+__all__ = ["attitude_quaternions", "log_frames", "log_trajectories", "PLOT_COLUMNS", "TIMELINE"]
+
+TIMELINE = "time"
+#: Columns plotted, with their panel names.
+PLOT_COLUMNS = {
+    "phi_deg": "phi [deg]", "theta_deg": "theta [deg]", "psi_deg": "psi [deg]",
+    "alpha_deg": "alpha [deg]", "cone_deg": "cone [deg]", "omega_deg_s": "Omega [deg/s]",
+    "V": "V [m/s]", "h": "h [m]",
+}  # fmt: skip
+
+
+def attitude_quaternions(phi, theta, psi) -> np.ndarray:
+    """Body-to-NED rotations of 3-2-1 Euler angles [rad] as (x, y, z, w) quaternions.
+
+    ``scipy``'s ``as_quat`` is scalar-last, which is rerun's order.
+    """
+    return Rotation.from_euler("ZYX", np.column_stack([psi, theta, phi])).as_quat()
+
+
+def _geometry(params, shape: tuple[float, float] | None):
+    d = params.diameter
+    if shape is None:
+        a, c = d / 2, 0.35 * d  # a shallow shell of the projected diameter
+    else:
+        a0, c0 = shape
+        a, c = d / 2, d / 2 * c0 / a0  # Table 6 proportions at the preset's D_P
+    zp = params.mass * params.z_cg / max(params.mass * 0.95, 1e-9)
+    return a, c, zp
+
+
+def _entity(name: str) -> str:
+    return "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in name).strip("_") or "run"
+
+
+def log_frames(
+    runs: Mapping[str, pd.DataFrame],
+    path: str | Path | None = None,
+    *,
+    params: Mapping[str, object] | None = None,
+    shape: tuple[float, float] | None = None,
+    spawn: bool = False,
+    application_id: str = "parachute",
+) -> rr.RecordingStream:
+    """Log trajectories given as DataFrames (``Trajectory.to_frame`` columns).
+
+    Parameters
+    ----------
+    runs : mapping
+        ``{name: DataFrame}``; each becomes ``runs/<name>``.
+    path : path, optional
+        Write the recording here (atomically).
+    params : mapping, optional
+        ``{name: Parachute}`` for the body geometry (else a generic canopy).
+    shape : (a, c), optional
+        Canopy ellipsoid proportions (Table 6).
+    spawn : bool
+        Also open a viewer.
+
+    Returns
+    -------
+    rerun.RecordingStream
+    """
+    rec = rr.RecordingStream(application_id, recording_id=f"{application_id}-{'-'.join(runs)}")
+    if spawn:
+        rec.spawn()
+    views_3d, views_ts = [], []
+    for name, df in runs.items():
+        ent = f"runs/{_entity(name)}"
+        _log_run(rec, ent, df, None if params is None else params.get(name), shape)
+        views_3d.append(ent)
+        views_ts.append(ent)
+    blueprint = rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Spatial3DView(origin="runs", name="3D (NED)"),
+            rrb.Grid(
+                *[
+                    rrb.TimeSeriesView(
+                        origin="plots", name=label,
+                        contents=[f"plots/{_entity(n)}/{col}" for n in runs],
+                    )  # fmt: skip
+                    for col, label in PLOT_COLUMNS.items()
+                ]
+            ),
+            column_shares=[3, 2],
+        ),
+        collapse_panels=True,
+    )
+    rec.send_blueprint(blueprint)
+    if path is not None:
+        with atomic_path(path) as tmp:
+            rec.save(str(tmp))
+            rec.flush()
+            rec.disconnect()
+    return rec
+
+
+def _log_run(rec, ent: str, df: pd.DataFrame, params, shape) -> None:
+    t = df["t"].to_numpy(float)
+    times = [rr.TimeColumn(TIMELINE, duration=t)]
+    pos = np.column_stack([df["north"], df["east"], -(df["h"] - df["h"].iloc[0])])
+    phi, th, psi = (np.radians(df[c].to_numpy(float)) for c in ("phi_deg", "theta_deg", "psi_deg"))
+    quat = attitude_quaternions(phi, th, psi)
+    rec.log(ent, rr.ViewCoordinates.FRD, static=True)
+    rec.send_columns(f"{ent}/body", indexes=times,
+                     columns=rr.Transform3D.columns(translation=pos, quaternion=quat))  # fmt: skip
+    # velocity of O in NED
+    from .dynamics import euler_to_dcm
+
+    uvw = df[["u", "v", "w"]].to_numpy(float)
+    vel = np.array([euler_to_dcm(a, b, c) @ x for a, b, c, x in zip(phi, th, psi, uvw)])
+    scale = 10.0 / max(np.max(np.linalg.norm(vel, axis=1)), 1e-9)
+    rec.send_columns(f"{ent}/velocity", indexes=times,
+                     columns=rr.Arrows3D.columns(origins=pos, vectors=vel * scale))  # fmt: skip
+    rec.log(f"{ent}/trail", rr.LineStrips3D([pos], colors=[[200, 200, 200]]), static=True)
+    # the body, drawn from its parameters, in body axes (static children of the transform)
+    if params is not None:
+        a, c, zp = _geometry(params, shape)
+    else:
+        a, c, zp = 3.0, 1.5, 8.0
+    rec.log(f"{ent}/body/canopy", rr.Ellipsoids3D(half_sizes=[[a, a, c]], centers=[[0, 0, 0]],
+            colors=[[230, 90, 40]], fill_mode="solid"), static=True)  # fmt: skip
+    n = 16
+    ang = np.linspace(0, 2 * math.pi, n, endpoint=False)
+    rim = np.column_stack([a * np.cos(ang), a * np.sin(ang), np.zeros(n)])
+    lines = [[r, [0.0, 0.0, zp]] for r in rim]
+    rec.log(f"{ent}/body/lines", rr.LineStrips3D(lines, colors=[[120, 120, 120]]), static=True)
+    rec.log(f"{ent}/body/payload", rr.Boxes3D(centers=[[0, 0, zp]], half_sizes=[[0.06 * a + 0.3] * 3],
+            colors=[[60, 60, 200]], fill_mode="solid"), static=True)  # fmt: skip
+    rec.log(f"{ent}/body/axes", rr.TransformAxes3D(axis_length=a), static=True)
+    name = ent.split("/", 1)[1]
+    for col in PLOT_COLUMNS:
+        rec.send_columns(f"plots/{name}/{col}", indexes=times,
+                         columns=rr.Scalars.columns(scalars=df[col].to_numpy(float)))  # fmt: skip
+
+
+def log_trajectories(trajectories, path=None, *, spawn: bool = False, shape=None):
+    """Log :class:`~parachute.simulate.Trajectory` objects, each under its label.
+
+    The canopy takes the Table 6 ellipsoid proportions for the Mars ringsail.
+    """
+    runs, params = {}, {}
+    for i, tr in enumerate(trajectories):
+        name = tr.label or f"run{i}"
+        runs[name] = tr.to_frame()
+        params[name] = tr.params
+    if shape is None and any(abs(tr.params.diameter - 14.944) < 1e-9 for tr in trajectories):
+        shape = (12.3, 16.6)
+    return log_frames(runs, path, params=params, shape=shape, spawn=spawn)
