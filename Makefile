@@ -22,7 +22,7 @@ venv: $(STAMP)
 ## unit, property, CLI and acceptance tests, then every notebook under nbval
 test: venv
 	$(PY) -m pytest -n $(JOBS) tests
-	$(PY) -m pytest -n $(JOBS) --nbval-lax -p no:randomly notebooks
+	$(PY) -m pytest -n $(JOBS) --nbval-lax --dist loadfile notebooks
 
 ## the fast tier only (no slow simulations, no notebooks)
 test-fast: venv

@@ -34,6 +34,7 @@ __all__ = [
     "white_wolf_equilibrium",
     "find_equilibrium",
     "couple_function",
+    "equilibrium_sweep",
 ]
 
 
@@ -248,3 +249,31 @@ def find_equilibrium(
     if model in ("white-wolf", "white_wolf", "whitewolf"):
         return white_wolf_equilibrium(params, aero)
     raise ValueError(f"model must be 'eaton' or 'white-wolf', got {model!r}")
+
+
+def equilibrium_sweep(params: Parachute, name: str, values, model: str = "eaton") -> pd.DataFrame:
+    """Equilibrium against one parameter (Figs. 3-5).
+
+    Parameters
+    ----------
+    params : Parachute
+    name : str
+        A field of :class:`~parachute.params.Parachute` (``"k33"``, ``"cn_alpha"``,
+        ``"density"``...).
+    values : sequence of float
+    model : {"eaton", "white-wolf"}
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``[name, "u", "w", "V", "alpha_deg", "theta_deg"]``; rows without a
+        glide hold NaN.
+    """
+    rows = []
+    for v in values:
+        try:
+            d = find_equilibrium(params.replace(**{name: float(v)}), model).to_dict()
+        except NoEquilibriumError:
+            d = dict.fromkeys(("u", "w", "V", "alpha_deg", "theta_deg"), float("nan"))
+        rows.append({name: float(v), **d})
+    return pd.DataFrame(rows)
