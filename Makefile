@@ -28,14 +28,15 @@ test: venv
 test-fast: venv
 	$(PY) -m pytest -m "not slow" tests
 
-$(MATHJAX_DIR)/tex-chtml.js:
+$(MATHJAX_DIR)/mathjax/tex-chtml.js:
 	mkdir -p $(MATHJAX_DIR)
 	cd $(MATHJAX_DIR) && npm install --silent --no-audit --no-fund --no-save --prefix . mathjax@3 >/dev/null
-	cp -r $(MATHJAX_DIR)/node_modules/mathjax/es5/. $(MATHJAX_DIR)/
+	mkdir -p $(MATHJAX_DIR)/mathjax && cp -r $(MATHJAX_DIR)/node_modules/mathjax/es5/. $(MATHJAX_DIR)/mathjax/
+	rm -rf $(MATHJAX_DIR)/node_modules $(MATHJAX_DIR)/package.json $(MATHJAX_DIR)/package-lock.json
 
 ## build the book; notebooks re-execute only when changed (jupyter-cache)
-book: venv $(MATHJAX_DIR)/tex-chtml.js
-	$(PY) -m jupyter_book build . --builder html -W -n --keep-going
+book: venv $(MATHJAX_DIR)/mathjax/tex-chtml.js
+	$(VENV)/bin/jupyter-book build . --builder html -W -n --keep-going
 
 ## force a full re-execution of every notebook
 book-full: book-clean book

@@ -62,7 +62,7 @@ class Equilibrium:
     model : str
         ``"eaton"`` or ``"white-wolf"``.
     residual : float
-        Largest |ẋ| of the nonlinear model (without position) at this state, for
+        Largest abs(ẋ) of the nonlinear model (without position) at this state, for
         the Eaton model; 0 for the closed form.
     params : Parachute
         The parameters it was found for.
@@ -228,7 +228,7 @@ def eaton_equilibrium(
 
 
 def equilibrium_residual(eq: Equilibrium, model: Model) -> float:
-    """Largest |ẋ| over the nine dynamic states of ``model`` at ``eq`` [SI]."""
+    """Largest abs(ẋ) over the nine dynamic states of ``model`` at ``eq`` [SI]."""
     return float(np.max(np.abs(model.rhs(0.0, eq.state())[:9])))
 
 

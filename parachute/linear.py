@@ -55,7 +55,7 @@ class LinearModel:
     a_lat : numpy.ndarray, shape (5, 5)
         Over (v', p', r', φ', ψ').
     coupling : float
-        Largest |entry| coupling the two blocks (zero in exact arithmetic).
+        Largest absolute entry coupling the two blocks (zero in exact arithmetic).
     method : str
         How ``a`` was obtained.
     equilibrium : Equilibrium
@@ -234,13 +234,13 @@ class Mode:
     eigenvalue : complex
         λ [1/s].
     wn : float
-        Natural frequency |λ| [rad/s].
+        Natural frequency abs(λ) [rad/s].
     zeta : float
-        Damping ratio −Re λ / |λ| (nan for λ = 0).
+        Damping ratio −Re λ / abs(λ) (nan for λ = 0).
     period : float
-        2π / |Im λ| [s] (inf for a real λ).
+        2π / abs(Im λ) [s] (inf for a real λ).
     time_to_double_or_half : float
-        ln 2 / |Re λ| [s] (inf for Re λ = 0): doubling when Re λ > 0, halving when < 0.
+        ln 2 / abs(Re λ) [s] (inf for Re λ = 0): doubling when Re λ > 0, halving when < 0.
     kind : str
         ``"oscillatory"``, ``"real"`` or ``"zero"``.
     """
@@ -273,7 +273,7 @@ class Mode:
 def modes(a: np.ndarray, zero_tol: float = 1e-6) -> list[Mode]:
     """Eigen-decomposition of ``a`` into :class:`Mode` records (like ``control.damp``).
 
-    Complex pairs are reported once (Im λ > 0).  Eigenvalues with |λ| below
+    Complex pairs are reported once (Im λ > 0).  Eigenvalues with abs(λ) below
     ``zero_tol`` times the matrix norm are ``"zero"`` modes.  The tolerance is far
     above machine precision on purpose: A_lat's zero eigenvalue is defective (a
     Jordan chain through r' and ψ'), and rounding splits such an eigenvalue into

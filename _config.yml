@@ -1,0 +1,49 @@
+# Jupyter Book 1 configuration (jupyter-book<2): `make book` builds into _build/html.
+title: "Parachute dynamic stability and apparent inertia"
+author: The parachute developers
+copyright: "2026"
+logo: ""
+only_build_toc_files: true
+exclude_patterns: [".venv/*", "_build/*", "**/.ipynb_checkpoints", "tests/*", "benchmarks/*", "README.md", "notebooks/_recordings/*", ".pytest_cache/*", ".hypothesis/*", "**/README.md", ".git/*"]
+
+execute:
+  execute_notebooks: cache     # re-execute only notebooks whose code changed (jupyter-cache)
+  cache: _build/.jupyter_cache
+  timeout: 300
+  allow_errors: false          # a notebook that raises fails the build
+  run_in_temp: false
+
+bibtex_bibfiles:
+  - book/references.bib
+
+html:
+  use_issues_button: false
+  use_repository_button: false
+  home_page_in_navbar: true
+
+launch_buttons:
+  notebook_interface: classic
+  binderhub_url: ""
+
+sphinx:
+  extra_extensions:
+    - sphinx.ext.autodoc
+    - sphinx.ext.napoleon
+  config:
+    # MathJax 3 from the npm registry, copied into _build/.mathjax at build time (Makefile)
+    mathjax_path: mathjax/tex-chtml.js
+    html_static_path: ["_build/.mathjax"]
+    nb_execution_raise_on_error: true
+    nb_execution_show_tb: true
+    napoleon_numpy_docstring: true
+    napoleon_google_docstring: false
+    napoleon_use_ivar: true
+    autodoc_member_order: bysource
+    autodoc_typehints: none
+    bibtex_reference_style: author_year
+    suppress_warnings: ["mystnb.unknown_mime_type"]
+    # -n checks every cross-reference; numpydoc type phrases ("array_like, shape (12,)",
+    # "optional", third-party classes) are not targets, so only py:class targets outside
+    # the package are exempt.  Functions, modules, data and package classes stay checked.
+    nitpick_ignore_regex:
+      - ["py:class", "^(?!parachute\\.).*"]

@@ -1,0 +1,20 @@
+format: jb-book
+root: book/intro
+parts:
+  - caption: The paper, section by section
+    chapters:
+      - file: notebooks/01_model
+      - file: notebooks/02_equilibrium
+      - file: notebooks/03_longitudinal
+      - file: notebooks/04_lateral
+      - file: notebooks/05_large_disturbances
+      - file: notebooks/06_eaton_comparison
+      - file: notebooks/07_ringsail_inertia
+      - file: notebooks/08_mars_descent
+  - caption: Reference
+    chapters:
+      - file: book/nomenclature
+      - file: book/assumptions
+      - file: book/scorecard
+      - file: book/api
+      - file: book/references
