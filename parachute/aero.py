@@ -26,6 +26,8 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
+from .kernel import polynomial_aero
+
 __all__ = ["AeroModel", "PolynomialAero", "TabulatedAero", "NoAero", "DEG"]
 
 #: One degree in radians.
@@ -81,10 +83,7 @@ class PolynomialAero:
 
     def coefficients(self, alpha):
         """C_N and C_T at ``alpha`` [rad], Eqs. (9)-(10)."""
-        at = self.alpha_trim
-        cn = self.cn_alpha * alpha * (alpha / at - 1.0)
-        ct = self.ct_trim + 0.5 * self.ct_alpha * at * (alpha**2 / at**2 - 1.0)
-        return cn, ct
+        return polynomial_aero(alpha, self.cn_alpha, self.ct_trim, self.ct_alpha, self.alpha_trim)
 
     def derivatives(self, alpha):
         """dC_N/dalpha and dC_T/dalpha at ``alpha`` [1/rad]."""

@@ -29,13 +29,15 @@ missing third moment equation (see ``book/assumptions.md`` and
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
+from . import kernel
 from .aero import AeroModel, PolynomialAero
 from .environment import ConstantDensity, ConstantGravity, Environment
 from .inertia import apparent_inertia, mass_matrix, rigid_body_inertia
 from .params import Parachute
 
-__all__ = ["STATE", "IDX", "N_STATE", "Model", "euler_to_dcm", "atan2_cs"]
+__all__ = ["STATE", "IDX", "N_STATE", "Model", "euler_to_dcm"]
 
 #: Names of the state components, in order.
 STATE: tuple[str, ...] = (
@@ -46,38 +48,15 @@ IDX: dict[str, int] = {n: i for i, n in enumerate(STATE)}
 N_STATE = len(STATE)
 
 
-def atan2_cs(y, x):
-    """``arctan2`` that also carries a complex-step perturbation.
-
-    For real input this is ``numpy.arctan2``.  For complex input the real part is
-    ``arctan2`` of the real parts and the imaginary part is its first-order change,
-    (x dy − y dx) / (x² + y²), which is what the complex step needs.
-    """
-    if np.iscomplexobj(y) or np.iscomplexobj(x):
-        yr, xr = np.real(y), np.real(x)
-        return np.arctan2(yr, xr) + 1j * (xr * np.imag(y) - yr * np.imag(x)) / (xr**2 + yr**2)
-    return np.arctan2(y, x)
-
-
 def euler_to_dcm(phi: float, theta: float, psi: float) -> np.ndarray:
     """Direction-cosine matrix from body to NED axes for 3-2-1 Euler angles [rad].
 
     Returns
     -------
     numpy.ndarray, shape (3, 3)
-        R with v_NED = R @ v_body; equals
-        ``scipy.spatial.transform.Rotation.from_euler("ZYX", [psi, theta, phi])``.
+        R with v_NED = R @ v_body (scipy ``Rotation.from_euler("ZYX", [psi, theta, phi])``).
     """
-    cf, sf = np.cos(phi), np.sin(phi)
-    ct, st = np.cos(theta), np.sin(theta)
-    cp, sp = np.cos(psi), np.sin(psi)
-    return np.array(
-        [
-            [ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp],
-            [ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp],
-            [-st, sf * ct, cf * ct],
-        ]
-    )
+    return Rotation.from_euler("ZYX", [psi, theta, phi]).as_matrix()
 
 
 class Model:
@@ -122,17 +101,21 @@ class Model:
             self.environment.gravity, ConstantGravity
         )
         if self._const:
-            rho, g = self.environment.at(0.0)
-            self._rho_g = (rho, g)
-            self._minv = np.linalg.inv(self.mass_matrix(rho))
+            self._rho_g = self.environment.at(0.0)
+        self._p = kernel.pack(params)
 
     # ------------------------------------------------------------------ pieces
     def mass_matrix(self, density: float) -> np.ndarray:
         """Generalized 6x6 mass matrix B + A(ρ) about O."""
         return self.rigid + density * self.apparent_per_density
 
+    def _env(self, x):
+        if self._const:
+            return self._rho_g
+        return self.environment.at(float(np.real(x[11])))
+
     def loads(self, x, rho: float, g: float):
-        """External force and moment about O in body axes.
+        """External force and moment about O in body axes (:func:`parachute.kernel.loads`).
 
         Parameters
         ----------
@@ -146,30 +129,15 @@ class Model:
         (numpy.ndarray, numpy.ndarray)
             Force [N] and moment about O [N m], each shape (3,).
         """
-        p = self.params
-        u, v, w = x[0], x[1], x[2]
-        phi, theta = x[6], x[7]
-        # gravity at the centre of mass
-        mg = p.mass * g
-        fgx = -mg * np.sin(theta)
-        fgy = mg * np.sin(phi) * np.cos(theta)
-        fgz = mg * np.cos(phi) * np.cos(theta)
-        # aerodynamics at O
-        s = np.sqrt(u * u + v * v)
-        alpha = atan2_cs(s, w)
-        cn, ct = self.aero.coefficients(alpha)
-        qs = 0.5 * rho * (u * u + v * v + w * w) * p.area
-        s_safe = s if np.real(s) > 1e-300 else 1e-300
-        fax = -cn * qs * u / s_safe
-        fay = -cn * qs * v / s_safe
-        faz = -ct * qs
-        force = np.array([fgx + fax, fgy + fay, fgz + faz])
-        zc = p.z_cg
-        moment = np.array([-zc * fgy, zc * fgx, 0.0 * fgx])
-        return force, moment
+        cn, ct = self.aero.coefficients(kernel.total_alpha(x[0], x[1], x[2]))
+        f = kernel.loads(x, self._p, rho, g, cn, ct)
+        return np.array(f[:3]), np.array(f[3:])
 
     def rhs(self, t: float, x) -> np.ndarray:
         """Time derivative of the 12-state vector (scipy ``fun(t, y)`` order).
+
+        Evaluates the shared kernel :func:`parachute.kernel.rhs` with this model's
+        aerodynamics and environment.
 
         Parameters
         ----------
@@ -182,31 +150,10 @@ class Model:
         -------
         numpy.ndarray, shape (12,)
         """
-        if self._const:
-            rho, g = self._rho_g
-            minv = self._minv
-        else:
-            rho, g = self.environment.at(float(np.real(x[11])))
-            minv = None
-        m = self.mass_matrix(rho)
-        force, moment = self.loads(x, rho, g)
-        nu = np.asarray(x[:6])
-        imp = m @ nu
-        vel, om = nu[:3], nu[3:]
-        pp, hh = imp[:3], imp[3:]
-        rhs6 = np.concatenate(
-            [force - _cross(om, pp), moment - _cross(om, hh) - _cross(vel, pp)]
-        )
-        nudot = minv @ rhs6 if minv is not None else np.linalg.solve(m, rhs6)
-        out = np.empty(N_STATE, dtype=np.result_type(nudot, x))
-        out[:6] = nudot
-        out[6:9] = euler_rates(x[3], x[4], x[5], x[6], x[7])
-        u, v, w = x[0], x[1], x[2]
-        r = euler_to_dcm(x[6], x[7], x[8])
-        vn = r @ np.array([u, v, w])
-        out[9] = vn[0]
-        out[10] = vn[1]
-        out[11] = -vn[2]
+        rho, g = self._env(x)
+        cn, ct = self.aero.coefficients(kernel.total_alpha(x[0], x[1], x[2]))
+        out = np.empty(N_STATE, dtype=np.result_type(x, cn, ct))
+        kernel.rhs(x, self._p, rho, g, cn, ct, out)
         return out
 
     def energy(self, x) -> float:
@@ -220,25 +167,3 @@ class Model:
         rho, _ = self.environment.at(float(x[11]))
         nu = np.asarray(x[:6], dtype=float)
         return euler_to_dcm(x[6], x[7], x[8]) @ (self.mass_matrix(rho) @ nu)[:3]
-
-
-def euler_rates(p, q, r, phi, theta):
-    """(φ̇, θ̇, ψ̇) from body rates for 3-2-1 Euler angles [rad/s].
-
-    Notes
-    -----
-    φ̇ = p + (q sin φ + r cos φ) tan θ, θ̇ = q cos φ − r sin φ,
-    ψ̇ = (q sin φ + r cos φ) / cos θ; at φ = 0 these linearize to Eqs. (38)-(40).
-    Singular at θ = ±90° (gimbal lock).
-    """
-    sf, cf = np.sin(phi), np.cos(phi)
-    ct = np.cos(theta)
-    a = q * sf + r * cf
-    return np.array([p + a * np.sin(theta) / ct, q * cf - r * sf, a / ct])
-
-
-def _cross(a, b):
-    return np.array(
-        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-    )
-

@@ -8,7 +8,8 @@ from hypothesis import strategies as st
 from scipy.spatial.transform import Rotation
 
 from parachute.aero import NoAero
-from parachute.dynamics import IDX, Model, euler_rates, euler_to_dcm
+from parachute import kernel
+from parachute.dynamics import IDX, Model, euler_to_dcm
 from parachute.environment import ConstantDensity, ConstantGravity, Environment
 from parachute.inertia import apparent_terms
 from parachute.presets import BASELINE, MARS_RINGSAIL
@@ -16,6 +17,16 @@ from parachute.simulate import simulate
 from parachute.symbolic import SYMBOLS, paper_eq7_8
 
 angles = st.floats(-1.2, 1.2)
+
+
+def euler_rates(p, q, r, phi, theta):
+    """Euler-angle rates from the shared kernel (no loads needed for rows 6-8)."""
+    x = np.zeros(12)
+    x[3:8] = [p, q, r, phi, theta]
+    x[2] = 1.0
+    out = np.empty(12)
+    kernel.rhs(x, kernel.pack(BASELINE), 1.0, 0.0, 0.0, 0.0, out)
+    return out[6:9]
 
 
 def _free_model(params):
