@@ -7,6 +7,8 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 MATHJAX_DIR := _build/.mathjax
 JOBS   ?= 2
+# static runs (book, nbval): notebooks write recordings but do not open a live viewer
+export PARACHUTE_STATIC := 1
 
 .PHONY: venv test test-fast book book-full book-clean bench clean
 

@@ -11,6 +11,9 @@ parts:
       - file: notebooks/06_eaton_comparison
       - file: notebooks/07_ringsail_inertia
       - file: notebooks/08_mars_descent
+  - caption: Beyond the paper
+    chapters:
+      - file: notebooks/09_ensembles
   - caption: Reference
     chapters:
       - file: book/nomenclature

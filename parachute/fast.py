@@ -1,7 +1,7 @@
 """A compiled path for many trajectories (numba, optional extra ``[fast]``).
 
 * The right-hand side is :mod:`parachute.kernel` — the very source the reference
-  path runs — compiled by numba (:func:`_compiled_kernel` executes that file's code
+  path runs — compiled by numba (``_compiled_kernel`` executes that file's code
   once more with numba's ``njit`` applied; nothing is copied by hand).
 * The integrator is scipy's ``RK45`` (Dormand-Prince 5(4), its step-size controller,
   initial-step rule and quartic dense output, with the Butcher tables read from

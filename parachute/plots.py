@@ -19,6 +19,7 @@ __all__ = [
     "boundary_plot",
     "time_histories",
     "compare_histories",
+    "still_3d",
 ]
 
 
@@ -94,3 +95,37 @@ def compare_histories(frames: Mapping[str, pd.DataFrame], title: str):
     return time_histories(
         frames, ["theta_deg", "u", "w"], [r"$\theta$ [deg]", "u [m/s]", "w [m/s]"], title=title
     )
+
+
+def still_3d(frames: Mapping[str, pd.DataFrame], length: float, every: int = 10, t_from: float = 0.0,
+             title: str = ""):  # fmt: skip
+    """A still of the 3D motion: the path of O and the canopy-to-payload axis.
+
+    Parameters
+    ----------
+    frames : mapping
+        ``{name: Trajectory.to_frame()}``.
+    length : float
+        Drawn length of the body z axis (z_CG, say) [m].
+    every : int
+        Draw the axis at every ``every``-th sample.
+    t_from : float
+        Start time of the still [s].
+    """
+    from .dynamics import euler_to_dcm
+
+    fig = plt.figure(figsize=(6, 5.5))
+    ax = fig.add_subplot(projection="3d")
+    for k, (name, df) in enumerate(frames.items()):
+        sel = df[df.t >= t_from]
+        pos = np.c_[sel.north, sel.east, sel.h]
+        ang = np.radians(sel[["phi_deg", "theta_deg", "psi_deg"]].to_numpy())
+        for i in range(0, len(sel), every):
+            z = euler_to_dcm(*ang[i])[:, 2] * length  # NED components of body z
+            ax.plot([pos[i, 0], pos[i, 0] + z[0]], [pos[i, 1], pos[i, 1] + z[1]],
+                    [pos[i, 2], pos[i, 2] - z[2]], color=f"C{k}", lw=0.7, alpha=0.8)  # fmt: skip
+        ax.plot(pos[:, 0], pos[:, 1], pos[:, 2], color=f"C{k}", lw=1.2, label=name)
+    ax.set(xlabel="north [m]", ylabel="east [m]", zlabel="altitude [m]", title=title)
+    if len(frames) > 1:
+        ax.legend(fontsize=8)
+    return fig

@@ -20,7 +20,9 @@ A blueprint puts the 3D view beside the time series.
 
 from __future__ import annotations
 
+import importlib.util
 import math
+import os
 from pathlib import Path
 from typing import Mapping
 
@@ -32,7 +34,9 @@ from scipy.spatial.transform import Rotation
 
 from .io import atomic_path
 
-__all__ = ["attitude_quaternions", "log_frames", "log_trajectories", "PLOT_COLUMNS", "TIMELINE"]
+__all__ = [
+    "attitude_quaternions", "log_frames", "log_trajectories", "show_inline", "PLOT_COLUMNS", "TIMELINE",
+]  # fmt: skip
 
 TIMELINE = "time"
 #: Columns plotted, with their panel names.
@@ -180,3 +184,17 @@ def log_trajectories(trajectories, path=None, *, spawn: bool = False, shape=None
     if shape is None and any(abs(tr.params.diameter - 14.944) < 1e-9 for tr in trajectories):
         shape = (12.3, 16.6)
     return log_frames(runs, path, params=params, shape=shape, spawn=spawn)
+
+
+def show_inline(trajectories, *, shape=None) -> bool:
+    """Show the runs in rerun's notebook viewer when a live Jupyter session can.
+
+    Needs the ``rerun-notebook`` package (in the ``[viz]`` extra).  Does nothing and
+    returns ``False`` when it is missing or when ``PARACHUTE_STATIC`` is set (the
+    book build and nbval set it: a static page cannot hold the live viewer).
+    """
+    if os.environ.get("PARACHUTE_STATIC") or importlib.util.find_spec("rerun_notebook") is None:
+        return False
+    rec = log_trajectories(trajectories, None, shape=shape)
+    rec.notebook_show()
+    return True

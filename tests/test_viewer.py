@@ -88,3 +88,10 @@ def test_cli_rrd_and_view(tmp_path):
     assert main(["view", str(csv), "--rrd", str(out)]) == 0
     assert _rows_per_entity(out)["/runs/trajectory/body"] == 5
     assert main(["view", str(tmp_path / "none.csv")]) == 2
+
+
+def test_show_inline_is_off_in_static_runs(monkeypatch, recording):
+    from parachute.viewer import show_inline
+
+    monkeypatch.setenv("PARACHUTE_STATIC", "1")
+    assert show_inline([recording[1]]) is False
