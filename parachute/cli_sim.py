@@ -68,7 +68,10 @@ def cmd_simulate(args) -> int:
     if args.rrd or args.spawn:
         from .viewer import log_trajectories
 
-        log_trajectories([traj], path=args.rrd, spawn=args.spawn)
+        from .presets import get_preset
+
+        log_trajectories([traj], path=args.rrd, spawn=args.spawn,
+                         shape=get_preset(args.preset).canopy_shape)  # fmt: skip
     summary = traj.summary()
     _emit(args, summary, pd.Series(summary).to_string())
     return 0

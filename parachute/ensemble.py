@@ -38,6 +38,7 @@ __all__ = [
     "run",
     "percentiles",
     "omega_envelope",
+    "trajectories",
     "register",
     "SUMMARY_COLUMNS",
 ]
@@ -256,7 +257,7 @@ def _start_stability(params: Parachute, scale: float) -> tuple[bool, str]:
     return long_ok, lateral_verdict(eq)
 
 
-def _fast_arrays(preset: Preset, base: Parachute, draws: pd.DataFrame):
+def _fast_arrays(preset: Preset, base: Parachute, draws: pd.DataFrame, stability: bool = True):
     from . import fast, kernel
     from .aero import PolynomialAero
 
@@ -269,7 +270,8 @@ def _fast_arrays(preset: Preset, base: Parachute, draws: pd.DataFrame):
         ps[i] = kernel.pack(params)
         aps[i] = fast.aero_vector(PolynomialAero.from_params(params))
         eps[i] = fast.env_vector(env, scale)
-        stab.append(_start_stability(params, scale))
+        if stability:
+            stab.append(_start_stability(params, scale))
     return y0s, ps, aps, eps, stab
 
 
@@ -406,6 +408,37 @@ def percentiles(df: pd.DataFrame, q=(5, 50, 95)) -> pd.DataFrame:
     return df[cols].quantile(np.asarray(q) / 100.0).rename(index=lambda v: f"p{round(v * 100)}")
 
 
+def trajectories(draws, preset, runs=None, *, duration: float = 400.0, dt: float = 0.05,
+                 rtol: float = 1e-8, atol: float = 1e-8) -> dict[int, pd.DataFrame]:  # fmt: skip
+    """Dense trajectories (``Trajectory.to_frame`` columns) of some drawn runs (compiled).
+
+    Parameters
+    ----------
+    draws : pandas.DataFrame
+        From :func:`draw`.
+    preset : Preset or str
+    runs : sequence of int, optional
+        Run labels (default all).
+
+    Returns
+    -------
+    dict
+        ``{run: DataFrame}``.
+    """
+    from . import fast
+    from .simulate import Trajectory
+
+    preset = get_preset(preset) if isinstance(preset, str) else preset
+    sel = draws if runs is None else draws.loc[list(runs)]
+    y0s, ps, aps, eps, _ = _fast_arrays(preset, preset.params, sel, stability=False)
+    out = {}
+    for i, run_id in enumerate(sel.index):
+        t, x, _, reason, _ = fast.solve_one(y0s[i], ps[i], aps[i], eps[i], duration, dt, rtol, atol)
+        tr = Trajectory(t, x, "ground" if reason else "duration", f"run {run_id}", preset.params)
+        out[int(run_id)] = tr.to_frame()
+    return out
+
+
 def omega_envelope(draws, preset, n_runs: int = 100, bin_m: float = 250.0, **kwargs) -> pd.DataFrame:
     """Ω percentiles against altitude over the first ``n_runs`` runs (compiled).
 
@@ -414,16 +447,9 @@ def omega_envelope(draws, preset, n_runs: int = 100, bin_m: float = 250.0, **kwa
     pandas.DataFrame
         Index altitude bin centre [m]; columns p5, p50, p95 [deg/s].
     """
-    from . import fast
-
-    preset = get_preset(preset) if isinstance(preset, str) else preset
-    y0s, ps, aps, eps, _ = _fast_arrays(preset, preset.params, draws.iloc[:n_runs])
-    hs, oms = [], []
-    for i in range(len(y0s)):
-        _, x, _, _, _ = fast.solve_one(y0s[i], ps[i], aps[i], eps[i], kwargs.get("duration", 400.0), kwargs.get("dt", 0.05))
-        hs.append(x[:, 11])
-        oms.append(np.sqrt(np.sum(x[:, 3:6] ** 2, axis=1)) / DEG)
-    h, om = np.concatenate(hs), np.concatenate(oms)
+    frames = trajectories(draws, preset, draws.index[:n_runs], **kwargs)
+    h = np.concatenate([f["h"].to_numpy() for f in frames.values()])
+    om = np.concatenate([f["omega_deg_s"].to_numpy() for f in frames.values()])
     b = np.floor(h / bin_m) * bin_m + bin_m / 2
     g = pd.DataFrame({"h": b, "omega": om}).groupby("h")["omega"]
     return pd.DataFrame({"p5": g.quantile(0.05), "p50": g.quantile(0.5), "p95": g.quantile(0.95)})

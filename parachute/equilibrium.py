@@ -237,6 +237,18 @@ def find_equilibrium(
 ) -> Equilibrium:
     """Equilibrium of the named model (``"eaton"`` or ``"white-wolf"``).
 
+    Parameters
+    ----------
+    params : Parachute
+    model : {"eaton", "white-wolf"}
+        Eqs. (14)-(17) or the closed form of Eqs. (11)-(13).
+    aero : AeroModel, optional
+        Aerodynamics (defaults to Eqs. 9-10).
+
+    Returns
+    -------
+    Equilibrium
+
     Raises
     ------
     ValueError

@@ -56,6 +56,24 @@ def total_alpha(u, v, w):
 def loads(x, p, rho, g, cn, ct):
     """Force and moment about O in body axes, as six numbers.
 
+    Parameters
+    ----------
+    x : array, shape (12,)
+        State.
+    p : array, shape (11,)
+        From :func:`pack`.
+    rho, g : float
+        Density [kg/m^3] and gravity [m/s^2].
+    cn, ct : float
+        Aerodynamic coefficients at the current angle of attack.
+
+    Returns
+    -------
+    tuple
+        ``(F_x, F_y, F_z, M_x, M_y, M_z)`` [N, N m].
+
+    Notes
+    -----
     Gravity acts at the centre of mass (0, 0, z_CG); the aerodynamic normal force
     C_N q S opposes the cross-flow (u, v) and the tangential force C_T q S opposes w,
     both at O (Eqs. 14-15), so they have no moment about O.

@@ -158,6 +158,9 @@ class Preset:
         ``u, v, w`` [m/s], ``p, q, r`` [rad/s], ``phi_deg, theta_deg, psi_deg``, ``h`` [m]).
     environment : callable
         Builds the :class:`~parachute.environment.Environment` for simulations.
+    canopy_shape : (float, float) or None
+        Canopy ellipsoid semi-axes (a, c) [m] where the paper gives them (Table 6),
+        used by the 3D viewer; ``None`` draws a generic shell of diameter D_P.
     """
 
     name: str
@@ -168,6 +171,7 @@ class Preset:
     environment: Callable[[Parachute], Environment] = field(
         default=lambda p: Environment.constant(p.density, p.gravity)
     )
+    canopy_shape: tuple[float, float] | None = None
 
 
 PRESETS: dict[str, Preset] = {
@@ -185,6 +189,7 @@ PRESETS: dict[str, Preset] = {
         description="MSL-class ringsail on Mars, exponential density, 1/r^2 gravity",
         initial={"u": 35.0, "v": 20.0, "w": 405.0, "phi_deg": 0.5, "theta_deg": 50.0, "h": 8000.0},
         environment=lambda p: Environment.mars(),
+        canopy_shape=(_TABLE6.a, _TABLE6.c),
     ),
     "eaton-comparison": Preset(
         name="eaton-comparison",

@@ -56,14 +56,17 @@ def attitude_quaternions(phi, theta, psi) -> np.ndarray:
 
 
 def _geometry(params, shape: tuple[float, float] | None):
+    """Canopy semi-axes (a, c) at the run's D_P and the payload's distance below O.
+
+    The payload is drawn at z_CG: it carries nearly all the mass.
+    """
     d = params.diameter
     if shape is None:
         a, c = d / 2, 0.35 * d  # a shallow shell of the projected diameter
     else:
         a0, c0 = shape
-        a, c = d / 2, d / 2 * c0 / a0  # Table 6 proportions at the preset's D_P
-    zp = params.mass * params.z_cg / max(params.mass * 0.95, 1e-9)
-    return a, c, zp
+        a, c = d / 2, d / 2 * c0 / a0  # the given proportions at the run's D_P
+    return a, c, params.z_cg
 
 
 def _entity(name: str) -> str:
@@ -174,15 +177,21 @@ def _log_run(rec, ent: str, df: pd.DataFrame, params, shape) -> None:
 def log_trajectories(trajectories, path=None, *, spawn: bool = False, shape=None):
     """Log :class:`~parachute.simulate.Trajectory` objects, each under its label.
 
-    The canopy takes the Table 6 ellipsoid proportions for the Mars ringsail.
+    Parameters
+    ----------
+    trajectories : sequence of Trajectory
+    path : path, optional
+        Write the recording here (atomically).
+    spawn : bool
+        Also open a viewer.
+    shape : (a, c), optional
+        Canopy ellipsoid proportions (``Preset.canopy_shape``; Table 6 for the ringsail).
     """
     runs, params = {}, {}
     for i, tr in enumerate(trajectories):
         name = tr.label or f"run{i}"
         runs[name] = tr.to_frame()
         params[name] = tr.params
-    if shape is None and any(abs(tr.params.diameter - 14.944) < 1e-9 for tr in trajectories):
-        shape = (12.3, 16.6)
     return log_frames(runs, path, params=params, shape=shape, spawn=spawn)
 
 

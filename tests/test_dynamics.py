@@ -137,3 +137,24 @@ def test_gravity_moment_and_altitude_rate(baseline):
 def test_model_rejects_non_positive_definite(baseline):
     with pytest.raises(ValueError, match="positive definite"):
         Model(baseline.replace(ixx=10.0, iyy=10.0))
+
+
+def test_environment_models():
+    """ISA (ICAO 1993): 1.225 kg/m^3 at sea level, 0.3639 at 11 km geopotential; Mars fact sheet."""
+    from parachute.environment import (
+        MARS_ATMOSPHERE, MARS_GRAVITY, EarthStandardAtmosphere, ExponentialAtmosphere,
+    )  # fmt: skip
+
+    isa = EarthStandardAtmosphere()
+    assert isa.density(0.0) == pytest.approx(1.225, abs=5e-4)
+    r0 = 6_356_766.0  # ISA Earth radius for geopotential altitude
+    assert isa.density(11_000.0 * r0 / (r0 - 11_000.0)) == pytest.approx(0.3639, abs=5e-5)
+    with pytest.raises(ValueError, match="outside the ISA range"):
+        isa.density(1e6)
+    assert MARS_ATMOSPHERE.density(0.0) == 0.020
+    assert MARS_ATMOSPHERE.density(11_100.0) == pytest.approx(0.020 / np.e)
+    assert MARS_GRAVITY.acceleration(0.0) == pytest.approx(3.728, abs=1e-3)  # fact sheet: 3.71-3.73
+    with pytest.raises(ValueError, match="scale_height must be > 0"):
+        ExponentialAtmosphere(1.0, 0.0)
+    with pytest.raises(ValueError, match="rho must be > 0"):
+        ConstantDensity(0.0)

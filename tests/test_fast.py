@@ -124,3 +124,15 @@ def test_fast_rejects_uncompiled_models():
         fast.aero_vector(TabulatedAero([0, 10, 20], [-1, 0, 1], [1, 1, 1]))
     with pytest.raises(ValueError, match="no compiled atmosphere"):
         fast.env_vector(Environment(EarthStandardAtmosphere(), ConstantGravity(9.8)))
+
+
+def test_dense_trajectories_match_summaries():
+    pr = get_preset("mars-ringsail")
+    d = ensemble.draw(pr, 3, seed=11)
+    s = ensemble.run(d, pr)
+    frames = ensemble.trajectories(d, pr, runs=[0, 2])
+    assert set(frames) == {0, 2}
+    for i, f in frames.items():
+        assert f["t"].iloc[-1] == pytest.approx(s.t_ground[i], rel=1e-12)
+        assert f["cone_deg"].max() == pytest.approx(s.cone_deg_max[i], rel=1e-12)
+        assert f["omega_deg_s"].median() == pytest.approx(s.omega_deg_s_median[i], rel=1e-12)
