@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import sys
 
 import pandas as pd
@@ -11,7 +10,7 @@ __all__ = ["register"]
 
 
 def _parse_disturb(items) -> dict[str, float]:
-    from .cli import InputError
+    from .cli import InputError, _number
     from .simulate import DISTURBANCES
 
     out: dict[str, float] = {}
@@ -27,24 +26,15 @@ def _parse_disturb(items) -> dict[str, float]:
                 raise InputError(
                     f"--disturb: unknown name {name!r}; known: {', '.join(DISTURBANCES)}"
                 )
-            try:
-                val = float(value)
-            except ValueError:
-                raise InputError(f"--disturb {name}: {value!r} is not a number") from None
-            if not math.isfinite(val):
-                raise InputError(f"--disturb {name}: {value!r} must be finite")
-            out[name] = out.get(name, 0.0) + val
+            out[name] = out.get(name, 0.0) + _number(value, f"--disturb {name}")
     return out
 
 
 def _positive(text: str, name: str) -> float:
-    from .cli import InputError
+    from .cli import InputError, _number
 
-    try:
-        val = float(text)
-    except ValueError:
-        raise InputError(f"{name}: {text!r} is not a number") from None
-    if not (math.isfinite(val) and val > 0):
+    val = _number(text, name)
+    if not val > 0:
         raise InputError(f"{name} must be a positive number, got {text!r}")
     return val
 
