@@ -9,7 +9,6 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from .aero import DEG
 from .paper import INPUT_ERRATA, INPUTS, PAPER, matches, tolerance
 
 __all__ = ["our_values", "scorecard", "inputs_table", "NOTES"]
@@ -17,7 +16,10 @@ __all__ = ["our_values", "scorecard", "inputs_table", "NOTES"]
 #: Why a value differs, or what it depends on (shown beside the number).
 NOTES = {
     "sec4.cn_alpha_min": "depends on I_yy, K_55 (not printed); baseline gap values give 0.01220",
-    "fig11.theta_amplitude_deg": "nonlinear amplitude; depends on the unprinted I_yy and K_55 (assumptions page)",
+    "fig11.theta_amplitude_deg": (
+        "depends on the unprinted I_yy: 32.9 deg at I = m z_CG^2, 38.0 with the preset; "
+        "not tuned (assumptions page)"
+    ),
 }
 
 
@@ -26,7 +28,7 @@ def our_values() -> dict[str, float]:
     from .equilibrium import eaton_equilibrium, white_wolf_equilibrium
     from .inertia import ellipsoid_estimate
     from .presets import BASELINE
-    from .simulate import pitching_runs
+    from .simulate import pitching_amplitude
     from .stability import min_cn_alpha
 
     out: dict[str, float] = {}
@@ -36,9 +38,7 @@ def our_values() -> dict[str, float]:
     est = ellipsoid_estimate(12.3, 16.6)
     out["table6.K11"], out["table6.K33"] = est.k11, est.k33
     out["sec4.cn_alpha_min"] = min_cn_alpha(BASELINE.replace(density=1.0))
-    tr = pitching_runs(duration=120.0)["fig11"]
-    late = tr["theta"][tr.t > 80.0] / DEG
-    out["fig11.theta_amplitude_deg"] = float(0.5 * (np.max(late) - np.min(late)))
+    out["fig11.theta_amplitude_deg"] = pitching_amplitude()
     return out
 
 

@@ -39,6 +39,7 @@ __all__ = [
     "eaton_standin_aero",
     "eaton_comparison",
     "mars_descent",
+    "pitching_amplitude",
     "OUTPUT_COLUMNS",
 ]
 
@@ -380,6 +381,36 @@ def pitching_runs(duration: float = 60.0, dt: float = 0.05) -> dict[str, Traject
             label=f"{key}: theta'={dth:g} deg, C_Na={cna:g}/deg",
         )  # fmt: skip
     return out
+
+
+def pitching_amplitude(
+    params: Parachute | None = None,
+    cn_alpha: float = 0.010,
+    disturbance_deg: float = 10.0,
+    duration: float = 120.0,
+    settle: float = 80.0,
+) -> float:
+    """Half the peak-to-peak θ of the Fig. 11 limit cycle [deg].
+
+    Parameters
+    ----------
+    params : Parachute, optional
+        Defaults to the baseline; run at the Section IV density of 1 kg/m^3.
+    cn_alpha : float
+        C_Nα [1/deg] (0.010 in Fig. 11).
+    disturbance_deg : float
+        θ' [deg] (10 in Fig. 11).
+    duration, settle : float
+        Run length and the time after which the cycle is measured [s].
+    """
+    p = (get_preset("baseline").params if params is None else params).replace(
+        density=SECTION4_DENSITY, cn_alpha=cn_alpha
+    )
+    x0 = eaton_equilibrium(p).state(h=10_000.0)
+    x0[IDX["theta"]] += disturbance_deg * DEG
+    tr = simulate(Model(p), x0, duration, 0.05, ground=False)
+    th = tr["theta"][tr.t > settle] / DEG
+    return float(0.5 * (th.max() - th.min()))
 
 
 def coning_run(duration: float = 60.0, dt: float = 0.05) -> Trajectory:

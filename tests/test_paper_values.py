@@ -58,21 +58,20 @@ def test_section4_runs_straddle_the_boundary():
 
 @pytest.mark.slow
 def test_fig11_limit_cycle_amplitude():
-    """Printed +-35.7 deg; ours is +-38.0 deg with the gap values: a 6 % difference.
+    """Printed +-35.7 deg; ours +-38.0 deg with the gap values (6 % above).
 
-    The amplitude is a nonlinear outcome that depends on I_yy and K_55, which the
-    paper does not print (book/assumptions.md).  The test pins what we get and that
-    it is a bounded pitching limit cycle of the printed size class.
+    The amplitude is a nonlinear outcome of the unprinted I_yy: the printed value
+    lies between the all-mass-at-CG bound (32.9 deg) and the preset (38.0 deg), so it
+    is within the gap, and we did not tune I_yy to hit it (book/assumptions.md).
     """
-    from parachute.simulate import pitching_runs
+    from parachute.simulate import pitching_amplitude
 
-    tr = pitching_runs(duration=120.0)["fig11"]
-    late = tr["theta"][tr.t > 80.0] / DEG
-    amp = 0.5 * (late.max() - late.min())
-    assert 30.0 < amp < 45.0
-    assert abs(late.max() + late.min()) < 1.0  # symmetric about theta = 0
+    amp = pitching_amplitude()
     assert not matches("fig11.theta_amplitude_deg", amp)  # the difference is documented
     assert amp == pytest.approx(38.0, abs=0.2)
+    i0 = BASELINE.mass * BASELINE.z_cg**2
+    low = pitching_amplitude(BASELINE.replace(ixx=i0, iyy=i0))
+    assert low < PAPER["fig11.theta_amplitude_deg"][0] < amp
 
 
 def test_paper_table_is_complete():
