@@ -108,7 +108,7 @@ def _number(text: str, what: str) -> float:
 def cmd_equilibrium(args) -> int:
     params, _ = resolve_params(args)
     eq = find_equilibrium(params, args.model)
-    _emit(args, eq.to_dict(), eq.to_frame().T.rename(columns=lambda c: c))
+    _emit(args, eq.to_dict(), eq.to_frame().T)
     return 0
 
 

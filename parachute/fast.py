@@ -146,8 +146,7 @@ if nb is not None:
         reason, status): reason 1 = ground, 0 = duration; status 0 ok, -1 step collapse,
         -2 non-finite, -3 buffer full."""
         n = y0.size
-        ns = 7
-        k = np.empty((ns, n))
+        k = np.empty((7, n))  # the six stages and f(t + h, y_new)
         y = y0.copy()
         t = 0.0
         f = np.empty(n)
@@ -173,7 +172,6 @@ if nb is not None:
         f_new = np.empty(n)
         q = np.empty((n, 4))
         yd = np.empty(n)
-        n_samp = 0
         n_steps = 0
         max_samp = samples.shape[0]
         samples[0, :] = y0
