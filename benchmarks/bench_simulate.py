@@ -6,6 +6,7 @@ Prints wall times and their ratios; nothing here asserts.
 
 from __future__ import annotations
 
+import resource
 import subprocess
 import sys
 import time
@@ -76,6 +77,8 @@ def main(n: int = 1000, n_ref: int = 20) -> None:
     print(f"ensemble.run per run incl. setup (fast)  {t_fast_small * 1e3:8.2f} ms")
     print(f"100-point stability boundary (Fig. 6)    {t_boundary:8.3f} s")
     print(f"`parachute montecarlo --n {n}` command   {t_cli:8.3f} s")
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print(f"peak resident memory of this process     {rss:8.0f} MiB")
 
 
 if __name__ == "__main__":
