@@ -190,41 +190,29 @@ def draw(
     for name, d in dists.items():  # a range that gives invalid parameters fails up front
         if name in _PARAM_NAMES and d.kind == "uniform":
             for v in d.bounds():
-                try:
-                    base.replace(**{name: float(v)})
-                except ValueError as exc:
-                    raise ValueError(f"--vary {name}={d}: {exc}") from None
+                if (why := _invalid(base, name, v)) is not None:
+                    raise ValueError(f"--vary {name}={d}: {why}")
         if name == "density_scale" and d.bounds()[0] <= 0 and d.kind == "uniform":
             raise ValueError(f"--vary density_scale={d}: density_scale must be > 0")
     cols = {name: d.sample(rng, n) for name, d in dists.items()}
     df = pd.DataFrame(cols, index=pd.RangeIndex(n, name="run"))
     for name in df.columns:
         if name in _PARAM_NAMES:
-            bad = df[name][[not _valid(base, name, v) for v in df[name]]]
-            if len(bad):
-                raise ValueError(
-                    f"--vary {name}={dists[name]}: draw {bad.iloc[0]!r} is not a valid {name} "
-                    f"({_why(base, name, bad.iloc[0])})"
-                )
+            for v in df[name]:
+                if (why := _invalid(base, name, v)) is not None:
+                    raise ValueError(f"--vary {name}={dists[name]}: draw {v!r} is not a valid {name} ({why})")
         if name == "density_scale" and (df[name] <= 0).any():
             raise ValueError(f"--vary density_scale={dists[name]}: draws must be > 0")
     return df
 
 
-def _valid(base, name, v) -> bool:
-    try:
-        base.replace(**{name: float(v)})
-        return True
-    except ValueError:
-        return False
-
-
-def _why(base, name, v) -> str:
+def _invalid(base, name, v) -> str | None:
+    """Why ``name = v`` is not a valid parameter, or None."""
     try:
         base.replace(**{name: float(v)})
     except ValueError as exc:
         return str(exc)
-    return ""
+    return None
 
 
 def _setup(preset: Preset, base: Parachute, row: pd.Series):
@@ -234,12 +222,10 @@ def _setup(preset: Preset, base: Parachute, row: pd.Series):
     scale = float(row.get("density_scale", 1.0))
     env = preset.environment(params)
     x0 = initial_state(preset, params)
-    for name in _STATE_NAMES:
+    for name in _STATE_NAMES:  # drawn initial values replace the preset's
         if name in row:
-            target = float(row[name])
-            x0[IDX[name[:-4]] if name.endswith("_deg") else IDX[name]] = (
-                target * DEG if name.endswith("_deg") else target
-            )
+            deg = name.endswith("_deg")
+            x0[IDX[name.removesuffix("_deg")]] = float(row[name]) * (DEG if deg else 1.0)
     return params, env, scale, x0
 
 

@@ -15,6 +15,7 @@ A_33 → A_11.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -222,9 +223,7 @@ def eaton_equilibrium(
         raise NoEquilibriumError(
             f"equilibrium residual {res:.3g} m/s^2 too large (solver did not converge)", res
         )
-    return Equilibrium(
-        u=eq.u, w=eq.w, theta=eq.theta, alpha=eq.alpha, model="eaton", residual=res, params=params
-    )
+    return dataclasses.replace(eq, residual=res)
 
 
 def equilibrium_residual(eq: Equilibrium, model: Model) -> float:

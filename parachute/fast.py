@@ -338,10 +338,9 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
     ns, nst, t_end, reason, status = _integrate(
         np.asarray(y0, float), p, ap, ep, float(duration), float(dt), rtol, atol, ground, samples, steps
     )
-    n = int(np.floor(t_end / dt + 1e-9))
-    t = np.arange(n + 1) * dt
-    if t_end - t[-1] > 1e-9:
-        t = np.append(t, t_end)
+    from .simulate import sample_times
+
+    t = sample_times(t_end, dt)
     return t[:ns], samples[:ns].copy(), steps[: min(nst, max_steps)].copy(), int(reason), int(status)
 
 

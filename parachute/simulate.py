@@ -40,6 +40,7 @@ __all__ = [
     "eaton_comparison",
     "mars_descent",
     "pitching_amplitude",
+    "sample_times",
     "OUTPUT_COLUMNS",
 ]
 
@@ -276,14 +277,18 @@ def simulate(
         raise IntegrationError(sol.message, float(sol.t[-1]), sol.y[:, -1])
     t_end = float(sol.t[-1])
     reason = "ground" if sol.status == 1 else "duration"
-    n = int(math.floor(t_end / dt + 1e-9))
-    t = np.arange(n + 1) * dt
-    if t_end - t[-1] > 1e-9:
-        t = np.append(t, t_end)
+    t = sample_times(t_end, dt)
     x = sol.sol(t).T
     x[0] = x0
     x[-1] = sol.y[:, -1]
     return Trajectory(t=t, x=x, reason=reason, label=label, params=model.params, solution=sol)
+
+
+def sample_times(t_end: float, dt: float) -> np.ndarray:
+    """Output times of a run: 0, dt, 2 dt, ... up to ``t_end``, then ``t_end`` itself."""
+    n = int(math.floor(t_end / dt + 1e-9))
+    t = np.arange(n + 1) * dt
+    return np.append(t, t_end) if t_end - t[-1] > 1e-9 else t
 
 
 def initial_state(
@@ -357,8 +362,14 @@ def run_preset(
 SECTION4_DENSITY = 1.0
 
 
-def _section4_params(cn_alpha: float) -> Parachute:
-    return get_preset("baseline").params.replace(density=SECTION4_DENSITY, cn_alpha=cn_alpha)
+def _section4_start(cn_alpha: float, params: Parachute | None = None, **disturb_deg: float):
+    """Section IV parameters (ρ = 1 kg/m^3) and their Eaton glide plus angle disturbances."""
+    base = get_preset("baseline").params if params is None else params
+    p = base.replace(density=SECTION4_DENSITY, cn_alpha=cn_alpha)
+    x0 = eaton_equilibrium(p).state(h=10_000.0)
+    for name, val in disturb_deg.items():
+        x0[IDX[name]] += val * DEG
+    return p, x0
 
 
 def pitching_runs(duration: float = 60.0, dt: float = 0.05) -> dict[str, Trajectory]:
@@ -373,9 +384,7 @@ def pitching_runs(duration: float = 60.0, dt: float = 0.05) -> dict[str, Traject
     cases = {"fig8": (1.0, 0.015), "fig9": (1.0, 0.010), "fig10": (10.0, 0.015), "fig11": (10.0, 0.010)}
     out = {}
     for key, (dth, cna) in cases.items():
-        p = _section4_params(cna)
-        x0 = eaton_equilibrium(p).state(h=10_000.0)
-        x0[IDX["theta"]] += dth * DEG
+        p, x0 = _section4_start(cna, theta=dth)
         out[key] = simulate(
             Model(p), x0, duration, dt, ground=False,
             label=f"{key}: theta'={dth:g} deg, C_Na={cna:g}/deg",
@@ -403,11 +412,7 @@ def pitching_amplitude(
     duration, settle : float
         Run length and the time after which the cycle is measured [s].
     """
-    p = (get_preset("baseline").params if params is None else params).replace(
-        density=SECTION4_DENSITY, cn_alpha=cn_alpha
-    )
-    x0 = eaton_equilibrium(p).state(h=10_000.0)
-    x0[IDX["theta"]] += disturbance_deg * DEG
+    p, x0 = _section4_start(cn_alpha, params, theta=disturbance_deg)
     tr = simulate(Model(p), x0, duration, 0.05, ground=False)
     th = tr["theta"][tr.t > settle] / DEG
     return float(0.5 * (th.max() - th.min()))
@@ -415,9 +420,7 @@ def pitching_amplitude(
 
 def coning_run(duration: float = 60.0, dt: float = 0.05) -> Trajectory:
     """Fig. 12: φ' = 1° at C_Nα = 0.015 /deg, ρ = 1 kg/m^3."""
-    p = _section4_params(0.015)
-    x0 = eaton_equilibrium(p).state(h=10_000.0)
-    x0[IDX["phi"]] += 1.0 * DEG
+    p, x0 = _section4_start(0.015, phi=1.0)
     return simulate(Model(p), x0, duration, dt, ground=False, label="fig12: phi'=1 deg")
 
 

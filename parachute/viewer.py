@@ -145,10 +145,7 @@ def _log_run(rec, ent: str, df: pd.DataFrame, params, shape) -> None:
     rec.send_columns(f"{ent}/body", indexes=times,
                      columns=rr.Transform3D.columns(translation=pos, quaternion=quat))  # fmt: skip
     # velocity of O in NED
-    from .dynamics import euler_to_dcm
-
-    uvw = df[["u", "v", "w"]].to_numpy(float)
-    vel = np.array([euler_to_dcm(a, b, c) @ x for a, b, c, x in zip(phi, th, psi, uvw)])
+    vel = Rotation.from_quat(quat).apply(df[["u", "v", "w"]].to_numpy(float, copy=True))
     scale = 10.0 / max(np.max(np.linalg.norm(vel, axis=1)), 1e-9)
     rec.send_columns(f"{ent}/velocity", indexes=times,
                      columns=rr.Arrows3D.columns(origins=pos, vectors=vel * scale))  # fmt: skip
