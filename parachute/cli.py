@@ -7,108 +7,24 @@ value and what is allowed); 3 no gliding equilibrium; 4 an integration failed.
 from __future__ import annotations
 
 import argparse
-import json
-import math
 import sys
 from typing import Sequence
 
 import pandas as pd
 
 from . import __version__
+from .cli_common import InputError, Parser, add_common, emit, floats, number, resolve_params
 from .equilibrium import NoEquilibriumError, find_equilibrium
-from .params import FIELD_DOCS, Parachute, load_toml, with_updates
-from .presets import PRESETS, get_preset
+from .presets import PRESETS
 
 __all__ = ["main", "InputError"]
-
-
-class InputError(ValueError):
-    """Bad command-line input (exit status 2)."""
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # one line, exit 2, no usage dump
-        raise InputError(message)
-
-
-def _clean(obj):
-    """Make floats JSON-safe: inf and nan become null."""
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    return obj
-
-
-def _emit(args, data, table: pd.DataFrame | str | None = None) -> None:
-    if args.json:
-        json.dump(_clean(data), sys.stdout, indent=2, allow_nan=False)
-        sys.stdout.write("\n")
-    else:
-        text = table if isinstance(table, str) else table.to_string()
-        sys.stdout.write(text + "\n")
-
-
-def _parse_sets(items: Sequence[str]) -> dict[str, str]:
-    out = {}
-    for item in items or []:
-        if "=" not in item:
-            raise InputError(f"--set expects NAME=VALUE, got {item!r}")
-        name, value = item.split("=", 1)
-        out[name.strip()] = value.strip()
-    return out
-
-
-def resolve_params(args) -> tuple[Parachute, str]:
-    """Parameters from ``--preset``/``--params`` and ``--set`` (raises ValueError)."""
-    preset = get_preset(args.preset) if args.params is None else None
-    if args.params is not None:
-        base = get_preset(args.preset).params if args.preset_given else None
-        params = load_toml(args.params, base=base)
-        name = args.preset if args.preset_given else "custom"
-    else:
-        params = preset.params
-        name = preset.name
-    return with_updates(params, _parse_sets(args.set)), name
-
-
-def _add_common(sp: argparse.ArgumentParser) -> None:
-    sp.add_argument("--preset", default=None, help=f"one of: {', '.join(PRESETS)} (default baseline)")
-    sp.add_argument("--params", default=None, metavar="FILE.toml", help="parameter file (TOML)")
-    sp.add_argument(
-        "--set", action="append", default=[], metavar="NAME=VALUE",
-        help="change a parameter; names: " + ", ".join(FIELD_DOCS),
-    )  # fmt: skip
-    sp.add_argument("--json", action="store_true", help="machine-readable output on stdout")
-
-
-def _floats(text: str, what: str) -> list[float]:
-    try:
-        vals = [float(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        raise InputError(f"{what}: {text!r} is not a comma-separated list of numbers") from None
-    if not vals:
-        raise InputError(f"{what}: no values given")
-    return vals
-
-
-def _number(text: str, what: str) -> float:
-    try:
-        val = float(text)
-    except ValueError:
-        raise InputError(f"{what}: {text!r} is not a number") from None
-    if not math.isfinite(val):
-        raise InputError(f"{what}: {text!r} must be finite")
-    return val
 
 
 # ------------------------------------------------------------------ commands
 def cmd_equilibrium(args) -> int:
     params, _ = resolve_params(args)
     eq = find_equilibrium(params, args.model)
-    _emit(args, eq.to_dict(), eq.to_frame().T)
+    emit(args, eq.to_dict(), eq.to_frame().T)
     return 0
 
 
@@ -127,9 +43,9 @@ def cmd_stability(args) -> int:
             lines.append("")
         lines.append(f"lateral criterion (A33 vs A11, Sec. III.C): {data['lateral']['criterion']}")
         lines.append(f"lateral verdict (with the c2 > 0 condition): {data['lateral']['verdict']}")
-        _emit(args, data, "\n".join(lines))
+        emit(args, data, "\n".join(lines))
     else:
-        _emit(args, data)
+        emit(args, data)
     return 0
 
 
@@ -137,7 +53,7 @@ def cmd_boundary(args) -> int:
     from .stability import boundary
 
     params, _ = resolve_params(args)
-    values = _floats(args.values, "--values")
+    values = floats(args.values, "--values")
     for v in values:
         ok = v > 0 if args.vary == "density" else v >= 0
         if not ok:
@@ -145,21 +61,21 @@ def cmd_boundary(args) -> int:
                 f"--values: {args.vary} must be {'> 0' if args.vary == 'density' else '>= 0'}, got {v!r}"
             )
     df = boundary(params, args.vary, values)
-    _emit(args, df.to_dict(orient="records"), df)
+    emit(args, df.to_dict(orient="records"), df)
     return 0
 
 
 def cmd_apparent_inertia(args) -> int:
     from .inertia import ellipsoid_estimate
 
-    a = _number(args.a, "--a")
-    c = _number(args.c, "--c")
-    b = None if args.b is None else _number(args.b, "--b")
+    a = number(args.a, "--a")
+    c = number(args.c, "--c")
+    b = None if args.b is None else number(args.b, "--b")
     for name, val in (("--a", a), ("--c", c), ("--b", b)):
         if val is not None and not val > 0:
             raise InputError(f"{name} must be > 0, got {val!r}")
     est = ellipsoid_estimate(a, c, b)
-    _emit(args, est.to_dict(), pd.Series(est.to_dict()).to_string())
+    emit(args, est.to_dict(), pd.Series(est.to_dict()).to_string())
     return 0
 
 
@@ -168,28 +84,28 @@ def cmd_presets(args) -> int:
         {"name": p.name, "tables": p.tables, "description": p.description}
         for p in PRESETS.values()
     ]
-    _emit(args, rows, pd.DataFrame(rows).to_string(index=False))
+    emit(args, rows, pd.DataFrame(rows).to_string(index=False))
     return 0
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser (public so the docs can show it)."""
-    ap = _Parser(prog="parachute", description="Parachute dynamic stability with apparent inertia.")
+    ap = Parser(prog="parachute", description="Parachute dynamic stability with apparent inertia.")
     ap.add_argument("--version", action="version", version=f"parachute {__version__}")
-    sub = ap.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub = ap.add_subparsers(dest="command", required=True, parser_class=Parser)
 
     sp = sub.add_parser("equilibrium", help="gliding equilibrium (Table 2)")
-    _add_common(sp)
+    add_common(sp)
     sp.add_argument("--model", choices=["eaton", "white-wolf"], default="eaton")
     sp.set_defaults(func=cmd_equilibrium)
 
     sp = sub.add_parser("stability", help="eigenvalues and modes of A_long and A_lat")
-    _add_common(sp)
+    add_common(sp)
     sp.add_argument("--method", choices=["jacobian", "appendix-a"], default="jacobian")
     sp.set_defaults(func=cmd_stability)
 
     sp = sub.add_parser("boundary", help="minimum C_N_alpha for longitudinal stability (Figs. 6-7)")
-    _add_common(sp)
+    add_common(sp)
     sp.add_argument("--vary", choices=["density", "ai_scale"], required=True)
     sp.add_argument("--values", required=True, metavar="V1,V2,...")
     sp.set_defaults(func=cmd_boundary)
@@ -205,9 +121,16 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=cmd_presets)
 
-    from . import cli_sim
+    from . import cli_ensemble, cli_sim
 
-    cli_sim.register(sub, _add_common)
+    cli_sim.register(sub, add_common)
+    cli_ensemble.register(sub, add_common)
+    try:
+        from . import cli_analysis
+    except ImportError:  # the atlas and sensitivity commands, while they are being added
+        cli_analysis = None
+    if cli_analysis is not None:
+        cli_analysis.register(sub, add_common)
     return ap
 
 

@@ -6,11 +6,12 @@ import sys
 
 import pandas as pd
 
+from .cli_common import InputError, emit, number, positive, resolve_params
+
 __all__ = ["register"]
 
 
 def _parse_disturb(items) -> dict[str, float]:
-    from .cli import InputError, _number
     from .simulate import DISTURBANCES
 
     out: dict[str, float] = {}
@@ -26,27 +27,18 @@ def _parse_disturb(items) -> dict[str, float]:
                 raise InputError(
                     f"--disturb: unknown name {name!r}; known: {', '.join(DISTURBANCES)}"
                 )
-            out[name] = out.get(name, 0.0) + _number(value, f"--disturb {name}")
+            out[name] = out.get(name, 0.0) + number(value, f"--disturb {name}")
     return out
 
 
-def _positive(text: str, name: str) -> float:
-    from .cli import InputError, _number
-
-    val = _number(text, name)
-    if not val > 0:
-        raise InputError(f"{name} must be a positive number, got {text!r}")
-    return val
-
-
 def cmd_simulate(args) -> int:
-    from .cli import InputError, _emit, resolve_params
+    from .io import write_trajectory
     from .simulate import run_preset
 
     params, _ = resolve_params(args)
     disturb = _parse_disturb(args.disturb)
-    duration = _positive(args.duration, "--duration")
-    dt = _positive(args.dt, "--dt")
+    duration = positive(args.duration, "--duration")
+    dt = positive(args.dt, "--dt")
     if dt > duration:
         raise InputError(f"--dt ({dt}) must not exceed --duration ({duration})")
     for opt, allowed in ((args.out, (".csv", ".parquet")), (args.rrd, (".rrd",))):
@@ -54,7 +46,7 @@ def cmd_simulate(args) -> int:
             raise InputError(f"output file {opt!r}: suffix must be one of {', '.join(allowed)}")
     traj = run_preset(args.preset, params=params, disturb=disturb, duration=duration, dt=dt)
     if args.out:
-        traj.write(args.out)
+        write_trajectory(traj, args.out)
     if args.rrd or args.spawn:
         from .viewer import log_trajectories
 
@@ -63,17 +55,16 @@ def cmd_simulate(args) -> int:
         log_trajectories([traj], path=args.rrd, spawn=args.spawn,
                          shape=get_preset(args.preset).canopy_shape)  # fmt: skip
     summary = traj.summary()
-    _emit(args, summary, pd.Series(summary).to_string())
+    emit(args, summary, pd.Series(summary).to_string())
     return 0
 
 
 def cmd_view(args) -> int:
-    from .cli import InputError
-    from .simulate import Trajectory
+    from .io import read_trajectory
     from .viewer import log_frames
 
     try:
-        df = Trajectory.read_frame(args.file)
+        df = read_trajectory(args.file)
     except FileNotFoundError:
         raise InputError(f"trajectory file {args.file!r} does not exist") from None
     out = args.rrd or str(args.file).rsplit(".", 1)[0] + ".rrd"
@@ -85,7 +76,15 @@ def cmd_view(args) -> int:
 
 
 def register(sub, add_common) -> None:
-    """Add ``simulate``, ``view`` and ``montecarlo`` to the subcommand parser."""
+    """Add ``simulate`` and ``view`` to the subcommand parser.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        From ``add_subparsers``.
+    add_common : callable
+        Adds the shared options (:func:`parachute.cli_common.add_common`).
+    """
     sp = sub.add_parser("simulate", help="nonlinear 6-DoF run from the preset's initial state")
     add_common(sp)
     sp.add_argument("--disturb", action="append", default=[], metavar="NAME=VALUE,...",
@@ -103,9 +102,3 @@ def register(sub, add_common) -> None:
     sp.add_argument("--label", default=None)
     sp.add_argument("--spawn", action="store_true")
     sp.set_defaults(func=cmd_view)
-
-    try:
-        from .ensemble import register as register_mc
-    except ImportError:  # pragma: no cover - ensemble module not present
-        return
-    register_mc(sub, add_common)

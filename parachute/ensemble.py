@@ -39,7 +39,6 @@ __all__ = [
     "percentiles",
     "omega_envelope",
     "trajectories",
-    "register",
     "SUMMARY_COLUMNS",
 ]
 
@@ -439,59 +438,3 @@ def omega_envelope(draws, preset, n_runs: int = 100, bin_m: float = 250.0, **kwa
     b = np.floor(h / bin_m) * bin_m + bin_m / 2
     g = pd.DataFrame({"h": b, "omega": om}).groupby("h")["omega"]
     return pd.DataFrame({"p5": g.quantile(0.05), "p50": g.quantile(0.5), "p95": g.quantile(0.95)})
-
-
-# ------------------------------------------------------------------ command line
-def cmd_montecarlo(args) -> int:
-    """``parachute montecarlo``."""
-    from .cli import InputError, _emit, resolve_params
-    from .io import atomic_path
-
-    params, _ = resolve_params(args)
-    try:
-        n = int(args.n)
-    except ValueError:
-        raise InputError(f"--n: {args.n!r} is not an integer") from None
-    if n <= 0:
-        raise InputError(f"--n must be > 0, got {n}")
-    try:
-        seed = int(args.seed)
-    except ValueError:
-        raise InputError(f"--seed: {args.seed!r} is not an integer") from None
-    if args.out and not args.out.lower().endswith(".parquet"):
-        raise InputError(f"--out {args.out!r}: suffix must be .parquet")
-    vary = parse_vary(args.vary)
-    preset = get_preset(args.preset)
-    draws = draw(preset, n, seed, vary, params=params, defaults=not args.no_defaults)
-    df = run(draws, preset, params=params, method="reference" if args.reference else "fast",
-             scheduler=args.scheduler, duration=float(args.duration))  # fmt: skip
-    if args.out:
-        with atomic_path(args.out) as tmp:
-            df.to_parquet(tmp)
-    pct = percentiles(df)
-    data = {
-        "n": n,
-        "seed": seed,
-        "method": "reference" if args.reference else "fast",
-        "ground_fraction": float(df["ground"].mean()),
-        "lateral": df["lat_verdict"].value_counts().to_dict(),
-        "long_stable_fraction": float(df["long_stable"].mean()),
-        "percentiles": {c: {i: float(v) for i, v in pct[c].items()} for c in pct.columns},
-    }
-    _emit(args, data, pct.T.to_string())
-    return 0
-
-
-def register(sub, add_common) -> None:
-    """Add ``montecarlo`` to the CLI."""
-    sp = sub.add_parser("montecarlo", help="Monte Carlo ensemble of descents")
-    add_common(sp)
-    sp.add_argument("--n", required=True, help="number of runs")
-    sp.add_argument("--seed", required=True, help="random seed (same seed, same numbers)")
-    sp.add_argument("--vary", action="append", default=[], metavar="NAME=uniform(A,B)|normal(MU,SIGMA)")
-    sp.add_argument("--no-defaults", action="store_true", help="vary only what --vary names")
-    sp.add_argument("--duration", default="400", help="longest run [s] (default 400)")
-    sp.add_argument("--out", default=None, metavar="FILE.parquet")
-    sp.add_argument("--reference", action="store_true", help="solve_ivp RK45 path (slow)")
-    sp.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address")
-    sp.set_defaults(func=cmd_montecarlo)

@@ -1,4 +1,8 @@
-"""Atomic file output: a failed or interrupted write leaves no partial file."""
+"""File input and output at the edge: atomic writes and trajectory files.
+
+A failed or interrupted write leaves no partial file.  Trajectories are written as
+CSV or Parquet with the columns of :data:`parachute.simulate.OUTPUT_COLUMNS`.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +11,10 @@ import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["atomic_path"]
+__all__ = ["atomic_path", "write_trajectory", "read_trajectory", "TRAJECTORY_SUFFIXES"]
+
+#: File types of :func:`write_trajectory` and :func:`read_trajectory`.
+TRAJECTORY_SUFFIXES = (".csv", ".parquet")
 
 
 @contextlib.contextmanager
@@ -16,6 +23,16 @@ def atomic_path(path: str | os.PathLike):
 
     The temporary file lives in the target's directory (so the final
     ``os.replace`` is atomic on POSIX) and is removed if the block raises.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file to write.
+
+    Yields
+    ------
+    pathlib.Path
+        The temporary file to write to.
 
     Raises
     ------
@@ -35,3 +52,70 @@ def atomic_path(path: str | os.PathLike):
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+def _suffix(path: Path, what: str) -> str:
+    suffix = path.suffix.lower()
+    if suffix not in TRAJECTORY_SUFFIXES:
+        raise ValueError(f"{what} {str(path)!r}: suffix must be .csv or .parquet")
+    return suffix
+
+
+def write_trajectory(traj, path: str | os.PathLike) -> Path:
+    """Write a trajectory as CSV or Parquet (by suffix), atomically.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        The run (:meth:`~parachute.simulate.Trajectory.to_frame` gives the columns).
+    path : str or os.PathLike
+        ``*.csv`` or ``*.parquet``.
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    ValueError
+        For another suffix or a missing folder.
+    """
+    path = Path(path)
+    suffix = _suffix(path, "output file")
+    df = traj.to_frame()
+    with atomic_path(path) as tmp:
+        if suffix == ".csv":
+            df.to_csv(tmp, index=False)
+        else:
+            df.to_parquet(tmp, index=False)
+    return path
+
+
+def read_trajectory(path: str | os.PathLike):
+    """Read a CSV or Parquet file written by :func:`write_trajectory` (checks the columns).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        ``*.csv`` or ``*.parquet``.
+
+    Returns
+    -------
+    pandas.DataFrame
+
+    Raises
+    ------
+    ValueError
+        For another suffix or missing columns.
+    """
+    import pandas as pd
+
+    from .simulate import OUTPUT_COLUMNS
+
+    path = Path(path)
+    suffix = _suffix(path, "trajectory file")
+    df = pd.read_csv(path) if suffix == ".csv" else pd.read_parquet(path)
+    missing = [c for c in OUTPUT_COLUMNS if c not in df.columns]
+    if missing:
+        raise ValueError(f"trajectory file {str(path)!r} lacks columns {missing}")
+    return df

@@ -12,11 +12,17 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Callable
 
+import numpy as np
+
+from .aero import DEG, PolynomialAero, TabulatedAero
 from .environment import MARS_ATMOSPHERE, MARS_GRAVITY, Environment
 from .inertia import ellipsoid_estimate, lamb_coefficients
 from .params import Parachute
 
-__all__ = ["Preset", "PRESETS", "get_preset", "lumped_inertia", "BASELINE", "MARS_RINGSAIL"]
+__all__ = [
+    "Preset", "PRESETS", "get_preset", "lumped_inertia", "eaton_standin_aero", "BASELINE",
+    "MARS_RINGSAIL",
+]  # fmt: skip
 
 
 def lumped_inertia(
@@ -140,6 +146,32 @@ the same Lamb estimate as the baseline's.  ``density`` and ``gravity`` are those
 the exponential atmosphere and inverse-square gravity at the Table 7 altitude; the
 simulations take them from the altitude instead.
 """
+
+
+def eaton_standin_aero(params: Parachute | None = None, step_deg: float = 2.5) -> TabulatedAero:
+    """A STAND-IN for Eaton's tabulated canopy aerodynamics (ref. 10, not printed).
+
+    The paper's Table 3 comparison used measured data for a non-porous circular
+    canopy, which it does not print.  This stand-in tabulates Eqs. (9)-(10) with the
+    Table 1 values every ``step_deg`` from 0° to 90° and interpolates the table, so
+    the run goes through the tabulated interface; it is *not* Eaton's data.
+
+    Parameters
+    ----------
+    params : Parachute, optional
+        Whose Eqs. (9)-(10) to tabulate (default the Table 1 baseline).
+    step_deg : float
+        Table spacing [deg].
+
+    Returns
+    -------
+    TabulatedAero
+    """
+    params = BASELINE if params is None else params
+    poly = PolynomialAero.from_params(params)
+    a = np.arange(0.0, 90.0 + step_deg / 2, step_deg)
+    cn, ct = poly.coefficients(a * DEG)
+    return TabulatedAero(a, cn, ct, label="STAND-IN: Eqs. (9)-(10), Table 1, tabulated")
 
 
 @dataclass(frozen=True)

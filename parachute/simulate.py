@@ -1,4 +1,6 @@
-"""Nonlinear 6-DoF simulation (Sections IV and V): ``simulate`` and the paper's runs.
+"""Nonlinear 6-DoF simulation (Sections IV and V): ``simulate``, starts and summaries.
+
+The paper's own runs (Figs. 8-12, 14-17, Table 3) are in :mod:`parachute.runs`.
 
 Integration uses ``scipy.integrate.solve_ivp`` with the 8th-order Dormand-Prince
 method ``DOP853`` (smooth right-hand side, tight tolerances) and defaults
@@ -14,16 +16,14 @@ from __future__ import annotations
 import math
 import sys
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
-from .aero import DEG, AeroModel, PolynomialAero, TabulatedAero
+from .aero import DEG, AeroModel
 from .dynamics import IDX, N_STATE, STATE, Model
 from .equilibrium import eaton_equilibrium
-from .io import atomic_path
 from .params import Parachute
 from .presets import Preset, get_preset
 
@@ -34,12 +34,9 @@ __all__ = [
     "initial_state",
     "DISTURBANCES",
     "run_preset",
-    "pitching_runs",
-    "coning_run",
-    "eaton_standin_aero",
-    "eaton_comparison",
-    "mars_descent",
     "pitching_amplitude",
+    "equilibrium_start",
+    "SECTION4_DENSITY",
     "sample_times",
     "OUTPUT_COLUMNS",
 ]
@@ -148,41 +145,6 @@ class Trajectory:
             "omega_deg_s_median": float(np.median(om)),
             "omega_deg_s_max": float(np.max(om)),
         }
-
-    def write(self, path: str | Path) -> Path:
-        """Write CSV or Parquet (by suffix), atomically.
-
-        Raises
-        ------
-        ValueError
-            For another suffix or a missing folder.
-        """
-        path = Path(path)
-        suffix = path.suffix.lower()
-        if suffix not in (".csv", ".parquet"):
-            raise ValueError(f"output file {str(path)!r}: suffix must be .csv or .parquet")
-        df = self.to_frame()
-        with atomic_path(path) as tmp:
-            if suffix == ".csv":
-                df.to_csv(tmp, index=False)
-            else:
-                df.to_parquet(tmp, index=False)
-        return path
-
-    @classmethod
-    def read_frame(cls, path: str | Path) -> pd.DataFrame:
-        """Read a CSV or Parquet file written by :meth:`write` (checks the columns)."""
-        path = Path(path)
-        if path.suffix.lower() == ".csv":
-            df = pd.read_csv(path)
-        elif path.suffix.lower() == ".parquet":
-            df = pd.read_parquet(path)
-        else:
-            raise ValueError(f"trajectory file {str(path)!r}: suffix must be .csv or .parquet")
-        missing = [c for c in OUTPUT_COLUMNS if c not in df.columns]
-        if missing:
-            raise ValueError(f"trajectory file {str(path)!r} lacks columns {missing}")
-        return df
 
 
 def simulate(
@@ -357,39 +319,41 @@ def run_preset(
     return simulate(model, x0, duration, dt, label=label or name, **kwargs)
 
 
-# ------------------------------------------------------------------ paper runs
-#: Section IV: baseline at constant density 1 kg/m^3.
+#: Section IV: the baseline at a constant density of 1 kg/m^3.
 SECTION4_DENSITY = 1.0
 
 
-def _section4_start(cn_alpha: float, params: Parachute | None = None, **disturb_deg: float):
-    """Section IV parameters (ρ = 1 kg/m^3) and their Eaton glide plus angle disturbances."""
-    base = get_preset("baseline").params if params is None else params
-    p = base.replace(density=SECTION4_DENSITY, cn_alpha=cn_alpha)
-    x0 = eaton_equilibrium(p).state(h=10_000.0)
-    for name, val in disturb_deg.items():
-        x0[IDX[name]] += val * DEG
-    return p, x0
+def equilibrium_start(
+    params: Parachute, h: float = 10_000.0, disturb: dict[str, float] | None = None
+) -> np.ndarray:
+    """The Eaton glide of ``params`` at altitude ``h``, plus disturbances.
 
-
-def pitching_runs(duration: float = 60.0, dt: float = 0.05) -> dict[str, Trajectory]:
-    """Figs. 8-11: θ' = 1° and 10° at C_Nα = 0.015 and 0.010 /deg, ρ = 1 kg/m^3.
+    Parameters
+    ----------
+    params : Parachute
+        Parameters whose equilibrium (Eqs. 14-17) is the start.
+    h : float
+        Altitude [m].
+    disturb : dict, optional
+        Additions by name (see :data:`DISTURBANCES`; ``*_deg`` in degrees).
 
     Returns
     -------
-    dict
-        Keys ``"fig8"`` (1°, 0.015), ``"fig9"`` (1°, 0.010), ``"fig10"`` (10°, 0.015),
-        ``"fig11"`` (10°, 0.010).
+    numpy.ndarray, shape (12,)
+
+    Raises
+    ------
+    ValueError
+        For an unknown disturbance name.
+    NoEquilibriumError
+        If ``params`` has no gliding equilibrium.
     """
-    cases = {"fig8": (1.0, 0.015), "fig9": (1.0, 0.010), "fig10": (10.0, 0.015), "fig11": (10.0, 0.010)}
-    out = {}
-    for key, (dth, cna) in cases.items():
-        p, x0 = _section4_start(cna, theta=dth)
-        out[key] = simulate(
-            Model(p), x0, duration, dt, ground=False,
-            label=f"{key}: theta'={dth:g} deg, C_Na={cna:g}/deg",
-        )  # fmt: skip
-    return out
+    x = eaton_equilibrium(params).state(h=h)
+    for name, val in (disturb or {}).items():
+        if name not in DISTURBANCES:
+            raise ValueError(f"unknown disturbance {name!r}; known: {', '.join(DISTURBANCES)}")
+        _add(x, name, val)
+    return x
 
 
 def pitching_amplitude(
@@ -412,62 +376,9 @@ def pitching_amplitude(
     duration, settle : float
         Run length and the time after which the cycle is measured [s].
     """
-    p, x0 = _section4_start(cn_alpha, params, theta=disturbance_deg)
+    base = get_preset("baseline").params if params is None else params
+    p = base.replace(density=SECTION4_DENSITY, cn_alpha=cn_alpha)
+    x0 = equilibrium_start(p, disturb={"theta_deg": disturbance_deg})
     tr = simulate(Model(p), x0, duration, 0.05, ground=False)
     th = tr["theta"][tr.t > settle] / DEG
     return float(0.5 * (th.max() - th.min()))
-
-
-def coning_run(duration: float = 60.0, dt: float = 0.05) -> Trajectory:
-    """Fig. 12: φ' = 1° at C_Nα = 0.015 /deg, ρ = 1 kg/m^3."""
-    p, x0 = _section4_start(0.015, phi=1.0)
-    return simulate(Model(p), x0, duration, dt, ground=False, label="fig12: phi'=1 deg")
-
-
-def eaton_standin_aero(params: Parachute | None = None, step_deg: float = 2.5) -> TabulatedAero:
-    """A STAND-IN for Eaton's tabulated canopy aerodynamics (ref. 10, not printed).
-
-    The paper's Table 3 comparison used measured data for a non-porous circular
-    canopy, which it does not print.  This stand-in tabulates Eqs. (9)-(10) with the
-    Table 1 values every ``step_deg`` from 0° to 90° and interpolates the table, so
-    the run goes through the tabulated interface; it is *not* Eaton's data.
-    """
-    params = get_preset("baseline").params if params is None else params
-    poly = PolynomialAero.from_params(params)
-    a = np.arange(0.0, 90.0 + step_deg / 2, step_deg)
-    cn, ct = poly.coefficients(a * DEG)
-    return TabulatedAero(a, cn, ct, label="STAND-IN: Eqs. (9)-(10), Table 1, tabulated")
-
-
-def eaton_comparison(duration: float = 20.0, dt: float = 0.02) -> Trajectory:
-    """Table 3 / Figs. 18-20: the baseline from u = −3, w = 5 m/s, θ = 30°.
-
-    Uses :func:`eaton_standin_aero` (labelled stand-in) at the Table 1 density;
-    payload drag and Eaton's empirical damping moment are not modelled.
-    """
-    preset = get_preset("eaton-comparison")
-    return run_preset(
-        "eaton-comparison", duration=duration, dt=dt, aero=eaton_standin_aero(preset.params),
-        label="Table 3 (stand-in aerodynamics)", ground=False,
-    )  # fmt: skip
-
-
-def mars_descent(
-    apparent_inertia: bool = True, duration: float = 400.0, dt: float = 0.05, **kwargs
-) -> Trajectory:
-    """Figs. 14-17: the MSL-class ringsail from Table 7 to the ground.
-
-    Parameters
-    ----------
-    apparent_inertia : bool
-        ``False`` sets k = 0 (Eq. 23), the paper's comparison case.
-    duration : float
-        Upper bound [s]; the run ends at the ground.
-    """
-    p = get_preset("mars-ringsail").params
-    if not apparent_inertia:
-        p = p.replace(ai_scale=0.0)
-    label = "with apparent inertia" if apparent_inertia else "without apparent inertia (k = 0)"
-    return run_preset("mars-ringsail", params=p, duration=duration, dt=dt, label=label, **kwargs)
-
-

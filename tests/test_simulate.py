@@ -12,17 +12,9 @@ from parachute.dynamics import IDX, Model
 from parachute.equilibrium import eaton_equilibrium
 from parachute.linear import linearize
 from parachute.presets import get_preset
-from parachute.simulate import (
-    OUTPUT_COLUMNS,
-    IntegrationError,
-    Trajectory,
-    coning_run,
-    eaton_comparison,
-    initial_state,
-    mars_descent,
-    pitching_runs,
-    simulate,
-)
+from parachute.io import read_trajectory, write_trajectory
+from parachute.runs import coning_run, eaton_comparison, mars_descent, pitching_runs
+from parachute.simulate import OUTPUT_COLUMNS, IntegrationError, initial_state, simulate
 
 
 def test_equilibrium_stays_put(section4):
@@ -159,13 +151,13 @@ def test_trajectory_frame_and_files(tmp_path, section4):
     assert tr.reason == "ground" and tr.t[-1] < 10.0
     for suffix in ("csv", "parquet"):
         f = tmp_path / f"t.{suffix}"
-        tr.write(f)
-        back = Trajectory.read_frame(f)
+        write_trajectory(tr, f)
+        back = read_trajectory(f)
         pd.testing.assert_frame_equal(back, df, check_exact=False, rtol=1e-12)
     with pytest.raises(ValueError, match="suffix must be"):
-        tr.write(tmp_path / "t.txt")
+        write_trajectory(tr, tmp_path / "t.txt")
     with pytest.raises(ValueError, match="does not exist"):
-        tr.write(tmp_path / "no" / "t.csv")
+        write_trajectory(tr, tmp_path / "no" / "t.csv")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv", "t.parquet"]  # no temp left
 
 
