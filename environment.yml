@@ -11,6 +11,7 @@ dependencies:
   - matplotlib
   - pyarrow
   - tqdm
+  - salib
   - numba
   - nodejs
   - pip
