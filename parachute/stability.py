@@ -2,12 +2,17 @@
 
 * Longitudinal (Section III.B): the equilibrium moves with C_Nα, so the boundary
   is found by recomputing the equilibrium at each trial C_Nα and solving
-  max Re λ(A_long) = 0 with a bracketing root search (``scipy.optimize.brentq``).
-* Lateral (Section III.C): A_lat over (v', p', r', φ', ψ') always has two zero
-  eigenvalues (ψ' does not appear in any rate, so its column is zero: heading is
-  arbitrary; ṙ' = 0, Eq. 37, so its row is zero: the spin about the symmetry axis
-  is conserved).  The other three decide: unstable for A_33 > A_11, neutral for
-  equality, asymptotically stable below.  The reason is that Eqs. (14) and (16)
+  max Re λ(A_long) = 0 with a bracketing root search (``scipy.optimize.brentq`` in
+  :func:`min_cn_alpha`, one set at a time).  :func:`boundary` solves all its points
+  at once with :func:`parachute.sweep.min_cn_alpha_many` (same scan and bracket,
+  agreement to about 1e-10 /deg).
+* Lateral (Section III.C): A_lat over (v', p', r', φ', ψ') always has three zero
+  eigenvalues.  ψ' does not appear in any rate, so its column is zero (heading is
+  arbitrary); ṙ' = 0, Eq. 37, so its row is zero (the spin about the symmetry axis
+  is conserved); and the (v', p', φ') block is singular, its null vector a steady
+  sideslip with a matching roll and p' = 0 (the axisymmetric canopy may glide in
+  any direction of its x-y plane).  The live pair decides: unstable for
+  A_33 > A_11, neutral for equality, asymptotically stable below.  The reason is that Eqs. (14) and (16)
   give C_N0 q S = −(A_33 − A_11) u0 w0 / z_CG, so the side-force damping term of
   Eq. (33) changes sign with A_33 − A_11 (``parachute.symbolic`` proves it).
 
@@ -208,14 +213,31 @@ def boundary(params: Parachute, vary: str, values) -> pd.DataFrame:
     ------
     ValueError
         For another ``vary`` or an invalid value.
+    BoundaryNotFoundError
+        If some value has no sign change of max Re λ in the search range.
+
+    Notes
+    -----
+    All values are solved together (:func:`parachute.sweep.min_cn_alpha_many`); the
+    result equals :func:`min_cn_alpha` value by value to about 1e-10 /deg.
     """
+    from .sweep import ParameterBatch, min_cn_alpha_many
+
     if vary not in ("density", "ai_scale"):
         raise ValueError(f"vary must be 'density' or 'ai_scale', got {vary!r}")
-    rows = [
-        {vary: float(v), "cn_alpha_min": min_cn_alpha(params.replace(**{vary: float(v)}))}
-        for v in values
-    ]
-    return pd.DataFrame(rows, columns=[vary, "cn_alpha_min"])
+    vals = np.array([float(v) for v in values], dtype=float)
+    for v in vals:  # the same check, and message, as one Parachute per value
+        params.replace(**{vary: float(v)})
+    if vals.size == 0:
+        return pd.DataFrame({vary: vals, "cn_alpha_min": vals}, columns=[vary, "cn_alpha_min"])
+    cn = min_cn_alpha_many(ParameterBatch.from_base(params, **{vary: vals}))
+    if np.isnan(cn).any():
+        bad = float(vals[np.isnan(cn)][0])
+        raise BoundaryNotFoundError(
+            f"max Re(lambda) of A_long does not change sign for C_N_alpha in [0.0001, 1.0] /deg "
+            f"at {vary} = {bad!r}"
+        )
+    return pd.DataFrame({vary: vals, "cn_alpha_min": cn}, columns=[vary, "cn_alpha_min"])
 
 
 def lateral_criterion(params: Parachute) -> str:

@@ -1,0 +1,142 @@
+"""Batched stability (parachute.sweep) against the one-at-a-time path it replaces in sweeps."""
+
+import numpy as np
+import pytest
+
+from parachute import stability, sweep
+from parachute.equilibrium import NoEquilibriumError, eaton_equilibrium
+from parachute.linear import appendix_a
+from parachute.presets import BASELINE, MARS_RINGSAIL
+
+
+def _cases():
+    """Glides, no-glides, both lateral signs, and the branches of the batched solver."""
+    out = [BASELINE.replace(cn_alpha=c, k33=k) for c in np.geomspace(1e-4, 1.0, 12) for k in (0.1, 0.25, 0.4, 0.8)]
+    out += [
+        MARS_RINGSAIL,
+        MARS_RINGSAIL.replace(z_cg=-9.186),  # the printed z_CG: the scan fallback
+        BASELINE.replace(alpha_trim_deg=60.0),  # alpha_t >= 45 deg: the scan fallback
+        BASELINE.replace(alpha_trim_deg=50.0, k33=0.1),
+        BASELINE.replace(k15=0.05, first_moment=700.0),
+        BASELINE.replace(ct_trim=0.05, ct_alpha=0.1, alpha_trim_deg=40.0),  # C_T <= 0 at some roots
+        BASELINE.replace(ai_scale=0.0),
+    ]
+    return out
+
+
+CASES = _cases()
+
+
+def test_equilibria_match_one_at_a_time():
+    b = sweep.ParameterBatch.from_params(CASES)
+    eq = sweep.equilibria(b)
+    n_glide = 0
+    for i, p in enumerate(CASES):
+        try:
+            ref = eaton_equilibrium(p)
+        except NoEquilibriumError:
+            assert not eq.glide[i], f"case {i}: batched solver found a glide the reference does not"
+            assert np.isnan(eq.alpha[i])
+            continue
+        n_glide += 1
+        assert eq.glide[i], f"case {i}: batched solver missed a glide"
+        assert eq.alpha[i] == pytest.approx(ref.alpha, abs=1e-13)
+        assert eq.theta[i] == pytest.approx(ref.theta, abs=1e-13)
+        assert eq.u[i] == pytest.approx(ref.u, rel=1e-12)
+        assert eq.w[i] == pytest.approx(ref.w, rel=1e-12)
+    assert 0 < n_glide < len(CASES)  # both kinds are exercised
+
+
+def test_matrices_match_appendix_a():
+    b = sweep.ParameterBatch.from_params(CASES)
+    eq = sweep.equilibria(b)
+    al, at = sweep.long_matrices(b, eq), sweep.lat_matrices(b, eq)
+    for i in np.nonzero(eq.glide)[0]:
+        ref = appendix_a(eaton_equilibrium(CASES[i]))
+        np.testing.assert_allclose(al[i], ref.a_long, rtol=1e-10, atol=1e-12 * np.abs(ref.a_long).max())
+        np.testing.assert_allclose(at[i], ref.a_lat, rtol=1e-10, atol=1e-12 * np.abs(ref.a_lat).max())
+
+
+def test_analyze_many_matches_verdicts_and_eigenvalues():
+    res = sweep.analyze_many(CASES)
+    for i, p in enumerate(CASES):
+        if not res.equilibrium.glide[i]:
+            assert res.lat_verdict[i] == "no-glide" and not res.long_stable[i]
+            continue
+        eq = eaton_equilibrium(p)
+        assert res.lat_verdict[i] == stability.lateral_verdict(eq)
+        assert res.lat_c2[i] == pytest.approx(stability.lateral_margin(eq), rel=1e-10)
+        assert res.long_growth[i] == pytest.approx(stability.max_real_long(p), rel=1e-9, abs=1e-12)
+        assert bool(res.long_stable[i]) == (stability.max_real_long(p) < 0)
+        lam = np.linalg.eigvals(appendix_a(eq).a_lat)
+        live = lam[np.argsort(-np.abs(lam))][:2]  # three eigenvalues are zero
+        assert np.sort(np.abs(lam))[:3] == pytest.approx(0.0, abs=1e-6 * np.abs(lam).max())
+        assert res.lat_growth[i] == pytest.approx(live.real.max(), rel=1e-7, abs=1e-9)
+        assert res.lat_freq[i] == pytest.approx(np.abs(live.imag).max(), rel=1e-7, abs=1e-7)
+    assert {"unstable", "stable", "no-glide"} <= set(res.lat_verdict)
+
+
+def test_analyze_many_flags_a_lateral_divergence():
+    """A steep glide with A_33 well below A_11 (test_linear's counterexample): c2 < 0."""
+    p = BASELINE.replace(density=1.0, k11=0.8125, k33=0.125, cn_alpha=0.046875, ixx=6200.0, iyy=6200.0)
+    res = sweep.analyze_many([p])
+    assert res.lat_verdict[0] == stability.lateral_verdict(eaton_equilibrium(p)) == "divergent"
+    assert res.lat_growth[0] > 0 and res.lat_freq[0] == 0
+
+
+@pytest.mark.parametrize("vary, values", [("density", np.linspace(0.05, 1.5, 7)), ("ai_scale", np.linspace(0.0, 1.5, 7))])
+def test_min_cn_alpha_many_matches_brentq(vary, values):
+    base = BASELINE if vary == "density" else BASELINE.replace(density=1.0)
+    got = sweep.min_cn_alpha_many(sweep.ParameterBatch.from_base(base, **{vary: values}))
+    ref = np.array([stability.min_cn_alpha(base.replace(**{vary: float(v)})) for v in values])
+    np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9)
+
+
+def test_min_cn_alpha_many_marks_missing_boundary_with_nan():
+    b = sweep.ParameterBatch.from_base(BASELINE, density=[1.0, 1.0])
+    got = sweep.min_cn_alpha_many(b, lo=0.5, hi=1.0)  # stable over the whole range: no crossing
+    with pytest.raises(stability.BoundaryNotFoundError):
+        stability.min_cn_alpha(BASELINE, lo=0.5, hi=1.0)
+    assert np.isnan(got).all()
+
+
+def test_min_cn_alpha_many_reports_progress():
+    calls = []
+    b = sweep.ParameterBatch.from_base(BASELINE, density=np.linspace(0.5, 1.5, 5))
+    sweep.min_cn_alpha_many(b, chunk=2, progress=lambda done, total: calls.append((done, total)))
+    assert calls == [(2, 5), (4, 5), (5, 5)]
+
+
+def test_boundary_keeps_its_results():
+    vals = [0.25, 1.0, 2.0]
+    df = stability.boundary(BASELINE, "density", vals)
+    assert list(df.columns) == ["density", "cn_alpha_min"]
+    ref = [stability.min_cn_alpha(BASELINE.replace(density=v)) for v in vals]
+    np.testing.assert_allclose(df["cn_alpha_min"], ref, rtol=0, atol=1e-9)
+
+
+def test_boundary_invalid_value_names_the_field():
+    with pytest.raises(ValueError, match="density must be > 0"):
+        stability.boundary(BASELINE, "density", [1.0, -1.0])
+
+
+@pytest.mark.parametrize(
+    "columns, match",
+    [
+        ({"density": [1.0, 0.0]}, "density must be > 0"),
+        ({"k33": [-0.1]}, "k33 must be >= 0"),
+        ({"alpha_trim_deg": [95.0]}, "alpha_trim_deg must be in"),
+        ({"mass": [1.0, np.inf]}, "mass must be finite"),
+        ({"bogus": [1.0]}, "unknown parameter 'bogus'"),
+        ({"density": [1.0, 2.0], "k33": [0.1, 0.2, 0.3]}, "has 2 values, expected 1 or 3"),
+    ],
+)
+def test_batch_validation_names_the_field(columns, match):
+    with pytest.raises(ValueError, match=match):
+        sweep.ParameterBatch.from_base(BASELINE, **columns)
+
+
+def test_batch_round_trips_parachute():
+    b = sweep.ParameterBatch.from_params([BASELINE, MARS_RINGSAIL])
+    assert b.params(0) == BASELINE and b.params(1) == MARS_RINGSAIL
+    assert b.k1[1] == MARS_RINGSAIL.k1 and b.k1[0] == pytest.approx(BASELINE.mass * BASELINE.z_cg)
