@@ -1,16 +1,24 @@
 # Two commands do all the set-up on a fresh machine:
 #   make book   build the executable book into _build/html (warnings are errors)
-#   make test   create or update .venv and run every test (unit tests + nbval)
+#   make test   create or update .venv and run every test (unit tests + nbval + browser)
+# and four more to read and re-run it:
+#   make serve      serve _build/html on 127.0.0.1 (the embedded 3D viewer needs HTTP)
+#   make lab        JupyterLab on 127.0.0.1 with the live rerun viewer, offline
+#   make reproduce  execute every notebook; figures (PNG + SVG) and the scorecard CSV
 PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 MATHJAX_DIR := _build/.mathjax
+WEBVIEWER_DIR := _build/.rerun-web/rerun
 JOBS   ?= 2
+PORT   ?= 8000
+LAB_PORT ?= 8888
+REPRODUCE_DIR ?= _build/reproduce
 # static runs (book, nbval): notebooks write recordings but do not open a live viewer
 export PARACHUTE_STATIC := 1
 
-.PHONY: venv test test-fast book book-full book-clean bench clean
+.PHONY: venv test test-fast test-browser book book-full book-clean webviewer serve lab reproduce bench clean
 
 $(STAMP): pyproject.toml requirements-lock.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -21,10 +29,22 @@ $(STAMP): pyproject.toml requirements-lock.txt
 
 venv: $(STAMP)
 
-## unit, property, CLI and acceptance tests, then every notebook under nbval
+## unit, property, CLI and acceptance tests, every notebook under nbval, then the browser tier
 test: venv
-	$(PY) -m pytest -n $(JOBS) tests
+	$(PY) -m pytest -n $(JOBS) tests --ignore-glob='tests/test_browser*.py'
 	$(PY) -m pytest -n $(JOBS) --nbval-lax --dist loadfile notebooks
+	$(MAKE) --no-print-directory test-browser
+
+## real headless Chromium (Debian's chromium, driven by Playwright): the built book's
+## embedded viewers (builds the book first) and the live JupyterLab path.  Skipped, with
+## a message, when Chromium is missing (.ci/run installs it).
+test-browser: venv
+	@if $(PY) -c "import sys; sys.path.insert(0, 'tools'); import browser; sys.exit(0 if browser.chromium() else 1)"; then \
+	  $(MAKE) --no-print-directory book && \
+	  $(PY) -m pytest tests/test_browser_book.py tests/test_browser_lab.py; \
+	else \
+	  echo "make test: SKIPPING the browser tier: no Chromium (apt-get install -y chromium, or set CHROMIUM=/path)"; \
+	fi
 
 ## the fast tier only (no slow simulations, no notebooks)
 test-fast: venv
@@ -36,9 +56,28 @@ $(MATHJAX_DIR)/mathjax/tex-chtml.js:
 	mkdir -p $(MATHJAX_DIR)/mathjax && cp -r $(MATHJAX_DIR)/node_modules/mathjax/es5/. $(MATHJAX_DIR)/mathjax/
 	rm -rf $(MATHJAX_DIR)/node_modules $(MATHJAX_DIR)/package.json $(MATHJAX_DIR)/package-lock.json
 
+## rerun's web viewer, extracted from the installed rerun-sdk (skipped when up to date)
+webviewer: venv
+	$(PY) tools/extract_webviewer.py $(WEBVIEWER_DIR)
+
 ## build the book; notebooks re-execute only when changed (jupyter-cache)
-book: venv $(MATHJAX_DIR)/mathjax/tex-chtml.js
+book: venv $(MATHJAX_DIR)/mathjax/tex-chtml.js webviewer
 	$(VENV)/bin/jupyter-book build . --builder html -W -n --keep-going
+
+## serve the built book on 127.0.0.1 (browsers refuse the viewer's wasm from file://)
+serve:
+	@test -f _build/html/index.html || { echo "make serve: no _build/html: run make book first"; exit 2; }
+	@echo "Serving the book at http://127.0.0.1:$(PORT)/ (Ctrl-C stops it)"
+	@$(PY) -m http.server $(PORT) --bind 127.0.0.1 --directory _build/html
+
+## JupyterLab on 127.0.0.1 with the project's kernel; rerun-notebook's widget served by
+## the same server, so the live viewer works offline
+lab: venv
+	@env -u PARACHUTE_STATIC $(PY) tools/lab.py --port $(LAB_PORT)
+
+## execute every notebook from scratch; figures as PNG + SVG and the scorecard as CSV
+reproduce: venv
+	$(PY) tools/reproduce.py --out $(REPRODUCE_DIR) --jobs $(JOBS)
 
 ## force a full re-execution of every notebook
 book-full: book-clean book
