@@ -3,12 +3,20 @@
 The one table of printed values: the tests compare against it and the book's
 scorecard (:mod:`parachute.scorecard`) is generated from it.
 
-Each entry: (value as printed, number of decimals printed, source).  The tolerance
-of a comparison is half a unit in the last printed digit, so an entry passes only
-when our value rounds to the printed one.
+* :data:`PAPER`: every printed *result* we recompute.  Each entry: (value as printed,
+  number of decimals printed, source).  The tolerance of a comparison is half a unit
+  in the last printed digit, so an entry passes only when our value rounds to the
+  printed one.
+* :data:`INPUTS`: every printed *input*, with the preset field that carries it.
+* :data:`ITEMS`: everything else the paper states that a reader could check: each
+  table and figure, the numbers and rules printed in the text, each equation group,
+  with the claim in the paper's words.  The scorecard gives every item and every
+  :data:`PAPER` entry exactly one status.
+
+This module records what the paper says; what we find is in :mod:`parachute.scorecard`.
 """
 
-__all__ = ["PAPER", "INPUTS", "INPUT_ERRATA", "tolerance", "matches"]
+__all__ = ["PAPER", "INPUTS", "INPUT_ERRATA", "ITEMS", "TABLES", "FIGURES", "tolerance", "matches"]
 
 PAPER = {
     # Table 2, equilibrium state for the baseline parameters (Table 1, rho = 1.225)
@@ -29,6 +37,73 @@ PAPER = {
     "sec4.cn_alpha_min": (0.012, 3, "Section IV.B text"),
     # Section IV.B, Fig. 11: pitching limit cycle amplitude (depends on the gap values)
     "fig11.theta_amplitude_deg": (35.7, 1, "Section IV.B text, Fig. 11"),
+}
+
+#: Tables and figures the paper prints (the scorecard must cover each).
+TABLES = tuple(range(1, 8))
+FIGURES = tuple(range(1, 21))
+
+#: Everything else to check: ``id: (kind, source, claim)``; kind is ``"table"``,
+#: ``"figure"``, ``"text"`` (a number or rule printed in the text) or ``"equations"``.
+ITEMS = {
+    # ---- tables (Tables 2 and 6 are also checked entry by entry in PAPER)
+    "table1": ("table", "Table 1", "baseline parameters"),
+    "table2": ("table", "Table 2", "equilibrium state for the baseline parameters, White-Wolf and Eaton"),
+    "table3": ("table", "Table 3", "trajectory comparison initial conditions u = -3 m/s, w = 5 m/s, theta = 30 deg"),
+    "table4": ("table", "Table 4", "geometric and mass properties of the MSL-class system"),
+    "table5": ("table", "Table 5", "aerodynamic parameters fitted to the MSL aerodynamic model"),
+    "table6": ("table", "Table 6", "apparent inertia of the ringsail from a = 12.3 m, c = 16.6 m"),
+    "table7": ("table", "Table 7", "initial conditions of the Mars descent"),
+    # ---- figures
+    "fig01": ("figure", "Fig. 1", "body-fixed frame: origin O at the canopy centre of pressure, z down the axis"),
+    "fig02": ("figure", "Fig. 2", "aerodynamic curves of Eqs. (9)-(10) with the Table 1 values"),
+    "fig03": ("figure", "Fig. 3", "theta relies heavily on K33, V and alpha do not vary substantially; "
+              "the traditional solution returns as K33 approaches K11 = 0.25"),
+    "fig04": ("figure", "Fig. 4", "V, alpha and theta vary only slightly with C_N_alpha"),
+    "fig05": ("figure", "Fig. 5", "alpha and theta constant with density, V proportional to rho^-1/2"),
+    "fig06": ("figure", "Fig. 6", "the parachute becomes less stable as the density increases"),
+    "fig07": ("figure", "Fig. 7", "nearly linear dependence of the minimum C_N_alpha on k; small but nonzero at k = 0"),
+    "fig08": ("figure", "Fig. 8", "theta' = 1 deg at 0.015 /deg: the disturbance is damped out"),
+    "fig09": ("figure", "Fig. 9", "theta' = 1 deg at 0.010 /deg: unstable, an exponential increase"),
+    "fig10": ("figure", "Fig. 10", "theta' = 10 deg at 0.015 /deg: very similar to Fig. 8, damping somewhat slower"),
+    "fig11": ("figure", "Fig. 11", "theta' = 10 deg at 0.010 /deg: a few oscillations, then a pitching limit cycle"),
+    "fig12": ("figure", "Fig. 12", "phi' = 1 deg: coning; decoupled for the first 5-10 s; the total velocity increases"),
+    "fig13": ("figure", "Fig. 13", "photogrammetry image of a ringsail in the NFAC wind tunnel"),
+    "fig14": ("figure", "Fig. 14", "Euler angles: the system cones while performing a gravity turn, with and without apparent inertia"),
+    "fig15": ("figure", "Fig. 15", "u, v oscillate at a higher frequency with apparent inertia; the overall velocity is similar"),
+    "fig16": ("figure", "Fig. 16", "alpha oscillates slightly with apparent inertia; values similar for both cases"),
+    "fig17": ("figure", "Fig. 17", "the rotation rate is much higher when apparent inertia is included"),
+    "fig17.msl": ("figure", "Fig. 17", "the MSL EDL reconstruction curve (ref. 11) beside the simulation"),
+    "fig18": ("figure", "Fig. 18", "pitch angle: Eaton's published response beside the simulator's"),
+    "fig19": ("figure", "Fig. 19", "u: Eaton's published response beside the simulator's"),
+    "fig20": ("figure", "Fig. 20", "w: Eaton's published response beside the simulator's"),
+    # ---- numbers and rules printed in the text
+    "text.k_later": ("text", "Section I.A", "Eaton later changed to K11 = 0.3 and K33 = 0.6"),
+    "text.k_range": ("text", "Section I.A", "K_ij appear to range between 0.2 and 1"),
+    "text.k_ratio": ("text", "Section I.A", "the ratio K33/K11 = 2 has been taken in recent studies"),
+    "text.a33_gt_a11_moment": ("text", "Section I.A", "if A33 > A11 the fluid couple turns the parachute so that |w| is reduced"),
+    "text.sec4_density": ("text", "Section IV.B", "a constant density of 1 kg/m^3 for the computational results"),
+    "text.stable_0015": ("text", "Section IV.B", "C_N_alpha = 0.015 /deg is stable"),
+    "text.unstable_0010": ("text", "Section IV.B", "C_N_alpha = 0.010 /deg is unstable"),
+    "text.lateral_rule": ("text", "Section III.C", "A33 > A11 unstable, A33 = A11 neutrally stable"),
+    "text.lateral_rule_stable": ("text", "Section III.C", "A33 < A11 asymptotically stable"),
+    "text.lateral_depends_only": ("text", "Section III.C", "lateral stability depends only on A11 and A33"),
+    "text.ringsail_unstable": ("text", "Section V.B", "K33 > K11 for the ringsail, therefore laterally unstable: it cones"),
+    "text.k11_halved": ("text", "Section V.A", "K11 divided by two for the hemispherical canopy"),
+    "text.scaling": ("text", "Section V.A", "geometric scaling does not affect the apparent inertia coefficients"),
+    "text.mars_environment": ("text", "Section V.B", "an exponential Mars density model and a 1/r^2 gravity model"),
+    # ---- equation groups
+    "eq1-6": ("equations", "Eqs. (1)-(6)", "the 6x6 inertia tensor and the nondimensional K_ij"),
+    "eq7-8": ("equations", "Eqs. (7)-(8)", "equations of motion of the axisymmetric parachute"),
+    "eq9-10": ("equations", "Eqs. (9)-(10)", "C_N and C_T against alpha"),
+    "eq11-13": ("equations", "Eqs. (11)-(13)", "White-Wolf gliding equilibrium in closed form"),
+    "eq14-17": ("equations", "Eqs. (14)-(17)", "Eaton equilibrium equations"),
+    "eq18-22": ("equations", "Eqs. (18)-(22)", "small disturbances and A_long"),
+    "eq23": ("equations", "Eq. (23)", "A_ij = k A_ij,0"),
+    "eq24-25": ("equations", "Eqs. (24)-(25)", "A_lat"),
+    "eq26-30": ("equations", "Eqs. (26)-(30)", "ellipsoid estimate of K11 and K33"),
+    "eq31": ("equations", "Eq. (31)", "total rotation rate Omega"),
+    "eq32-40": ("equations", "Eqs. (32)-(40)", "Appendix A small-disturbance equations"),
 }
 
 

@@ -29,9 +29,10 @@ def test_table2_confirms_slopes_per_degree():
     v = eaton_equilibrium(per_rad).V
     assert not matches("table2.eaton.V", v)
     assert v == pytest.approx(8.521, abs=1e-3)
-    # and C_N_alpha read per radian (0.4 /rad) misses theta badly
+    # and C_N_alpha read per radian (0.4 /rad) misses theta badly: 1.597 deg, printed 5.209
     th = eaton_equilibrium(BASELINE.replace(cn_alpha=0.4 * DEG)).theta_deg
     assert not matches("table2.eaton.theta_deg", th)
+    assert th == pytest.approx(1.597, abs=5e-4)
 
 
 @pytest.mark.parametrize("key", ["K11", "K33"])
@@ -57,21 +58,83 @@ def test_section4_runs_straddle_the_boundary():
 
 
 @pytest.mark.slow
-def test_fig11_limit_cycle_amplitude():
-    """Printed +-35.7 deg; ours +-38.0 deg with the gap values (6 % above).
+def test_fig11_limit_cycle_amplitude_within_the_gap_range():
+    """Printed +-35.7 deg (Section IV.B, 1 decimal); ours +-38.0 deg with the preset.
 
-    The amplitude is a nonlinear outcome of the unprinted I_yy: the printed value
-    lies between the all-mass-at-CG bound (32.9 deg) and the preset (38.0 deg), so it
-    is within the gap, and we did not tune I_yy to hit it (book/assumptions.md).
+    The amplitude is a nonlinear outcome of the unprinted I_yy and K_55: over the
+    gap values of :func:`parachute.scorecard.gap_cases` it runs 32.6-42.5 deg, and the
+    printed value lies inside; we did not tune I_yy to hit it (book/assumptions.md).
     """
+    from parachute.scorecard import gap_cases
     from parachute.simulate import pitching_amplitude
 
     amp = pitching_amplitude()
-    assert not matches("fig11.theta_amplitude_deg", amp)  # the difference is documented
-    assert amp == pytest.approx(38.0, abs=0.2)
-    i0 = BASELINE.mass * BASELINE.z_cg**2
-    low = pitching_amplitude(BASELINE.replace(ixx=i0, iyy=i0))
-    assert low < PAPER["fig11.theta_amplitude_deg"][0] < amp
+    assert not matches("fig11.theta_amplitude_deg", amp)  # the preset differs; documented
+    assert amp == pytest.approx(38.01, abs=0.01)
+    amps = [pitching_amplitude(p) for p in gap_cases().values()]
+    assert min(amps) < PAPER["fig11.theta_amplitude_deg"][0] < max(amps)
+    assert min(amps) == pytest.approx(32.63, abs=0.01) and max(amps) == pytest.approx(42.46, abs=0.01)
+
+
+def test_section4_minimum_cn_alpha_over_the_gaps():
+    """0.012 /deg (3 decimals) lies inside the range over the gap values, 0.0101-0.0145 /deg."""
+    from parachute.scorecard import gap_cases
+    from parachute.stability import min_cn_alpha
+
+    vals = [min_cn_alpha(p) for p in gap_cases().values()]
+    assert min(vals) < PAPER["sec4.cn_alpha_min"][0] < max(vals)
+    assert min(vals) == pytest.approx(0.01012, abs=1e-5) and max(vals) == pytest.approx(0.01453, abs=1e-5)
+
+
+def test_printed_table4_zcg_diverges():
+    """Table 4's z_CG = -9.186 m (erratum 12): the glide then diverges both ways."""
+    from parachute.presets import MARS_RINGSAIL
+    from parachute.stability import analyze
+
+    rep = analyze(MARS_RINGSAIL.replace(z_cg=-9.186))
+    assert max(rep.long_eigenvalues.real) == pytest.approx(0.7857, abs=1e-4)
+    assert max(rep.lat_eigenvalues.real) == pytest.approx(2.2608, abs=1e-4)
+    ours = analyze(MARS_RINGSAIL)
+    assert max(ours.long_eigenvalues.real) < 0  # with z_CG = K_1/m the pitch motion is stable
+
+
+def test_mars_growing_lateral_pair_against_a_simulation():
+    """Section V.B, 'laterally unstable': the growing pair of A_lat, seen in a 0.001 deg run.
+
+    Not the restatement K33 > K11: the pair's real part and frequency are compared with
+    a nonlinear run from the 8 km glide, which follows exp(A_lat t) within 1 % for 150 s.
+    """
+    import numpy as np
+
+    from parachute import response as R
+    from parachute.dynamics import IDX, Model
+    from parachute.presets import MARS_RINGSAIL
+    from parachute.simulate import simulate
+    from parachute.stability import analyze
+
+    rep = analyze(MARS_RINGSAIL)
+    lam = R.dominant_oscillatory(rep.linear.a_lat)
+    assert lam.real == pytest.approx(0.04771, abs=1e-5) and lam.imag == pytest.approx(0.10806, abs=1e-5)
+    x0 = rep.equilibrium.state(h=8000.0)
+    x0[IDX["phi"]] += 1e-3 * DEG
+    tr = simulate(Model(MARS_RINGSAIL), x0, 150.0, 0.05, ground=False)
+    lin = R.linear_response(rep.linear.a_lat, np.array([0, 0, 0, 1e-3 * DEG, 0]), tr.t)
+    assert R.linear_regime_exit(tr.t, tr["phi"], lin[:, 3], 0.01) == np.inf
+    assert R.zero_crossing_period(tr.t, tr["p"]) == pytest.approx(2 * np.pi / lam.imag, rel=1e-3)
+
+
+def test_figs_8_to_10_decay_rates_against_the_linear_mode():
+    """Fig. 8 decays at Re lambda; Fig. 10 'somewhat slower', by only about half a percent."""
+    from parachute import response as R
+    from parachute.runs import pitching_runs
+    from parachute.stability import analyze
+
+    runs = pitching_runs(duration=60.0, dt=0.02)
+    rep = analyze(BASELINE.replace(density=1.0, cn_alpha=0.015))
+    re = R.dominant_oscillatory(rep.linear.a_long).real
+    f8, f10 = (R.envelope_fit(runs[k].t, runs[k]["theta"] - rep.equilibrium.theta, 10, 45) for k in ("fig8", "fig10"))
+    assert f8.rate == pytest.approx(re, rel=1e-3)
+    assert f8.rate < f10.rate < 0.99 * f8.rate  # slower, by less than 1 %
 
 
 def test_paper_table_is_complete():

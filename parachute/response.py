@@ -1,0 +1,260 @@
+"""Time-response analysis: decay rates, envelopes, periods, the linear regime.
+
+The measurements the book uses to turn the paper's words about Figs. 8-12 and 14-17
+into numbers: how fast an oscillation decays or grows (a straight-line fit of the
+logarithm of its successive extrema against time, the log decrement), its period
+(spacing of zero crossings), the linear model's prediction for the same start
+(the matrix exponential of A), and when a nonlinear run leaves that prediction.
+
+Plain floats and arrays in SI units and radians; nothing here prints or writes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg import expm
+
+__all__ = [
+    "EnvelopeFit",
+    "extrema",
+    "envelope_fit",
+    "zero_crossings",
+    "zero_crossing_period",
+    "linear_response",
+    "linear_regime_exit",
+    "dominant_oscillatory",
+]
+
+
+@dataclass(frozen=True)
+class EnvelopeFit:
+    """An exponential envelope A exp(σ t) fitted to the extrema of an oscillation.
+
+    Attributes
+    ----------
+    rate : float
+        σ, the fitted growth rate [1/s]; negative for a decaying oscillation.  It
+        is comparable with Re λ of the linear mode.
+    period : float
+        Twice the mean spacing of successive extrema [s].
+    log_decrement : float
+        δ = −σ × period, the logarithmic decrement per full cycle [-].
+    n_extrema : int
+        Number of extrema used in the fit.
+    residual : float
+        Root-mean-square residual of the fit of ln|extremum| [-].
+    t_from, t_to : float
+        The fitted time window [s].
+    """
+
+    rate: float
+    period: float
+    log_decrement: float
+    n_extrema: int
+    residual: float
+    t_from: float
+    t_to: float
+
+
+def extrema(t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Times and absolute values of the successive extrema of an oscillation.
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (n,)
+        Sample times [s], increasing.
+    y : numpy.ndarray, shape (n,)
+        The oscillating signal (a deviation from its equilibrium).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        Times [s] and values of abs(y) at the local maxima of abs(y) that lie
+        between two sign changes (one per half-cycle), each refined by a parabola
+        through the sample and its neighbours.
+    """
+    t = np.asarray(t, dtype=float)
+    a = np.abs(np.asarray(y, dtype=float))
+    i = np.nonzero((a[1:-1] > a[:-2]) & (a[1:-1] >= a[2:]))[0] + 1
+    tp, ap = [], []
+    for k in i:
+        y0, y1, y2 = a[k - 1], a[k], a[k + 1]
+        den = y0 - 2 * y1 + y2
+        s = 0.5 * (y0 - y2) / den if den != 0 else 0.0
+        h = t[k + 1] - t[k]
+        tp.append(t[k] + s * h)
+        ap.append(y1 - 0.25 * (y0 - y2) * s)
+    return np.asarray(tp), np.asarray(ap)
+
+
+def envelope_fit(
+    t: np.ndarray, y: np.ndarray, t_from: float = 0.0, t_to: float = np.inf, floor: float = 0.0
+) -> EnvelopeFit:
+    """Fit A exp(σ t) to the extrema of ``y`` in a time window (the log decrement).
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (n,)
+        Sample times [s].
+    y : numpy.ndarray, shape (n,)
+        Deviation from equilibrium (θ − θ0 [rad], say).
+    t_from : float
+        Start of the window [s]; chosen after the non-oscillatory modes have died out.
+    t_to : float
+        End of the window [s].
+    floor : float
+        Extrema at or below this absolute value are ignored (integration noise).
+
+    Returns
+    -------
+    EnvelopeFit
+
+    Raises
+    ------
+    ValueError
+        When fewer than three extrema lie in the window.
+    """
+    tp, ap = extrema(t, y)
+    sel = (tp >= t_from) & (tp <= t_to) & (ap > floor)
+    tp, ap = tp[sel], ap[sel]
+    if len(tp) < 3:
+        raise ValueError(
+            f"envelope_fit: {len(tp)} extrema in [{t_from}, {t_to}] s; at least 3 are needed"
+        )
+    coef, res, *_ = np.polyfit(tp, np.log(ap), 1, full=True)
+    rate = float(coef[0])
+    period = float(2.0 * np.mean(np.diff(tp)))
+    rms = float(np.sqrt(res[0] / len(tp))) if len(res) else 0.0
+    return EnvelopeFit(rate, period, -rate * period, int(len(tp)), rms, float(tp[0]), float(tp[-1]))
+
+
+def zero_crossings(t: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Times of the upward zero crossings of ``y`` [s], by linear interpolation.
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (n,)
+        Sample times [s].
+    y : numpy.ndarray, shape (n,)
+        A signal oscillating about zero.
+
+    Returns
+    -------
+    numpy.ndarray
+        Crossing times, increasing.
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    k = np.nonzero((y[:-1] < 0) & (y[1:] >= 0))[0]
+    return t[k] - y[k] * (t[k + 1] - t[k]) / (y[k + 1] - y[k])
+
+
+def zero_crossing_period(t: np.ndarray, y: np.ndarray, t_from: float = 0.0, t_to: float = np.inf) -> float:
+    """Mean period of an oscillation from its upward zero crossings [s].
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (n,)
+        Sample times [s].
+    y : numpy.ndarray, shape (n,)
+        A signal oscillating about zero.
+    t_from, t_to : float
+        Window in which crossings are counted [s].
+
+    Returns
+    -------
+    float
+        (last crossing − first crossing) / (number of crossings − 1), crossings
+        located by linear interpolation.
+
+    Raises
+    ------
+    ValueError
+        When fewer than two upward crossings lie in the window.
+    """
+    tc = zero_crossings(t, y)
+    tc = tc[(tc >= t_from) & (tc <= t_to)]
+    if len(tc) < 2:
+        raise ValueError(f"zero_crossing_period: {len(tc)} upward crossings in [{t_from}, {t_to}] s")
+    return float((tc[-1] - tc[0]) / (len(tc) - 1))
+
+
+def linear_response(a: np.ndarray, x0: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """The linear model's response x'(t) = exp(A t) x'(0).
+
+    Parameters
+    ----------
+    a : numpy.ndarray, shape (n, n)
+        State matrix (A_long over u', w', q', θ', say) [1/s].
+    x0 : numpy.ndarray, shape (n,)
+        Initial disturbance, in the units of the states (m/s, rad/s, rad).
+    t : numpy.ndarray, shape (m,)
+        Times [s], evenly spaced from 0.
+
+    Returns
+    -------
+    numpy.ndarray, shape (m, n)
+        The disturbance at each time.
+    """
+    t = np.asarray(t, dtype=float)
+    x0 = np.asarray(x0, dtype=float)
+    out = np.empty((len(t), len(x0)))
+    out[0] = x0
+    if len(t) > 1:
+        step = expm(np.asarray(a, dtype=float) * (t[1] - t[0]))
+        for i in range(1, len(t)):
+            out[i] = step @ out[i - 1]
+    return out
+
+
+def linear_regime_exit(t: np.ndarray, nonlinear: np.ndarray, linear: np.ndarray, rel_tol: float = 0.1) -> float:
+    """First time a nonlinear run departs from the linear prediction [s].
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (n,)
+        Sample times [s].
+    nonlinear : numpy.ndarray, shape (n,)
+        Disturbance of the nonlinear run (θ − θ0, say).
+    linear : numpy.ndarray, shape (n,)
+        The same disturbance predicted by :func:`linear_response`.
+    rel_tol : float
+        Departure threshold: the error abs(nonlinear − linear) as a fraction of
+        the running maximum of abs(linear).
+
+    Returns
+    -------
+    float
+        The first time the error exceeds ``rel_tol`` times the running envelope,
+        or ``inf`` if it never does.
+    """
+    err = np.abs(np.asarray(nonlinear, dtype=float) - np.asarray(linear, dtype=float))
+    env = np.maximum.accumulate(np.abs(np.asarray(linear, dtype=float)))
+    hit = np.nonzero(err > rel_tol * env)[0]
+    return float(np.asarray(t, dtype=float)[hit[0]]) if len(hit) else float("inf")
+
+
+def dominant_oscillatory(a: np.ndarray) -> complex:
+    """The oscillatory eigenvalue of ``a`` with the largest real part (Im λ > 0) [1/s].
+
+    Parameters
+    ----------
+    a : numpy.ndarray, shape (n, n)
+        State matrix [1/s].
+
+    Returns
+    -------
+    complex
+
+    Raises
+    ------
+    ValueError
+        When ``a`` has no complex eigenvalue.
+    """
+    lam = np.linalg.eigvals(np.asarray(a, dtype=float))
+    osc = lam[lam.imag > 1e-9 * max(1.0, np.max(np.abs(lam)))]
+    if len(osc) == 0:
+        raise ValueError("dominant_oscillatory: the matrix has no oscillatory eigenvalue")
+    return complex(osc[np.argmax(osc.real)])
