@@ -25,7 +25,7 @@ def main(n: int = 1000, n_ref: int = 20) -> None:
     pr = get_preset("mars-ringsail")
     draws = ensemble.draw(pr, n, seed=1)
     t0 = time.perf_counter()
-    y0s, ps, aps, eps, _ = ensemble._fast_arrays(pr, pr.params, draws)
+    y0s, ps, aps, eps, _ = ensemble.pack_runs(draws, pr)
     t_setup = time.perf_counter() - t0
 
     # compile / cache load, then warm runs

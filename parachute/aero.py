@@ -26,6 +26,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
+from . import kernel
 from .kernel import polynomial_aero
 
 __all__ = ["AeroModel", "PolynomialAero", "TabulatedAero", "NoAero", "DEG"]
@@ -36,12 +37,32 @@ DEG = math.pi / 180.0
 
 @runtime_checkable
 class AeroModel(Protocol):
-    """Anything that gives (C_N, C_T) at a total angle of attack [rad]."""
+    """The contract of a canopy aerodynamics model.
+
+    Every model the package flies provides these three members; the equilibrium
+    solver uses ``alpha_trim`` as its starting guess, the simulations call
+    ``coefficients`` and the Appendix A linearization calls ``derivatives``.  Both
+    methods must accept a complex ``alpha`` (the complex-step Jacobian of
+    :mod:`parachute.linear`) and return complex values whose imaginary part is
+    ``Im(alpha)`` times the derivative.
+
+    Optionally, ``packed()`` returns the model as the kernel's aerodynamics vector
+    (see :mod:`parachute.kernel`), which lets the compiled path fly it;
+    :func:`parachute.fast.pack` says so clearly when a model has none.
+
+    Attributes
+    ----------
+    alpha_trim : float
+        Trim angle of attack, where C_N = 0 [rad].
+    """
 
     alpha_trim: float
 
     def coefficients(self, alpha):  # pragma: no cover - protocol
         """Return ``(cn, ct)`` at ``alpha`` [rad]."""
+
+    def derivatives(self, alpha):  # pragma: no cover - protocol
+        """Return ``(dcn/dalpha, dct/dalpha)`` at ``alpha`` [1/rad]."""
 
 
 @dataclass(frozen=True)
@@ -89,6 +110,12 @@ class PolynomialAero:
         """dC_N/dalpha and dC_T/dalpha at ``alpha`` [1/rad]."""
         at = self.alpha_trim
         return self.cn_alpha * (2.0 * alpha / at - 1.0), self.ct_alpha * alpha / at
+
+    def packed(self) -> np.ndarray:
+        """The kernel's aerodynamics vector ``[AERO_POLYNOMIAL, C_Nα, C_Tt, C_Tα, α_t]``."""
+        return np.array(
+            [kernel.AERO_POLYNOMIAL, self.cn_alpha, self.ct_trim, self.ct_alpha, self.alpha_trim]
+        )
 
 
 class TabulatedAero:
@@ -167,6 +194,21 @@ class TabulatedAero:
         """dC_N/dalpha and dC_T/dalpha at ``alpha`` [1/rad]."""
         return self._dcn(alpha)[()], self._dct(alpha)[()]
 
+    def packed(self) -> np.ndarray:
+        """The kernel's aerodynamics vector of this table (its PCHIP pieces).
+
+        Returns
+        -------
+        numpy.ndarray
+            ``[AERO_TABLE, n, breakpoints (n), C_N pieces (4 (n-1)), C_T pieces]``,
+            each piece's cubic coefficients highest power first, as
+            ``PchipInterpolator.c``; :func:`parachute.kernel.table_aero` evaluates it.
+        """
+        x = self._cn.x
+        return np.concatenate(
+            [[kernel.AERO_TABLE, x.size], x, self._cn.c.T.ravel(), self._ct.c.T.ravel()]
+        )
+
     def __repr__(self) -> str:
         return f"TabulatedAero(label={self.label!r}, n={self.alpha_deg.size})"
 
@@ -182,4 +224,8 @@ class NoAero:
 
     def coefficients(self, alpha):
         """Zero C_N and C_T at every angle."""
+        return 0.0 * alpha, 0.0 * alpha
+
+    def derivatives(self, alpha):
+        """Zero slopes at every angle."""
         return 0.0 * alpha, 0.0 * alpha

@@ -24,6 +24,7 @@ __all__ = [
     "floats",
     "number",
     "positive",
+    "ProgressBar",
 ]
 
 
@@ -237,3 +238,45 @@ def positive(text: str, what: str) -> float:
     if not val > 0:
         raise InputError(f"{what} must be a positive number, got {text!r}")
     return val
+
+
+class ProgressBar:
+    """A tqdm bar on stderr (only when stderr is a terminal) fed by a library callback.
+
+    Parameters
+    ----------
+    desc : str
+        Label of the bar.
+    unit : str
+        What is counted (``"run"``, ``"s"``).
+    enabled : bool, optional
+        Force the bar on or off (default: when stderr is a terminal).
+
+    Examples
+    --------
+    >>> with ProgressBar("demo", "run", enabled=False) as bar:
+    ...     bar(5, 10)
+    """
+
+    def __init__(self, desc: str, unit: str, enabled: bool | None = None):
+        self.desc, self.unit = desc, unit
+        self.enabled = sys.stderr.isatty() if enabled is None else enabled
+        self._bar = None
+
+    def __enter__(self) -> "ProgressBar":
+        return self
+
+    def __call__(self, done: float, total: float) -> None:
+        """Advance the bar to ``done`` of ``total``."""
+        if not self.enabled:
+            return
+        if self._bar is None:
+            from tqdm import tqdm
+
+            self._bar = tqdm(total=total, unit=self.unit, desc=self.desc, file=sys.stderr,
+                             unit_scale=True)  # fmt: skip
+        self._bar.update(done - self._bar.n)
+
+    def __exit__(self, *exc) -> None:
+        if self._bar is not None:
+            self._bar.close()

@@ -2,14 +2,25 @@
 
 from __future__ import annotations
 
-from .cli_common import InputError, emit, resolve_params
+from .cli_common import InputError, ProgressBar, emit, positive, resolve_params
 
 __all__ = ["register", "cmd_montecarlo"]
 
 
 def cmd_montecarlo(args) -> int:
-    """``parachute montecarlo``."""
-    from .ensemble import draw, parse_vary, percentiles, run
+    """``parachute montecarlo``: draw, fly, and print percentiles.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments.
+
+    Returns
+    -------
+    int
+        The exit status.
+    """
+    from .ensemble import VaryError, draw, parse_vary, percentiles, run
     from .io import atomic_path
     from .presets import get_preset
 
@@ -26,11 +37,16 @@ def cmd_montecarlo(args) -> int:
         raise InputError(f"--seed: {args.seed!r} is not an integer") from None
     if args.out and not args.out.lower().endswith(".parquet"):
         raise InputError(f"--out {args.out!r}: suffix must be .parquet")
-    vary = parse_vary(args.vary)
+    duration = positive(args.duration, "--duration")
     preset = get_preset(args.preset)
-    draws = draw(preset, n, seed, vary, params=params, defaults=not args.no_defaults)
-    df = run(draws, preset, params=params, method="reference" if args.reference else "fast",
-             scheduler=args.scheduler, duration=float(args.duration))  # fmt: skip
+    try:
+        vary = parse_vary(args.vary)
+        draws = draw(preset, n, seed, vary, params=params, defaults=not args.no_defaults)
+    except VaryError as exc:
+        raise InputError(f"--vary {exc}") from None
+    with ProgressBar("montecarlo", "run") as bar:
+        df = run(draws, preset, params=params, method="reference" if args.reference else "fast",
+                 scheduler=args.scheduler, duration=duration, progress=bar)  # fmt: skip
     if args.out:
         with atomic_path(args.out) as tmp:
             df.to_parquet(tmp)
@@ -49,7 +65,15 @@ def cmd_montecarlo(args) -> int:
 
 
 def register(sub, add_common) -> None:
-    """Add ``montecarlo`` to the CLI."""
+    """Add ``montecarlo`` to the CLI.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        From ``add_subparsers``.
+    add_common : callable
+        Adds the shared options (:func:`parachute.cli_common.add_common`).
+    """
     sp = sub.add_parser("montecarlo", help="Monte Carlo ensemble of descents")
     add_common(sp)
     sp.add_argument("--n", required=True, help="number of runs")

@@ -6,7 +6,7 @@ import sys
 
 import pandas as pd
 
-from .cli_common import InputError, emit, number, positive, resolve_params
+from .cli_common import InputError, ProgressBar, emit, number, positive, resolve_params
 
 __all__ = ["register"]
 
@@ -44,7 +44,9 @@ def cmd_simulate(args) -> int:
     for opt, allowed in ((args.out, (".csv", ".parquet")), (args.rrd, (".rrd",))):
         if opt is not None and not opt.lower().endswith(allowed):
             raise InputError(f"output file {opt!r}: suffix must be one of {', '.join(allowed)}")
-    traj = run_preset(args.preset, params=params, disturb=disturb, duration=duration, dt=dt)
+    with ProgressBar(args.preset, "s") as bar:
+        traj = run_preset(args.preset, params=params, disturb=disturb, duration=duration, dt=dt,
+                          progress=bar)  # fmt: skip
     if args.out:
         write_trajectory(traj, args.out)
     if args.rrd or args.spawn:

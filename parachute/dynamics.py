@@ -34,18 +34,42 @@ from scipy.spatial.transform import Rotation
 from . import kernel
 from .aero import AeroModel, PolynomialAero
 from .environment import ConstantDensity, ConstantGravity, Environment
-from .inertia import apparent_inertia, mass_matrix, rigid_body_inertia
+from .inertia import apparent_inertia, apparent_terms, mass_matrix, rigid_body_inertia
 from .params import Parachute
 
-__all__ = ["STATE", "IDX", "N_STATE", "Model", "euler_to_dcm"]
+__all__ = ["STATE", "IDX", "N_STATE", "DYNAMIC_STATES", "Model", "euler_to_dcm", "pack_params"]
 
-#: Names of the state components, in order.
-STATE: tuple[str, ...] = (
-    "u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "north", "east", "h",
-)  # fmt: skip
+#: Names of the state components, in order (defined in :mod:`parachute.kernel`).
+STATE: tuple[str, ...] = kernel.STATE
 #: Index of each state by name.
 IDX: dict[str, int] = {n: i for i, n in enumerate(STATE)}
-N_STATE = len(STATE)
+N_STATE = kernel.N_STATE
+#: The states that enter the dynamics (the position ``north east h`` does not,
+#: except through the environment's altitude dependence).
+DYNAMIC_STATES: tuple[str, ...] = STATE[: kernel.N_DYNAMIC]
+
+
+def pack_params(params: Parachute) -> np.ndarray:
+    """The kernel's parameter vector of ``params`` (A_ij per unit ρ).
+
+    Parameters
+    ----------
+    params : Parachute
+
+    Returns
+    -------
+    numpy.ndarray, shape (N_PARAMS,)
+        ``m, K1, Ixx, Iyy, Izz, A11/ρ, A33/ρ, A55/ρ, A15/ρ, z_CG, S`` (see
+        :mod:`parachute.kernel`).
+    """
+    t = apparent_terms(params, density=1.0)
+    return np.array(
+        [
+            params.mass, params.k1, params.ixx, params.iyy, params.izz,
+            t.a11, t.a33, t.a55, t.a15, params.z_cg, params.area,
+        ],
+        dtype=float,
+    )  # fmt: skip
 
 
 def euler_to_dcm(phi: float, theta: float, psi: float) -> np.ndarray:
@@ -81,6 +105,11 @@ class Model:
     damping moment are left out, as in the paper's stability study.
     """
 
+    #: Names of the state components (see :data:`STATE`).
+    state_names: tuple[str, ...] = STATE
+    #: The states that enter the dynamics; :mod:`parachute.linear` linearizes over them.
+    dynamic_states: tuple[str, ...] = DYNAMIC_STATES
+
     def __init__(
         self,
         params: Parachute,
@@ -102,7 +131,7 @@ class Model:
         )
         if self._const:
             self._rho_g = self.environment.at(0.0)
-        self._p = kernel.pack(params)
+        self._p = pack_params(params)
 
     # ------------------------------------------------------------------ pieces
     def mass_matrix(self, density: float) -> np.ndarray:
@@ -112,7 +141,7 @@ class Model:
     def _env(self, x):
         if self._const:
             return self._rho_g
-        return self.environment.at(float(np.real(x[11])))
+        return self.environment.at(float(np.real(x[kernel.I_H])))
 
     def loads(self, x, rho: float, g: float):
         """External force and moment about O in body axes (:func:`parachute.kernel.loads`).
@@ -129,7 +158,7 @@ class Model:
         (numpy.ndarray, numpy.ndarray)
             Force [N] and moment about O [N m], each shape (3,).
         """
-        cn, ct = self.aero.coefficients(kernel.total_alpha(x[0], x[1], x[2]))
+        cn, ct = self.aero.coefficients(kernel.total_alpha(x[kernel.I_U], x[kernel.I_V], x[kernel.I_W]))
         f = kernel.loads(x, self._p, rho, g, cn, ct)
         return np.array(f[:3]), np.array(f[3:])
 
@@ -151,19 +180,19 @@ class Model:
         numpy.ndarray, shape (12,)
         """
         rho, g = self._env(x)
-        cn, ct = self.aero.coefficients(kernel.total_alpha(x[0], x[1], x[2]))
+        cn, ct = self.aero.coefficients(kernel.total_alpha(x[kernel.I_U], x[kernel.I_V], x[kernel.I_W]))
         out = np.empty(N_STATE, dtype=np.result_type(x, cn, ct))
         kernel.rhs(x, self._p, rho, g, cn, ct, out)
         return out
 
     def energy(self, x) -> float:
         """Kinetic energy of body and fluid, ½ νᵀ M ν [J]."""
-        rho, _ = self.environment.at(float(x[11]))
+        rho, _ = self.environment.at(float(x[kernel.I_H]))
         nu = np.asarray(x[:6], dtype=float)
         return 0.5 * nu @ self.mass_matrix(rho) @ nu
 
     def impulse_ned(self, x) -> np.ndarray:
         """Linear impulse of body and fluid, P = (M ν)[:3], in NED axes [kg m/s]."""
-        rho, _ = self.environment.at(float(x[11]))
+        rho, _ = self.environment.at(float(x[kernel.I_H]))
         nu = np.asarray(x[:6], dtype=float)
-        return euler_to_dcm(x[6], x[7], x[8]) @ (self.mass_matrix(rho) @ nu)[:3]
+        return euler_to_dcm(x[kernel.I_PHI], x[kernel.I_THETA], x[kernel.I_PSI]) @ (self.mass_matrix(rho) @ nu)[:3]

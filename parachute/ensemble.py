@@ -10,6 +10,14 @@ fields of :class:`~parachute.params.Parachute`, ``density_scale`` (multiplies th
 atmosphere's density everywhere) and initial-state values (``u v w`` [m/s],
 ``p q r`` [rad/s], ``phi_deg theta_deg psi_deg``, ``h`` [m]), which replace the
 preset's starting value.
+
+Examples
+--------
+>>> from parachute import ensemble
+>>> draws = ensemble.draw("mars-ringsail", n=4, seed=1)
+>>> runs = ensemble.run(draws, "mars-ringsail", method="reference", duration=2.0, dt=0.5)
+>>> list(runs["ground"])
+[False, False, False, False]
 """
 
 from __future__ import annotations
@@ -17,36 +25,58 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
-import sys
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 import pandas as pd
 
 from .aero import DEG
 from .dynamics import IDX, Model
+from .equilibrium import NoEquilibriumError
 from .params import Parachute
 from .presets import Preset, get_preset
-from .simulate import DISTURBANCES, initial_state, simulate
+from .simulate import DISTURBANCES, IntegrationError, initial_state, simulate, summarize
+from .simulate import SUMMARY_COLUMNS as RUN_COLUMNS
 
 __all__ = [
+    "VaryError",
+    "DrawError",
     "Distribution",
     "parse_distribution",
     "parse_vary",
     "default_vary",
     "draw",
     "run",
+    "run_model",
+    "pack_runs",
     "percentiles",
     "omega_envelope",
     "trajectories",
     "SUMMARY_COLUMNS",
 ]
 
-#: Per-run summary columns of :func:`run`.
-SUMMARY_COLUMNS = (
-    "t_ground", "ground", "V_ground", "cone_deg_max", "omega_deg_s_min", "omega_deg_s_p5",
-    "omega_deg_s_median", "omega_deg_s_p95", "omega_deg_s_max", "long_stable", "lat_verdict",
-)  # fmt: skip
+#: Per-run summary columns of :func:`run`: those of
+#: :func:`parachute.simulate.summarize`, the start's stability and why a run failed.
+SUMMARY_COLUMNS = RUN_COLUMNS + ("long_stable", "lat_verdict", "failed")
+
+
+class VaryError(ValueError):
+    """A distribution or its draws are not valid; ``name`` is the varied name."""
+
+    def __init__(self, name: str, message: str):
+        super().__init__(f"{name}: {message}" if name else message)
+        self.name = name
+
+
+class DrawError(RuntimeError):
+    """One drawn run could not be set up or flown; ``run`` is its label, ``cause`` why."""
+
+    def __init__(self, run: int, cause: Exception):
+        super().__init__(f"draw {run}: {cause}")
+        self.run = run
+        self.cause = cause
+
 
 _STATE_NAMES = tuple(n for n in DISTURBANCES)
 _PARAM_NAMES = tuple(f.name for f in dataclasses.fields(Parachute) if f.name != "first_moment")
@@ -82,53 +112,92 @@ _DIST = re.compile(r"^\s*(uniform|normal)\s*\(\s*([^,()]+)\s*,\s*([^,()]+)\s*\)\
 def parse_distribution(text: str, name: str = "value") -> Distribution:
     """Parse ``uniform(A,B)`` or ``normal(MU,SIGMA)``.
 
+    Parameters
+    ----------
+    text : str
+        The distribution as written.
+    name : str
+        The varied name, for messages.
+
+    Returns
+    -------
+    Distribution
+
     Raises
     ------
-    ValueError
+    VaryError
         For another form, numbers that do not parse, B < A, or SIGMA < 0.
     """
     m = _DIST.match(text)
     if not m:
-        raise ValueError(
-            f"--vary {name}: {text!r} is not a distribution; use uniform(A,B) or normal(MU,SIGMA)"
-        )
+        raise VaryError(name, f"{text!r} is not a distribution; use uniform(A,B) or normal(MU,SIGMA)")
     kind = m.group(1)
     try:
         a, b = float(m.group(2)), float(m.group(3))
     except ValueError:
-        raise ValueError(f"--vary {name}: {text!r} holds a value that is not a number") from None
+        raise VaryError(name, f"{text!r} holds a value that is not a number") from None
     if not (math.isfinite(a) and math.isfinite(b)):
-        raise ValueError(f"--vary {name}: {text!r} must have finite numbers")
+        raise VaryError(name, f"{text!r} must have finite numbers")
     if kind == "uniform" and b < a:
-        raise ValueError(f"--vary {name}: uniform({a:g},{b:g}) has a negative width (B < A)")
+        raise VaryError(name, f"uniform({a:g},{b:g}) has a negative width (B < A)")
     if kind == "normal" and b < 0:
-        raise ValueError(f"--vary {name}: normal({a:g},{b:g}) has a negative sigma")
+        raise VaryError(name, f"normal({a:g},{b:g}) has a negative sigma")
     return Distribution(kind, a, b)
 
 
 def parse_vary(items) -> dict[str, Distribution]:
-    """``["NAME=dist(...)", ...]`` to ``{name: Distribution}`` (raises ValueError)."""
+    """``["NAME=dist(...)", ...]`` to ``{name: Distribution}``.
+
+    Parameters
+    ----------
+    items : sequence of str
+        ``NAME=uniform(A,B)`` or ``NAME=normal(MU,SIGMA)``.
+
+    Returns
+    -------
+    dict
+
+    Raises
+    ------
+    VaryError
+        For a malformed item, an unknown name or a bad distribution.
+    """
     out = {}
     for item in items or []:
         if "=" not in item:
-            raise ValueError(f"--vary expects NAME=uniform(A,B) or NAME=normal(MU,SIGMA), got {item!r}")
+            raise VaryError("", f"expects NAME=uniform(A,B) or NAME=normal(MU,SIGMA), got {item!r}")
         name, spec = (s.strip() for s in item.split("=", 1))
         known = _PARAM_NAMES + ("density_scale",) + _STATE_NAMES
         if name not in known:
-            raise ValueError(f"--vary: unknown name {name!r}; known: {', '.join(known)}")
+            raise VaryError("", f"unknown name {name!r}; known: {', '.join(known)}")
         out[name] = parse_distribution(spec, name)
     return out
 
 
-def default_vary(preset: Preset) -> dict[str, Distribution]:
-    """The stated default spread around a preset.
+def default_vary(preset: Preset, params: Parachute | None = None) -> dict[str, Distribution]:
+    """The stated default spread around a preset's nominal case.
 
+    Parameters
+    ----------
+    preset : Preset
+        Gives the starting state the angles are drawn around.
+    params : Parachute, optional
+        The nominal parameters the coefficients are drawn around (default the
+        preset's; the CLI passes them after ``--set``).
+
+    Returns
+    -------
+    dict
+        ``{name: Distribution}``.
+
+    Notes
+    -----
     ``ai_scale`` uniform(0.2, 1.0) (the paper: coefficients range 0.2-1 across
     studies, here as a common scale); ``k11``, ``k33``, ``cn_alpha`` normal with 10 %
     sigma; ``density_scale`` uniform(0.8, 1.2); ``phi_deg``, ``theta_deg`` normal
     about the start with 1° and 2°; ``p``, ``q``, ``r`` normal(0, 0.02 rad/s).
     """
-    p = preset.params
+    p = preset.params if params is None else params
     start = preset.initial
     return {
         "ai_scale": Distribution("uniform", 0.2, 1.0),
@@ -176,32 +245,39 @@ def draw(
     Raises
     ------
     ValueError
-        For n <= 0 or a distribution that gives invalid parameters (the message
-        names the field and the offending value).
+        For n <= 0 or a bad seed.
+    VaryError
+        For a distribution that gives invalid parameters (the message names the
+        field and the offending value).
     """
     preset = get_preset(preset) if isinstance(preset, str) else preset
-    if not (isinstance(n, (int, np.integer)) and n > 0):
+    if isinstance(n, bool) or not (isinstance(n, (int, np.integer)) and n > 0):
         raise ValueError(f"n must be a positive integer, got {n!r}")
-    rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(seed)
-    dists = dict(default_vary(preset)) if defaults else {}
-    dists.update(vary or {})
+    if not isinstance(seed, np.random.Generator):
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+            raise ValueError(f"seed must be a non-negative integer or a numpy Generator, got {seed!r}")
+    rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(int(seed))
     base = preset.params if params is None else params
+    dists = dict(default_vary(preset, base)) if defaults else {}
+    dists.update(vary or {})
     for name, d in dists.items():  # a range that gives invalid parameters fails up front
         if name in _PARAM_NAMES and d.kind == "uniform":
             for v in d.bounds():
                 if (why := _invalid(base, name, v)) is not None:
-                    raise ValueError(f"--vary {name}={d}: {why}")
+                    raise VaryError(name, f"{d}: {why}")
         if name == "density_scale" and d.bounds()[0] <= 0 and d.kind == "uniform":
-            raise ValueError(f"--vary density_scale={d}: density_scale must be > 0")
+            raise VaryError(name, f"{d}: density_scale must be > 0")
     cols = {name: d.sample(rng, n) for name, d in dists.items()}
     df = pd.DataFrame(cols, index=pd.RangeIndex(n, name="run"))
     for name in df.columns:
         if name in _PARAM_NAMES:
             for v in df[name]:
                 if (why := _invalid(base, name, v)) is not None:
-                    raise ValueError(f"--vary {name}={dists[name]}: draw {v!r} is not a valid {name} ({why})")
+                    raise VaryError(name, f"{dists[name]}: draw {v!r} is not a valid {name} ({why})")
         if name == "density_scale" and (df[name] <= 0).any():
-            raise ValueError(f"--vary density_scale={dists[name]}: draws must be > 0")
+            raise VaryError(name, f"{dists[name]}: draws must be > 0")
+        if name == "h" and (df[name] <= 0).any():
+            raise VaryError(name, f"{dists[name]}: a start at or below the ground (h <= 0) cannot fly")
     return df
 
 
@@ -215,49 +291,79 @@ def _invalid(base, name, v) -> str | None:
 
 
 def _setup(preset: Preset, base: Parachute, row: pd.Series):
-    """Parameters, environment and initial state of one drawn run."""
+    """The model, density scale and initial state of one drawn run."""
     changes = {k: float(v) for k, v in row.items() if k in _PARAM_NAMES}
     params = base.replace(**changes) if changes else base
     scale = float(row.get("density_scale", 1.0))
-    env = preset.environment(params)
+    aero = preset.aero(params) if preset.aero is not None else None
+    model = Model(params, aero, preset.environment(params).scaled(scale))
     x0 = initial_state(preset, params)
     for name in _STATE_NAMES:  # drawn initial values replace the preset's
         if name in row:
             deg = name.endswith("_deg")
             x0[IDX[name.removesuffix("_deg")]] = float(row[name]) * (DEG if deg else 1.0)
-    return params, env, scale, x0
+    return model, scale, x0
 
 
 def _start_stability(params: Parachute, scale: float) -> tuple[bool, str]:
-    from .equilibrium import NoEquilibriumError, eaton_equilibrium
-    from .linear import appendix_a
-    from .stability import lateral_verdict
+    """(A_long stable, lateral verdict) at the glide of the run's parameters."""
+    from .equilibrium import eaton_equilibrium
+    from .stability import lateral_verdict, max_real_long
 
     p = params.replace(density=params.density * scale)
     try:
         eq = eaton_equilibrium(p)
     except NoEquilibriumError:
         return False, "no-glide"
-    long_ok = bool(np.max(np.linalg.eigvals(appendix_a(eq).a_long).real) < 0)
-    return long_ok, lateral_verdict(eq)
+    return bool(max_real_long(p) < 0), lateral_verdict(eq)
 
 
-def _fast_arrays(preset: Preset, base: Parachute, draws: pd.DataFrame, stability: bool = True):
-    from . import fast, kernel
-    from .aero import PolynomialAero
+def pack_runs(draws: pd.DataFrame, preset: Preset | str, params: Parachute | None = None,
+              stability: bool = True):  # fmt: skip
+    """The compiled path's inputs for every drawn run.
 
-    n = len(draws)
-    y0s, ps, aps, eps = np.empty((n, 12)), np.empty((n, kernel.N_PARAMS)), np.empty((n, 4)), np.empty((n, 6))
-    stab = []
-    for i, (_, row) in enumerate(draws.iterrows()):
-        params, env, scale, x0 = _setup(preset, base, row)
-        y0s[i] = x0
-        ps[i] = kernel.pack(params)
-        aps[i] = fast.aero_vector(PolynomialAero.from_params(params))
-        eps[i] = fast.env_vector(env, scale)
+    Parameters
+    ----------
+    draws : pandas.DataFrame
+        From :func:`draw`.
+    preset : Preset or str
+        The case (aerodynamics, environment, start).
+    params : Parachute, optional
+        Nominal parameters the draws modify (default the preset's).
+    stability : bool
+        Also analyse each run's start (``long_stable``, ``lat_verdict``).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray, numpy.ndarray, numpy.ndarray, list)
+        Initial states, parameter, aerodynamics and environment rows (see
+        :func:`parachute.fast.pack`) and the start's (long_stable, lat_verdict) per run.
+
+    Raises
+    ------
+    DrawError
+        When a draw cannot be set up (e.g. a start on an equilibrium that does not exist).
+    ValueError
+        When the preset's aerodynamics or environment has no compiled form.
+    """
+    from . import fast
+
+    preset = get_preset(preset) if isinstance(preset, str) else preset
+    base = preset.params if params is None else params
+    y0s, ps, aps, eps, stab = [], [], [], [], []
+    for run_id, row in draws.iterrows():
+        try:
+            model, scale, x0 = _setup(preset, base, row)
+        except NoEquilibriumError as exc:
+            raise DrawError(int(run_id), exc) from exc
+        p, ap, ep = fast.pack(model)
+        y0s.append(x0)
+        ps.append(p)
+        aps.append(ap)
+        eps.append(ep)
         if stability:
-            stab.append(_start_stability(params, scale))
-    return y0s, ps, aps, eps, stab
+            stab.append(_start_stability(model.params, scale))
+    return np.array(y0s), np.array(ps), fast.pack_many(aps), np.array(eps), stab
 
 
 def _chunk_fast(args):
@@ -266,6 +372,57 @@ def _chunk_fast(args):
 
     y0s, ps, aps, eps, duration, dt, rtol, atol = args
     return fast.solve_many(y0s, ps, aps, eps, duration, dt, rtol, atol)
+
+
+def run_model(model: Model, x0, duration: float, dt: float, rtol: float, atol: float) -> dict:
+    """Fly one run on the reference path (``solve_ivp`` RK45) and summarize it.
+
+    Parameters
+    ----------
+    model : Model
+        Parameters, aerodynamics and environment.
+    x0 : array_like, shape (12,)
+        Initial state.
+    duration, dt : float
+        Longest run and output interval [s].
+    rtol, atol : float
+        RK45 tolerances.
+
+    Returns
+    -------
+    dict
+        :func:`parachute.simulate.summarize` of the run.
+    """
+    return summarize(simulate(model, x0, duration, dt, rtol=rtol, atol=atol, method="RK45"))
+
+
+def _callback(progress):
+    """``progress`` as a callable or None (``False`` also means none)."""
+    if progress is None or progress is False:
+        return None
+    if not callable(progress):
+        raise ValueError(f"progress must be a callable progress(done, total) or None, got {progress!r}")
+    return progress
+
+
+def _check_run_args(draws, method, duration, dt, rtol, atol, chunk, on_error) -> None:
+    if not isinstance(draws, pd.DataFrame) or len(draws) == 0:
+        raise ValueError("draws must be a non-empty DataFrame from draw()")
+    if method not in ("fast", "reference"):
+        raise ValueError(f"method must be 'fast' or 'reference', got {method!r}")
+    if on_error not in ("raise", "record"):
+        raise ValueError(f"on_error must be 'raise' or 'record', got {on_error!r}")
+    for name, val in (("duration", duration), ("dt", dt), ("rtol", rtol), ("atol", atol)):
+        if isinstance(val, bool) or not isinstance(val, (int, float, np.floating, np.integer)):
+            raise ValueError(f"{name} must be a number, got {val!r}")
+        if not (math.isfinite(val) and val > 0):
+            raise ValueError(f"{name} must be finite and > 0, got {val!r}")
+    if dt > duration:
+        raise ValueError(f"dt ({dt!r}) must not exceed duration ({duration!r})")
+    if rtol < 1e-13:
+        raise ValueError(f"rtol must be >= 1e-13 (RK45 cannot resolve less), got {rtol!r}")
+    if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk <= 0:
+        raise ValueError(f"chunk must be a positive integer, got {chunk!r}")
 
 
 def run(
@@ -280,7 +437,8 @@ def run(
     method: str = "fast",
     scheduler: str | None = None,
     chunk: int = 250,
-    progress: bool | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    on_error: str = "raise",
 ) -> pd.DataFrame:
     """Fly every drawn run and summarize it.
 
@@ -289,6 +447,7 @@ def run(
     draws : pandas.DataFrame
         From :func:`draw`.
     preset : Preset or str
+        The case (its aerodynamics, environment and starting state).
     params : Parachute, optional
         Nominal parameters the draws modify (default the preset's).
     duration, dt : float
@@ -301,94 +460,137 @@ def run(
         Address of a Dask scheduler; chunks of the fast path are sent there.
     chunk : int
         Runs per chunk (progress granularity and Dask task size).
-    progress : bool, optional
-        Progress bar on stderr (default: when stderr is a terminal).
+    progress : callable, optional
+        Called as ``progress(done, total)`` as chunks finish (the CLI draws a bar).
+    on_error : {"raise", "record"}
+        A draw that cannot be set up or flown raises :class:`DrawError` naming it,
+        or is recorded: ``failed`` holds the reason and its summaries are NaN.
 
     Returns
     -------
     pandas.DataFrame
         The draws joined with :data:`SUMMARY_COLUMNS`.
+
+    Raises
+    ------
+    DrawError
+        For a draw that cannot be set up or flown (with ``on_error="raise"``).
+    ValueError
+        For bad arguments, or a model the compiled path cannot fly.
     """
+    _check_run_args(draws, method, duration, dt, rtol, atol, chunk, on_error)
+    progress = _callback(progress)
     preset = get_preset(preset) if isinstance(preset, str) else preset
     base = preset.params if params is None else params
-    if method not in ("fast", "reference"):
-        raise ValueError(f"method must be 'fast' or 'reference', got {method!r}")
-    if progress is None:
-        progress = sys.stderr.isatty()
-    from tqdm import tqdm
-
-    bar = tqdm(total=len(draws), unit="run", desc="montecarlo", file=sys.stderr, disable=not progress)
-    try:
-        if method == "reference":
-            rows, stab = [], []
-            for _, row in draws.iterrows():
-                params, env, scale, x0 = _setup(preset, base, row)
-                if scale != 1.0:
-                    env = _scaled_env(env, scale)
-                tr = simulate(Model(params, None, env), x0, duration, dt, rtol=rtol, atol=atol,
-                              method="RK45", progress=False)  # fmt: skip
-                om = tr.omega / DEG
-                rows.append([tr.t[-1], float(tr.reason == "ground"), tr.V[-1], np.max(tr.cone) / DEG,
-                             om.min(), np.percentile(om, 5), np.median(om), np.percentile(om, 95), om.max()])  # fmt: skip
-                stab.append(_start_stability(params, scale))
-                bar.update(1)
-            summ = np.array(rows)
-        else:
-            y0s, ps, aps, eps, stab = _fast_arrays(preset, base, draws)
-            parts = [
-                (y0s[i : i + chunk], ps[i : i + chunk], aps[i : i + chunk], eps[i : i + chunk], duration, dt, rtol, atol)
-                for i in range(0, len(draws), chunk)
-            ]
-            if scheduler:
-                from dask.distributed import Client, as_completed
-
-                with Client(scheduler) as client:
-                    futs = client.map(_chunk_fast, parts, pure=False)
-                    order = {f.key: i for i, f in enumerate(futs)}
-                    res = [None] * len(parts)
-                    for fut in as_completed(futs):
-                        res[order[fut.key]] = fut.result()
-                        bar.update(len(res[order[fut.key]]))
-            else:
-                res = []
-                for part in parts:
-                    res.append(_chunk_fast(part))
-                    bar.update(len(part[0]))
-            summ = np.vstack(res)
-            bad = summ[:, 9] != 0
-            if bad.any():
-                i = int(np.nonzero(bad)[0][0])
-                from .simulate import IntegrationError
-
-                raise IntegrationError(f"compiled run {i} failed (status {int(summ[i, 9])})",
-                                       float(summ[i, 0]), y0s[i])  # fmt: skip
-            summ = summ[:, :9]
-    finally:
-        bar.close()
+    if method == "reference":
+        rows = _run_reference(draws, preset, base, duration, dt, rtol, atol, progress, on_error)
+    else:
+        rows = _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk,
+                         progress, on_error)  # fmt: skip
     out = draws.copy()
-    for j, col in enumerate(SUMMARY_COLUMNS[:9]):
-        out[col] = summ[:, j]
-    out["ground"] = out["ground"].astype(bool)
-    out["long_stable"] = [s[0] for s in stab]
-    out["lat_verdict"] = [s[1] for s in stab]
+    for col in SUMMARY_COLUMNS:
+        out[col] = [r[col] for r in rows]
+    out["ground"] = out["ground"] == 1.0
     return out
 
 
-def _scaled_env(env, scale: float):
-    from .environment import ConstantDensity, Environment, ExponentialAtmosphere
+def _failed_row(why: str) -> dict:
+    row = dict.fromkeys(RUN_COLUMNS, math.nan)
+    row.update(long_stable=False, lat_verdict="failed", failed=why)
+    return row
 
-    atm = env.atmosphere
-    if isinstance(atm, ConstantDensity):
-        atm = ConstantDensity(atm.rho * scale)
-    elif isinstance(atm, ExponentialAtmosphere):
-        atm = ExponentialAtmosphere(atm.rho0 * scale, atm.scale_height, atm.source)
+
+def _run_reference(draws, preset, base, duration, dt, rtol, atol, progress, on_error) -> list:
+    rows = []
+    for done, (run_id, row) in enumerate(draws.iterrows(), start=1):
+        try:
+            model, scale, x0 = _setup(preset, base, row)
+            summ = run_model(model, x0, duration, dt, rtol, atol)
+        except (NoEquilibriumError, IntegrationError) as exc:
+            if on_error == "raise":
+                raise DrawError(int(run_id), exc) from exc
+            rows.append(_failed_row(str(exc)))
+        else:
+            long_ok, lat = _start_stability(model.params, scale)
+            rows.append({**summ, "long_stable": long_ok, "lat_verdict": lat, "failed": ""})
+        if progress is not None:
+            progress(done, len(draws))
+    return rows
+
+
+def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, progress,
+              on_error) -> list:  # fmt: skip
+    from . import fast
+
+    failed: dict = {}
+    if on_error == "record":  # set-up failures are recorded; the rest fly
+        for run_id, row in draws.iterrows():
+            try:
+                _setup(preset, base, row)
+            except NoEquilibriumError as exc:
+                failed[run_id] = _failed_row(str(exc))
+    good = draws.drop(index=list(failed)) if failed else draws
+    n_good = len(good)
+    if n_good:
+        y0s, ps, aps, eps, stab = pack_runs(good, preset, base)
+    parts = [
+        (y0s[i : i + chunk], ps[i : i + chunk], aps[i : i + chunk], eps[i : i + chunk],
+         duration, dt, rtol, atol)
+        for i in range(0, n_good, chunk)
+    ]  # fmt: skip
+    res: list = [None] * len(parts)
+    done = len(failed)
+    if scheduler:
+        from dask.distributed import Client, as_completed
+
+        with Client(scheduler, timeout="10s") as client:
+            futs = client.map(_chunk_fast, parts, pure=False)
+            order = {f.key: i for i, f in enumerate(futs)}
+            for fut in as_completed(futs):
+                res[order[fut.key]] = fut.result()
+                done += len(res[order[fut.key]])
+                if progress is not None:
+                    progress(done, len(draws))
     else:
-        raise ValueError(f"density_scale is not supported for {type(atm).__name__}")
-    return Environment(atm, env.gravity)
+        for i, part in enumerate(parts):
+            res[i] = _chunk_fast(part)
+            done += len(part[0])
+            if progress is not None:
+                progress(done, len(draws))
+    summ = np.vstack(res) if res else np.empty((0, len(fast.SUMMARY_FIELDS)))
+    i_status = fast.SUMMARY_FIELDS.index("status")
+    rows, i = [], 0
+    for run_id in draws.index:
+        if run_id in failed:
+            rows.append(failed[run_id])
+            continue
+        code = int(summ[i, i_status])
+        if code != fast.STATUS_OK:
+            msg = f"compiled integration failed: {fast.STATUS_MESSAGES.get(code, code)}"
+            if on_error == "raise":
+                raise DrawError(int(run_id), IntegrationError(msg, float(summ[i, 0]), y0s[i]))
+            rows.append(_failed_row(msg))
+        else:
+            vals = {k: float(v) for k, v in zip(fast.SUMMARY_FIELDS, summ[i]) if k != "status"}
+            rows.append({**vals, "long_stable": stab[i][0], "lat_verdict": stab[i][1], "failed": ""})
+        i += 1
+    return rows
 
 
 def percentiles(df: pd.DataFrame, q=(5, 50, 95)) -> pd.DataFrame:
-    """Percentile table of the numeric summary columns (rows: percentiles)."""
+    """Percentile table of the numeric summary columns (rows: percentiles).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        From :func:`run`.
+    q : sequence of float
+        Percentiles [%].
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
     cols = [c for c in SUMMARY_COLUMNS if c in df.columns and df[c].dtype.kind in "fi"]
     return df[cols].quantile(np.asarray(q) / 100.0).rename(index=lambda v: f"p{round(v * 100)}")
 
@@ -402,8 +604,13 @@ def trajectories(draws, preset, runs=None, *, duration: float = 400.0, dt: float
     draws : pandas.DataFrame
         From :func:`draw`.
     preset : Preset or str
+        The case the draws belong to.
     runs : sequence of int, optional
         Run labels (default all).
+    duration, dt : float
+        Longest run and output interval [s].
+    rtol, atol : float
+        RK45 tolerances.
 
     Returns
     -------
@@ -415,7 +622,7 @@ def trajectories(draws, preset, runs=None, *, duration: float = 400.0, dt: float
 
     preset = get_preset(preset) if isinstance(preset, str) else preset
     sel = draws if runs is None else draws.loc[list(runs)]
-    y0s, ps, aps, eps, _ = _fast_arrays(preset, preset.params, sel, stability=False)
+    y0s, ps, aps, eps, _ = pack_runs(sel, preset, preset.params, stability=False)
     out = {}
     for i, run_id in enumerate(sel.index):
         t, x, _, reason, _ = fast.solve_one(y0s[i], ps[i], aps[i], eps[i], duration, dt, rtol, atol)
@@ -426,6 +633,19 @@ def trajectories(draws, preset, runs=None, *, duration: float = 400.0, dt: float
 
 def omega_envelope(draws, preset, n_runs: int = 100, bin_m: float = 250.0, **kwargs) -> pd.DataFrame:
     """Ω percentiles against altitude over the first ``n_runs`` runs (compiled).
+
+    Parameters
+    ----------
+    draws : pandas.DataFrame
+        From :func:`draw`.
+    preset : Preset or str
+        The case the draws belong to.
+    n_runs : int
+        How many runs to fly densely.
+    bin_m : float
+        Altitude bin [m].
+    **kwargs
+        Passed to :func:`trajectories`.
 
     Returns
     -------

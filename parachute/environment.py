@@ -1,13 +1,24 @@
 """Atmospheres (density against altitude) and gravity models.
 
 All functions take altitude h [m] above the reference surface and return SI values.
+The formulas themselves live in :mod:`parachute.kernel`, which the compiled path
+runs too.
+
+Contract for a new model: an atmosphere has ``density(h)``, a gravity model
+``acceleration(h)`` (see :class:`Atmosphere`, :class:`Gravity`).  Optionally,
+``packed()`` returns the kernel's three numbers (kind, two constants), which lets the
+compiled path (:mod:`parachute.fast`) fly it, and an atmosphere's ``scaled(f)``
+returns the same atmosphere with every density multiplied by ``f`` (used by the
+ensembles' ``density_scale``).
 """
 
 from __future__ import annotations
 
-import math
+import dataclasses
 from dataclasses import dataclass
 from typing import Protocol
+
+from . import kernel
 
 __all__ = [
     "Atmosphere",
@@ -59,6 +70,14 @@ class ConstantDensity:
         """Density [kg/m^3], the same at every altitude."""
         return self.rho
 
+    def packed(self) -> tuple[float, float, float]:
+        """``(kind, ρ, unused)`` for the kernel's environment vector."""
+        return (kernel.ATM_CONSTANT, self.rho, 1.0)
+
+    def scaled(self, factor: float) -> "ConstantDensity":
+        """The same atmosphere with ρ multiplied by ``factor`` (> 0)."""
+        return dataclasses.replace(self, rho=self.rho * factor)
+
 
 @dataclass(frozen=True)
 class ExponentialAtmosphere:
@@ -86,7 +105,15 @@ class ExponentialAtmosphere:
 
     def density(self, h: float) -> float:
         """Density at altitude ``h`` [m], in kg/m^3."""
-        return self.rho0 * math.exp(-h / self.scale_height)
+        return float(kernel.exponential_density(self.rho0, self.scale_height, h))
+
+    def packed(self) -> tuple[float, float, float]:
+        """``(kind, ρ0, H)`` for the kernel's environment vector."""
+        return (kernel.ATM_EXPONENTIAL, self.rho0, self.scale_height)
+
+    def scaled(self, factor: float) -> "ExponentialAtmosphere":
+        """The same atmosphere with ρ0 multiplied by ``factor`` (> 0)."""
+        return dataclasses.replace(self, rho0=self.rho0 * factor)
 
 
 #: Mars: surface density 0.020 kg/m^3 and scale height 11.1 km, NASA NSSDC Mars
@@ -130,6 +157,10 @@ class ConstantGravity:
         """Gravity [m/s^2], the same at every altitude."""
         return self.g
 
+    def packed(self) -> tuple[float, float, float]:
+        """``(kind, g, unused)`` for the kernel's environment vector."""
+        return (kernel.GRAVITY_CONSTANT, self.g, 1.0)
+
 
 @dataclass(frozen=True)
 class InverseSquareGravity:
@@ -144,7 +175,11 @@ class InverseSquareGravity:
 
     def acceleration(self, h: float) -> float:
         """Gravity at altitude ``h`` [m], in m/s^2."""
-        return self.gm / (self.radius + h) ** 2
+        return float(kernel.inverse_square_gravity(self.gm, self.radius, h))
+
+    def packed(self) -> tuple[float, float, float]:
+        """``(kind, GM, R)`` for the kernel's environment vector."""
+        return (kernel.GRAVITY_INVERSE_SQUARE, self.gm, self.radius)
 
 
 MARS_GRAVITY = InverseSquareGravity(MARS_GM, MARS_RADIUS)
@@ -171,3 +206,52 @@ class Environment:
     def at(self, h: float) -> tuple[float, float]:
         """``(density, gravity)`` at altitude ``h`` [m]."""
         return self.atmosphere.density(h), self.gravity.acceleration(h)
+
+    def scaled(self, factor: float) -> "Environment":
+        """The same environment with every density multiplied by ``factor``.
+
+        Parameters
+        ----------
+        factor : float
+            Density scale (> 0).
+
+        Returns
+        -------
+        Environment
+
+        Raises
+        ------
+        ValueError
+            For ``factor <= 0`` or an atmosphere without ``scaled``.
+        """
+        if not factor > 0:
+            raise ValueError(f"density_scale must be > 0, got {factor!r}")
+        if factor == 1.0:
+            return self
+        if not hasattr(self.atmosphere, "scaled"):
+            raise ValueError(f"density_scale is not supported for {type(self.atmosphere).__name__}")
+        return Environment(self.atmosphere.scaled(factor), self.gravity)
+
+    def packed(self):
+        """The kernel's environment vector (see :mod:`parachute.kernel`).
+
+        Returns
+        -------
+        numpy.ndarray, shape (6,)
+
+        Raises
+        ------
+        ValueError
+            If the atmosphere or gravity model has no compiled form (no ``packed``).
+        """
+        import numpy as np
+
+        parts = []
+        for what, model in (("atmosphere", self.atmosphere), ("gravity", self.gravity)):
+            if not hasattr(model, "packed"):
+                raise ValueError(
+                    f"the compiled path has no form of the {what} {type(model).__name__} "
+                    "(it defines no packed()); use the reference path"
+                )
+            parts.extend(model.packed())
+        return np.array(parts, dtype=float)

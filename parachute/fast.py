@@ -1,40 +1,42 @@
 """A compiled path for many trajectories (numba, optional extra ``[fast]``).
 
-* The right-hand side is :mod:`parachute.kernel` — the very source the reference
-  path runs — compiled by numba (``_compiled_kernel`` executes that file's code
-  once more with numba's ``njit`` applied; nothing is copied by hand).
+* The right-hand side, the environment, the aerodynamics and the run summary are
+  :mod:`parachute.kernel` — the very source the reference path runs — compiled by
+  numba (``_compiled_kernel`` executes that file's code once more with numba's
+  ``njit`` applied; nothing is copied by hand).
 * The integrator is scipy's ``RK45`` (Dormand-Prince 5(4), its step-size controller,
-  initial-step rule and quartic dense output, with the Butcher tables read from
-  ``scipy.integrate._ivp.rk.RK45``) written in numba.  Why not a maintained
-  compiled integrator: CyRK 0.20's ``nbsolve_ivp`` recompiles for every new
-  process (5.6 s measured here; its numba specialization cannot be cached), which
-  alone breaks the 2 s budget of ``parachute montecarlo --n 1000``; this one is
-  ``cache=True`` throughout.  ``tests/test_fast.py`` checks it step for step
-  against ``solve_ivp(method="RK45")``.
+  initial-step rule and quartic dense output) written in numba.  Its Butcher tables
+  and controller constants are copied below from scipy 1.17.1,
+  ``scipy/integrate/_ivp/rk.py`` (class ``RK45`` and the module constants
+  ``SAFETY``, ``MIN_FACTOR``, ``MAX_FACTOR``), which cites Dormand & Prince (1980)
+  and Shampine (1986) for the dense output; ``tests/test_fast.py`` checks them
+  against the public ``scipy.integrate.RK45`` class and the integrator step for
+  step against ``solve_ivp(method="RK45")``.  Why not a maintained compiled
+  integrator: CyRK 0.20's ``nbsolve_ivp`` recompiles for every new process (5.6 s
+  measured here; its numba specialization cannot be cached); this one is
+  ``cache=True`` throughout.
 * The ground event is located on the dense output by bisection to machine
   precision (scipy uses brentq on the same polynomial).
 
-Only the polynomial aerodynamics of Eqs. (9)-(10), constant or exponential density
-and constant or inverse-square gravity are compiled; other models use the
-reference path.
+:func:`pack` turns a :class:`~parachute.dynamics.Model` into the three vectors the
+compiled path flies.  Aerodynamics and environments reach it through their
+``packed()`` methods (the polynomial fit and PCHIP tables; constant or exponential
+density; constant or inverse-square gravity); a model without one raises a clear
+``ValueError`` and is flown on the reference path instead.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from scipy.integrate._ivp.rk import MAX_FACTOR, MIN_FACTOR, RK45, SAFETY
 
 from . import kernel
-from .aero import PolynomialAero
-from .environment import (
-    ConstantDensity,
-    ConstantGravity,
-    Environment,
-    ExponentialAtmosphere,
-    InverseSquareGravity,
-)
+from .dynamics import pack_params
 
-__all__ = ["env_vector", "aero_vector", "solve_one", "solve_many", "SUMMARY_FIELDS", "available"]
+__all__ = [
+    "available", "pack", "pack_many", "solve_one", "solve_many", "SUMMARY_FIELDS",
+    "STATUS_OK", "STATUS_STEP_COLLAPSE", "STATUS_NONFINITE", "STATUS_BUFFER_FULL",
+    "REASON_DURATION", "REASON_GROUND", "STATUS_MESSAGES",
+]  # fmt: skip
 
 try:
     import numba as nb
@@ -42,18 +44,48 @@ except ImportError:  # pragma: no cover - optional extra
     nb = None
 
 #: Columns of the per-run summary array returned by :func:`solve_many`.
-SUMMARY_FIELDS = (
-    "t_end", "ground", "V_end", "cone_deg_max", "omega_deg_s_min", "omega_deg_s_p5",
-    "omega_deg_s_median", "omega_deg_s_p95", "omega_deg_s_max", "status",
-)  # fmt: skip
+SUMMARY_FIELDS = kernel.SUMMARY_FIELDS
 
-_A = np.ascontiguousarray(RK45.A, dtype=float)
-_B = np.ascontiguousarray(RK45.B, dtype=float)
-_C = np.ascontiguousarray(RK45.C, dtype=float)
-_E = np.ascontiguousarray(RK45.E, dtype=float)
-_P = np.ascontiguousarray(RK45.P, dtype=float)
-_EXPONENT = -1.0 / (RK45.error_estimator_order + 1)
-_SAFETY, _MIN_FACTOR, _MAX_FACTOR = float(SAFETY), float(MIN_FACTOR), float(MAX_FACTOR)
+#: Integrator status codes (the ``status`` summary column).
+STATUS_OK = 0
+STATUS_STEP_COLLAPSE = -1
+STATUS_NONFINITE = -2
+STATUS_BUFFER_FULL = -3
+STATUS_MESSAGES = {
+    STATUS_OK: "ok",
+    STATUS_STEP_COLLAPSE: "the step size fell below the spacing of floating-point numbers",
+    STATUS_NONFINITE: "the state derivative stopped being finite",
+    STATUS_BUFFER_FULL: "the output buffer is full",
+}
+#: Why a run ended (the ``ground`` summary column).
+REASON_DURATION = 0
+REASON_GROUND = 1
+
+# Dormand-Prince 5(4) as in scipy 1.17.1 scipy/integrate/_ivp/rk.py, class RK45.
+_C = np.array([0, 1 / 5, 3 / 10, 4 / 5, 8 / 9, 1])
+_A = np.array([
+    [0, 0, 0, 0, 0],
+    [1 / 5, 0, 0, 0, 0],
+    [3 / 40, 9 / 40, 0, 0, 0],
+    [44 / 45, -56 / 15, 32 / 9, 0, 0],
+    [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729, 0],
+    [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656],
+])  # fmt: skip
+_B = np.array([35 / 384, 0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84])
+_E = np.array([-71 / 57600, 0, 71 / 16695, -71 / 1920, 17253 / 339200, -22 / 525, 1 / 40])
+_P = np.array([
+    [1, -8048581381 / 2820520608, 8663915743 / 2820520608, -12715105075 / 11282082432],
+    [0, 0, 0, 0],
+    [0, 131558114200 / 32700410799, -68118460800 / 10900136933, 87487479700 / 32700410799],
+    [0, -1754552775 / 470086768, 14199869525 / 1410260304, -10690763975 / 1880347072],
+    [0, 127303824393 / 49829197408, -318862633887 / 49829197408, 701980252875 / 199316789632],
+    [0, -282668133 / 205662961, 2019193451 / 616988883, -1453857185 / 822651844],
+    [0, 40617522 / 29380423, -110615467 / 29380423, 69997945 / 29380423],
+])  # fmt: skip
+_ERROR_ESTIMATOR_ORDER = 4
+_EXPONENT = -1.0 / (_ERROR_ESTIMATOR_ORDER + 1)
+_SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
+_I_H = kernel.I_H
 
 
 def available() -> bool:
@@ -61,35 +93,54 @@ def available() -> bool:
     return nb is not None
 
 
-def env_vector(env: Environment, density_scale: float = 1.0) -> np.ndarray:
-    """``[kind_rho, rho0, H, kind_g, g0_or_gm, R]`` for the compiled environment.
+def pack(model, density_scale: float = 1.0):
+    """The vectors the compiled path flies for ``model``.
+
+    Parameters
+    ----------
+    model : Model
+        Parameters, aerodynamics and environment.
+    density_scale : float
+        Multiplies the environment's density everywhere
+        (:meth:`~parachute.environment.Environment.scaled`).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+        Parameters (:func:`~parachute.dynamics.pack_params`), aerodynamics and
+        environment vectors in the layouts of :mod:`parachute.kernel`.
 
     Raises
     ------
     ValueError
-        For an atmosphere or gravity model the fast path does not compile.
+        If the aerodynamics or environment has no compiled form (no ``packed()``).
     """
-    atm, grav = env.atmosphere, env.gravity
-    if isinstance(atm, ConstantDensity):
-        a = (0.0, atm.rho * density_scale, 1.0)
-    elif isinstance(atm, ExponentialAtmosphere):
-        a = (1.0, atm.rho0 * density_scale, atm.scale_height)
-    else:
-        raise ValueError(f"the fast path has no compiled atmosphere {type(atm).__name__}")
-    if isinstance(grav, ConstantGravity):
-        g = (0.0, grav.g, 1.0)
-    elif isinstance(grav, InverseSquareGravity):
-        g = (1.0, grav.gm, grav.radius)
-    else:
-        raise ValueError(f"the fast path has no compiled gravity {type(grav).__name__}")
-    return np.array(a + g, dtype=float)
+    aero = model.aero
+    if not hasattr(aero, "packed"):
+        raise ValueError(
+            f"the compiled path has no form of the aerodynamics {type(aero).__name__} "
+            "(it defines no packed()); use the reference path"
+        )
+    env = model.environment.scaled(density_scale)
+    return pack_params(model.params), np.asarray(aero.packed(), float), env.packed()
 
 
-def aero_vector(aero: PolynomialAero) -> np.ndarray:
-    """``[cn_alpha, ct_trim, ct_alpha, alpha_trim]`` (radians) of Eqs. (9)-(10)."""
-    if not isinstance(aero, PolynomialAero):
-        raise ValueError("the fast path compiles only the polynomial aerodynamics of Eqs. (9)-(10)")
-    return np.array([aero.cn_alpha, aero.ct_trim, aero.ct_alpha, aero.alpha_trim], dtype=float)
+def pack_many(aero_vectors) -> np.ndarray:
+    """Stack aerodynamics vectors of different lengths (zero-padded rows).
+
+    Parameters
+    ----------
+    aero_vectors : sequence of numpy.ndarray
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, longest)
+    """
+    width = max(len(a) for a in aero_vectors)
+    out = np.zeros((len(aero_vectors), width))
+    for i, a in enumerate(aero_vectors):
+        out[i, : len(a)] = a
+    return out
 
 
 def _compiled_kernel():
@@ -108,22 +159,24 @@ def _compiled_kernel():
     sys.modules[name] = mod  # numba's cache finds the globals by module name
     exec(code, mod.__dict__)  # noqa: S102 - our own module's source, compiled from its file
     jit = nb.njit(cache=True)
-    for fn in ("polynomial_aero", "total_alpha", "loads", "rhs"):
+    for fn in (
+        "exponential_density", "inverse_square_gravity", "density", "gravity", "polynomial_aero",
+        "_piece", "table_aero", "aero_coefficients", "total_alpha", "loads", "rhs", "summarize",
+    ):  # fmt: skip
         mod.__dict__[fn] = jit(mod.__dict__[fn])
     return mod.__dict__
 
 
 if nb is not None:
     _K = _compiled_kernel()
-    _rhs_k, _alpha_k, _aero_k = _K["rhs"], _K["total_alpha"], _K["polynomial_aero"]
+    _rhs_k, _alpha_k, _aero_k = _K["rhs"], _K["total_alpha"], _K["aero_coefficients"]
+    _density_k, _gravity_k, _summarize = _K["density"], _K["gravity"], _K["summarize"]
 
     @nb.njit(cache=True)
     def _fun(y, p, ap, ep, out):
-        h = y[11]
-        rho = ep[1] * np.exp(-h / ep[2]) if ep[0] == 1.0 else ep[1]
-        g = ep[4] / (ep[5] + h) ** 2 if ep[3] == 1.0 else ep[4]
-        cn, ct = _aero_k(_alpha_k(y[0], y[1], y[2]), ap[0], ap[1], ap[2], ap[3])
-        _rhs_k(y, p, rho, g, cn, ct, out)
+        h = y[_I_H]
+        cn, ct = _aero_k(_alpha_k(y[0], y[1], y[2]), ap)
+        _rhs_k(y, p, _density_k(ep, h), _gravity_k(ep, h), cn, ct, out)
 
     @nb.njit(cache=True)
     def _rms(x):
@@ -140,11 +193,11 @@ if nb is not None:
             out[i] = y_old[i] + h * (q[i, 0] * p1 + q[i, 1] * p2 + q[i, 2] * p3 + q[i, 3] * p4)
 
     @nb.njit(cache=True)
-    def _integrate(y0, p, ap, ep, t_bound, dt, rtol, atol, ground, samples, steps):
+    def _integrate(y0, p, ap, ep, t_bound, dt, rtol, atol, ground, samples, steps, i_alt):
         """RK45 as in scipy.  Fills ``samples`` (rows t_k = k dt, then the end state)
         and ``steps`` (accepted step end times).  Returns (n_samples, n_steps, t_end,
-        reason, status): reason 1 = ground, 0 = duration; status 0 ok, -1 step collapse,
-        -2 non-finite, -3 buffer full."""
+        reason, status): see REASON_* and STATUS_*.  ``i_alt`` is the altitude's
+        index in the state (the ground event)."""
         n = y0.size
         k = np.empty((7, n))  # the six stages and f(t + h, y_new)
         y = y0.copy()
@@ -177,8 +230,8 @@ if nb is not None:
         samples[0, :] = y0
         n_samp = 1
         next_k = 1
-        reason = 0
-        status = 0
+        reason = REASON_DURATION
+        status = STATUS_OK
         while t < t_bound:
             min_step = 10.0 * np.abs(np.nextafter(t, np.inf) - t)
             if h_abs < min_step:
@@ -187,7 +240,7 @@ if nb is not None:
             rejected = False
             while not accepted:
                 if h_abs < min_step:
-                    return n_samp, n_steps, t, reason, -1
+                    return n_samp, n_steps, t, reason, STATUS_STEP_COLLAPSE
                 t_new = t + h_abs
                 if t_new - t_bound > 0:
                     t_new = t_bound
@@ -221,7 +274,7 @@ if nb is not None:
                     if not np.isfinite(f_new[i]):
                         finite = False
                 if not finite:
-                    return n_samp, n_steps, t, reason, -2
+                    return n_samp, n_steps, t, reason, STATUS_NONFINITE
                 error_norm = np.sqrt(err2 / n)
                 if error_norm < 1:
                     if error_norm == 0:
@@ -244,14 +297,14 @@ if nb is not None:
                     q[i, c] = acc
             t_end_step = t_new
             hit = False
-            if ground and y[11] > 0.0 and y_new[11] <= 0.0:
+            if ground and y[i_alt] > 0.0 and y_new[i_alt] <= 0.0:
                 lo, hi = t, t_new
                 for _ in range(200):
                     mid = 0.5 * (lo + hi)
                     if mid <= lo or mid >= hi:
                         break
                     _dense(y, q, h, (mid - t) / h, yd)
-                    if yd[11] > 0.0:
+                    if yd[i_alt] > 0.0:
                         lo = mid
                     else:
                         hi = mid
@@ -263,14 +316,14 @@ if nb is not None:
             while next_k * dt <= t_end_step + 1e-12 * dt and next_k * dt <= t_bound:
                 tk = next_k * dt
                 if n_samp >= max_samp:
-                    return n_samp, n_steps, t, reason, -3
+                    return n_samp, n_steps, t, reason, STATUS_BUFFER_FULL
                 _dense(y, q, h, (tk - t) / h, samples[n_samp])
                 n_samp += 1
                 next_k += 1
             if hit:
                 _dense(y, q, h, (t_end_step - t) / h, y_new)
                 t = t_end_step
-                reason = 1
+                reason = REASON_GROUND
                 break
             t = t_new
             y[:] = y_new
@@ -279,34 +332,12 @@ if nb is not None:
         last_t = (next_k - 1) * dt
         if t - last_t > 1e-9:
             if n_samp >= max_samp:
-                return n_samp, n_steps, t, reason, -3
-            samples[n_samp, :] = y_new if reason == 1 else y
+                return n_samp, n_steps, t, reason, STATUS_BUFFER_FULL
+            samples[n_samp, :] = y_new if reason == REASON_GROUND else y
             n_samp += 1
         else:
-            samples[n_samp - 1, :] = y_new if reason == 1 else y
+            samples[n_samp - 1, :] = y_new if reason == REASON_GROUND else y
         return n_samp, n_steps, t, reason, status
-
-    @nb.njit(cache=True)
-    def _summarize(samples, n_samp, t_end, reason, status, out):
-        om = np.empty(n_samp)
-        cone_max = 0.0
-        for i in range(n_samp):
-            s = samples[i]
-            om[i] = np.sqrt(s[3] * s[3] + s[4] * s[4] + s[5] * s[5]) * 180.0 / np.pi
-            c = np.cos(s[6]) * np.cos(s[7])
-            c = min(1.0, max(-1.0, c))
-            cone_max = max(cone_max, np.arccos(c) * 180.0 / np.pi)
-        e = samples[n_samp - 1]
-        out[0] = t_end
-        out[1] = reason
-        out[2] = np.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
-        out[3] = cone_max
-        out[4] = np.min(om)
-        out[5] = np.percentile(om, 5.0)
-        out[6] = np.median(om)
-        out[7] = np.percentile(om, 95.0)
-        out[8] = np.max(om)
-        out[9] = status
 
     @nb.njit(cache=True, parallel=True)
     def _many(y0s, ps, aps, eps, t_bound, dt, rtol, atol, ground, out):
@@ -316,13 +347,28 @@ if nb is not None:
             samples = np.empty((max_samp, y0s.shape[1]))
             steps = np.empty(0)
             ns, _, t_end, reason, status = _integrate(
-                y0s[r], ps[r], aps[r], eps[r], t_bound, dt, rtol, atol, ground, samples, steps
+                y0s[r], ps[r], aps[r], eps[r], t_bound, dt, rtol, atol, ground, samples, steps, _I_H
             )
             _summarize(samples, ns, t_end, reason, status, out[r])
 
 
 def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, max_steps=100_000):
     """One compiled run.
+
+    Parameters
+    ----------
+    y0 : array_like, shape (12,)
+        Initial state.
+    p, ap, ep : numpy.ndarray
+        From :func:`pack`.
+    duration, dt : float
+        Longest run and output interval [s].
+    rtol, atol : float
+        RK45 tolerances.
+    ground : bool
+        Stop at h = 0.
+    max_steps : int
+        How many accepted step times to keep.
 
     Returns
     -------
@@ -333,11 +379,13 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
     if nb is None:  # pragma: no cover
         raise ImportError("the fast path needs numba: pip install '.[fast]'")
     max_samp = int(duration / dt) + 3
-    samples = np.empty((max_samp, 12))
+    y0 = np.asarray(y0, float)
+    samples = np.empty((max_samp, y0.size))
     steps = np.empty(max_steps)
     ns, nst, t_end, reason, status = _integrate(
-        np.asarray(y0, float), p, ap, ep, float(duration), float(dt), rtol, atol, ground, samples, steps
-    )
+        y0, np.asarray(p, float), np.asarray(ap, float), np.asarray(ep, float), float(duration),
+        float(dt), rtol, atol, ground, samples, steps, _I_H,
+    )  # fmt: skip
     from .simulate import sample_times
 
     t = sample_times(t_end, dt)
@@ -346,6 +394,19 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
 
 def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=True) -> np.ndarray:
     """Summaries of many compiled runs, in parallel threads (``numba.prange``).
+
+    Parameters
+    ----------
+    y0s : array_like, shape (n, 12)
+        Initial states.
+    ps, aps, eps : array_like, shape (n, ...)
+        Rows from :func:`pack` (aerodynamics rows padded by :func:`pack_many`).
+    duration, dt : float
+        Longest run and output interval [s].
+    rtol, atol : float
+        RK45 tolerances.
+    ground : bool
+        Stop at h = 0.
 
     Returns
     -------

@@ -2,38 +2,95 @@
 
 :meth:`parachute.dynamics.Model.rhs` (the reference path, also differentiated by the
 complex step) calls these functions as ordinary Python; :mod:`parachute.fast`
-compiles the *same functions* with numba.  There is no second copy of the equations.
+compiles the *same functions* with numba.  There is no second copy of the equations,
+of the atmosphere and gravity formulas, of the aerodynamics or of the run summary.
 
 They use only scalar arithmetic and numpy ufuncs (``np.sin``, ``np.sqrt``...), which
 work on floats, on complex numbers (complex step) and under numba.
 
-Parameter vector ``p`` (see :func:`pack`): ``m, K1, Ixx, Iyy, Izz, A11/ρ, A33/ρ,
-A55/ρ, A15/ρ, z_CG, S``.  The generalized mass matrix of Section I.A splits into
-the 2x2 blocks (u, q), (v, p) and the scalars w, r, solved in closed form.
+Layouts (defined here once; :mod:`parachute.dynamics` re-exports the state names):
+
+* State ``x`` (:data:`STATE`): ``u v w p q r phi theta psi north east h``; the
+  first :data:`N_DYNAMIC` enter the dynamics, the last three are position.
+* Parameters ``p`` (:data:`N_PARAMS`, built by :func:`parachute.dynamics.pack_params`):
+  ``m, K1, Ixx, Iyy, Izz, A11/ρ, A33/ρ, A55/ρ, A15/ρ, z_CG, S``.
+* Environment ``ep`` (6): ``[atmosphere kind, ρ0, H, gravity kind, g0 or GM, R]``
+  with the kinds :data:`ATM_CONSTANT`, :data:`ATM_EXPONENTIAL`,
+  :data:`GRAVITY_CONSTANT`, :data:`GRAVITY_INVERSE_SQUARE`.
+* Aerodynamics ``ap``: ``[AERO_POLYNOMIAL, C_Nα, C_Tt, C_Tα, α_t]`` (radians) or
+  ``[AERO_TABLE, n, α_0..α_{n-1}, C_N pieces (4 (n-1)), C_T pieces (4 (n-1))]``,
+  the piecewise cubics of a PCHIP table (coefficients highest power first, as
+  ``scipy.interpolate.PPoly.c``), extrapolated by the end pieces.
+
+The generalized mass matrix of Section I.A splits into the 2x2 blocks (u, q),
+(v, p) and the scalars w, r, solved in closed form.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["pack", "N_PARAMS", "total_alpha", "loads", "rhs", "polynomial_aero"]
+__all__ = [
+    "STATE", "N_STATE", "N_DYNAMIC", "N_PARAMS", "N_ENV",
+    "I_U", "I_V", "I_W", "I_P", "I_Q", "I_R", "I_PHI", "I_THETA", "I_PSI", "I_NORTH", "I_EAST", "I_H",
+    "ATM_CONSTANT", "ATM_EXPONENTIAL", "GRAVITY_CONSTANT", "GRAVITY_INVERSE_SQUARE",
+    "AERO_POLYNOMIAL", "AERO_TABLE", "SUMMARY_FIELDS",
+    "exponential_density", "inverse_square_gravity", "density", "gravity",
+    "polynomial_aero", "table_aero", "aero_coefficients", "total_alpha", "loads", "rhs", "summarize",
+]  # fmt: skip
+
+#: Names of the state components, in order.
+STATE: tuple[str, ...] = (
+    "u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "north", "east", "h",
+)  # fmt: skip
+N_STATE = len(STATE)
+#: The states that enter the dynamics (velocity, rates, attitude); the rest is position.
+N_DYNAMIC = 9
+I_U, I_V, I_W, I_P, I_Q, I_R, I_PHI, I_THETA, I_PSI, I_NORTH, I_EAST, I_H = range(N_STATE)
 
 N_PARAMS = 11
 _M, _K1, _IXX, _IYY, _IZZ, _A11, _A33, _A55, _A15, _ZCG, _S = range(N_PARAMS)
 
+#: Length of the environment vector and its kinds.
+N_ENV = 6
+ATM_CONSTANT = 0.0
+ATM_EXPONENTIAL = 1.0
+GRAVITY_CONSTANT = 0.0
+GRAVITY_INVERSE_SQUARE = 1.0
 
-def pack(params) -> np.ndarray:
-    """The parameter vector of a :class:`~parachute.params.Parachute` (A_ij per unit ρ)."""
-    from .inertia import apparent_terms
+#: Kinds of the aerodynamics vector.
+AERO_POLYNOMIAL = 0.0
+AERO_TABLE = 1.0
 
-    t = apparent_terms(params, density=1.0)
-    return np.array(
-        [
-            params.mass, params.k1, params.ixx, params.iyy, params.izz,
-            t.a11, t.a33, t.a55, t.a15, params.z_cg, params.area,
-        ],
-        dtype=float,
-    )  # fmt: skip
+#: Columns of :func:`summarize` (angles in degrees, rates in deg/s).
+SUMMARY_FIELDS = (
+    "t_end", "ground", "V_end", "cone_deg_max", "omega_deg_s_min", "omega_deg_s_p5",
+    "omega_deg_s_median", "omega_deg_s_p95", "omega_deg_s_max", "status",
+)  # fmt: skip
+
+
+def exponential_density(rho0, scale_height, h):
+    """ρ(h) = ρ0 exp(−h / H) [kg/m^3]."""
+    return rho0 * np.exp(-h / scale_height)
+
+
+def inverse_square_gravity(gm, radius, h):
+    """g(h) = GM / (R + h)² [m/s^2]."""
+    return gm / ((radius + h) * (radius + h))
+
+
+def density(ep, h):
+    """Density [kg/m^3] at altitude ``h`` [m] of the environment vector ``ep``."""
+    if ep[0] == ATM_EXPONENTIAL:
+        return exponential_density(ep[1], ep[2], h)
+    return ep[1]
+
+
+def gravity(ep, h):
+    """Gravity [m/s^2] at altitude ``h`` [m] of the environment vector ``ep``."""
+    if ep[3] == GRAVITY_INVERSE_SQUARE:
+        return inverse_square_gravity(ep[4], ep[5], h)
+    return ep[4]
 
 
 def polynomial_aero(alpha, cn_alpha, ct_trim, ct_alpha, alpha_trim):
@@ -41,6 +98,39 @@ def polynomial_aero(alpha, cn_alpha, ct_trim, ct_alpha, alpha_trim):
     cn = cn_alpha * alpha * (alpha / alpha_trim - 1.0)
     ct = ct_trim + 0.5 * ct_alpha * alpha_trim * (alpha * alpha / (alpha_trim * alpha_trim) - 1.0)
     return cn, ct
+
+
+def _piece(alpha, ap, n, offset):
+    """One PCHIP table at ``alpha``: the piece of ``ap[offset:]`` that holds it."""
+    # last breakpoint <= alpha, clamped to the end pieces (extrapolation)
+    lo, hi = 0, n - 2
+    a = alpha.real
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if ap[2 + mid] <= a:
+            lo = mid
+        else:
+            hi = mid - 1
+    i = lo
+    x0 = ap[2 + i]
+    dx = alpha - x0
+    c = offset + 4 * i
+    return ((ap[c] * dx + ap[c + 1]) * dx + ap[c + 2]) * dx + ap[c + 3]
+
+
+def table_aero(alpha, ap):
+    """C_N and C_T of a packed PCHIP table (see the module docstring) at ``alpha`` [rad]."""
+    n = int(ap[1])
+    cn_at = 2 + n
+    ct_at = cn_at + 4 * (n - 1)
+    return _piece(alpha, ap, n, cn_at), _piece(alpha, ap, n, ct_at)
+
+
+def aero_coefficients(alpha, ap):
+    """C_N and C_T at ``alpha`` [rad] of the packed aerodynamics ``ap``."""
+    if ap[0] == AERO_TABLE:
+        return table_aero(alpha, ap)
+    return polynomial_aero(alpha, ap[1], ap[2], ap[3], ap[4])
 
 
 def total_alpha(u, v, w):
@@ -78,8 +168,8 @@ def loads(x, p, rho, g, cn, ct):
     C_N q S opposes the cross-flow (u, v) and the tangential force C_T q S opposes w,
     both at O (Eqs. 14-15), so they have no moment about O.
     """
-    u, v, w = x[0], x[1], x[2]
-    phi, theta = x[6], x[7]
+    u, v, w = x[I_U], x[I_V], x[I_W]
+    phi, theta = x[I_PHI], x[I_THETA]
     mg = p[_M] * g
     ct_ = np.cos(theta)
     fgx = -mg * np.sin(theta)
@@ -123,8 +213,8 @@ def rhs(x, p, rho, g, cn, ct, out):
     axisymmetric tensor P = ((m+A11)u + K q, (m+A11)v − K p, (m+A33)w) and
     H = ((Ixx+A55)p − K v, (Iyy+A55)q + K u, Izz r) with K = K1 + A15.
     """
-    u, v, w, pp, q, r = x[0], x[1], x[2], x[3], x[4], x[5]
-    phi, theta, psi = x[6], x[7], x[8]
+    u, v, w, pp, q, r = x[I_U], x[I_V], x[I_W], x[I_P], x[I_Q], x[I_R]
+    phi, theta, psi = x[I_PHI], x[I_THETA], x[I_PSI]
     mx = p[_M] + rho * p[_A11]
     mz = p[_M] + rho * p[_A33]
     ix = p[_IXX] + rho * p[_A55]
@@ -149,21 +239,59 @@ def rhs(x, p, rho, g, cn, ct, out):
     # (u, q) block [[mx, k], [k, iy]], (v, p) block [[mx, -k], [-k, ix]]
     d_uq = mx * iy - k * k
     d_vp = mx * ix - k * k
-    out[0] = (iy * f1 - k * f5) / d_uq
-    out[4] = (mx * f5 - k * f1) / d_uq
-    out[1] = (ix * f2 + k * f4) / d_vp
-    out[3] = (mx * f4 + k * f2) / d_vp
-    out[2] = f3 / mz
-    out[5] = f6 / iz
+    out[I_U] = (iy * f1 - k * f5) / d_uq
+    out[I_Q] = (mx * f5 - k * f1) / d_uq
+    out[I_V] = (ix * f2 + k * f4) / d_vp
+    out[I_P] = (mx * f4 + k * f2) / d_vp
+    out[I_W] = f3 / mz
+    out[I_R] = f6 / iz
     # 3-2-1 Euler kinematics, Eqs. (38)-(40) when linearized
     sf, cf = np.sin(phi), np.cos(phi)
     st, cth = np.sin(theta), np.cos(theta)
     sp, cp = np.sin(psi), np.cos(psi)
     a = q * sf + r * cf
-    out[6] = pp + a * st / cth
-    out[7] = q * cf - r * sf
-    out[8] = a / cth
+    out[I_PHI] = pp + a * st / cth
+    out[I_THETA] = q * cf - r * sf
+    out[I_PSI] = a / cth
     # NED position of O; h = -z_NED
-    out[9] = cth * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w
-    out[10] = cth * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w
-    out[11] = st * u - sf * cth * v - cf * cth * w
+    out[I_NORTH] = cth * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w
+    out[I_EAST] = cth * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w
+    out[I_H] = st * u - sf * cth * v - cf * cth * w
+
+
+def summarize(x, n, t_end, reason, status, out):
+    """Fill ``out`` (:data:`SUMMARY_FIELDS`) from the first ``n`` sampled states ``x``.
+
+    Parameters
+    ----------
+    x : array, shape (>= n, 12)
+        Sampled states; the last of the first ``n`` is the end state.
+    n : int
+        Number of samples.
+    t_end : float
+        End time [s].
+    reason : float
+        1 when the run reached the ground, else 0.
+    status : float
+        Integrator status (0 for success).
+    out : array, shape (10,)
+    """
+    om = np.empty(n)
+    cone_max = 0.0
+    for i in range(n):
+        s = x[i]
+        om[i] = np.sqrt(s[I_P] * s[I_P] + s[I_Q] * s[I_Q] + s[I_R] * s[I_R]) * 180.0 / np.pi
+        c = np.cos(s[I_PHI]) * np.cos(s[I_THETA])
+        c = min(1.0, max(-1.0, c))
+        cone_max = max(cone_max, np.arccos(c) * 180.0 / np.pi)
+    e = x[n - 1]
+    out[0] = t_end
+    out[1] = reason
+    out[2] = np.sqrt(e[I_U] * e[I_U] + e[I_V] * e[I_V] + e[I_W] * e[I_W])
+    out[3] = cone_max
+    out[4] = np.min(om)
+    out[5] = np.percentile(om, 5.0)
+    out[6] = np.median(om)
+    out[7] = np.percentile(om, 95.0)
+    out[8] = np.max(om)
+    out[9] = status

@@ -20,7 +20,7 @@ import numpy as np
 import pandas as pd
 
 from .aero import AeroModel, PolynomialAero
-from .dynamics import Model
+from .dynamics import DYNAMIC_STATES, Model
 from .equilibrium import Equilibrium
 from .inertia import apparent_terms
 
@@ -39,7 +39,7 @@ __all__ = [
 LONG = ("u", "w", "q", "theta")
 #: Lateral state names, Eq. (24).
 LAT = ("v", "p", "r", "phi", "psi")
-_DYN = ("u", "v", "w", "p", "q", "r", "phi", "theta", "psi")
+_DYN = DYNAMIC_STATES
 
 
 @dataclass(frozen=True)
@@ -97,15 +97,16 @@ def jacobian(model: Model, x0: np.ndarray, h: float = 1e-30) -> np.ndarray:
 
     Returns
     -------
-    numpy.ndarray, shape (9, 9)
-        ∂ẋ_i/∂x_j over (u v w p q r φ θ ψ).
+    numpy.ndarray, shape (n, n)
+        ∂ẋ_i/∂x_j over ``model.dynamic_states`` (u v w p q r φ θ ψ for the 6-DoF).
     """
     x0 = np.asarray(x0, dtype=float)
-    jac = np.empty((9, 9))
-    for j in range(9):
+    idx = [model.state_names.index(n) for n in model.dynamic_states]
+    jac = np.empty((len(idx), len(idx)))
+    for col, j in enumerate(idx):
         xc = x0.astype(complex)
         xc[j] += 1j * h
-        jac[:, j] = np.imag(model.rhs(0.0, xc)[:9]) / h
+        jac[:, col] = np.imag(model.rhs(0.0, xc)[idx]) / h
     return jac
 
 

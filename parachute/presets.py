@@ -14,7 +14,7 @@ from typing import Callable
 
 import numpy as np
 
-from .aero import DEG, PolynomialAero, TabulatedAero
+from .aero import DEG, AeroModel, PolynomialAero, TabulatedAero
 from .environment import MARS_ATMOSPHERE, MARS_GRAVITY, Environment
 from .inertia import ellipsoid_estimate, lamb_coefficients
 from .params import Parachute
@@ -193,6 +193,11 @@ class Preset:
     canopy_shape : (float, float) or None
         Canopy ellipsoid semi-axes (a, c) [m] where the paper gives them (Table 6),
         used by the 3D viewer; ``None`` draws a generic shell of diameter D_P.
+    aero : callable or None
+        Builds the canopy aerodynamics (an :class:`~parachute.aero.AeroModel`) from
+        the parameters; ``None`` means Eqs. (9)-(10) from the parameters.  The CLI,
+        the ensembles and :func:`parachute.simulate.run_preset` all fly it, so a
+        preset is flown the same way everywhere.
     """
 
     name: str
@@ -204,6 +209,7 @@ class Preset:
         default=lambda p: Environment.constant(p.density, p.gravity)
     )
     canopy_shape: tuple[float, float] | None = None
+    aero: Callable[[Parachute], AeroModel] | None = None
 
 
 PRESETS: dict[str, Preset] = {
@@ -229,6 +235,7 @@ PRESETS: dict[str, Preset] = {
         tables="Tables 1 and 3",
         description="Baseline flown from Table 3 (u=-3, w=5 m/s, theta=30 deg), Figs. 18-20",
         initial={"u": -3.0, "w": 5.0, "theta_deg": 30.0, "h": 1000.0},
+        aero=eaton_standin_aero,
     ),
 }
 

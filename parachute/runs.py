@@ -104,9 +104,8 @@ def eaton_comparison(duration: float = 20.0, dt: float = 0.02) -> Trajectory:
     -------
     Trajectory
     """
-    preset = get_preset("eaton-comparison")
     return run_preset(
-        "eaton-comparison", duration=duration, dt=dt, aero=eaton_standin_aero(preset.params),
+        "eaton-comparison", duration=duration, dt=dt,
         label="Table 3 (stand-in aerodynamics)", ground=False,
     )  # fmt: skip
 

@@ -14,13 +14,14 @@ stay far from θ = ±90°.
 from __future__ import annotations
 
 import math
-import sys
 from dataclasses import dataclass, field
+from typing import Callable
 
 import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
 
+from . import kernel
 from .aero import DEG, AeroModel
 from .dynamics import IDX, N_STATE, STATE, Model
 from .equilibrium import eaton_equilibrium
@@ -38,7 +39,9 @@ __all__ = [
     "equilibrium_start",
     "SECTION4_DENSITY",
     "sample_times",
+    "summarize",
     "OUTPUT_COLUMNS",
+    "SUMMARY_COLUMNS",
 ]
 
 #: Names accepted by ``--disturb`` and :func:`initial_state`, with their units.
@@ -134,17 +137,34 @@ class Trajectory:
         return pd.DataFrame(d, columns=list(OUTPUT_COLUMNS))
 
     def summary(self) -> dict:
-        """``t_end, reason, V_end, cone_deg_max, omega_deg_s_{min,median,max}``."""
-        om = self.omega / DEG
-        return {
-            "t_end": float(self.t[-1]),
-            "reason": self.reason,
-            "V_end": float(self.V[-1]),
-            "cone_deg_max": float(np.max(self.cone) / DEG),
-            "omega_deg_s_min": float(np.min(om)),
-            "omega_deg_s_median": float(np.median(om)),
-            "omega_deg_s_max": float(np.max(om)),
-        }
+        """The run's :func:`summarize` row (the same names as the ensembles' columns)."""
+        return summarize(self)
+
+
+#: Columns of :func:`summarize`, of ensemble summaries and of ``parachute simulate``.
+SUMMARY_COLUMNS = tuple(f for f in kernel.SUMMARY_FIELDS if f != "status")
+
+
+def summarize(traj: Trajectory) -> dict:
+    """The summary of one run (:func:`parachute.kernel.summarize`, the compiled one's source).
+
+    Parameters
+    ----------
+    traj : Trajectory
+
+    Returns
+    -------
+    dict
+        :data:`SUMMARY_COLUMNS`: ``t_end`` [s], ``ground`` (bool), ``V_end`` [m/s],
+        ``cone_deg_max`` [deg] and the minimum, 5th percentile, median, 95th
+        percentile and maximum of Ω = √(p²+q²+r²) [deg/s] over the samples.
+    """
+    out = np.empty(len(kernel.SUMMARY_FIELDS))
+    kernel.summarize(traj.x, len(traj.t), float(traj.t[-1]), float(traj.reason == "ground"), 0.0, out)
+    row = dict(zip(kernel.SUMMARY_FIELDS, (float(v) for v in out)))
+    row.pop("status")
+    row["ground"] = bool(row["ground"])
+    return row
 
 
 def simulate(
@@ -158,7 +178,7 @@ def simulate(
     method: str = "DOP853",
     ground: bool = True,
     label: str = "",
-    progress: bool | None = None,
+    progress: Callable[[float, float], None] | None = None,
 ) -> Trajectory:
     """Integrate the 6-DoF equations from ``x0``.
 
@@ -180,8 +200,9 @@ def simulate(
         Stop at h = 0.
     label : str
         Name of the run.
-    progress : bool, optional
-        Show a progress bar on stderr; default: when stderr is a terminal.
+    progress : callable, optional
+        Called as ``progress(t, duration)`` as the integration advances (the CLI
+        draws a bar with it); the library itself never prints.  None or False: none.
 
     Returns
     -------
@@ -195,25 +216,26 @@ def simulate(
         If the integrator fails or the state stops being finite.
     """
     x0 = np.asarray(x0, dtype=float)
-    if x0.shape != (N_STATE,):
-        raise ValueError(f"x0 must have shape ({N_STATE},), got {x0.shape}")
+    n_state = len(model.state_names)
+    if x0.shape != (n_state,):
+        raise ValueError(f"x0 must have shape ({n_state},), got {x0.shape}")
     if not np.all(np.isfinite(x0)):
         raise ValueError("x0 must be finite")
     if not (math.isfinite(duration) and duration > 0):
         raise ValueError(f"duration must be > 0, got {duration!r}")
     if not (math.isfinite(dt) and 0 < dt <= duration):
         raise ValueError(f"dt must be in (0, duration], got {dt!r}")
-    if progress is None:
-        progress = sys.stderr.isatty()
-    bar = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(total=round(duration, 3), unit="s", desc=label or "simulate", file=sys.stderr)
+    if progress is False:
+        progress = None
+    if progress is not None and not callable(progress):
+        raise ValueError(f"progress must be a callable progress(t, duration) or None, got {progress!r}")
+    i_alt = model.state_names.index("h")
+    reported = [0.0]
 
     def fun(t, y):
-        if bar is not None and t > bar.n:
-            bar.update(round(t - bar.n, 3))
+        if progress is not None and t > reported[0]:
+            reported[0] = t
+            progress(float(t), float(duration))
         with np.errstate(all="ignore"):
             dy = model.rhs(t, y)
         if not np.all(np.isfinite(dy)):
@@ -222,19 +244,15 @@ def simulate(
         return dy
 
     def hit_ground(t, y):
-        return y[11]
+        return y[i_alt]
 
     hit_ground.terminal = True
     hit_ground.direction = -1
     events = [hit_ground] if ground else None
-    try:
-        sol = solve_ivp(
-            fun, (0.0, duration), x0, method=method, rtol=rtol, atol=atol,
-            dense_output=True, events=events,
-        )  # fmt: skip
-    finally:
-        if bar is not None:
-            bar.close()
+    sol = solve_ivp(
+        fun, (0.0, duration), x0, method=method, rtol=rtol, atol=atol,
+        dense_output=True, events=events,
+    )  # fmt: skip
     if sol.status == -1 or not np.all(np.isfinite(sol.y[:, -1])):
         raise IntegrationError(sol.message, float(sol.t[-1]), sol.y[:, -1])
     t_end = float(sol.t[-1])
@@ -314,6 +332,8 @@ def run_preset(
     preset = get_preset(name)
     params = preset.params if params is None else params
     env = preset.environment(params)
+    if aero is None and preset.aero is not None:
+        aero = preset.aero(params)
     model = Model(params, aero, env)
     x0 = initial_state(preset, params, disturb)
     return simulate(model, x0, duration, dt, label=label or name, **kwargs)

@@ -9,7 +9,7 @@ from scipy.spatial.transform import Rotation
 
 from parachute.aero import NoAero
 from parachute import kernel
-from parachute.dynamics import IDX, Model, euler_to_dcm
+from parachute.dynamics import IDX, Model, euler_to_dcm, pack_params
 from parachute.environment import ConstantDensity, ConstantGravity, Environment
 from parachute.inertia import apparent_terms
 from parachute.presets import BASELINE, MARS_RINGSAIL
@@ -25,7 +25,7 @@ def euler_rates(p, q, r, phi, theta):
     x[3:8] = [p, q, r, phi, theta]
     x[2] = 1.0
     out = np.empty(12)
-    kernel.rhs(x, kernel.pack(BASELINE), 1.0, 0.0, 0.0, 0.0, out)
+    kernel.rhs(x, pack_params(BASELINE), 1.0, 0.0, 0.0, 0.0, out)
     return out[6:9]
 
 

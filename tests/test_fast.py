@@ -7,7 +7,7 @@ import pytest
 
 pytest.importorskip("numba")
 
-from parachute import ensemble, fast, kernel  # noqa: E402
+from parachute import ensemble, fast  # noqa: E402
 from parachute.cli import main  # noqa: E402
 from parachute.dynamics import Model  # noqa: E402
 from parachute.presets import get_preset  # noqa: E402
@@ -19,7 +19,7 @@ def _vectors(name="mars-ringsail"):
     p = pr.params
     env = pr.environment(p)
     m = Model(p, None, env)
-    return pr, m, initial_state(pr), kernel.pack(p), fast.aero_vector(m.aero), fast.env_vector(env)
+    return (pr, m, initial_state(pr), *fast.pack(m))
 
 
 @pytest.mark.parametrize("name,duration", [("mars-ringsail", 400.0), ("baseline", 30.0)])
@@ -117,13 +117,51 @@ def test_dask_local_cluster():
 
 
 def test_fast_rejects_uncompiled_models():
-    from parachute.aero import TabulatedAero
+    from parachute.aero import NoAero
     from parachute.environment import EarthStandardAtmosphere, ConstantGravity, Environment
 
-    with pytest.raises(ValueError, match="polynomial"):
-        fast.aero_vector(TabulatedAero([0, 10, 20], [-1, 0, 1], [1, 1, 1]))
-    with pytest.raises(ValueError, match="no compiled atmosphere"):
-        fast.env_vector(Environment(EarthStandardAtmosphere(), ConstantGravity(9.8)))
+    p = get_preset("baseline").params
+    with pytest.raises(ValueError, match="no form of the aerodynamics NoAero"):
+        fast.pack(Model(p, NoAero()))
+    with pytest.raises(ValueError, match="no form of the atmosphere EarthStandardAtmosphere"):
+        fast.pack(Model(p, None, Environment(EarthStandardAtmosphere(), ConstantGravity(9.8))))
+
+
+def test_compiled_table_is_the_pchip_table():
+    """A tabulated model flies on the compiled path: the same C_N, C_T as scipy's PCHIP."""
+    from parachute.presets import eaton_standin_aero
+    from parachute.kernel import table_aero
+
+    aero = eaton_standin_aero()
+    ap = aero.packed()
+    alphas = np.linspace(-0.1, 1.7, 97)  # inside the table and past both ends
+    ref = np.array([aero.coefficients(a) for a in alphas])
+    py = np.array([table_aero(a, ap) for a in alphas])
+    jit = np.array([fast._aero_k(a, ap) for a in alphas])
+    np.testing.assert_allclose(py, ref, rtol=1e-13, atol=1e-14)
+    np.testing.assert_allclose(jit, ref, rtol=1e-13, atol=1e-14)
+
+
+def test_eaton_comparison_compiled_matches_reference():
+    """The Table 3 preset (tabulated stand-in aero) on both paths."""
+    pr = get_preset("eaton-comparison")
+    m = Model(pr.params, pr.aero(pr.params), pr.environment(pr.params))
+    x0 = initial_state(pr)
+    p, ap, ep = fast.pack(m)
+    t, x, steps, reason, status = fast.solve_one(x0, p, ap, ep, 20.0, 0.05, 1e-8, 1e-8, ground=False)
+    ref = simulate(m, x0, 20.0, 0.05, rtol=1e-8, atol=1e-8, method="RK45", ground=False)
+    assert status == fast.STATUS_OK and len(steps) == len(ref.solution.t) - 1
+    np.testing.assert_allclose(x, ref.x, rtol=1e-7, atol=1e-7)
+
+
+def test_tableau_is_scipys():
+    """The copied Dormand-Prince tables equal those of scipy's public RK45 class."""
+    from scipy.integrate import RK45
+
+    for ours, theirs in ((fast._A, RK45.A), (fast._B, RK45.B), (fast._C, RK45.C),
+                         (fast._E, RK45.E), (fast._P, RK45.P)):  # fmt: skip
+        np.testing.assert_array_equal(ours, theirs)
+    assert fast._ERROR_ESTIMATOR_ORDER == RK45.error_estimator_order
 
 
 def test_dense_trajectories_match_summaries():
@@ -133,6 +171,6 @@ def test_dense_trajectories_match_summaries():
     frames = ensemble.trajectories(d, pr, runs=[0, 2])
     assert set(frames) == {0, 2}
     for i, f in frames.items():
-        assert f["t"].iloc[-1] == pytest.approx(s.t_ground[i], rel=1e-12)
+        assert f["t"].iloc[-1] == pytest.approx(s.t_end[i], rel=1e-12)
         assert f["cone_deg"].max() == pytest.approx(s.cone_deg_max[i], rel=1e-12)
         assert f["omega_deg_s"].median() == pytest.approx(s.omega_deg_s_median[i], rel=1e-12)

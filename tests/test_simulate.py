@@ -14,7 +14,13 @@ from parachute.linear import linearize
 from parachute.presets import get_preset
 from parachute.io import read_trajectory, write_trajectory
 from parachute.runs import coning_run, eaton_comparison, mars_descent, pitching_runs
-from parachute.simulate import OUTPUT_COLUMNS, IntegrationError, initial_state, simulate
+from parachute.simulate import (
+    OUTPUT_COLUMNS,
+    SUMMARY_COLUMNS,
+    IntegrationError,
+    initial_state,
+    simulate,
+)
 
 
 def test_equilibrium_stays_put(section4):
@@ -168,9 +174,8 @@ def test_cli_simulate(tmp_path, capsys):
     o, _ = capsys.readouterr()
     assert rc == 0
     s = json.loads(o)
-    assert set(s) == {"t_end", "reason", "V_end", "cone_deg_max", "omega_deg_s_min",
-                      "omega_deg_s_median", "omega_deg_s_max"}  # fmt: skip
-    assert s["reason"] == "duration" and s["t_end"] == pytest.approx(5.0)
+    assert list(s) == list(SUMMARY_COLUMNS)
+    assert s["ground"] is False and s["t_end"] == pytest.approx(5.0)
     df = pd.read_csv(out)
     assert len(df) == 51 and list(df.columns) == list(OUTPUT_COLUMNS)
 
