@@ -14,6 +14,7 @@ import pandas as pd
 from .aero import DEG, PolynomialAero
 
 __all__ = [
+    "body_frame",
     "aero_curves",
     "equilibrium_panels",
     "boundary_plot",
@@ -21,6 +22,74 @@ __all__ = [
     "compare_histories",
     "still_3d",
 ]
+
+
+def body_frame(params, equilibrium, canopy_mass: float, title: str = "Figure 1"):
+    """The body-fixed frame drawn from the model's own geometry (Fig. 1).
+
+    Drawn in the x-z plane of the body axes: the canopy as a hemispherical shell of
+    radius D_P/2 centred on O (the centre of pressure), the suspension lines, the
+    centre of mass at z_CG and the payload at L = m z_CG / (m - m_c) (the lumped
+    model of :func:`parachute.presets.lumped_inertia`), the x and z axes (y into the
+    page), the velocity of O with its components (u, w) and α, and the local vertical
+    at θ from the body axis.
+
+    Parameters
+    ----------
+    params : Parachute
+        Geometry: ``diameter``, ``z_cg``, ``mass``.
+    equilibrium : Equilibrium
+        The glide whose velocity and θ are drawn.
+    canopy_mass : float
+        Canopy and lines mass m_c [kg], which places the payload.
+    title : str
+        Figure title.
+    """
+    from matplotlib.patches import Arc, FancyArrowPatch, Rectangle
+
+    r = params.diameter / 2
+    zc = params.z_cg
+    zp = params.mass * zc / (params.mass - canopy_mass)
+    fig, ax = plt.subplots(figsize=(5.2, 6.4), constrained_layout=True)
+    s = np.linspace(-np.pi / 2, np.pi / 2, 100)
+    ax.plot(r * np.sin(s), -r * np.cos(s), color="C0", lw=2.5, label=f"canopy, $D_P$ = {params.diameter:g} m")
+    for x in (-r, r):
+        ax.plot([x, 0], [0, zp], color="0.5", lw=0.8)
+    ax.add_patch(Rectangle((-0.45, zp - 0.3), 0.9, 0.6, color="C1", label="payload"))
+    ax.plot(0, 0, "ko", ms=6)
+    ax.annotate("O (centre of pressure)", (0, 0), (0.25, -0.35), fontsize=9)
+    ax.plot(0, zc, "o", mfc="w", mec="k", ms=9)
+    ax.plot(0, zc, "k+", ms=9)
+    ax.annotate(f"CG, $z_{{CG}}$ = {zc:g} m", (0, zc), (0.35, zc - 0.2), fontsize=9)
+
+    def arrow(x0, z0, dx, dz, color, text, off=(0.1, 0.1)):
+        ax.add_patch(FancyArrowPatch((x0, z0), (x0 + dx, z0 + dz), arrowstyle="-|>", mutation_scale=14, color=color, lw=1.6))
+        ax.annotate(text, (x0 + dx, z0 + dz), (x0 + dx + off[0], z0 + dz + off[1]), color=color, fontsize=11)
+
+    arrow(0, 0, 2.5, 0, "k", "$x$", (0.1, 0.25))
+    arrow(0, 0, 0, 2.5, "k", "$z$", (0.15, 0.1))
+    ax.annotate("$y$ (into the page)", (0, 0), (-3.6, 0.7), fontsize=9)
+    scale = 0.45
+    u, w = equilibrium.u * scale, equilibrium.w * scale
+    arrow(0, 0, u, w, "C3", r"$\vec V$", (0.1, 0.0))
+    ax.plot([u, u], [0, w], color="C3", lw=0.6, ls=":")
+    ax.plot([0, u], [w, w], color="C3", lw=0.6, ls=":")
+    ax.annotate("$u$", (u / 2, w), (u / 2, w + 0.45), color="C3", fontsize=10)
+    ax.annotate("$w$", (u, w / 2), (u + 0.15, w / 2), color="C3", fontsize=10)
+    a = equilibrium.alpha
+    ax.add_patch(Arc((0, 0), 3.0, 3.0, theta1=90 - np.degrees(a), theta2=90, color="C3"))
+    ax.annotate(r"$\alpha$", (0, 0), (0.5 * np.sin(a / 2) * 3.4, 0.5 * np.cos(a / 2) * 3.4 + 0.2), color="C3", fontsize=11)
+    # local vertical: body z is tilted by theta from it (pitch about y)
+    th = equilibrium.theta
+    g = np.array([-np.sin(th), np.cos(th)]) * 3.4
+    ax.plot([0, g[0]], [0, g[1]], color="C2", ls="--", lw=1.0)
+    ax.annotate(r"down ($\theta$ from $z$)", (g[0], g[1]), (g[0] - 2.6, g[1] + 0.3), color="C2", fontsize=9)
+    ax.set_xlim(-4.2, 4.2)
+    ax.set_ylim(zp + 1.0, -r - 0.8)
+    ax.set_aspect("equal")
+    ax.set(xlabel="x [m]", ylabel="z [m] (down the parachute axis)", title=title)
+    ax.legend(loc="lower left", fontsize=8)
+    return fig
 
 
 def aero_curves(params, aero=None, alpha_max_deg: float = 40.0, title="Figure 2"):
