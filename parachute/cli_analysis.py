@@ -1,0 +1,182 @@
+"""The ``parachute atlas`` and ``parachute sensitivity`` subcommands (edges over the analyses).
+
+The library modules (:mod:`parachute.atlas`, :mod:`parachute.sensitivity`) compute;
+this module parses flags, draws the progress bar, writes the files and prints.
+Bad names or ranges exit with status 2 and a message naming the parameter.
+"""
+
+from __future__ import annotations
+
+from .cli_common import InputError, ProgressBar, emit, resolve_params
+
+__all__ = ["register", "cmd_atlas", "cmd_sensitivity"]
+
+
+def _axis(text: str, flag: str):
+    from .atlas import parse_axis
+
+    try:
+        return parse_axis(text)
+    except ValueError as exc:
+        raise InputError(f"{flag} {exc}") from None
+
+
+def cmd_atlas(args) -> int:
+    """``parachute atlas``: the minimum C_Nα and lateral verdict over two parameters.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments.
+
+    Returns
+    -------
+    int
+        The exit status.
+    """
+    from .atlas import atlas
+
+    params, _ = resolve_params(args)
+    x, y = _axis(args.x, "--x"), _axis(args.y, "--y")
+    if x.name == y.name:
+        raise InputError(f"--x and --y must name different parameters, got {x.name!r} twice")
+    for opt, allowed in ((args.out, (".csv", ".parquet")), (args.plot, (".png", ".pdf", ".svg"))):
+        if opt is not None and not opt.lower().endswith(allowed):
+            raise InputError(f"output file {opt!r}: suffix must be one of {', '.join(allowed)}")
+    try:
+        with ProgressBar("atlas", "cell") as bar:
+            result = atlas(params, x, y, progress=bar)
+    except ValueError as exc:
+        for flag, ax in (("--x", x), ("--y", y)):
+            if str(exc).startswith(f"axis {ax.name}:"):
+                raise InputError(f"{flag} {exc}") from None
+        raise
+    df = result.to_frame()
+    if args.out:
+        from .io import atomic_path
+
+        with atomic_path(args.out) as tmp:
+            if args.out.lower().endswith(".csv"):
+                df.to_csv(tmp, index=False)
+            else:
+                df.to_parquet(tmp, index=False)
+    if args.plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        from .io import atomic_path
+        from .plots_analysis import atlas_plot
+
+        fig = atlas_plot(result)
+        suffix = args.plot.rsplit(".", 1)[1]
+        with atomic_path(args.plot) as tmp:
+            fig.savefig(tmp, format=suffix, dpi=150)
+    emit(args, result.to_dict(), _atlas_text(result, df))
+    return 0
+
+
+def _atlas_text(result, df) -> str:
+    cn = df["cn_alpha_min"]
+    lines = [
+        f"atlas over {result.x} (x) and {result.y} (y): {len(df)} cells",
+        f"minimum C_N_alpha [1/deg]: {cn.min():.5g} to {cn.max():.5g}"
+        + (f" ({int(cn.isna().sum())} cells without a boundary in range)" if cn.isna().any() else ""),
+        "lateral verdicts: " + ", ".join(f"{k} {v}" for k, v in df["lateral"].value_counts().items()),
+    ]
+    if len(df) <= 400:
+        tab = df.pivot(index=result.y.name, columns=result.x.name, values="cn_alpha_min")
+        lines += ["", "minimum C_N_alpha [1/deg] (rows: " + result.y.name + ")", tab.to_string(float_format="%.5f")]
+    return "\n".join(lines)
+
+
+def _parse_vary(items):
+    from .ensemble import parse_distribution
+
+    out = {}
+    for item in items or []:
+        if "=" not in item:
+            raise InputError(f"--vary expects NAME=uniform(A,B) or NAME=normal(MU,SIGMA), got {item!r}")
+        name, spec = (s.strip() for s in item.split("=", 1))
+        try:
+            out[name] = parse_distribution(spec, name)
+        except ValueError as exc:
+            msg = str(exc)
+            raise InputError(msg if msg.startswith("--vary") else f"--vary {msg}") from None
+    return out
+
+
+def cmd_sensitivity(args) -> int:
+    """``parachute sensitivity``: Sobol' indices of one output (SALib).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments.
+
+    Returns
+    -------
+    int
+        The exit status.
+    """
+    from .sensitivity import OUTPUT_PRESETS, OUTPUTS, sobol
+
+    if args.output not in OUTPUTS:
+        raise InputError(f"--output: unknown output {args.output!r}; known: {', '.join(OUTPUTS)}")
+    if not getattr(args, "preset_given", True) and args.params is None:
+        args.preset = OUTPUT_PRESETS[args.output]
+    params, _ = resolve_params(args)
+    try:
+        n = int(args.n)
+    except ValueError:
+        raise InputError(f"--n: {args.n!r} is not an integer") from None
+    if n < 2 or n & (n - 1):
+        raise InputError(f"--n must be a power of 2 (Sobol' sampling), got {n}")
+    try:
+        seed = int(args.seed)
+    except ValueError:
+        raise InputError(f"--seed: {args.seed!r} is not an integer") from None
+    vary = _parse_vary(args.vary)
+    try:
+        with ProgressBar(f"sensitivity {args.output}", "eval") as bar:
+            res = sobol(args.output, args.preset, vary=vary, defaults=not args.no_defaults, n=n, seed=seed,
+                        params=params, progress=bar)  # fmt: skip
+    except ValueError as exc:
+        msg = str(exc)
+        raise InputError(msg if msg.startswith("--") else f"--vary {msg}") from None
+    text = "\n".join([
+        f"Sobol' indices of {res.output} ({res.preset}), n = {res.n} ({len(res.values)} evaluations), "
+        f"seed {res.seed}, {round(100 * res.conf_level)} % intervals",
+        res.to_frame().to_string(float_format="%.3f"),
+    ])  # fmt: skip
+    emit(args, res.to_dict(), text)
+    return 0
+
+
+def register(sub, add_common) -> None:
+    """Add ``atlas`` and ``sensitivity`` to the CLI.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        From ``add_subparsers``.
+    add_common : callable
+        Adds the shared options (:func:`parachute.cli_common.add_common`).
+    """
+    sp = sub.add_parser("atlas", help="minimum C_N_alpha and lateral stability over two parameters")
+    add_common(sp)
+    sp.add_argument("--x", required=True, metavar="NAME=START:STOP:N", help="first parameter (columns)")
+    sp.add_argument("--y", required=True, metavar="NAME=START:STOP:N", help="second parameter (rows)")
+    sp.add_argument("--out", default=None, metavar="FILE.csv|FILE.parquet", help="write every cell")
+    sp.add_argument("--plot", default=None, metavar="FILE.png", help="filled contour, lateral-unstable hatched")
+    sp.set_defaults(func=cmd_atlas)
+
+    sp = sub.add_parser("sensitivity", help="Sobol' indices of one output over the uncertain inputs (SALib)")
+    add_common(sp)
+    sp.add_argument("--output", required=True, metavar="OUTPUT",
+                    help="cn_alpha_min, limit_cycle_deg, omega_median or t_ground")
+    sp.add_argument("--vary", action="append", default=[], metavar="NAME=uniform(A,B)|normal(MU,SIGMA)",
+                    help="replace or add an input range (names as montecarlo, plus canopy_mass)")
+    sp.add_argument("--no-defaults", action="store_true", help="vary only what --vary names")
+    sp.add_argument("--n", default="256", help="base sample size, a power of 2 (default 256)")
+    sp.add_argument("--seed", default="0", help="seed of the sample and the bootstrap (default 0)")
+    sp.set_defaults(func=cmd_sensitivity)

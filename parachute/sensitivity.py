@@ -1,0 +1,511 @@
+"""Global sensitivity: which of the paper's unprinted (and uncertain) inputs move its results.
+
+Sobol' first-order (S1) and total (ST) indices with bootstrap confidence intervals,
+computed with SALib: Saltelli's sampling scheme on a scrambled Sobol' sequence
+(``SALib.sample.sobol.sample``) and its estimators (``SALib.analyze.sobol.analyze``).
+Nothing here estimates an index by hand.
+
+Outputs (:data:`OUTPUTS`):
+
+``cn_alpha_min``
+    Minimum C_Nα for longitudinal stability [1/deg] (Section IV.B prints 0.012 at
+    ρ = 1 kg/m^3 for the baseline), batched by :mod:`parachute.sweep`.
+``limit_cycle_deg``
+    Half the peak-to-peak θ of the Fig. 11 limit cycle [deg] (printed ±35.7°):
+    C_Nα = 0.010 /deg, ρ = 1 kg/m^3, θ' = 10° from the glide, 120 s, measured after
+    80 s, as :func:`parachute.simulate.pitching_amplitude`; flown on the compiled
+    path (:func:`parachute.ensemble.pack_runs`, :func:`parachute.fast.solve_one`).
+``omega_median``, ``t_ground``
+    Median total rotation rate Ω [deg/s] (Eq. 31, Fig. 17) and time to the ground
+    [s] of the Mars ringsail from Table 7, flown by :func:`parachute.ensemble.run`
+    (the compiled ensemble path; summary columns ``omega_deg_s_median`` and
+    ``t_ground``).
+
+Inputs are named as in ``parachute montecarlo --vary``: fields of
+:class:`~parachute.params.Parachute`, ``density_scale`` (multiplies the density:
+the Section IV 1 kg/m^3 for the first two outputs, the Mars atmosphere for the
+last two), initial-state names (Mars outputs only), and ``canopy_mass`` [kg]: the
+canopy-and-lines mass of :func:`parachute.presets.lumped_inertia` (baseline only).
+``canopy_mass`` sets I_zz, and also I_xx and I_yy when those are not varied
+themselves; varied beside them, it acts through I_zz alone.  The default ranges are
+:func:`default_inputs`; the book's chapter states and justifies them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+import pandas as pd
+
+from .ensemble import Distribution
+from .params import Parachute
+from .presets import BASELINE_PAYLOAD_RADIUS, Preset, get_preset, lumped_inertia
+
+__all__ = [
+    "OUTPUTS",
+    "OUTPUT_PRESETS",
+    "SobolResult",
+    "default_inputs",
+    "nominal",
+    "problem",
+    "sample",
+    "evaluate",
+    "sobol",
+]
+
+#: Output name: what it is (units).
+OUTPUTS = {
+    "cn_alpha_min": "minimum C_N_alpha for longitudinal stability at rho = 1 kg/m^3 [1/deg]",
+    "limit_cycle_deg": "Fig. 11 pitching limit-cycle amplitude [deg]",
+    "omega_median": "median total rotation rate of the Mars descent [deg/s]",
+    "t_ground": "time to the ground of the Mars descent [s]",
+}
+
+#: The preset each output is defined on by default.
+OUTPUT_PRESETS = {
+    "cn_alpha_min": "baseline",
+    "limit_cycle_deg": "baseline",
+    "omega_median": "mars-ringsail",
+    "t_ground": "mars-ringsail",
+}
+
+#: Fig. 11's C_Nα [1/deg] and θ' [deg]; Section IV's density [kg/m^3].
+FIG11_CN_ALPHA, FIG11_DISTURBANCE_DEG, SECTION4_DENSITY = 0.010, 10.0, 1.0
+
+_STATE_NAMES = ("u", "v", "w", "p", "q", "r", "phi_deg", "theta_deg", "psi_deg", "h")
+_PARAM_NAMES = tuple(f for f in Parachute.__dataclass_fields__ if f != "first_moment")
+_LUMPED_PRESETS = ("baseline", "eaton-comparison")
+#: Longest descent flown for the Mars outputs [s] (the nominal one lands in about 2 minutes).
+_MAX_DESCENT_S = 1500.0
+
+
+def _check_output(output: str) -> None:
+    if output not in OUTPUTS:
+        raise ValueError(f"unknown output {output!r}; known outputs: {', '.join(OUTPUTS)}")
+
+
+def nominal(output: str, params: Parachute) -> Parachute:
+    """The parameters an output is evaluated around.
+
+    Parameters
+    ----------
+    output : str
+        One of :data:`OUTPUTS`.
+    params : Parachute
+        The preset's parameters (after any ``--set``).
+
+    Returns
+    -------
+    Parachute
+        ``cn_alpha_min``: ``params`` at ρ = 1 kg/m^3 (Section IV); ``limit_cycle_deg``:
+        also C_Nα = 0.010 /deg (Fig. 11); Mars outputs: ``params`` unchanged (the
+        simulation takes ρ from the atmosphere).
+    """
+    _check_output(output)
+    if output == "cn_alpha_min":
+        return params.replace(density=SECTION4_DENSITY)
+    if output == "limit_cycle_deg":
+        return params.replace(density=SECTION4_DENSITY, cn_alpha=FIG11_CN_ALPHA)
+    return params
+
+
+def default_inputs(output: str, preset: Preset | str, params: Parachute | None = None) -> dict[str, Distribution]:
+    """The stated default input ranges of an output.
+
+    Parameters
+    ----------
+    output : str
+        One of :data:`OUTPUTS`.
+    preset : Preset or str
+        The case.
+    params : Parachute, optional
+        Its parameters (default the preset's).
+
+    Returns
+    -------
+    dict
+        ``{name: Distribution}``, all uniform.
+
+    Notes
+    -----
+    Unprinted inputs.  Baseline: ``iyy``, ``ixx`` from m z_CG² (all mass at the
+    centre of mass, a hard lower bound) to 1.4 m z_CG² (the lumped model gives
+    1.06-1.26 m z_CG² for a 5-20 kg canopy); ``canopy_mass`` 5-20 kg (preset 10 kg;
+    acts through I_zz); Mars: ``ixx`` from halfway between the rigid bound
+    K_1²/m and the printed I_yy (which is only 1 % above it) to 10 % above I_yy
+    (equal to I_yy by axisymmetry).  Both: ``k55`` 0-0.2 (zero to four times the preset's Lamb
+    estimate of 0.052); ``k15`` ±0.05 (Eaton and the paper take 0; 0.05 makes
+    A_15 about 6 % of K_1 for the baseline).  Printed but uncertain: baseline
+    ``k11`` 0.2-0.3 and ``k33`` 0.35-0.6 (Table 1's 0.25 and 0.4 and Eaton's later
+    0.3 and 0.6); Mars ``k11``, ``k33`` ±15 % about Table 6 (an ellipsoid estimate);
+    ``cn_alpha`` ±10 % about the nominal (Fig. 11's 0.010 /deg, Table 1's or Table
+    5's fit); ``density_scale`` 0.8-1.2 (as ``parachute montecarlo``).
+    """
+    _check_output(output)
+    preset = get_preset(preset) if isinstance(preset, str) else preset
+    p = nominal(output, preset.params if params is None else params)
+    u = lambda a, b: Distribution("uniform", float(a), float(b))  # noqa: E731
+    cna = p.cn_alpha
+    out: dict[str, Distribution] = {}
+    if preset.name in _LUMPED_PRESETS:
+        lo = p.mass * p.z_cg**2
+        out.update(iyy=u(lo, 1.4 * lo), ixx=u(lo, 1.4 * lo), k55=u(0.0, 0.2), canopy_mass=u(5.0, 20.0),
+                   k15=u(-0.05, 0.05), k11=u(0.2, 0.3), k33=u(0.35, 0.6))  # fmt: skip
+    else:
+        rigid = p.k1**2 / p.mass  # I_xx >= m z_CG^2 = K_1^2 / m about O
+        out.update(ixx=u(0.5 * (rigid + p.iyy), 1.1 * p.iyy), k55=u(0.0, 0.2), k15=u(-0.05, 0.05),
+                   k11=u(0.85 * p.k11, 1.15 * p.k11), k33=u(0.85 * p.k33, 1.15 * p.k33))  # fmt: skip
+    out.update(cn_alpha=u(min(0.9 * cna, 1.1 * cna), max(0.9 * cna, 1.1 * cna)), density_scale=u(0.8, 1.2))
+    return out
+
+
+def problem(inputs: dict[str, Distribution]) -> dict:
+    """The SALib problem of a set of input distributions.
+
+    Parameters
+    ----------
+    inputs : dict
+        ``{name: Distribution}`` (``uniform(A,B)`` or ``normal(MU,SIGMA)``).
+
+    Returns
+    -------
+    dict
+        ``{"num_vars", "names", "bounds", "dists"}`` (``unif`` with [A, B], ``norm``
+        with [MU, SIGMA], SALib's conventions).
+
+    Raises
+    ------
+    ValueError
+        For no inputs, or a distribution of zero width.
+    """
+    if not inputs:
+        raise ValueError("a sensitivity analysis needs at least one varied input")
+    names, bounds, dists = [], [], []
+    for name, d in inputs.items():
+        if (d.kind == "uniform" and not d.b > d.a) or (d.kind == "normal" and not d.b > 0):
+            raise ValueError(f"--vary {name}={d}: the distribution has zero width")
+        names.append(name)
+        bounds.append([d.a, d.b])
+        dists.append("unif" if d.kind == "uniform" else "norm")
+    return {"num_vars": len(names), "names": names, "bounds": bounds, "dists": dists}
+
+
+def sample(inputs: dict[str, Distribution], n: int, seed: int) -> pd.DataFrame:
+    """Saltelli's sample of ``n * (d + 2)`` input sets (SALib, first and total order).
+
+    Parameters
+    ----------
+    inputs : dict
+        ``{name: Distribution}``.
+    n : int
+        Base sample size, a power of 2 (the balance of the Sobol' sequence).
+    seed : int
+        Seed of the scrambling.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One column per input, one row per model evaluation, in SALib's order.
+
+    Raises
+    ------
+    ValueError
+        For ``n`` not a power of 2 or a bad distribution.
+    """
+    from SALib.sample import sobol as sobol_sample
+
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2 or (n & (n - 1)):
+        raise ValueError(f"n must be a power of 2 (2, 4, ..., 256, ...) for Sobol' sampling, got {n!r}")
+    prob = problem(inputs)
+    x = sobol_sample.sample(prob, int(n), calc_second_order=False, scramble=True, seed=int(seed))
+    return pd.DataFrame(x, columns=prob["names"])
+
+
+def _check_names(output: str, preset: Preset, names) -> None:
+    known = _PARAM_NAMES + ("density_scale", "canopy_mass") + _STATE_NAMES
+    for name in names:
+        if name not in known:
+            raise ValueError(f"--vary: unknown name {name!r}; known: {', '.join(known)}")
+        if name in _STATE_NAMES and output not in ("omega_median", "t_ground"):
+            raise ValueError(f"--vary {name}: initial-state names are inputs of omega_median and t_ground only")
+        if name == "canopy_mass" and preset.name not in _LUMPED_PRESETS:
+            raise ValueError(
+                f"--vary canopy_mass: only presets whose inertia is lumped from a canopy mass "
+                f"({', '.join(_LUMPED_PRESETS)}) have one; {preset.name} prints its inertia"
+            )
+
+
+def _columns(samples: pd.DataFrame, base: Parachute, preset: Preset) -> pd.DataFrame:
+    """Drawn inputs as ensemble columns: ``canopy_mass`` becomes I_zz (and I_xx, I_yy)."""
+    cols = samples.copy()
+    if "canopy_mass" in cols:
+        mass = cols["mass"] if "mass" in cols else pd.Series(base.mass, index=cols.index)
+        z = cols["z_cg"] if "z_cg" in cols else pd.Series(base.z_cg, index=cols.index)
+        d = cols["diameter"] if "diameter" in cols else pd.Series(base.diameter, index=cols.index)
+        it, iz = np.empty(len(cols)), np.empty(len(cols))
+        for i, (mc, m, zc, dd) in enumerate(zip(cols["canopy_mass"], mass, z, d)):
+            try:
+                it[i], iz[i] = lumped_inertia(float(m), float(zc), float(mc), float(dd) / 2, BASELINE_PAYLOAD_RADIUS)
+            except ValueError as exc:
+                raise ValueError(f"--vary canopy_mass: {exc}") from None
+        cols["izz"] = iz
+        for name in ("ixx", "iyy"):
+            if name not in samples:
+                cols[name] = it
+        cols = cols.drop(columns="canopy_mass")
+    return cols
+
+
+def _params_batch(cols: pd.DataFrame, base: Parachute):
+    from .sweep import FIELDS, ParameterBatch
+
+    fields = {c: cols[c].to_numpy(float) for c in cols if c in FIELDS}
+    batch = ParameterBatch.from_base(base, **fields)
+    if "density_scale" in cols and "density" not in cols:
+        batch = batch.replace(density=batch.density * cols["density_scale"].to_numpy(float))
+    return batch
+
+
+def _limit_cycles(cols: pd.DataFrame, base: Parachute, preset: Preset, progress) -> np.ndarray:
+    from . import fast
+    from .ensemble import pack_runs
+    from .sweep import equilibria
+
+    batch = _params_batch(cols, base)
+    eq = equilibria(batch)
+    if not eq.glide.all():
+        i = int(np.nonzero(~eq.glide)[0][0])
+        raise ValueError(
+            f"limit_cycle_deg: input set {i} ({dict(cols.iloc[i])}) has no gliding equilibrium to "
+            "start from; narrow the ranges"
+        )
+    runs = pd.DataFrame({c: getattr(batch, c) for c in _PARAM_NAMES}, index=cols.index)
+    runs["theta_deg"] = np.degrees(eq.theta) + FIG11_DISTURBANCE_DEG
+    runs["u"], runs["w"], runs["h"] = eq.u, eq.w, 10_000.0
+    y0s, ps, aps, eps, _ = pack_runs(runs, preset, base, stability=False)
+    out = np.empty(len(runs))
+    for i in range(len(runs)):
+        t, x, _, _, status = fast.solve_one(y0s[i], ps[i], aps[i], eps[i], 120.0, 0.05, 1e-9, 1e-9, ground=False)
+        if status != 0:
+            raise ValueError(f"limit_cycle_deg: the run of input set {i} failed (status {status})")
+        th = np.degrees(x[t > 80.0, 7])
+        out[i] = 0.5 * (th.max() - th.min())
+        if progress is not None and (i % 64 == 63 or i == len(runs) - 1):
+            progress(i + 1, len(runs))
+    return out
+
+
+def evaluate(
+    output: str,
+    samples: pd.DataFrame,
+    preset: Preset | str | None = None,
+    params: Parachute | None = None,
+    progress: Callable[[int, int], None] | None = None,
+) -> np.ndarray:
+    """The output at every row of ``samples``.
+
+    Parameters
+    ----------
+    output : str
+        One of :data:`OUTPUTS`.
+    samples : pandas.DataFrame
+        One column per input name (see the module docstring).
+    preset : Preset or str, optional
+        The case (default :data:`OUTPUT_PRESETS`).
+    params : Parachute, optional
+        The preset's parameters (default the preset's own); the output's
+        :func:`nominal` is taken from them.
+    progress : callable, optional
+        ``progress(done, total)`` in evaluations.
+
+    Returns
+    -------
+    numpy.ndarray
+        One value per row, in the output's units.
+
+    Raises
+    ------
+    ValueError
+        For an unknown output or input name, inputs that give invalid parameters,
+        or a set for which the output does not exist (no boundary, no glide).
+    """
+    _check_output(output)
+    preset = get_preset(OUTPUT_PRESETS[output] if preset is None else preset) if not isinstance(preset, Preset) else preset
+    _check_names(output, preset, samples.columns)
+    base = nominal(output, preset.params if params is None else params)
+    cols = _columns(samples, base, preset)
+    if output == "cn_alpha_min":
+        from .sweep import min_cn_alpha_many
+
+        y = min_cn_alpha_many(_params_batch(cols, base), progress=progress)
+        if np.isnan(y).any():
+            i = int(np.nonzero(np.isnan(y))[0][0])
+            raise ValueError(f"cn_alpha_min: no stability boundary for input set {i} ({dict(samples.iloc[i])})")
+        return y
+    if output == "limit_cycle_deg":
+        return _limit_cycles(cols, base, preset, progress)
+    from .ensemble import run
+
+    df = run(cols, preset, params=base, duration=_MAX_DESCENT_S, progress=progress)
+    if output == "omega_median":
+        return df["omega_deg_s_median"].to_numpy(float)
+    if not df["ground"].all():
+        i = int(np.nonzero(~df["ground"].to_numpy(bool))[0][0])
+        raise ValueError(f"t_ground: input set {i} did not reach the ground within {_MAX_DESCENT_S:g} s")
+    return df["t_ground" if "t_ground" in df else "t_end"].to_numpy(float)
+
+
+@dataclass(frozen=True)
+class SobolResult:
+    """Sobol' indices of one output.
+
+    Attributes
+    ----------
+    output : str
+        The output name.
+    preset : str
+        The case.
+    n : int
+        Base sample size (``n * (d + 2)`` evaluations).
+    seed : int
+        Seed of the sampling and of the bootstrap.
+    names : tuple of str
+        The inputs, in order.
+    S1, S1_conf, ST, ST_conf : numpy.ndarray
+        First-order and total indices and the half-widths of their confidence
+        intervals (bootstrap, ``conf_level``).
+    conf_level : float
+        Confidence level of the intervals.
+    inputs : dict
+        ``{name: Distribution}`` used.
+    samples : pandas.DataFrame
+        The Saltelli sample.
+    values : numpy.ndarray
+        The output at each sample.
+    """
+
+    output: str
+    preset: str
+    n: int
+    seed: int
+    names: tuple
+    S1: np.ndarray
+    S1_conf: np.ndarray
+    ST: np.ndarray
+    ST_conf: np.ndarray
+    conf_level: float
+    inputs: dict = field(repr=False)
+    samples: pd.DataFrame = field(repr=False)
+    values: np.ndarray = field(repr=False)
+
+    def to_frame(self) -> pd.DataFrame:
+        """The indices, one row per input.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Index input name; columns ``S1, S1_conf, ST, ST_conf``.
+        """
+        return pd.DataFrame(
+            {"S1": self.S1, "S1_conf": self.S1_conf, "ST": self.ST, "ST_conf": self.ST_conf},
+            index=pd.Index(self.names, name="input"),
+        )
+
+    def to_dict(self) -> dict:
+        """The ``parachute sensitivity --json`` record.
+
+        Returns
+        -------
+        dict
+            ``{"output", "n", "seed", "indices": {name: {"S1", "S1_conf", "ST", "ST_conf"}}}``.
+        """
+        return {
+            "output": self.output,
+            "n": self.n,
+            "seed": self.seed,
+            "indices": {
+                name: {k: float(row[k]) for k in ("S1", "S1_conf", "ST", "ST_conf")}
+                for name, row in self.to_frame().iterrows()
+            },
+        }
+
+
+def sobol(
+    output: str,
+    preset: Preset | str | None = None,
+    *,
+    vary: dict[str, Distribution] | None = None,
+    defaults: bool = True,
+    n: int = 256,
+    seed: int = 0,
+    params: Parachute | None = None,
+    num_resamples: int = 200,
+    conf_level: float = 0.95,
+    progress: Callable[[int, int], None] | None = None,
+) -> SobolResult:
+    """Sobol' first-order and total indices of one output (SALib).
+
+    Parameters
+    ----------
+    output : str
+        One of :data:`OUTPUTS`.
+    preset : Preset or str, optional
+        The case (default :data:`OUTPUT_PRESETS`).
+    vary : dict, optional
+        ``{name: Distribution}`` replacing or adding to the defaults.
+    defaults : bool
+        Start from :func:`default_inputs` (else only ``vary``).
+    n : int
+        Base sample size, a power of 2; ``n * (d + 2)`` evaluations.
+    seed : int
+        Seeds the sample's scrambling and the bootstrap: the same seed gives the
+        same indices.
+    params : Parachute, optional
+        The preset's parameters (default its own; e.g. after ``--set``).
+    num_resamples : int
+        Bootstrap resamples for the intervals.
+    conf_level : float
+        Confidence level of the intervals.
+    progress : callable, optional
+        ``progress(done, total)`` in evaluations.
+
+    Returns
+    -------
+    SobolResult
+
+    Raises
+    ------
+    ValueError
+        For an unknown output or input, a bad range, ``n`` not a power of 2, or a
+        sample for which the output does not exist.
+
+    Notes
+    -----
+    Saltelli (2002) sampling and the Saltelli et al. (2010) / Jansen estimators as
+    implemented by ``SALib.analyze.sobol.analyze`` with ``calc_second_order=False``.
+    """
+    from SALib.analyze import sobol as sobol_analyze
+
+    _check_output(output)
+    preset = get_preset(OUTPUT_PRESETS[output] if preset is None else preset) if not isinstance(preset, Preset) else preset
+    if not (isinstance(seed, (int, np.integer)) and not isinstance(seed, bool)):
+        raise ValueError(f"seed must be an integer, got {seed!r}")
+    inputs = dict(default_inputs(output, preset, params)) if defaults else {}
+    inputs.update(vary or {})
+    _check_names(output, preset, inputs)
+    x = sample(inputs, n, seed)
+    y = evaluate(output, x, preset, params, progress)
+    if not np.all(np.isfinite(y)):
+        raise ValueError(f"{output}: {int(np.sum(~np.isfinite(y)))} evaluations are not finite")
+    if not np.var(y) > 0:
+        raise ValueError(f"{output} does not vary over these inputs (variance 0): no indices to compute")
+    res = sobol_analyze.analyze(problem(inputs), y, calc_second_order=False, num_resamples=int(num_resamples),
+                                conf_level=float(conf_level), print_to_console=False, seed=int(seed))  # fmt: skip
+    return SobolResult(
+        output=output, preset=preset.name, n=int(n), seed=int(seed), names=tuple(inputs),
+        S1=np.asarray(res["S1"], float), S1_conf=np.asarray(res["S1_conf"], float),
+        ST=np.asarray(res["ST"], float), ST_conf=np.asarray(res["ST_conf"], float),
+        conf_level=float(conf_level), inputs=inputs, samples=x, values=y,
+    )  # fmt: skip
