@@ -12,7 +12,8 @@ from .dynamics import STATE, Model
 from .environment import Environment
 from .equilibrium import Equilibrium, NoEquilibriumError, eaton_equilibrium, white_wolf_equilibrium
 from .inertia import apparent_inertia, ellipsoid_estimate, lamb_coefficients, mass_matrix
-from .params import Parachute, load_toml, save_toml
+from .io import save_toml
+from .params import Parachute, load_toml
 from .presets import PRESETS, get_preset
 
 __all__ = [

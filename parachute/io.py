@@ -11,7 +11,7 @@ import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["atomic_path", "write_trajectory", "read_trajectory", "TRAJECTORY_SUFFIXES"]
+__all__ = ["atomic_path", "check_writable", "write_trajectory", "read_trajectory", "save_toml", "TRAJECTORY_SUFFIXES"]
 
 #: File types of :func:`write_trajectory` and :func:`read_trajectory`.
 TRAJECTORY_SUFFIXES = (".csv", ".parquet")
@@ -37,14 +37,16 @@ def atomic_path(path: str | os.PathLike):
     Raises
     ------
     ValueError
-        If the target's directory does not exist.
+        If the target cannot be written (see :func:`check_writable`).
     """
-    target = Path(path)
-    folder = target.parent if str(target.parent) else Path(".")
-    if not folder.is_dir():
-        raise ValueError(f"output folder {str(folder)!r} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=folder)
+    target = check_writable(path)
+    folder = target.parent
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=folder)
+    except OSError as exc:
+        raise ValueError(f"cannot write in {str(folder)!r}: {exc.strerror}") from None
     os.close(fd)
+    os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; new files follow the umask
     try:
         yield Path(tmp)
         os.replace(tmp, target)
@@ -52,6 +54,42 @@ def atomic_path(path: str | os.PathLike):
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def check_writable(path: str | os.PathLike) -> Path:
+    """Check, before any work, that ``path`` can be written as a new or replaced file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    ValueError
+        If the folder does not exist or is not writable, the target is a directory,
+        or the target exists and is read-only.
+    """
+    target = Path(path)
+    folder = target.parent if str(target.parent) else Path(".")
+    if target.is_dir():
+        raise ValueError(f"output file {str(target)!r} is a directory")
+    if not folder.is_dir():
+        raise ValueError(f"output folder {str(folder)!r} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise ValueError(f"output folder {str(folder)!r} is not writable")
+    if target.exists() and not os.access(target, os.W_OK):
+        raise ValueError(f"output file {str(target)!r} exists and is read-only; not replacing it")
+    return target
 
 
 def _suffix(path: Path, what: str) -> str:
@@ -119,3 +157,24 @@ def read_trajectory(path: str | os.PathLike):
     if missing:
         raise ValueError(f"trajectory file {str(path)!r} lacks columns {missing}")
     return df
+
+
+def save_toml(params, path: str | os.PathLike) -> Path:
+    """Write a parameter set as a TOML file that :func:`~parachute.params.load_toml` reads back.
+
+    Parameters
+    ----------
+    params : Parachute
+    path : str or os.PathLike
+        The file (written atomically).
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    from .params import to_toml
+
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        tmp.write_text(to_toml(params), encoding="utf-8")
+    return path

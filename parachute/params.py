@@ -18,7 +18,7 @@ import tomllib
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-__all__ = ["Parachute", "load_toml", "save_toml", "FIELD_DOCS", "with_updates"]
+__all__ = ["Parachute", "load_toml", "to_toml", "FIELD_DOCS", "with_updates"]
 
 
 @dataclass(frozen=True)
@@ -207,21 +207,47 @@ def load_toml(path: str | Path, base: Parachute | None = None) -> Parachute:
     table.  Keys missing from the file are taken from ``base`` (when given); a file
     without ``base`` must give every field except ``first_moment``.
 
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The TOML file.
+    base : Parachute, optional
+        Values for the keys the file leaves out.
+
+    Returns
+    -------
+    Parachute
+
     Raises
     ------
     ValueError
-        If the file is missing, is not valid TOML, or holds unknown or invalid values.
+        If the file is missing, is not UTF-8 TOML, holds keys outside its
+        ``[parachute]`` table, or holds unknown or invalid values.
     """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
+    except IsADirectoryError:
+        raise ValueError(f"parameter file {str(path)!r} is a directory") from None
     except OSError as exc:
         raise ValueError(f"parameter file {str(path)!r} cannot be read: {exc.strerror}") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"parameter file {str(path)!r} is not UTF-8 text (a binary file?)") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ValueError(f"parameter file {str(path)!r} is not valid TOML: {exc}") from None
-    data = data.get("parachute", data) if isinstance(data.get("parachute"), dict) else data
+    if isinstance(data.get("parachute"), dict):
+        stray = sorted(k for k in data if k != "parachute")
+        if stray:
+            raise ValueError(
+                f"parameter file {str(path)!r}: {stray[0]!r} is outside the [parachute] table; "
+                "put every parameter under [parachute], or drop the header"
+            )
+        data = data["parachute"]
+    tables = sorted(k for k, v in data.items() if isinstance(v, dict))
+    if tables:
+        raise ValueError(f"parameter file {str(path)!r}: unknown table [{tables[0]}]; use [parachute]")
     if base is not None:
         return with_updates(base, data)
     known = {f.name for f in fields(Parachute)}
@@ -240,9 +266,19 @@ def load_toml(path: str | Path, base: Parachute | None = None) -> Parachute:
         raise ValueError(str(exc)) from None
 
 
-def save_toml(params: Parachute, path: str | Path) -> None:
-    """Write a parameter set as a TOML file that :func:`load_toml` reads back."""
+def to_toml(params: Parachute) -> str:
+    """The TOML text of a parameter set, which :func:`load_toml` reads back.
+
+    Parameters
+    ----------
+    params : Parachute
+
+    Returns
+    -------
+    str
+        A ``[parachute]`` table (``first_moment`` left out when it is K_1 = m z_CG).
+    """
     import tomli_w
 
     data = {k: v for k, v in params.to_dict().items() if v is not None}
-    Path(path).write_text(tomli_w.dumps({"parachute": data}), encoding="utf-8")
+    return tomli_w.dumps({"parachute": data})

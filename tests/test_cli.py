@@ -78,7 +78,7 @@ def test_presets(capsys):
 
 
 def test_params_file(capsys, tmp_path):
-    from parachute.params import save_toml
+    from parachute.io import save_toml
     from parachute.presets import BASELINE
 
     f = tmp_path / "p.toml"

@@ -4,7 +4,8 @@ import math
 
 import pytest
 
-from parachute.params import Parachute, load_toml, save_toml, with_updates
+from parachute.io import save_toml
+from parachute.params import Parachute, load_toml, with_updates
 from parachute.presets import BASELINE, MARS_RINGSAIL, PRESETS, get_preset, lumped_inertia
 
 
