@@ -1,0 +1,142 @@
+"""Sobol' indices (SALib): known structure must come out of the numbers."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from parachute import sensitivity as se
+from parachute.cli import main
+from parachute.ensemble import Distribution
+from parachute.presets import BASELINE
+
+
+def U(a, b):  # noqa: N802 - short for the tests
+    return Distribution("uniform", a, b)
+
+
+@pytest.fixture(scope="module")
+def cn_min():
+    """The minimum C_Na over the default inputs (n = 64: 704 batched boundary searches)."""
+    return se.sobol("cn_alpha_min", "baseline", n=64, seed=7)
+
+
+def _zero(res, name):
+    i = res.names.index(name)
+    return abs(res.ST[i]) <= max(res.ST_conf[i], 1e-10) and abs(res.S1[i]) <= max(res.S1_conf[i], 1e-10)
+
+
+def test_inputs_that_do_not_enter_the_boundary_get_zero(cn_min):
+    # the boundary replaces C_Na by its search variable; I_xx is lateral only; canopy_mass,
+    # varied beside I_xx and I_yy, acts through I_zz, which no linear equation holds
+    for name in ("cn_alpha", "ixx", "canopy_mass"):
+        assert _zero(cn_min, name), name
+        assert cn_min.ST[cn_min.names.index(name)] == pytest.approx(0.0, abs=1e-12)
+    # and the couple's strength does enter, clearly (the Fig. 7 mechanism)
+    i = cn_min.names.index("k33")
+    assert cn_min.ST[i] > 0.2 and cn_min.ST[i] > cn_min.ST_conf[i]
+
+
+def test_total_at_least_first_order_within_intervals(cn_min):
+    assert np.all(cn_min.ST + cn_min.ST_conf >= cn_min.S1 - cn_min.S1_conf)
+    assert np.all(cn_min.ST >= -1e-12)
+
+
+def test_reproducible_with_a_seed(cn_min):
+    again = se.sobol("cn_alpha_min", "baseline", n=64, seed=7)
+    for k in ("S1", "S1_conf", "ST", "ST_conf"):
+        np.testing.assert_array_equal(getattr(again, k), getattr(cn_min, k))
+    pd.testing.assert_frame_equal(again.samples, cn_min.samples)
+    other = se.sobol("cn_alpha_min", "baseline", n=64, seed=8)
+    assert not np.array_equal(other.ST, cn_min.ST)
+
+
+def test_samples_follow_saltelli_layout():
+    inputs = {"k11": U(0.2, 0.3), "k33": U(0.35, 0.6)}
+    x = se.sample(inputs, 16, seed=1)
+    assert list(x.columns) == ["k11", "k33"] and len(x) == 16 * (2 + 2)
+    assert x["k11"].between(0.2, 0.3).all() and x["k33"].between(0.35, 0.6).all()
+
+
+def test_evaluate_matches_one_at_a_time_boundary():
+    from parachute.stability import min_cn_alpha
+
+    x = pd.DataFrame({"k33": [0.45, 0.55], "density_scale": [1.0, 1.1]})
+    y = se.evaluate("cn_alpha_min", x)
+    ref = [min_cn_alpha(BASELINE.replace(density=1.0, k33=0.45)),
+           min_cn_alpha(BASELINE.replace(density=1.1, k33=0.55))]  # fmt: skip
+    np.testing.assert_allclose(y, ref, rtol=0, atol=1e-9)
+
+
+def test_limit_cycle_matches_the_reference_run():
+    from parachute.simulate import pitching_amplitude
+
+    y = se.evaluate("limit_cycle_deg", pd.DataFrame({"k33": [0.45]}))
+    assert y[0] == pytest.approx(pitching_amplitude(BASELINE.replace(k33=0.45)), abs=1e-4)
+
+
+def test_planar_limit_cycle_ignores_lateral_inertia():
+    """I_xx and I_zz (through canopy_mass) never enter a planar pitching run."""
+    inputs = {"iyy": U(6100.0, 8500.0), "ixx": U(6100.0, 8500.0), "canopy_mass": U(5.0, 20.0), "k33": U(0.35, 0.6)}
+    res = se.sobol("limit_cycle_deg", "baseline", vary=inputs, defaults=False, n=8, seed=2)
+    for name in ("ixx", "canopy_mass"):
+        assert res.ST[res.names.index(name)] == pytest.approx(0.0, abs=1e-10), name
+    assert res.ST[res.names.index("iyy")] > 0.01
+
+
+def test_canopy_mass_alone_sets_the_pitch_inertia():
+    """Without iyy and ixx among the inputs, canopy_mass moves I_yy and so the boundary."""
+    res = se.sobol("cn_alpha_min", "baseline", vary={"canopy_mass": U(5.0, 20.0), "k33": U(0.35, 0.6)},
+                   defaults=False, n=16, seed=1)  # fmt: skip
+    assert res.ST[0] > 0.001 and not _zero(res, "canopy_mass")
+
+
+@pytest.mark.slow
+def test_time_to_ground_is_density_dominated():
+    """Terminal speed goes as rho^-1/2: density_scale must dominate t_ground on Mars."""
+    res = se.sobol("t_ground", "mars-ringsail", n=32, seed=1)
+    i = res.names.index("density_scale")
+    assert res.ST[i] == max(res.ST) and res.ST[i] > 0.5
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(output="cn_alpha_max"), "unknown output 'cn_alpha_max'"),
+        (dict(output="cn_alpha_min", vary={"k1": U(0, 1)}), "unknown name 'k1'"),
+        (dict(output="cn_alpha_min", n=100), "n must be a power of 2"),
+        (dict(output="cn_alpha_min", vary={"phi_deg": U(0, 1)}), "--vary phi_deg: initial-state names"),
+        (dict(output="omega_median", vary={"canopy_mass": U(5, 20)}), "--vary canopy_mass"),
+        (dict(output="cn_alpha_min", vary={"k33": U(0.4, 0.4)}), "--vary k33=.*zero width"),
+        (dict(output="cn_alpha_min", vary={"k33": U(-0.4, 0.4)}), "k33 must be >= 0"),
+    ],
+)
+def test_bad_input_raises_value_error_naming_it(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        se.sobol(kwargs.pop("output"), n=kwargs.pop("n", 16), **kwargs)
+
+
+def test_cli_sensitivity_json(capsys):
+    rc = main(["sensitivity", "--output", "cn_alpha_min", "--n", "16", "--seed", "3", "--no-defaults",
+               "--vary", "k33=uniform(0.35,0.6)", "--vary", "ixx=uniform(6100,8500)", "--json"])  # fmt: skip
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0 and out["output"] == "cn_alpha_min" and out["n"] == 16 and out["seed"] == 3
+    assert set(out["indices"]) == {"k33", "ixx"}
+    assert set(out["indices"]["k33"]) == {"S1", "S1_conf", "ST", "ST_conf"}
+    assert out["indices"]["ixx"]["ST"] == pytest.approx(0.0, abs=1e-12)
+
+
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["sensitivity", "--output", "nope"], "--output: unknown output 'nope'"),
+        (["sensitivity", "--output", "cn_alpha_min", "--n", "10"], "--n must be a power of 2"),
+        (["sensitivity", "--output", "cn_alpha_min", "--vary", "k33=uniform(1,0)"], "--vary k33"),
+        (["sensitivity", "--output", "cn_alpha_min", "--vary", "zz=uniform(0,1)"], "unknown name 'zz'"),
+        (["sensitivity", "--output", "cn_alpha_min", "--seed", "x"], "--seed"),
+    ],
+)
+def test_cli_sensitivity_bad_input_exits_2(argv, match, capsys):
+    assert main(argv) == 2
+    assert match in capsys.readouterr().err
