@@ -7,6 +7,10 @@ After the build, this extension reads every HTML page for frames made by
 and copies each ``NAME`` from ``notebooks/_recordings/`` (written when the notebooks
 execute) to ``_static/rerun/recordings/``.  A page that embeds a recording that does
 not exist, or a build without the viewer, fails with a message saying what to run.
+
+It also drops repeated ``<script>`` entries from each page: sphinx-thebe adds its inline
+``const THEBE_JS_URL = ...`` twice under Jupyter Book 1, a SyntaxError in every page
+("Identifier 'THEBE_JS_URL' has already been declared") that the browser test catches.
 """
 
 from __future__ import annotations
@@ -65,7 +69,22 @@ def _copy(app, exception) -> None:
     logger.info(f"rerun_web: copied {len(found)} recording(s) to _static/rerun/recordings")
 
 
+def _dedupe_scripts(app, pagename, templatename, context, doctree) -> None:
+    scripts = context.get("script_files")
+    if not scripts:
+        return
+    seen, kept = set(), []
+    for js in scripts:
+        # an inline script is registered with filename None by one extension, "" by another
+        key = (str(getattr(js, "filename", js) or ""), repr(sorted(getattr(js, "attributes", {}).items())))
+        if key not in seen:
+            seen.add(key)
+            kept.append(js)
+    context["script_files"] = kept
+
+
 def setup(app):
     app.add_config_value("rerun_web_recordings", "notebooks/_recordings", "html")
     app.connect("build-finished", _copy)
+    app.connect("html-page-context", _dedupe_scripts, priority=900)  # after the theme's
     return {"version": "1", "parallel_read_safe": True, "parallel_write_safe": True}
