@@ -217,6 +217,11 @@ class TabulatedAero:
 class NoAero:
     """No aerodynamic force: the body moves in an ideal fluid (Kirchhoff's problem).
 
+    Attributes
+    ----------
+    alpha_trim : float
+        Unused (0); present to satisfy :class:`AeroModel`.
+
     Used to check that kinetic energy and fluid + body impulse are conserved.
     """
 

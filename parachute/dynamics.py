@@ -75,6 +75,11 @@ def pack_params(params: Parachute) -> np.ndarray:
 def euler_to_dcm(phi: float, theta: float, psi: float) -> np.ndarray:
     """Direction-cosine matrix from body to NED axes for 3-2-1 Euler angles [rad].
 
+    Parameters
+    ----------
+    phi, theta, psi : float
+        Roll, pitch and yaw [rad].
+
     Returns
     -------
     numpy.ndarray, shape (3, 3)

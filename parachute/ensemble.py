@@ -62,7 +62,15 @@ SUMMARY_COLUMNS = RUN_COLUMNS + ("long_stable", "lat_verdict", "failed")
 
 
 class VaryError(ValueError):
-    """A distribution or its draws are not valid; ``name`` is the varied name."""
+    """A distribution or its draws are not valid; ``name`` is the varied name.
+
+    Parameters
+    ----------
+    name : str
+        The varied name ('' when the item itself is malformed).
+    message : str
+        What is wrong.
+    """
 
     def __init__(self, name: str, message: str):
         super().__init__(f"{name}: {message}" if name else message)
@@ -70,7 +78,15 @@ class VaryError(ValueError):
 
 
 class DrawError(RuntimeError):
-    """One drawn run could not be set up or flown; ``run`` is its label, ``cause`` why."""
+    """One drawn run could not be set up or flown; ``run`` is its label, ``cause`` why.
+
+    Parameters
+    ----------
+    run : int
+        The draw's label (index of :func:`draw`'s frame).
+    cause : Exception
+        What went wrong.
+    """
 
     def __init__(self, run: int, cause: Exception):
         super().__init__(f"draw {run}: {cause}")
@@ -84,14 +100,34 @@ _PARAM_NAMES = tuple(f.name for f in dataclasses.fields(Parachute) if f.name != 
 
 @dataclass(frozen=True)
 class Distribution:
-    """``uniform(a, b)`` or ``normal(a = mean, b = standard deviation)``."""
+    """``uniform(a, b)`` or ``normal(a = mean, b = standard deviation)``.
+
+    Attributes
+    ----------
+    kind : {"uniform", "normal"}
+        The family.
+    a, b : float
+        Bounds (uniform) or mean and standard deviation (normal).
+    """
 
     kind: str
     a: float
     b: float
 
     def sample(self, rng: np.random.Generator, n: int) -> np.ndarray:
-        """``n`` draws from ``rng``."""
+        """``n`` draws from ``rng``.
+
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+            The seeded generator.
+        n : int
+            How many draws.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+        """
         if self.kind == "uniform":
             return rng.uniform(self.a, self.b, n)
         return rng.normal(self.a, self.b, n)

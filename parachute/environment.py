@@ -58,7 +58,13 @@ class Gravity(Protocol):
 
 @dataclass(frozen=True)
 class ConstantDensity:
-    """Uniform density rho [kg/m^3] (the paper's Section IV runs use 1 kg/m^3)."""
+    """Uniform density rho [kg/m^3] (the paper's Section IV runs use 1 kg/m^3).
+
+    Attributes
+    ----------
+    rho : float
+        Density [kg/m^3] (> 0).
+    """
 
     rho: float
 
@@ -145,7 +151,13 @@ class EarthStandardAtmosphere:
 
 @dataclass(frozen=True)
 class ConstantGravity:
-    """Uniform gravity g [m/s^2]."""
+    """Uniform gravity g [m/s^2].
+
+    Attributes
+    ----------
+    g : float
+        Gravity [m/s^2] (>= 0).
+    """
 
     g: float
 
@@ -164,7 +176,15 @@ class ConstantGravity:
 
 @dataclass(frozen=True)
 class InverseSquareGravity:
-    """g(h) = GM / (R + h)^2 for a planet of gravitational parameter GM and radius R."""
+    """g(h) = GM / (R + h)^2 for a planet of gravitational parameter GM and radius R.
+
+    Attributes
+    ----------
+    gm : float
+        Gravitational parameter GM [m^3/s^2].
+    radius : float
+        Planet radius R [m] (altitude is measured from it).
+    """
 
     gm: float
     radius: float
@@ -188,7 +208,15 @@ EARTH_GRAVITY = ConstantGravity(9.80665)
 
 @dataclass(frozen=True)
 class Environment:
-    """An atmosphere and a gravity model, evaluated together along a path."""
+    """An atmosphere and a gravity model, evaluated together along a path.
+
+    Attributes
+    ----------
+    atmosphere : Atmosphere
+        Density against altitude.
+    gravity : Gravity
+        Gravity against altitude.
+    """
 
     atmosphere: Atmosphere
     gravity: Gravity

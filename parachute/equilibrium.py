@@ -40,7 +40,15 @@ __all__ = [
 
 
 class NoEquilibriumError(RuntimeError):
-    """No gliding equilibrium exists for these parameters; ``reason`` says why."""
+    """No gliding equilibrium exists for these parameters; ``reason`` says why.
+
+    Parameters
+    ----------
+    reason : str
+        Why no glide exists.
+    residual : float, optional
+        The solver's best residual, where one was found.
+    """
 
     def __init__(self, reason: str, residual: float | None = None):
         super().__init__(reason)
@@ -116,6 +124,13 @@ class Equilibrium:
 def couple_function(params: Parachute, aero: AeroModel | None = None):
     """f(α) of the module docstring, the Eq. (16) balance after Eqs. (14)-(15).
 
+    Parameters
+    ----------
+    params : Parachute
+        Mass, geometry, apparent-inertia and aerodynamic parameters.
+    aero : AeroModel, optional
+        Canopy aerodynamics (default Eqs. 9-10 from ``params``).
+
     Returns
     -------
     callable
@@ -135,6 +150,13 @@ def couple_function(params: Parachute, aero: AeroModel | None = None):
 
 def white_wolf_equilibrium(params: Parachute, aero: AeroModel | None = None) -> Equilibrium:
     """Closed-form glide without the apparent-inertia couple, Eqs. (11)-(13).
+
+    Parameters
+    ----------
+    params : Parachute
+        Mass, geometry and aerodynamic parameters.
+    aero : AeroModel, optional
+        Canopy aerodynamics (default Eqs. 9-10 from ``params``).
 
     Returns
     -------
@@ -182,6 +204,16 @@ def eaton_equilibrium(
         quadratic fit: when C_Nα is too small for the couple, z_CG C_Nα ≤
         2 (A_33 − A_11)/(ρ S) in radians, and no second root exists), or if the
         root found has C_T ≤ 0.
+
+    Examples
+    --------
+    Table 2, Eaton column:
+
+    >>> import math
+    >>> from parachute.presets import get_preset
+    >>> eq = eaton_equilibrium(get_preset("baseline").params)
+    >>> round(eq.u, 3), round(eq.w, 3), round(math.degrees(eq.theta), 3)
+    (3.539, 7.646, 5.209)
     """
     aero = PolynomialAero.from_params(params) if aero is None else aero
     f = couple_function(params, aero)

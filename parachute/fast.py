@@ -114,6 +114,14 @@ def pack(model, density_scale: float = 1.0):
     ------
     ValueError
         If the aerodynamics or environment has no compiled form (no ``packed()``).
+
+    Examples
+    --------
+    >>> from parachute.dynamics import Model
+    >>> from parachute.presets import get_preset
+    >>> p, ap, ep = pack(Model(get_preset("baseline").params))
+    >>> p.shape, bool(ap[0] == kernel.AERO_POLYNOMIAL), ep.shape
+    ((11,), True, (6,))
     """
     aero = model.aero
     if not hasattr(aero, "packed"):

@@ -81,6 +81,13 @@ def apparent_terms(params: Parachute, density: float | None = None) -> ApparentT
 def apparent_inertia(params: Parachute, density: float | None = None) -> np.ndarray:
     """The 6x6 apparent-inertia tensor of an axisymmetric canopy about O.
 
+    Parameters
+    ----------
+    params : Parachute
+        Uses ``k11, k33, k55, k15, ai_scale, diameter``.
+    density : float, optional
+        Density at the canopy [kg/m^3] (default ``params.density``).
+
     Returns
     -------
     numpy.ndarray, shape (6, 6)
@@ -123,6 +130,17 @@ def rigid_body_inertia(params: Parachute) -> np.ndarray:
 
 def mass_matrix(params: Parachute, density: float | None = None) -> np.ndarray:
     """Generalized 6x6 mass matrix B + A about O (Eq. 1 with Eqs. 2-6).
+
+    Parameters
+    ----------
+    params : Parachute
+        Mass, inertia and apparent-inertia parameters.
+    density : float, optional
+        Density at the canopy [kg/m^3] (default ``params.density``).
+
+    Returns
+    -------
+    numpy.ndarray, shape (6, 6)
 
     Raises
     ------
@@ -179,7 +197,17 @@ def ellipsoid_integrals(a: float, b: float, c: float) -> tuple[float, float, flo
 
 @dataclass(frozen=True)
 class EllipsoidEstimate:
-    """Kidane's ellipsoid estimate of K_11 and K_33 (Eqs. 27-30)."""
+    """Kidane's ellipsoid estimate of K_11 and K_33 (Eqs. 27-30).
+
+    Attributes
+    ----------
+    a, b, c : float
+        Semi-axes [m] (x, y across the canopy, c along its axis).
+    beta0, gamma0 : float
+        The integrals of Eqs. (29)-(30).
+    k11, k33 : float
+        Eqs. (27)-(28); K_11 is halved for the open canopy, as Kidane does.
+    """
 
     a: float
     b: float
@@ -217,6 +245,14 @@ def ellipsoid_estimate(a: float, c: float, b: float | None = None) -> EllipsoidE
     coefficients k = I/(2 − I) times the ratio of the ellipsoid's volume to that of
     the sphere of diameter D_P = 2a, c b / a² (Eqs. 4 and 26); the paper's formulas
     assume b = a.  Only ratios enter, so the estimate does not change with scale.
+
+    Examples
+    --------
+    Table 6:
+
+    >>> e = ellipsoid_estimate(12.3, 16.6)
+    >>> round(e.k11, 3), round(e.k33, 3)
+    (0.398, 0.468)
     """
     b = a if b is None else b
     ia, _, ic = ellipsoid_integrals(a, b, c)
@@ -235,6 +271,13 @@ def ellipsoid_estimate(a: float, c: float, b: float | None = None) -> EllipsoidE
 @dataclass(frozen=True)
 class LambCoefficients:
     """Lamb's added-mass coefficients of a spheroid with symmetry axis z.
+
+    Attributes
+    ----------
+    a, c : float
+        Semi-axes across and along the symmetry axis [m].
+    axial, transverse, rotational : float
+        Lamb's k1 (along z), k2 (across) and k' (rotation about a transverse axis).
 
     ``axial`` and ``transverse`` are the added mass over the displaced mass
     (4/3) π ρ a² c for motion along and across the axis; ``rotational`` is the
@@ -256,6 +299,17 @@ class LambCoefficients:
 
 def lamb_coefficients(a: float, c: float) -> LambCoefficients:
     """Lamb's k1, k2, k' for the spheroid x²/a² + y²/a² + z²/c² = 1.
+
+    Parameters
+    ----------
+    a : float
+        Semi-axis across the symmetry axis [m] (> 0).
+    c : float
+        Semi-axis along the symmetry axis [m] (> 0).
+
+    Returns
+    -------
+    LambCoefficients
 
     Notes
     -----

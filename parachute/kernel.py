@@ -70,31 +70,81 @@ SUMMARY_FIELDS = (
 
 
 def exponential_density(rho0, scale_height, h):
-    """ρ(h) = ρ0 exp(−h / H) [kg/m^3]."""
+    """ρ(h) = ρ0 exp(−h / H) [kg/m^3].
+
+    Parameters
+    ----------
+    rho0 : float
+        Density at h = 0 [kg/m^3].
+    scale_height : float
+        H [m].
+    h : float
+        Altitude [m].
+    """
     return rho0 * np.exp(-h / scale_height)
 
 
 def inverse_square_gravity(gm, radius, h):
-    """g(h) = GM / (R + h)² [m/s^2]."""
+    """g(h) = GM / (R + h)² [m/s^2].
+
+    Parameters
+    ----------
+    gm : float
+        Gravitational parameter [m^3/s^2].
+    radius : float
+        Planet radius [m].
+    h : float
+        Altitude [m].
+    """
     return gm / ((radius + h) * (radius + h))
 
 
 def density(ep, h):
-    """Density [kg/m^3] at altitude ``h`` [m] of the environment vector ``ep``."""
+    """Density [kg/m^3] at altitude ``h`` [m] of the environment vector ``ep``.
+
+    Parameters
+    ----------
+    ep : array, shape (6,)
+        Environment vector (module docstring).
+    h : float
+        Altitude [m].
+    """
     if ep[0] == ATM_EXPONENTIAL:
         return exponential_density(ep[1], ep[2], h)
     return ep[1]
 
 
 def gravity(ep, h):
-    """Gravity [m/s^2] at altitude ``h`` [m] of the environment vector ``ep``."""
+    """Gravity [m/s^2] at altitude ``h`` [m] of the environment vector ``ep``.
+
+    Parameters
+    ----------
+    ep : array, shape (6,)
+        Environment vector (module docstring).
+    h : float
+        Altitude [m].
+    """
     if ep[3] == GRAVITY_INVERSE_SQUARE:
         return inverse_square_gravity(ep[4], ep[5], h)
     return ep[4]
 
 
 def polynomial_aero(alpha, cn_alpha, ct_trim, ct_alpha, alpha_trim):
-    """Eqs. (9)-(10) in radians: ``(C_N, C_T)`` at ``alpha``."""
+    """Eqs. (9)-(10) in radians: ``(C_N, C_T)`` at ``alpha``.
+
+    Parameters
+    ----------
+    alpha : float or complex
+        Total angle of attack [rad].
+    cn_alpha : float
+        C_Nα [1/rad].
+    ct_trim : float
+        C_T at trim.
+    ct_alpha : float
+        C_Tα [1/rad].
+    alpha_trim : float
+        α_t [rad].
+    """
     cn = cn_alpha * alpha * (alpha / alpha_trim - 1.0)
     ct = ct_trim + 0.5 * ct_alpha * alpha_trim * (alpha * alpha / (alpha_trim * alpha_trim) - 1.0)
     return cn, ct
@@ -119,7 +169,15 @@ def _piece(alpha, ap, n, offset):
 
 
 def table_aero(alpha, ap):
-    """C_N and C_T of a packed PCHIP table (see the module docstring) at ``alpha`` [rad]."""
+    """C_N and C_T of a packed PCHIP table (see the module docstring) at ``alpha`` [rad].
+
+    Parameters
+    ----------
+    alpha : float or complex
+        Total angle of attack [rad].
+    ap : array
+        Packed table (module docstring).
+    """
     n = int(ap[1])
     cn_at = 2 + n
     ct_at = cn_at + 4 * (n - 1)
@@ -127,14 +185,28 @@ def table_aero(alpha, ap):
 
 
 def aero_coefficients(alpha, ap):
-    """C_N and C_T at ``alpha`` [rad] of the packed aerodynamics ``ap``."""
+    """C_N and C_T at ``alpha`` [rad] of the packed aerodynamics ``ap``.
+
+    Parameters
+    ----------
+    alpha : float or complex
+        Total angle of attack [rad].
+    ap : array
+        Packed aerodynamics: polynomial or table (module docstring).
+    """
     if ap[0] == AERO_TABLE:
         return table_aero(alpha, ap)
     return polynomial_aero(alpha, ap[1], ap[2], ap[3], ap[4])
 
 
 def total_alpha(u, v, w):
-    """Total angle of attack atan2(√(u²+v²), w) [rad], complex-step safe."""
+    """Total angle of attack atan2(√(u²+v²), w) [rad], complex-step safe.
+
+    Parameters
+    ----------
+    u, v, w : float or complex
+        Body velocity of O [m/s].
+    """
     s = np.sqrt(u * u + v * v)
     if w.real > 0.0:
         return np.arctan(s / w)

@@ -274,6 +274,17 @@ class Mode:
 def modes(a: np.ndarray, zero_tol: float = 1e-6) -> list[Mode]:
     """Eigen-decomposition of ``a`` into :class:`Mode` records (like ``control.damp``).
 
+    Parameters
+    ----------
+    a : numpy.ndarray, shape (n, n)
+        A state matrix (``A_long`` or ``A_lat``).
+    zero_tol : float
+        Relative size below which an eigenvalue counts as zero.
+
+    Returns
+    -------
+    list of Mode
+
     Complex pairs are reported once (Im λ > 0).  Eigenvalues with abs(λ) below
     ``zero_tol`` times the matrix norm are ``"zero"`` modes.  The tolerance is far
     above machine precision on purpose: A_lat's zero eigenvalue is defective (a

@@ -34,6 +34,19 @@ def lumped_inertia(
 ) -> tuple[float, float]:
     """Transverse and axial moments of inertia about O of a two-body system.
 
+    Parameters
+    ----------
+    mass : float
+        System mass m [kg].
+    z_cg : float
+        Distance from O to the centre of mass along z [m].
+    canopy_mass : float
+        Canopy and lines m_c [kg], in [0, mass).
+    canopy_radius : float
+        Shell radius R [m].
+    payload_radius : float
+        Payload sphere radius r [m].
+
     The canopy (with its lines) is a thin hemispherical shell of mass
     ``canopy_mass`` centred on O; the payload is a solid sphere of radius
     ``payload_radius`` at the distance L on the axis that puts the centre of mass at
@@ -247,6 +260,12 @@ def get_preset(name: str) -> Preset:
     ------
     ValueError
         For an unknown name (the message lists the known ones).
+
+    Examples
+    --------
+    >>> p = get_preset("baseline")
+    >>> p.tables, p.params.mass
+    ('Tables 1-2', 105.8)
     """
     try:
         return PRESETS[name]

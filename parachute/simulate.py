@@ -58,7 +58,17 @@ OUTPUT_COLUMNS = (
 
 
 class IntegrationError(RuntimeError):
-    """The integrator failed (step-size collapse or a non-finite state)."""
+    """The integrator failed (step-size collapse or a non-finite state).
+
+    Parameters
+    ----------
+    message : str
+        What failed.
+    t : float
+        Time of the failure [s].
+    state : numpy.ndarray
+        The state there.
+    """
 
     def __init__(self, message: str, t: float, state: np.ndarray):
         super().__init__(
@@ -214,6 +224,16 @@ def simulate(
         For a non-positive ``duration`` or ``dt``, or a non-finite ``x0``.
     IntegrationError
         If the integrator fails or the state stops being finite.
+
+    Examples
+    --------
+    >>> from parachute.dynamics import Model
+    >>> from parachute.presets import get_preset
+    >>> p = get_preset("baseline").params
+    >>> x0 = equilibrium_start(p, h=50.0)
+    >>> tr = simulate(Model(p), x0, duration=60.0, dt=0.5)
+    >>> tr.reason, round(float(tr.V[-1]), 3)
+    ('ground', 8.425)
     """
     x0 = np.asarray(x0, dtype=float)
     n_state = len(model.state_names)
@@ -265,7 +285,19 @@ def simulate(
 
 
 def sample_times(t_end: float, dt: float) -> np.ndarray:
-    """Output times of a run: 0, dt, 2 dt, ... up to ``t_end``, then ``t_end`` itself."""
+    """Output times of a run: 0, dt, 2 dt, ... up to ``t_end``, then ``t_end`` itself.
+
+    Parameters
+    ----------
+    t_end : float
+        End of the run [s].
+    dt : float
+        Output interval [s].
+
+    Returns
+    -------
+    numpy.ndarray
+    """
     n = int(math.floor(t_end / dt + 1e-9))
     t = np.arange(n + 1) * dt
     return np.append(t, t_end) if t_end - t[-1] > 1e-9 else t
@@ -328,7 +360,29 @@ def run_preset(
     label: str | None = None,
     **kwargs,
 ) -> Trajectory:
-    """Simulate a preset from its own starting state (the CLI's ``simulate``)."""
+    """Simulate a preset from its own starting state (the CLI's ``simulate``).
+
+    Parameters
+    ----------
+    name : str
+        Preset name (:data:`parachute.presets.PRESETS`).
+    params : Parachute, optional
+        Parameters (default the preset's).
+    disturb : dict, optional
+        Added to the start (see :data:`DISTURBANCES`).
+    duration, dt : float
+        Longest run and output interval [s].
+    aero : AeroModel, optional
+        Aerodynamics (default the preset's ``aero``, else Eqs. 9-10).
+    label : str, optional
+        Name of the run (default the preset's).
+    **kwargs
+        Passed to :func:`simulate`.
+
+    Returns
+    -------
+    Trajectory
+    """
     preset = get_preset(name)
     params = preset.params if params is None else params
     env = preset.environment(params)

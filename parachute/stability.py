@@ -61,7 +61,17 @@ class BoundaryNotFoundError(RuntimeError):
 
 @dataclass(frozen=True)
 class StabilityReport:
-    """Equilibrium, linear model and modes of one parameter set."""
+    """Equilibrium, linear model and modes of one parameter set.
+
+    Attributes
+    ----------
+    equilibrium : Equilibrium
+        The glide analysed.
+    linear : LinearModel
+        ``A_long`` and ``A_lat`` about it.
+    long_modes, lat_modes : list of Mode
+        Their modes.
+    """
 
     equilibrium: Equilibrium
     linear: LinearModel
@@ -126,6 +136,16 @@ def analyze(params: Parachute, aero: AeroModel | None = None, method: str = "jac
         When no glide exists.
     ValueError
         For an unknown method.
+
+    Examples
+    --------
+    Section IV's stable case (ρ = 1 kg/m^3, C_Nα = 0.015 /deg) is longitudinally
+    stable and laterally unstable (A_33 > A_11), as Figs. 8 and 12 show:
+
+    >>> from parachute.presets import get_preset
+    >>> r = analyze(get_preset("baseline").params.replace(density=1.0, cn_alpha=0.015))
+    >>> r.long_stable, r.lat_stable
+    (True, False)
     """
     eq = eaton_equilibrium(params, aero)
     if method == "jacobian":

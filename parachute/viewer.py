@@ -50,6 +50,15 @@ PLOT_COLUMNS = {
 def attitude_quaternions(phi, theta, psi) -> np.ndarray:
     """Body-to-NED rotations of 3-2-1 Euler angles [rad] as (x, y, z, w) quaternions.
 
+    Parameters
+    ----------
+    phi, theta, psi : array_like
+        Roll, pitch and yaw [rad].
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 4)
+
     ``scipy``'s ``as_quat`` is scalar-last, which is rerun's order.
     """
     return Rotation.from_euler("ZYX", np.column_stack([psi, theta, phi])).as_quat()
@@ -96,6 +105,8 @@ def log_frames(
         Canopy ellipsoid proportions (Table 6).
     spawn : bool
         Also open a viewer.
+    application_id : str
+        The recording's application id in the viewer.
 
     Returns
     -------
@@ -194,6 +205,18 @@ def log_trajectories(trajectories, path=None, *, spawn: bool = False, shape=None
 
 def show_inline(trajectories, *, shape=None) -> bool:
     """Show the runs in rerun's notebook viewer when a live Jupyter session can.
+
+    Parameters
+    ----------
+    trajectories : sequence of Trajectory
+        The runs to show.
+    shape : (a, c), optional
+        Canopy ellipsoid proportions (Table 6).
+
+    Returns
+    -------
+    bool
+        Whether a viewer was shown.
 
     Needs the ``rerun-notebook`` package (in the ``[viz]`` extra).  Does nothing and
     returns ``False`` when it is missing or when ``PARACHUTE_STATIC`` is set (the
