@@ -15,7 +15,6 @@ __all__ = [
     "section4_start",
     "pitching_runs",
     "coning_run",
-    "eaton_standin_aero",
     "eaton_comparison",
     "mars_descent",
     "PITCHING_CASES",

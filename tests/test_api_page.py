@@ -1,0 +1,24 @@
+"""``book/api.md`` documents every module of the package, each by its ``__all__``."""
+
+import pathlib
+import pkgutil
+import re
+
+import parachute
+
+API = pathlib.Path(__file__).resolve().parents[1] / "book" / "api.md"
+
+
+def test_every_module_is_on_the_api_page():
+    text = API.read_text(encoding="utf-8")
+    listed = re.findall(r"^\.\. automodule:: parachute\.(\w+)$", text, flags=re.M)
+    modules = {m.name for m in pkgutil.iter_modules(parachute.__path__) if not m.name.startswith("_")}
+    assert sorted(set(listed)) == sorted(modules), "book/api.md must list every module once"
+    assert len(listed) == len(set(listed))
+
+
+def test_members_follow_all():
+    """No hand-written member lists: autodoc takes each module's ``__all__``."""
+    text = API.read_text(encoding="utf-8")
+    members = re.findall(r"^\s+:members:(.*)$", text, flags=re.M)
+    assert members and all(m.strip() == "" for m in members)
