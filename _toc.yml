@@ -20,4 +20,5 @@ parts:
       - file: book/assumptions
       - file: book/scorecard
       - file: book/api
+      - file: book/extending
       - file: book/references
