@@ -203,3 +203,16 @@ def test_cli_integration_failure_exit_4(capsys, tmp_path):
     _, err = capsys.readouterr()
     assert rc == 4 and "integration failed" in err and "at t =" in err
     assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_cli_flies_the_books_table3_run(capsys):
+    """Preset.aero: ``parachute simulate --preset eaton-comparison`` is the book's run (stand-in table)."""
+    book = eaton_comparison()
+    rc = main(["simulate", "--preset", "eaton-comparison", "--duration", "20", "--dt", "0.02", "--json"])
+    cli = json.loads(capsys.readouterr().out)
+    assert rc == 0
+    assert cli["V_end"] == pytest.approx(book.summary()["V_end"], rel=1e-12)
+    # and it differs from the polynomial fit it tabulates (the 8.4253 vs 8.4247 m/s of issue 9)
+    poly = simulate(Model(get_preset("eaton-comparison").params), initial_state(get_preset("eaton-comparison")),
+                    20.0, 0.02, ground=False)  # fmt: skip
+    assert abs(poly.summary()["V_end"] - cli["V_end"]) > 1e-4
