@@ -49,6 +49,8 @@ __all__ = [
     "check_coverage",
     "scorecard",
     "status_counts",
+    "to_markdown",
+    "book_labels",
     "inputs_table",
 ]
 
@@ -681,6 +683,57 @@ def scorecard(labels: set[str] | None = None) -> pd.DataFrame:
 def status_counts(card: pd.DataFrame) -> pd.Series:
     """Items per status, in the order of :data:`STATUSES` (zeros included)."""
     return card.status.value_counts().reindex(list(STATUSES), fill_value=0)
+
+
+def to_markdown(card: pd.DataFrame) -> str:
+    """The scorecard as a MyST table whose evidence column links to its page section.
+
+    Parameters
+    ----------
+    card : pandas.DataFrame
+        From :func:`scorecard`.
+
+    Returns
+    -------
+    str
+        A pipe table; the evidence becomes a ``{ref}`` role, so a broken link fails
+        a ``-n -W`` build.
+    """
+
+    def cell(x) -> str:
+        return str(x).replace("|", "\\|").replace("\n", " ")
+
+    cols = ["item", "source", "paper", "ours", "status", "evidence", "note"]
+    lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
+    for row in card.itertuples(index=False):
+        d = row._asdict()
+        d["evidence"] = f"{{ref}}`{d['evidence']}`" if d["evidence"] else ""
+        lines.append("| " + " | ".join(cell(d[c]) for c in cols) + " |")
+    return "\n".join(lines)
+
+
+def book_labels(root) -> set[str]:
+    """MyST labels ``(name)=`` of the book: notebooks' markdown cells and ``book/*.md``.
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The repository root.
+
+    Returns
+    -------
+    set of str
+    """
+    import json
+    import re
+    from pathlib import Path
+
+    root = Path(root)
+    label = re.compile(r"^\(([\w-]+)\)=\s*$", re.M)
+    texts = [p.read_text() for p in (root / "book").glob("*.md")]
+    for nb in (root / "notebooks").glob("*.ipynb"):
+        texts += ["".join(c["source"]) for c in json.loads(nb.read_text())["cells"] if c["cell_type"] == "markdown"]
+    return {m for t in texts for m in label.findall(t)}
 
 
 def inputs_table() -> pd.DataFrame:
