@@ -14,6 +14,8 @@ parts:
   - caption: Beyond the paper
     chapters:
       - file: notebooks/09_ensembles
+      - file: notebooks/10_atlas
+      - file: notebooks/11_sensitivity
   - caption: Reference
     chapters:
       - file: book/nomenclature
