@@ -3,15 +3,15 @@
 The one table of printed values: the tests compare against it and the book's
 scorecard (:mod:`parachute.scorecard`) is generated from it.
 
-* :data:`PAPER`: every printed *result* we recompute.  Each entry: (value as printed,
+* ``PAPER``: every printed *result* we recompute.  Each entry: (value as printed,
   number of decimals printed, source).  The tolerance of a comparison is half a unit
   in the last printed digit, so an entry passes only when our value rounds to the
   printed one.
-* :data:`INPUTS`: every printed *input*, with the preset field that carries it.
-* :data:`ITEMS`: everything else the paper states that a reader could check: each
+* ``INPUTS``: every printed *input*, with the preset field that carries it.
+* ``ITEMS``: everything else the paper states that a reader could check: each
   table and figure, the numbers and rules printed in the text, each equation group,
   with the claim in the paper's words.  The scorecard gives every item and every
-  :data:`PAPER` entry exactly one status.
+  ``PAPER`` entry exactly one status.
 
 This module records what the paper says; what we find is in :mod:`parachute.scorecard`.
 """

@@ -7,7 +7,7 @@ its rule, so a dishonest status fails the build (and ``tests/test_scorecard.py``
 The statuses and their rules:
 
 ``match``
-    Reproduced to the printed digits (a number of :data:`parachute.paper.PAPER`:
+    Reproduced to the printed digits (a number of ``parachute.paper.PAPER``:
     ours rounds to the printed value) or, for a claim in words, the claim turned
     into a number holds (the verdict names the boolean measurement that says so).
     A result that moves with unprinted inputs by more than the printed digits is
@@ -68,7 +68,7 @@ class Verdict:
     Attributes
     ----------
     status : str
-        One of :data:`STATUSES`.
+        One of ``STATUSES``.
     evidence : str
         MyST label of the page section that shows the evidence.
     ours : str
@@ -116,7 +116,7 @@ _NR = "not reproducible"
 _DX = "differs, explained"
 _GV = "match under gap values"
 
-#: Verdicts of :data:`parachute.paper.ITEMS`.
+#: Verdicts of ``parachute.paper.ITEMS``.
 VERDICTS = {
     "table1": Verdict("match", "scorecard-inputs", "{inputs.table1} of 11 inputs as printed", check="inputs.table1_ok",
                       note="the units of C_N_alpha and C_T_alpha (per degree) are settled by Table 2"),
@@ -265,7 +265,7 @@ def _nest(flat: dict) -> dict:
 
 
 def gap_cases():
-    """The gap values of :data:`_GAP_TEXT` as baseline parameter sets at ρ = 1 kg/m^3.
+    """The gap values of ``_GAP_TEXT`` as baseline parameter sets at ρ = 1 kg/m^3.
 
     Returns
     -------
@@ -531,7 +531,7 @@ def mars_ensemble(n: int | None = None, seed: int | None = None) -> pd.DataFrame
 
 
 def our_values() -> dict[str, float]:
-    """Our value for every key of :data:`parachute.paper.PAPER`."""
+    """Our value for every key of ``parachute.paper.PAPER``."""
     from .equilibrium import eaton_equilibrium, white_wolf_equilibrium
     from .inertia import ellipsoid_estimate
     from .presets import BASELINE
@@ -564,7 +564,7 @@ def check(key: str, verdict: Verdict, meas: dict, labels: set[str] | None = None
     Parameters
     ----------
     key : str
-        A key of :data:`parachute.paper.PAPER` or :data:`parachute.paper.ITEMS`.
+        A key of ``parachute.paper.PAPER`` or ``parachute.paper.ITEMS``.
     verdict : Verdict
         The status and what backs it.
     meas : dict
@@ -681,7 +681,7 @@ def scorecard(labels: set[str] | None = None) -> pd.DataFrame:
 
 
 def status_counts(card: pd.DataFrame) -> pd.Series:
-    """Items per status, in the order of :data:`STATUSES` (zeros included)."""
+    """Items per status, in the order of ``STATUSES`` (zeros included)."""
     return card.status.value_counts().reindex(list(STATUSES), fill_value=0)
 
 
@@ -707,7 +707,7 @@ def to_markdown(card: pd.DataFrame) -> str:
     lines = ["| " + " | ".join(cols) + " |", "|" + "---|" * len(cols)]
     for row in card.itertuples(index=False):
         d = row._asdict()
-        d["evidence"] = f"{{ref}}`{d['evidence']}`" if d["evidence"] else ""
+        d["evidence"] = f"{{ref}}`{d['evidence']} <{d['evidence']}>`" if d["evidence"] else ""
         lines.append("| " + " | ".join(cell(d[c]) for c in cols) + " |")
     return "\n".join(lines)
 
