@@ -140,3 +140,41 @@ def test_batch_round_trips_parachute():
     b = sweep.ParameterBatch.from_params([BASELINE, MARS_RINGSAIL])
     assert b.params(0) == BASELINE and b.params(1) == MARS_RINGSAIL
     assert b.k1[1] == MARS_RINGSAIL.k1 and b.k1[0] == pytest.approx(BASELINE.mass * BASELINE.z_cg)
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+_valid = st.fixed_dictionaries(
+    {
+        "k11": st.floats(0.0, 1.2),
+        "k33": st.floats(0.0, 1.2),
+        # C_Na z_CG = 0 with no couple makes every alpha a glide (f = 0): left out
+        "cn_alpha": st.one_of(st.floats(-0.05, -1e-3), st.floats(1e-3, 0.6)),
+        "alpha_trim_deg": st.floats(2.0, 80.0),
+        "z_cg": st.one_of(st.floats(-8.0, -0.5), st.floats(0.5, 8.0)),  # m z_CG^2 < I_yy
+        "density": st.floats(0.01, 2.0),
+        "ct_alpha": st.floats(-0.2, 0.2),
+        "ai_scale": st.floats(0.0, 2.0),
+    }
+)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(_valid, min_size=1, max_size=6))
+def test_property_batched_equals_one_at_a_time(changes):
+    """Random valid sets, every branch (negative z_CG or C_Na, alpha_t >= 45 deg): same glide, same verdicts."""
+    ps = [BASELINE.replace(**c) for c in changes]
+    res = sweep.analyze_many(ps)
+    for i, p in enumerate(ps):
+        try:
+            eq = eaton_equilibrium(p)
+        except NoEquilibriumError:
+            assert not res.equilibrium.glide[i]
+            continue
+        assert res.equilibrium.glide[i]
+        assert res.equilibrium.alpha[i] == pytest.approx(eq.alpha, abs=1e-9)
+        assert res.equilibrium.theta[i] == pytest.approx(eq.theta, abs=1e-9)
+        assert res.lat_verdict[i] == stability.lateral_verdict(eq)
+        ref = stability.max_real_long(p)
+        assert res.long_growth[i] == pytest.approx(ref, rel=1e-6, abs=1e-9)
