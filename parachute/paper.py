@@ -108,13 +108,35 @@ ITEMS = {
 
 
 def tolerance(key: str) -> float:
-    """Half a unit in the last printed digit of ``PAPER[key]``."""
+    """Half a unit in the last printed digit of ``PAPER[key]``.
+
+    Parameters
+    ----------
+    key : str
+        A key of ``PAPER``.
+
+    Returns
+    -------
+    float
+    """
     _, decimals, _ = PAPER[key]
     return 0.5 * 10.0 ** (-decimals)
 
 
 def matches(key: str, ours: float) -> bool:
-    """True when ``ours`` rounds to the printed value (within half a last digit)."""
+    """True when ``ours`` rounds to the printed value (within half a last digit).
+
+    Parameters
+    ----------
+    key : str
+        A key of ``PAPER``.
+    ours : float
+        Our value, in the entry's units.
+
+    Returns
+    -------
+    bool
+    """
     value = PAPER[key][0]
     return abs(ours - value) <= tolerance(key) + 1e-12
 

@@ -93,7 +93,19 @@ def body_frame(params, equilibrium, canopy_mass: float, title: str = "Figure 1")
 
 
 def aero_curves(params, aero=None, alpha_max_deg: float = 40.0, title="Figure 2"):
-    """C_N and C_T against α (Fig. 2)."""
+    """C_N and C_T against α (Fig. 2).
+
+    Parameters
+    ----------
+    params : Parachute
+        Parameters of the Eqs. (9)-(10) fit.
+    aero : AeroModel, optional
+        Aerodynamics to draw instead of the fit.
+    alpha_max_deg : float
+        Upper end of the α axis [deg].
+    title : str
+        Figure title.
+    """
     aero = PolynomialAero.from_params(params) if aero is None else aero
     a = np.linspace(0.0, alpha_max_deg, 401)
     cn, ct = aero.coefficients(a * DEG)
@@ -110,7 +122,19 @@ def aero_curves(params, aero=None, alpha_max_deg: float = 40.0, title="Figure 2"
 
 
 def equilibrium_panels(df: pd.DataFrame, x: str, xlabel: str, title: str, ref: pd.DataFrame | None = None):
-    """V, α and θ of an :func:`~parachute.equilibrium.equilibrium_sweep` (Figs. 3-5)."""
+    """V, α and θ of an :func:`~parachute.equilibrium.equilibrium_sweep` (Figs. 3-5).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The Eaton sweep.
+    x : str
+        Column swept.
+    xlabel, title : str
+        Axis label and figure title.
+    ref : pandas.DataFrame, optional
+        The White-Wolf sweep, drawn dashed.
+    """
     fig, ax = plt.subplots(1, 3, figsize=(11, 3.3), constrained_layout=True)
     for a, col, lab in zip(ax, ("V", "alpha_deg", "theta_deg"), ("V [m/s]", r"$\alpha$ [deg]", r"$\theta$ [deg]")):
         a.plot(df[x], df[col], label="Eaton")
@@ -125,7 +149,17 @@ def equilibrium_panels(df: pd.DataFrame, x: str, xlabel: str, title: str, ref: p
 
 
 def boundary_plot(df: pd.DataFrame, x: str, xlabel: str, title: str):
-    """Minimum C_Nα against density or k (Figs. 6-7)."""
+    """Minimum C_Nα against density or k (Figs. 6-7).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        From :func:`~parachute.stability.boundary`.
+    x : str
+        Column varied (``"density"`` or ``"ai_scale"``).
+    xlabel, title : str
+        Axis label and figure title.
+    """
     fig, ax = plt.subplots(figsize=(5.5, 3.6), constrained_layout=True)
     ax.plot(df[x], df["cn_alpha_min"], "o-", ms=3)
     ax.fill_between(df[x], df["cn_alpha_min"], df["cn_alpha_min"].max() * 1.2, alpha=0.08, label="stable")
@@ -143,7 +177,23 @@ def time_histories(
     x: str = "t",
     xlabel: str = "t [s]",
 ):
-    """One panel per column, one line per run (Figs. 8-12, 14-17)."""
+    """One panel per column, one line per run (Figs. 8-12, 14-17).
+
+    Parameters
+    ----------
+    frames : mapping
+        ``{name: Trajectory.to_frame()}``.
+    columns : sequence of str
+        Columns to draw, one panel each.
+    labels : sequence of str, optional
+        Panel y labels (default the column names).
+    title : str
+        Figure title.
+    x : str
+        Column on the horizontal axis.
+    xlabel : str
+        Its label.
+    """
     labels = list(columns) if labels is None else list(labels)
     fig, axes = plt.subplots(len(columns), 1, figsize=(7.5, 1.9 * len(columns) + 0.6), sharex=True,
                              constrained_layout=True, squeeze=False)  # fmt: skip
@@ -160,7 +210,15 @@ def time_histories(
 
 
 def compare_histories(frames: Mapping[str, pd.DataFrame], title: str):
-    """θ, u and w of the Table 3 run (Figs. 18-20 in one figure)."""
+    """θ, u and w of the Table 3 run (Figs. 18-20 in one figure).
+
+    Parameters
+    ----------
+    frames : mapping
+        ``{name: Trajectory.to_frame()}``.
+    title : str
+        Figure title.
+    """
     return time_histories(
         frames, ["theta_deg", "u", "w"], [r"$\theta$ [deg]", "u [m/s]", "w [m/s]"], title=title
     )
@@ -180,6 +238,8 @@ def still_3d(frames: Mapping[str, pd.DataFrame], length: float, every: int = 10,
         Draw the axis at every ``every``-th sample.
     t_from : float
         Start time of the still [s].
+    title : str
+        Figure title.
     """
     from .dynamics import euler_to_dcm
 
