@@ -87,7 +87,7 @@ def atlas_plot(atlas, ax=None, cases: dict | None = None, levels: int = 14, titl
     return fig
 
 
-def indices_plot(results: Sequence, titles: Sequence[str] | None = None):
+def indices_plot(results: Sequence, titles: Sequence[str] | None = None, mark: Sequence[str] = ()):
     """Bar charts of first-order and total Sobol' indices with their intervals, one panel each.
 
     Parameters
@@ -96,6 +96,8 @@ def indices_plot(results: Sequence, titles: Sequence[str] | None = None):
         One result per output.
     titles : sequence of str, optional
         Panel titles (default the output names).
+    mark : sequence of str
+        Input names whose labels are drawn in red with a star (e.g. the unprinted ones).
 
     Returns
     -------
@@ -108,7 +110,10 @@ def indices_plot(results: Sequence, titles: Sequence[str] | None = None):
         pos = np.arange(len(names))
         ax.barh(pos - 0.2, res.S1, 0.4, xerr=res.S1_conf, label="first order $S_1$", color="tab:blue")
         ax.barh(pos + 0.2, res.ST, 0.4, xerr=res.ST_conf, label="total $S_T$", color="tab:orange")
-        ax.set_yticks(pos, names)
+        ax.set_yticks(pos, [f"{n} *" if n in mark else n for n in names])
+        for lab, name in zip(ax.get_yticklabels(), names):
+            if name in mark:
+                lab.set_color("tab:red")
         ax.invert_yaxis()
         ax.axvline(0, color="0.5", lw=0.8)
         ax.set_xlim(-0.05, 1.05)

@@ -9,7 +9,8 @@ Outputs (:data:`OUTPUTS`):
 
 ``cn_alpha_min``
     Minimum C_Nα for longitudinal stability [1/deg] (Section IV.B prints 0.012 at
-    ρ = 1 kg/m^3 for the baseline), batched by :mod:`parachute.sweep`.
+    ρ = 1 kg/m^3 for the baseline; other presets at their own density), batched by
+    :mod:`parachute.sweep`.
 ``limit_cycle_deg``
     Half the peak-to-peak θ of the Fig. 11 limit cycle [deg] (printed ±35.7°):
     C_Nα = 0.010 /deg, ρ = 1 kg/m^3, θ' = 10° from the glide, 120 s, measured after
@@ -42,6 +43,7 @@ import pandas as pd
 from .ensemble import Distribution
 from .params import Parachute
 from .presets import BASELINE_PAYLOAD_RADIUS, Preset, get_preset, lumped_inertia
+from .simulate import SECTION4_DENSITY
 
 __all__ = [
     "OUTPUTS",
@@ -71,8 +73,8 @@ OUTPUT_PRESETS = {
     "t_ground": "mars-ringsail",
 }
 
-#: Fig. 11's C_Nα [1/deg] and θ' [deg]; Section IV's density [kg/m^3].
-FIG11_CN_ALPHA, FIG11_DISTURBANCE_DEG, SECTION4_DENSITY = 0.010, 10.0, 1.0
+#: Fig. 11's C_Nα [1/deg] and θ' [deg] (the defaults of :func:`parachute.simulate.pitching_amplitude`).
+FIG11_CN_ALPHA, FIG11_DISTURBANCE_DEG = 0.010, 10.0
 
 _STATE_NAMES = ("u", "v", "w", "p", "q", "r", "phi_deg", "theta_deg", "psi_deg", "h")
 _PARAM_NAMES = tuple(f for f in Parachute.__dataclass_fields__ if f != "first_moment")
@@ -86,7 +88,7 @@ def _check_output(output: str) -> None:
         raise ValueError(f"unknown output {output!r}; known outputs: {', '.join(OUTPUTS)}")
 
 
-def nominal(output: str, params: Parachute) -> Parachute:
+def nominal(output: str, params: Parachute, preset: Preset | str = "baseline") -> Parachute:
     """The parameters an output is evaluated around.
 
     Parameters
@@ -95,15 +97,21 @@ def nominal(output: str, params: Parachute) -> Parachute:
         One of :data:`OUTPUTS`.
     params : Parachute
         The preset's parameters (after any ``--set``).
+    preset : Preset or str
+        The case: Section IV's conditions apply to the baseline family only.
 
     Returns
     -------
     Parachute
-        ``cn_alpha_min``: ``params`` at ρ = 1 kg/m^3 (Section IV); ``limit_cycle_deg``:
-        also C_Nα = 0.010 /deg (Fig. 11); Mars outputs: ``params`` unchanged (the
-        simulation takes ρ from the atmosphere).
+        Baseline family: ``cn_alpha_min`` at ρ = 1 kg/m^3 (Section IV) and
+        ``limit_cycle_deg`` also at C_Nα = 0.010 /deg (Fig. 11).  Other presets, and
+        the Mars outputs (whose simulation takes ρ from the atmosphere): ``params``
+        unchanged.
     """
     _check_output(output)
+    name = preset if isinstance(preset, str) else preset.name
+    if name not in _LUMPED_PRESETS:
+        return params
     if output == "cn_alpha_min":
         return params.replace(density=SECTION4_DENSITY)
     if output == "limit_cycle_deg":
@@ -145,7 +153,7 @@ def default_inputs(output: str, preset: Preset | str, params: Parachute | None =
     """
     _check_output(output)
     preset = get_preset(preset) if isinstance(preset, str) else preset
-    p = nominal(output, preset.params if params is None else params)
+    p = nominal(output, preset.params if params is None else params, preset)
     u = lambda a, b: Distribution("uniform", float(a), float(b))  # noqa: E731
     cna = p.cn_alpha
     out: dict[str, Distribution] = {}
@@ -334,7 +342,7 @@ def evaluate(
     _check_output(output)
     preset = get_preset(OUTPUT_PRESETS[output] if preset is None else preset) if not isinstance(preset, Preset) else preset
     _check_names(output, preset, samples.columns)
-    base = nominal(output, preset.params if params is None else params)
+    base = nominal(output, preset.params if params is None else params, preset)
     cols = _columns(samples, base, preset)
     if output == "cn_alpha_min":
         from .sweep import min_cn_alpha_many
