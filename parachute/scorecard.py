@@ -131,7 +131,8 @@ VERDICTS = {
                       note="the fit cannot be redone: the MSL aerodynamic model (ref. 6) it was fitted to is not printed"),
     "table6": Verdict("match", "ringsail", "K11 = {table6.K11:.4f}, K33 = {table6.K33:.4f}", check="table6.ok"),
     "table7": Verdict("match", "scorecard-inputs", "{inputs.table7} of 6 inputs as printed", check="inputs.table7_ok"),
-    "fig01": Verdict("match", "fig1", "drawn from the preset's own D_P and z_CG", check="fig01.ok"),
+    "fig01": Verdict("match", "fig1", "drawn from the preset's own D_P and z_CG; 3-2-1 angles give Eqs. (38)-(40)",
+                     check="fig01.ok", note="the paper's nomenclature says x-y-z angles; its Appendix A uses 3-2-1"),
     "fig02": Verdict("match", "equilibrium", "C_N(alpha_t) = {fig02.cn_trim:.1e}, C_T(alpha_t) = {fig02.ct_trim:.3f}",
                      check="fig02.ok"),
     "fig03": Verdict("match", "fig3-claims",
@@ -340,7 +341,18 @@ def measurements() -> dict:
     mm = mass_matrix(b)
     m["eq16.min_eig"] = float(np.linalg.eigvalsh(mm).min())
     m["eq16.ok"] = bool(np.array_equal(mm, mm.T) and m["eq16.min_eig"] > 0)
-    m["fig01.ok"] = b.z_cg > 0 and b.diameter > 0
+    # Fig. 1 and the Euler convention: the drawn bodies' centre of mass is z_CG, and the 3-2-1
+    # kinematics linearize to Eqs. (38)-(40) (rows of the Jacobian over u v w p q r phi theta psi)
+    from .presets import BASELINE_CANOPY_MASS
+
+    length = b.mass * b.z_cg / (b.mass - BASELINE_CANOPY_MASS)
+    eq_b = eaton_equilibrium(b)
+    a9 = linearize(eq_b).a
+    m["fig01.ok"] = bool(
+        abs((b.mass - BASELINE_CANOPY_MASS) * length / b.mass - b.z_cg) < 1e-12
+        and abs(a9[6, 5] - np.tan(eq_b.theta)) < 1e-12 and abs(a9[7, 4] - 1) < 1e-12
+        and abs(a9[8, 5] - 1 / np.cos(eq_b.theta)) < 1e-12
+    )
     aero = PolynomialAero.from_params(b)
     cn_t, ct_t = aero.coefficients(b.alpha_trim_deg * DEG)
     m["fig02.cn_trim"], m["fig02.ct_trim"] = float(cn_t), float(ct_t)
@@ -676,7 +688,8 @@ def scorecard(labels: set[str] | None = None) -> pd.DataFrame:
             kind, source, paper_text = ITEMS[key]
             ours_text = v.ours.format(**ns) if v.ours else ""
         rows.append({"item": key, "kind": kind, "source": source, "paper": paper_text, "ours": ours_text,
-                     "status": v.status, "evidence": v.evidence, "note": v.gap or v.note if v.status == _GV else v.note})  # fmt: skip
+                     "status": v.status, "evidence": v.evidence,
+                     "note": "; ".join(x for x in (v.gap, v.note) if x)})  # fmt: skip
     return pd.DataFrame(rows)
 
 
