@@ -24,8 +24,6 @@ from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
-
 from . import kernel
 from .kernel import polynomial_aero
 
@@ -158,6 +156,8 @@ class TabulatedAero:
         self.alpha_deg = a
         self.cn_table = cn
         self.ct_table = ct
+        from scipy.interpolate import PchipInterpolator  # imported when a table is built
+
         self._cn = PchipInterpolator(a * DEG, cn)
         self._ct = PchipInterpolator(a * DEG, ct)
         self._dcn = self._cn.derivative()

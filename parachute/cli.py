@@ -1,27 +1,32 @@
 """The ``parachute`` command line.
 
-Exit status: 0 success; 2 bad input (one line on stderr naming the parameter, the
-value and what is allowed); 3 no gliding equilibrium; 4 an integration failed.
+Exit status (:data:`EXIT`): 0 success; 2 bad input (one line on stderr naming the
+parameter, the value and what is allowed); 3 no gliding equilibrium; 4 an integration
+failed; 5 a file could not be read or written; 130 interrupted (Ctrl-C) and 143
+terminated (SIGTERM).  No traceback is shown unless ``--debug`` is given.
+
+Start-up stays light: the parser needs only the preset names and the parameter
+names, and each command imports what it uses when it runs.
 """
 
 from __future__ import annotations
 
-import argparse
 import sys
 from typing import Sequence
 
-import pandas as pd
-
 from . import __version__
 from .cli_common import InputError, Parser, add_common, emit, floats, number, resolve_params
-from .equilibrium import NoEquilibriumError, find_equilibrium
-from .presets import PRESETS
 
-__all__ = ["main", "InputError"]
+__all__ = ["main", "build_parser", "InputError", "EXIT"]
+
+#: Exit status by outcome.
+EXIT = {"ok": 0, "input": 2, "no_equilibrium": 3, "integration": 4, "io": 5, "interrupt": 130, "terminate": 143}
 
 
 # ------------------------------------------------------------------ commands
 def cmd_equilibrium(args) -> int:
+    from .equilibrium import find_equilibrium
+
     params, _ = resolve_params(args)
     eq = find_equilibrium(params, args.model)
     emit(args, eq.to_dict(), eq.to_frame().T)
@@ -29,6 +34,8 @@ def cmd_equilibrium(args) -> int:
 
 
 def cmd_stability(args) -> int:
+    import pandas as pd
+
     from .stability import analyze
 
     params, _ = resolve_params(args)
@@ -66,6 +73,8 @@ def cmd_boundary(args) -> int:
 
 
 def cmd_apparent_inertia(args) -> int:
+    import pandas as pd
+
     from .inertia import ellipsoid_estimate
 
     a = number(args.a, "--a")
@@ -80,6 +89,10 @@ def cmd_apparent_inertia(args) -> int:
 
 
 def cmd_presets(args) -> int:
+    import pandas as pd
+
+    from .presets import PRESETS
+
     rows = [
         {"name": p.name, "tables": p.tables, "description": p.description}
         for p in PRESETS.values()
@@ -88,10 +101,16 @@ def cmd_presets(args) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser (public so the docs can show it)."""
+def build_parser() -> Parser:
+    """The argument parser (public so the docs can show it).
+
+    Returns
+    -------
+    Parser
+    """
     ap = Parser(prog="parachute", description="Parachute dynamic stability with apparent inertia.")
     ap.add_argument("--version", action="version", version=f"parachute {__version__}")
+    ap.add_argument("--debug", action="store_true", help="show the traceback of an error")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=Parser)
 
     sp = sub.add_parser("equilibrium", help="gliding equilibrium (Table 2)")
@@ -134,30 +153,86 @@ def build_parser() -> argparse.ArgumentParser:
     return ap
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; returns the exit status."""
-    from .simulate import IntegrationError
+class _Terminated(BaseException):
+    """SIGTERM, raised in the main thread so that open writes clean up (no .part file)."""
 
-    ap = build_parser()
+
+def _on_sigterm(signum, frame):
+    raise _Terminated()
+
+
+def _exit_status(exc: BaseException) -> tuple[int, str]:
+    """The exit status and the one line to print for an exception of a command."""
+    eq = sys.modules.get("parachute.equilibrium")
+    sim = sys.modules.get("parachute.simulate")
+    ens = sys.modules.get("parachute.ensemble")
+    if ens is not None and isinstance(exc, ens.DrawError):
+        code, line = _exit_status(exc.cause)
+        return code, line.replace("parachute: ", f"parachute: draw {exc.run}: ", 1)
+    if eq is not None and isinstance(exc, eq.NoEquilibriumError):
+        return EXIT["no_equilibrium"], f"parachute: no equilibrium: {exc.reason}"
+    if sim is not None and isinstance(exc, sim.IntegrationError):
+        return EXIT["integration"], f"parachute: integration failed: {exc}"
+    if isinstance(exc, (InputError, ValueError)):
+        return EXIT["input"], f"parachute: error: {exc}"
+    if isinstance(exc, OverflowError):
+        return EXIT["input"], f"parachute: error: a result overflows for these inputs ({exc})"
+    if isinstance(exc, ZeroDivisionError):
+        return EXIT["input"], f"parachute: error: these inputs divide by zero ({exc})"
+    if isinstance(exc, MemoryError):
+        return EXIT["input"], "parachute: error: out of memory; ask for a smaller run"
+    if isinstance(exc, OSError):
+        where = f" {exc.filename!r}" if getattr(exc, "filename", None) else ""
+        return EXIT["io"], f"parachute: I/O error{where}: {exc.strerror or exc}"
+    if isinstance(exc, KeyboardInterrupt):
+        return EXIT["interrupt"], "parachute: interrupted"
+    if isinstance(exc, _Terminated):
+        return EXIT["terminate"], "parachute: terminated"
+    return 1, f"parachute: internal error: {type(exc).__name__}: {exc} (run with --debug for the traceback)"
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        The exit status (:data:`EXIT`).
+    """
+    import signal
+    import threading
+
+    argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in argv
+    previous = None
+    if threading.current_thread() is threading.main_thread():
+        previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
+        ap = build_parser()
         args = ap.parse_args(argv)
         if hasattr(args, "preset"):
             args.preset_given = args.preset is not None
             if args.preset is None:
                 args.preset = "baseline"
         return args.func(args)
-    except NoEquilibriumError as exc:
-        print(f"parachute: no equilibrium: {exc.reason}", file=sys.stderr)
-        return 3
-    except IntegrationError as exc:
-        print(f"parachute: integration failed: {exc}", file=sys.stderr)
-        return 4
-    except (InputError, ValueError) as exc:
-        print(f"parachute: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("parachute: interrupted", file=sys.stderr)
-        return 130
+    except SystemExit:
+        raise
+    except BaseException as exc:  # noqa: BLE001 - every failure gets its status and one line
+        if debug:
+            import traceback
+
+            traceback.print_exc()
+        code, line = _exit_status(exc)
+        print(line, file=sys.stderr)
+        return code
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -148,9 +148,10 @@ def add_common(sp: argparse.ArgumentParser) -> None:
         The subcommand's parser.
     """
     from .params import FIELD_DOCS
-    from .presets import PRESETS
+    from .presets import PRESET_NAMES
 
-    sp.add_argument("--preset", default=None, help=f"one of: {', '.join(PRESETS)} (default baseline)")
+    sp.add_argument("--preset", default=None,
+                    help=f"one of: {', '.join(PRESET_NAMES)} (default baseline; see `parachute presets`)")  # fmt: skip
     sp.add_argument("--params", default=None, metavar="FILE.toml", help="parameter file (TOML)")
     sp.add_argument(
         "--set", action="append", default=[], metavar="NAME=VALUE",

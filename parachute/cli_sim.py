@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import sys
 
-import pandas as pd
-
 from .cli_common import InputError, ProgressBar, emit, number, positive, resolve_params
 
 __all__ = ["register"]
@@ -57,6 +55,8 @@ def cmd_simulate(args) -> int:
         log_trajectories([traj], path=args.rrd, spawn=args.spawn,
                          shape=get_preset(args.preset).canopy_shape)  # fmt: skip
     summary = traj.summary()
+    import pandas as pd
+
     emit(args, summary, pd.Series(summary).to_string())
     return 0
 

@@ -29,7 +29,6 @@ missing third moment equation (see ``book/assumptions.md`` and
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from . import kernel
 from .aero import AeroModel, PolynomialAero
@@ -85,6 +84,8 @@ def euler_to_dcm(phi: float, theta: float, psi: float) -> np.ndarray:
     numpy.ndarray, shape (3, 3)
         R with v_NED = R @ v_body (scipy ``Rotation.from_euler("ZYX", [psi, theta, phi])``).
     """
+    from scipy.spatial.transform import Rotation
+
     return Rotation.from_euler("ZYX", [psi, theta, phi]).as_matrix()
 
 

@@ -20,8 +20,6 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-import pandas as pd
-from scipy.optimize import brentq
 
 from .aero import DEG, AeroModel, PolynomialAero
 from .dynamics import IDX, N_STATE, Model
@@ -118,6 +116,8 @@ class Equilibrium:
 
     def to_frame(self) -> pd.DataFrame:
         """One-row DataFrame of :meth:`to_dict`, indexed by model."""
+        import pandas as pd
+
         return pd.DataFrame([self.to_dict()], index=pd.Index([self.model], name="model"))
 
 
@@ -215,6 +215,8 @@ def eaton_equilibrium(
     >>> round(eq.u, 3), round(eq.w, 3), round(math.degrees(eq.theta), 3)
     (3.539, 7.646, 5.209)
     """
+    from scipy.optimize import brentq
+
     aero = PolynomialAero.from_params(params) if aero is None else aero
     f = couple_function(params, aero)
     at = aero.alpha_trim
@@ -319,4 +321,6 @@ def equilibrium_sweep(params: Parachute, name: str, values, model: str = "eaton"
         except NoEquilibriumError:
             d = dict.fromkeys(("u", "w", "V", "alpha_deg", "theta_deg"), float("nan"))
         rows.append({name: float(v), **d})
+    import pandas as pd
+
     return pd.DataFrame(rows)

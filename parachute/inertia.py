@@ -10,7 +10,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.special import elliprd
 
 from .params import Parachute
 
@@ -26,6 +25,13 @@ __all__ = [
     "lamb_coefficients",
     "LambCoefficients",
 ]
+
+
+def _elliprd(x, y, z):
+    """Carlson's R_D (``scipy.special.elliprd``, imported on first use: it is slow to load)."""
+    from scipy.special import elliprd
+
+    return elliprd(x, y, z)
 
 
 @dataclass(frozen=True)
@@ -189,9 +195,9 @@ def ellipsoid_integrals(a: float, b: float, c: float) -> tuple[float, float, flo
     a2, b2, c2 = a * a, b * b, c * c
     k = 2.0 / 3.0 * a * b * c
     return (
-        k * float(elliprd(b2, c2, a2)),
-        k * float(elliprd(a2, c2, b2)),
-        k * float(elliprd(a2, b2, c2)),
+        k * float(_elliprd(b2, c2, a2)),
+        k * float(_elliprd(a2, c2, b2)),
+        k * float(_elliprd(a2, b2, c2)),
     )
 
 

@@ -67,98 +67,11 @@ def lumped_inertia(
     return mp * length**2 + shell + ball, shell + ball
 
 
-#: Table 6 ringsail ellipsoid, used for the K_55 estimates of both presets.
-_TABLE6 = ellipsoid_estimate(12.3, 16.6)
-#: K_55 from Lamb's rotational coefficient of the Table 6 spheroid, halved like Kidane's
-#: K_11 for a canopy open at its base.  An estimate, not a paper value.
-K55_ESTIMATE = 0.5 * lamb_coefficients(12.3, 16.6).k55
-
 _BASE_M, _BASE_Z, _BASE_D = 105.8, 7.587, 6.5
 #: Canopy + lines mass assumed for Eaton's 6.5 m (projected) circular parachute [kg].
 BASELINE_CANOPY_MASS = 10.0
 #: Payload radius assumed for the baseline [m].
 BASELINE_PAYLOAD_RADIUS = 0.3
-_BASE_IT, _BASE_IZ = lumped_inertia(
-    _BASE_M, _BASE_Z, BASELINE_CANOPY_MASS, _BASE_D / 2, BASELINE_PAYLOAD_RADIUS
-)
-
-BASELINE = Parachute(
-    mass=_BASE_M,  # Table 1
-    diameter=_BASE_D,  # Table 1 (printed unit m^2 is a typo for m)
-    density=1.225,  # Table 1
-    gravity=9.81,  # Table 1
-    k11=0.25,  # Table 1
-    k33=0.4,  # Table 1
-    k55=K55_ESTIMATE,  # gap: Lamb spheroid estimate (module docstring)
-    k15=0.0,  # Eaton and the paper neglect A_15
-    ai_scale=1.0,  # Eq. (23), k = 1
-    cn_alpha=0.4,  # Table 1 [1/deg] (confirmed by Table 2)
-    ct_trim=0.7,  # Table 1 (C_T0)
-    ct_alpha=-0.1,  # Table 1, per degree (confirmed by Table 2)
-    alpha_trim_deg=25.0,  # Table 1
-    z_cg=_BASE_Z,  # Table 1
-    ixx=_BASE_IT,  # gap: lumped_inertia, 10 kg canopy shell + 95.8 kg payload
-    iyy=_BASE_IT,  # gap: as ixx (axisymmetric)
-    izz=_BASE_IZ,  # gap: lumped_inertia
-    first_moment=None,  # gap: K_1 = m z_CG, the rigid-body identity
-)
-"""Table 1 baseline (Eaton's subsonic circular parachute), Table 2's equilibrium.
-
-Gaps filled (none of these is printed in the paper):
-
-* ``first_moment`` K_1 = m z_CG = 802.7 kg m: for a rigid body this is an identity,
-  not a choice; any other value would put the centre of mass of the mass matrix
-  somewhere else than the gravity moment's lever arm.
-* ``ixx = iyy`` = 6797 kg m^2 and ``izz`` = 74 kg m^2 from :func:`lumped_inertia`:
-  a 10 kg canopy-and-lines hemispherical shell of radius D_P/2 at O and a 95.8 kg
-  payload sphere of radius 0.3 m at L = 8.38 m, which puts the centre of mass at
-  the printed z_CG.  All mass at the centre of mass (I = m z_CG^2 = 6090 kg m^2) is
-  the lower bound; the chosen value is 1.12 times it.
-* ``k55`` = 0.052: Lamb's rotational coefficient of the Table 6 ringsail spheroid,
-  halved as Kidane halves K_11.  A_55 is small next to I_yy either way (77 vs 6797
-  kg m^2 at 1.225 kg/m^3).
-
-Section IV's minimum C_Nα at 1 kg/m^3 (printed 0.012 /deg) is a result of these
-choices; nothing here was fitted to it (see ``book/assumptions.md``).
-"""
-
-_MARS_M = 3354.0
-_MARS_K1 = 1.575e5
-_MARS_H0 = 8000.0
-
-MARS_RINGSAIL = Parachute(
-    mass=_MARS_M,  # Table 4
-    diameter=14.944,  # Table 4 (printed unit m^2 is a typo for m)
-    density=MARS_ATMOSPHERE.density(_MARS_H0),  # at the Table 7 altitude, 8 km
-    gravity=MARS_GRAVITY.acceleration(_MARS_H0),  # inverse-square Mars gravity at 8 km
-    k11=round(_TABLE6.k11, 3),  # Table 6 (0.398)
-    k33=round(_TABLE6.k33, 3),  # Table 6 (0.468)
-    k55=K55_ESTIMATE,  # gap: Lamb spheroid estimate
-    k15=0.0,  # neglected, as in the paper
-    ai_scale=1.0,
-    cn_alpha=0.00483,  # Table 5 [1/deg]
-    ct_trim=0.636,  # Table 5
-    ct_alpha=0.00582,  # Table 5 [1/deg]
-    alpha_trim_deg=8.90,  # Table 5
-    z_cg=_MARS_K1 / _MARS_M,  # erratum: K_1/m = 46.96 m, not the printed -9.186 m
-    ixx=7.470e6,  # gap: = I_yy (axisymmetric)
-    iyy=7.470e6,  # Table 4
-    izz=5040.5,  # Table 4
-    first_moment=_MARS_K1,  # Table 4
-)
-"""MSL-class ringsail on Mars: Tables 4 (mass), 5 (aerodynamics), 6 (K_11, K_33).
-
-Table 4 is not consistent with itself: its K_1 = 1.575e5 kg m and m = 3354 kg put
-the centre of mass K_1/m = 46.96 m below the canopy, and its I_yy = 7.470e6 kg m^2
-agrees with that (m (K_1/m)^2 = 7.396e6 kg m^2, leaving 7.4e4 kg m^2 of own
-inertia), while its z_CG = -9.186 m puts the centre of mass 9.2 m *above* the canopy,
-which no parachute system hangs like and which is incompatible with K_1 = m z_CG.
-This preset keeps K_1 and I_yy and sets z_CG = K_1/m; ``--set z_cg=-9.186`` restores
-the printed value.  ``ixx`` is not printed: it equals I_yy by axisymmetry.  ``k55`` is
-the same Lamb estimate as the baseline's.  ``density`` and ``gravity`` are those of
-the exponential atmosphere and inverse-square gravity at the Table 7 altitude; the
-simulations take them from the altitude instead.
-"""
 
 
 def eaton_standin_aero(params: Parachute | None = None, step_deg: float = 2.5) -> TabulatedAero:
@@ -180,7 +93,7 @@ def eaton_standin_aero(params: Parachute | None = None, step_deg: float = 2.5) -
     -------
     TabulatedAero
     """
-    params = BASELINE if params is None else params
+    params = _built()["BASELINE"] if params is None else params
     poly = PolynomialAero.from_params(params)
     a = np.arange(0.0, 90.0 + step_deg / 2, step_deg)
     cn, ct = poly.coefficients(a * DEG)
@@ -225,32 +138,144 @@ class Preset:
     aero: Callable[[Parachute], AeroModel] | None = None
 
 
-PRESETS: dict[str, Preset] = {
-    "baseline": Preset(
-        name="baseline",
-        params=BASELINE,
-        tables="Tables 1-2",
-        description="Eaton's subsonic circular parachute; gaps filled (see docstring)",
-        initial={"equilibrium": True, "h": 1000.0},
-    ),
-    "mars-ringsail": Preset(
-        name="mars-ringsail",
-        params=MARS_RINGSAIL,
-        tables="Tables 4-7",
-        description="MSL-class ringsail on Mars, exponential density, 1/r^2 gravity",
-        initial={"u": 35.0, "v": 20.0, "w": 405.0, "phi_deg": 0.5, "theta_deg": 50.0, "h": 8000.0},
-        environment=lambda p: Environment.mars(),
-        canopy_shape=(_TABLE6.a, _TABLE6.c),
-    ),
-    "eaton-comparison": Preset(
-        name="eaton-comparison",
-        params=BASELINE,
-        tables="Tables 1 and 3",
-        description="Baseline flown from Table 3 (u=-3, w=5 m/s, theta=30 deg), Figs. 18-20",
-        initial={"u": -3.0, "w": 5.0, "theta_deg": 30.0, "h": 1000.0},
-        aero=eaton_standin_aero,
-    ),
-}
+#: Names of the paper's presets (known without building them; ``PRESETS`` holds them).
+PRESET_NAMES = ("baseline", "mars-ringsail", "eaton-comparison")
+#: The values built on first use (the ellipsoid integrals load scipy.special, which is
+#: slow to import; ``parachute --help`` and ``import parachute`` need none of it).
+_LAZY = ("BASELINE", "MARS_RINGSAIL", "K55_ESTIMATE", "PRESETS")
+_BUILT: dict = {}
+
+
+def _built() -> dict:
+    """The presets and their parameter sets, built once."""
+    if not _BUILT:
+        _BUILT.update(_build())
+    return _BUILT
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        return _built()[name]
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def _build() -> dict:
+    #: Table 6 ringsail ellipsoid, used for the K_55 estimates of both presets.
+    _TABLE6 = ellipsoid_estimate(12.3, 16.6)
+    #: K_55 from Lamb's rotational coefficient of the Table 6 spheroid, halved like Kidane's
+    #: K_11 for a canopy open at its base.  An estimate, not a paper value.
+    K55_ESTIMATE = 0.5 * lamb_coefficients(12.3, 16.6).k55
+
+    _BASE_IT, _BASE_IZ = lumped_inertia(
+        _BASE_M, _BASE_Z, BASELINE_CANOPY_MASS, _BASE_D / 2, BASELINE_PAYLOAD_RADIUS
+    )
+
+    BASELINE = Parachute(
+        mass=_BASE_M,  # Table 1
+        diameter=_BASE_D,  # Table 1 (printed unit m^2 is a typo for m)
+        density=1.225,  # Table 1
+        gravity=9.81,  # Table 1
+        k11=0.25,  # Table 1
+        k33=0.4,  # Table 1
+        k55=K55_ESTIMATE,  # gap: Lamb spheroid estimate (module docstring)
+        k15=0.0,  # Eaton and the paper neglect A_15
+        ai_scale=1.0,  # Eq. (23), k = 1
+        cn_alpha=0.4,  # Table 1 [1/deg] (confirmed by Table 2)
+        ct_trim=0.7,  # Table 1 (C_T0)
+        ct_alpha=-0.1,  # Table 1, per degree (confirmed by Table 2)
+        alpha_trim_deg=25.0,  # Table 1
+        z_cg=_BASE_Z,  # Table 1
+        ixx=_BASE_IT,  # gap: lumped_inertia, 10 kg canopy shell + 95.8 kg payload
+        iyy=_BASE_IT,  # gap: as ixx (axisymmetric)
+        izz=_BASE_IZ,  # gap: lumped_inertia
+        first_moment=None,  # gap: K_1 = m z_CG, the rigid-body identity
+    )
+    """Table 1 baseline (Eaton's subsonic circular parachute), Table 2's equilibrium.
+
+    Gaps filled (none of these is printed in the paper):
+
+    * ``first_moment`` K_1 = m z_CG = 802.7 kg m: for a rigid body this is an identity,
+      not a choice; any other value would put the centre of mass of the mass matrix
+      somewhere else than the gravity moment's lever arm.
+    * ``ixx = iyy`` = 6797 kg m^2 and ``izz`` = 74 kg m^2 from :func:`lumped_inertia`:
+      a 10 kg canopy-and-lines hemispherical shell of radius D_P/2 at O and a 95.8 kg
+      payload sphere of radius 0.3 m at L = 8.38 m, which puts the centre of mass at
+      the printed z_CG.  All mass at the centre of mass (I = m z_CG^2 = 6090 kg m^2) is
+      the lower bound; the chosen value is 1.12 times it.
+    * ``k55`` = 0.052: Lamb's rotational coefficient of the Table 6 ringsail spheroid,
+      halved as Kidane halves K_11.  A_55 is small next to I_yy either way (77 vs 6797
+      kg m^2 at 1.225 kg/m^3).
+
+    Section IV's minimum C_Nα at 1 kg/m^3 (printed 0.012 /deg) is a result of these
+    choices; nothing here was fitted to it (see ``book/assumptions.md``).
+    """
+
+    _MARS_M = 3354.0
+    _MARS_K1 = 1.575e5
+    _MARS_H0 = 8000.0
+
+    MARS_RINGSAIL = Parachute(
+        mass=_MARS_M,  # Table 4
+        diameter=14.944,  # Table 4 (printed unit m^2 is a typo for m)
+        density=MARS_ATMOSPHERE.density(_MARS_H0),  # at the Table 7 altitude, 8 km
+        gravity=MARS_GRAVITY.acceleration(_MARS_H0),  # inverse-square Mars gravity at 8 km
+        k11=round(_TABLE6.k11, 3),  # Table 6 (0.398)
+        k33=round(_TABLE6.k33, 3),  # Table 6 (0.468)
+        k55=K55_ESTIMATE,  # gap: Lamb spheroid estimate
+        k15=0.0,  # neglected, as in the paper
+        ai_scale=1.0,
+        cn_alpha=0.00483,  # Table 5 [1/deg]
+        ct_trim=0.636,  # Table 5
+        ct_alpha=0.00582,  # Table 5 [1/deg]
+        alpha_trim_deg=8.90,  # Table 5
+        z_cg=_MARS_K1 / _MARS_M,  # erratum: K_1/m = 46.96 m, not the printed -9.186 m
+        ixx=7.470e6,  # gap: = I_yy (axisymmetric)
+        iyy=7.470e6,  # Table 4
+        izz=5040.5,  # Table 4
+        first_moment=_MARS_K1,  # Table 4
+    )
+    """MSL-class ringsail on Mars: Tables 4 (mass), 5 (aerodynamics), 6 (K_11, K_33).
+
+    Table 4 is not consistent with itself: its K_1 = 1.575e5 kg m and m = 3354 kg put
+    the centre of mass K_1/m = 46.96 m below the canopy, and its I_yy = 7.470e6 kg m^2
+    agrees with that (m (K_1/m)^2 = 7.396e6 kg m^2, leaving 7.4e4 kg m^2 of own
+    inertia), while its z_CG = -9.186 m puts the centre of mass 9.2 m *above* the canopy,
+    which no parachute system hangs like and which is incompatible with K_1 = m z_CG.
+    This preset keeps K_1 and I_yy and sets z_CG = K_1/m; ``--set z_cg=-9.186`` restores
+    the printed value.  ``ixx`` is not printed: it equals I_yy by axisymmetry.  ``k55`` is
+    the same Lamb estimate as the baseline's.  ``density`` and ``gravity`` are those of
+    the exponential atmosphere and inverse-square gravity at the Table 7 altitude; the
+    simulations take them from the altitude instead.
+    """
+
+
+    PRESETS: dict[str, Preset] = {
+        "baseline": Preset(
+            name="baseline",
+            params=BASELINE,
+            tables="Tables 1-2",
+            description="Eaton's subsonic circular parachute; gaps filled (see docstring)",
+            initial={"equilibrium": True, "h": 1000.0},
+        ),
+        "mars-ringsail": Preset(
+            name="mars-ringsail",
+            params=MARS_RINGSAIL,
+            tables="Tables 4-7",
+            description="MSL-class ringsail on Mars, exponential density, 1/r^2 gravity",
+            initial={"u": 35.0, "v": 20.0, "w": 405.0, "phi_deg": 0.5, "theta_deg": 50.0, "h": 8000.0},
+            environment=lambda p: Environment.mars(),
+            canopy_shape=(_TABLE6.a, _TABLE6.c),
+        ),
+        "eaton-comparison": Preset(
+            name="eaton-comparison",
+            params=BASELINE,
+            tables="Tables 1 and 3",
+            description="Baseline flown from Table 3 (u=-3, w=5 m/s, theta=30 deg), Figs. 18-20",
+            initial={"u": -3.0, "w": 5.0, "theta_deg": 30.0, "h": 1000.0},
+            aero=eaton_standin_aero,
+        ),
+    }
+    return {"_TABLE6": _TABLE6, "K55_ESTIMATE": K55_ESTIMATE, "_BASE_IT": _BASE_IT, "_BASE_IZ": _BASE_IZ, "BASELINE": BASELINE, "_MARS_M": _MARS_M, "_MARS_K1": _MARS_K1, "_MARS_H0": _MARS_H0, "MARS_RINGSAIL": MARS_RINGSAIL, "PRESETS": PRESETS}
 
 
 def get_preset(name: str) -> Preset:
@@ -268,10 +293,10 @@ def get_preset(name: str) -> Preset:
     ('Tables 1-2', 105.8)
     """
     try:
-        return PRESETS[name]
+        return _built()["PRESETS"][name]
     except KeyError:
         raise ValueError(
-            f"unknown preset {name!r}; known presets: {', '.join(PRESETS)}"
+            f"unknown preset {name!r}; known presets: {', '.join(_built()['PRESETS'])}"
         ) from None
 
 

@@ -26,7 +26,7 @@ LAYERS = {
     # edges: command line, plots, viewers, files, the paper's runs and printed values
     **dict.fromkeys(
         ["cli", "cli_common", "cli_sim", "cli_ensemble", "cli_analysis", "plots", "plots_analysis",
-         "viewer", "webviewer", "io", "runs", "scorecard", "paper", "__main__"], 3,
+         "viewer", "webviewer", "io", "runs", "scorecard", "paper", "__main__", "_entry"], 3,
     ),  # fmt: skip
 }
 NAMES = {0: "kernel", 1: "model", 2: "analysis", 3: "edge"}
