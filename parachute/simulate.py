@@ -42,6 +42,7 @@ __all__ = [
     "summarize",
     "OUTPUT_COLUMNS",
     "SUMMARY_COLUMNS",
+    "MAX_SAMPLES",
 ]
 
 #: Names accepted by ``--disturb`` and :func:`initial_state`, with their units.
@@ -151,6 +152,9 @@ class Trajectory:
         return summarize(self)
 
 
+#: Most output samples one run may hold (12 states + time, 8 bytes each: about 1 GiB).
+MAX_SAMPLES = 10_000_000
+
 #: Columns of :func:`summarize`, of ensemble summaries and of ``parachute simulate``.
 SUMMARY_COLUMNS = tuple(f for f in kernel.SUMMARY_FIELDS if f != "status")
 
@@ -221,7 +225,9 @@ def simulate(
     Raises
     ------
     ValueError
-        For a non-positive ``duration`` or ``dt``, or a non-finite ``x0``.
+        For a non-positive ``duration``, ``dt``, ``rtol`` or ``atol``, a non-finite
+        ``x0``, a start at or below the ground (with ``ground=True``), or more than
+        :data:`MAX_SAMPLES` output samples.
     IntegrationError
         If the integrator fails or the state stops being finite.
 
@@ -245,11 +251,24 @@ def simulate(
         raise ValueError(f"duration must be > 0, got {duration!r}")
     if not (math.isfinite(dt) and 0 < dt <= duration):
         raise ValueError(f"dt must be in (0, duration], got {dt!r}")
+    for name, tol in (("rtol", rtol), ("atol", atol)):
+        if not (math.isfinite(tol) and tol > 0):
+            raise ValueError(f"{name} must be finite and > 0, got {tol!r}")
+    n_samples = duration / dt + 2
+    if n_samples > MAX_SAMPLES:
+        raise ValueError(
+            f"duration/dt = {duration:g}/{dt:g} asks for {n_samples:.3g} output samples "
+            f"(about {n_samples * (n_state + 1) * 8 / 2**30:.2g} GiB); the limit is {MAX_SAMPLES:.0e}: "
+            "raise dt or shorten the run"
+        )
+    i_h = model.state_names.index("h")
+    if ground and not x0[i_h] > 0:
+        raise ValueError(f"the start is at or below the ground (h = {x0[i_h]:g} m); start above it")
     if progress is False:
         progress = None
     if progress is not None and not callable(progress):
         raise ValueError(f"progress must be a callable progress(t, duration) or None, got {progress!r}")
-    i_alt = model.state_names.index("h")
+    i_alt = i_h
     reported = [0.0]
 
     def fun(t, y):
