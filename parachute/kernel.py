@@ -43,23 +43,31 @@ __all__ = [
 STATE: tuple[str, ...] = (
     "u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "north", "east", "h",
 )  # fmt: skip
+#: Length of the state vector.
 N_STATE = len(STATE)
 #: The states that enter the dynamics (velocity, rates, attitude); the rest is position.
 N_DYNAMIC = 9
+#: Index of each state (``x[I_H]`` is the altitude).
 I_U, I_V, I_W, I_P, I_Q, I_R, I_PHI, I_THETA, I_PSI, I_NORTH, I_EAST, I_H = range(N_STATE)
 
+#: Length of the parameter vector.
 N_PARAMS = 11
 _M, _K1, _IXX, _IYY, _IZZ, _A11, _A33, _A55, _A15, _ZCG, _S = range(N_PARAMS)
 
 #: Length of the environment vector and its kinds.
 N_ENV = 6
+#: Atmosphere kind: constant density.
 ATM_CONSTANT = 0.0
+#: Atmosphere kind: exponential density.
 ATM_EXPONENTIAL = 1.0
+#: Gravity kind: constant.
 GRAVITY_CONSTANT = 0.0
+#: Gravity kind: inverse square.
 GRAVITY_INVERSE_SQUARE = 1.0
 
-#: Kinds of the aerodynamics vector.
+#: Aerodynamics kind: Eqs. (9)-(10).
 AERO_POLYNOMIAL = 0.0
+#: Aerodynamics kind: a PCHIP table.
 AERO_TABLE = 1.0
 
 #: Columns of :func:`summarize` (angles in degrees, rates in deg/s).
@@ -223,7 +231,7 @@ def loads(x, p, rho, g, cn, ct):
     x : array, shape (12,)
         State.
     p : array, shape (11,)
-        From :func:`pack`.
+        From :func:`parachute.dynamics.pack_params`.
     rho, g : float
         Density [kg/m^3] and gravity [m/s^2].
     cn, ct : float
@@ -272,7 +280,7 @@ def rhs(x, p, rho, g, cn, ct, out):
     x : array, shape (12,)
         ``u v w p q r phi theta psi north east h``.
     p : array, shape (11,)
-        From :func:`pack`.
+        From :func:`parachute.dynamics.pack_params`.
     rho, g : float
         Density [kg/m^3] and gravity [m/s^2] at the canopy.
     cn, ct : float

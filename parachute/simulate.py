@@ -384,7 +384,7 @@ def run_preset(
     Parameters
     ----------
     name : str
-        Preset name (:data:`parachute.presets.PRESETS`).
+        Preset name (see :func:`parachute.presets.get_preset`).
     params : Parachute, optional
         Parameters (default the preset's).
     disturb : dict, optional
