@@ -7,6 +7,7 @@ Generalized velocities are ordered ``(u, v, w, p, q, r)`` about the body origin 
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,6 +25,7 @@ __all__ = [
     "EllipsoidEstimate",
     "lamb_coefficients",
     "LambCoefficients",
+    "ASPECT_LIMIT",
 ]
 
 
@@ -183,22 +185,65 @@ def ellipsoid_integrals(a: float, b: float, c: float) -> tuple[float, float, flo
         ``(I_a, I_b, I_c)`` with I_a = abc ∫₀^∞ dλ / ((a²+λ) Δ), Δ = √((a²+λ)(b²+λ)(c²+λ)),
         and likewise for b and c.  They sum to 2 and each is 2/3 for a sphere.
 
+    Raises
+    ------
+    ValueError
+        For a semi-axis that is not a finite positive number, or two semi-axes whose
+        ratio exceeds :data:`ASPECT_LIMIT` (the message names them).
+
     Notes
     -----
     The paper's β0 (Eq. 29) is the integral over (a² + λ), i.e. ``I_a``; its γ0
     (Eq. 30) is ``I_c``.  Evaluated with Carlson's symmetric integral,
     ∫₀^∞ dλ / ((z+λ) √((x+λ)(y+λ)(z+λ))) = (2/3) R_D(x, y, z).
     """
-    for name, v in (("a", a), ("b", b), ("c", c)):
-        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
-            raise ValueError(f"semi-axis {name} must be a positive number, got {v!r}")
+    a, b, c = _ratios(a=a, b=b, c=c)
     a2, b2, c2 = a * a, b * b, c * c
     k = 2.0 / 3.0 * a * b * c
-    return (
+    out = (
         k * float(_elliprd(b2, c2, a2)),
         k * float(_elliprd(a2, c2, b2)),
         k * float(_elliprd(a2, b2, c2)),
     )
+    if not all(math.isfinite(v) and 0.0 <= v <= 2.0 for v in out):  # pragma: no cover - guarded
+        raise ValueError(f"the ellipsoid integrals are not finite for a, b, c = {a!r}, {b!r}, {c!r}")
+    return out
+
+
+#: Widest ratio of two semi-axes the ellipsoid formulas accept.  Past it the
+#: difference 2 - I of a flat disk loses its digits to rounding (Eqs. 27-28).
+ASPECT_LIMIT = 1e6
+
+
+def _ratios(**axes: object) -> tuple[float, ...]:
+    """The semi-axes divided by the largest one, with errors that name the axis.
+
+    Lamb's integrals and the K coefficients depend only on the ratios of the axes,
+    so dividing by the largest keeps any scale (1e-300 m or 1e300 m) in range.
+    """
+    vals = {}
+    for name, v in axes.items():
+        if isinstance(v, bool) or not isinstance(v, numbers.Real):
+            raise ValueError(f"semi-axis {name} must be a positive number, got {v!r}")
+        try:
+            f = float(v)
+        except OverflowError:
+            raise ValueError(f"semi-axis {name} must be finite, got an integer beyond the float range") from None
+        if not (math.isfinite(f) and f > 0):
+            raise ValueError(f"semi-axis {name} must be a positive number, got {v!r}")
+        vals[name] = f
+    hi = max(vals, key=vals.get)
+    lo = min(vals, key=vals.get)
+    big, small = vals[hi], vals[lo]
+    ratio = big / small
+    if ratio > ASPECT_LIMIT:  # also catches a ratio that overflows to inf
+        shown = f"{ratio:.3g}" if math.isfinite(ratio) else "past the float range"
+        raise ValueError(
+            f"semi-axes {hi} = {big!r} and {lo} = {small!r}: their ratio ({shown}) is beyond "
+            f"{ASPECT_LIMIT:g}, where the ellipsoid integrals lose their accuracy "
+            "(no canopy is that flat or that long)"
+        )
+    return tuple(f / big for f in vals.values())
 
 
 @dataclass(frozen=True)
@@ -244,6 +289,12 @@ def ellipsoid_estimate(a: float, c: float, b: float | None = None) -> EllipsoidE
     -------
     EllipsoidEstimate
 
+    Raises
+    ------
+    ValueError
+        For a semi-axis that is not a finite positive number, or two semi-axes whose
+        ratio exceeds :data:`ASPECT_LIMIT` (the message names them).
+
     Notes
     -----
     K_11 = β0 c / (2 (2 − β0) a), Eq. (27), already halved by Kidane for the open
@@ -262,11 +313,12 @@ def ellipsoid_estimate(a: float, c: float, b: float | None = None) -> EllipsoidE
     """
     b = a if b is None else b
     ia, _, ic = ellipsoid_integrals(a, b, c)
-    vol = b * c / (a * a)
+    ra, rb, rc = _ratios(a=a, b=b, c=c)
+    vol = (rb / ra) * (rc / ra)
     return EllipsoidEstimate(
-        a=a,
-        b=b,
-        c=c,
+        a=float(a),
+        b=float(b),
+        c=float(c),
         beta0=ia,
         gamma0=ic,
         k11=0.5 * ia / (2.0 - ia) * vol,
@@ -300,7 +352,8 @@ class LambCoefficients:
     @property
     def k55(self) -> float:
         """K_55 of Eq. (5) for the whole spheroid with D_P = 2a (not halved)."""
-        return self.rotational * self.c * (self.a**2 + self.c**2) / (2.0 * self.a**3)
+        r = self.c / self.a  # c (a^2 + c^2) / (2 a^3), in ratios (no overflow at any scale)
+        return self.rotational * r * (1.0 + r * r) / 2.0
 
 
 def lamb_coefficients(a: float, c: float) -> LambCoefficients:
@@ -317,6 +370,12 @@ def lamb_coefficients(a: float, c: float) -> LambCoefficients:
     -------
     LambCoefficients
 
+    Raises
+    ------
+    ValueError
+        For a semi-axis that is not a finite positive number, or two semi-axes whose
+        ratio exceeds :data:`ASPECT_LIMIT` (the message names them).
+
     Notes
     -----
     Lamb, *Hydrodynamics* (6th ed.), §§ 114-115: translation along an axis with
@@ -326,10 +385,11 @@ def lamb_coefficients(a: float, c: float) -> LambCoefficients:
     ia, _, ic = ellipsoid_integrals(a, a, c)
     axial = ic / (2.0 - ic)
     transverse = ia / (2.0 - ia)
-    d = c * c - a * a
-    if abs(d) < 1e-12 * (a * a + c * c):
+    ra, rc = _ratios(a=a, c=c)  # the formula in ratios: the same value at any scale
+    d = rc * rc - ra * ra
+    if abs(d) < 1e-12 * (ra * ra + rc * rc):
         rot = 0.0
     else:
-        added = d * d * (ia - ic) / (2.0 * d + (c * c + a * a) * (ic - ia))
-        rot = added / (a * a + c * c)
-    return LambCoefficients(a=a, c=c, axial=axial, transverse=transverse, rotational=rot)
+        added = d * d * (ia - ic) / (2.0 * d + (rc * rc + ra * ra) * (ic - ia))
+        rot = added / (ra * ra + rc * rc)
+    return LambCoefficients(a=float(a), c=float(c), axial=axial, transverse=transverse, rotational=rot)

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 import tomllib
 from dataclasses import dataclass, fields
 from pathlib import Path
@@ -89,12 +90,8 @@ class Parachute:
             value = getattr(self, f.name)
             if value is None and f.name == "first_moment":
                 continue
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ValueError(
-                    f"{f.name} must be a real number, got {value!r}"
-                )
-            if not math.isfinite(value):
-                raise ValueError(f"{f.name} must be finite, got {value!r}")
+            # a plain float from here on (numpy scalars and ints accepted; bool is not a number)
+            object.__setattr__(self, f.name, _real(f.name, value))
         for name in ("mass", "diameter", "density", "gravity"):
             _require(name, getattr(self, name), "> 0", getattr(self, name) > 0)
         for name in ("k11", "k33", "k55", "ai_scale"):
@@ -126,6 +123,27 @@ class Parachute:
     def to_dict(self) -> dict[str, float | None]:
         """The fields as a plain dict (names as in the command line)."""
         return dataclasses.asdict(self)
+
+
+def _real(name: str, value: object) -> float:
+    """``value`` as a finite float, or a ValueError naming the field.
+
+    Accepts Python and numpy reals (``int``, ``float``, ``np.float32``, ``np.int64``,
+    ``fractions.Fraction``); refuses booleans, strings and containers.
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        shown = repr(value) if len(repr(value)) <= 60 else repr(value)[:57] + "..."
+        raise ValueError(f"{name} must be a real number, got {shown} ({type(value).__name__})")
+    try:
+        out = float(value)
+    except OverflowError:
+        raise ValueError(
+            f"{name} must be finite, got an integer of {len(str(abs(int(value))))} digits "
+            "(beyond the float range, about 1.8e308)"
+        ) from None
+    if not math.isfinite(out):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return out
 
 
 def _require(name: str, value: float, rule: str, ok: bool) -> None:
