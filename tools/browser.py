@@ -91,22 +91,18 @@ def serve(directory: str | Path):
         thread.join(timeout=5)
 
 
-def canvas_stats(frame, selector: str = "canvas") -> dict:
-    """Pixel statistics of the largest canvas in ``frame``, read from a screenshot.
+def canvas_stats(target) -> dict:
+    """Pixel statistics of a screenshot of ``target`` (a Playwright locator or element).
 
     Returns ``{"width", "height", "distinct", "nonbg"}``: the number of distinct colours
-    (quantized) and the fraction of pixels that differ from the most common one.
+    (quantized to 64, each covering at least 0.05 % of the pixels) and the fraction of
+    pixels that differ from the most common one.
     """
     import io
 
     from PIL import Image
 
-    handles = frame.query_selector_all(selector)
-    if not handles:
-        return {"width": 0, "height": 0, "distinct": 0, "nonbg": 0.0}
-    best = max(handles, key=lambda h: (h.bounding_box() or {"width": 0, "height": 0})["width"]
-               * (h.bounding_box() or {"width": 0, "height": 0})["height"])  # fmt: skip
-    img = Image.open(io.BytesIO(best.screenshot())).convert("RGB")
+    img = Image.open(io.BytesIO(target.screenshot())).convert("RGB")
     q = img.quantize(colors=64, method=Image.Quantize.MEDIANCUT)
     hist = sorted(q.histogram(), reverse=True)
     total = img.width * img.height
