@@ -53,22 +53,24 @@ def pack_params(params: Parachute) -> np.ndarray:
 
     Parameters
     ----------
-    params : Parachute
+    params : Parachute or ParameterBatch
+        One parameter set, or N of them (:class:`parachute.sweep.ParameterBatch`).
 
     Returns
     -------
-    numpy.ndarray, shape (N_PARAMS,)
+    numpy.ndarray, shape (N_PARAMS,) or (N, N_PARAMS)
         ``m, K1, Ixx, Iyy, Izz, A11/ρ, A33/ρ, A55/ρ, A15/ρ, z_CG, S`` (see
         :mod:`parachute.kernel`).
     """
     t = apparent_terms(params, density=1.0)
-    return np.array(
+    vec = np.array(
         [
             params.mass, params.k1, params.ixx, params.iyy, params.izz,
             t.a11, t.a33, t.a55, t.a15, params.z_cg, params.area,
         ],
         dtype=float,
     )  # fmt: skip
+    return vec.T if vec.ndim == 2 else vec  # a batch of N sets gives (N, N_PARAMS)
 
 
 def euler_to_dcm(phi: float, theta: float, psi: float) -> np.ndarray:

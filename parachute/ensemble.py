@@ -38,6 +38,7 @@ from .params import Parachute
 from .presets import Preset, get_preset
 from .simulate import DISTURBANCES, IntegrationError, initial_state, simulate, summarize
 from .simulate import SUMMARY_COLUMNS as RUN_COLUMNS
+from .sweep import ParameterBatch, analyze_many, equilibria
 
 __all__ = [
     "VaryError",
@@ -306,10 +307,11 @@ def draw(
     cols = {name: d.sample(rng, n) for name, d in dists.items()}
     df = pd.DataFrame(cols, index=pd.RangeIndex(n, name="run"))
     for name in df.columns:
-        if name in _PARAM_NAMES:
-            for v in df[name]:
-                if (why := _invalid(base, name, v)) is not None:
-                    raise VaryError(name, f"{dists[name]}: draw {v!r} is not a valid {name} ({why})")
+        if name in _PARAM_NAMES:  # every draw checked at once, by the batch's validation
+            try:
+                ParameterBatch.from_base(base, **{name: df[name].to_numpy()})
+            except ValueError as exc:
+                raise VaryError(name, f"{dists[name]}: a draw is not a valid {name} ({exc})") from None
         if name == "density_scale" and (df[name] <= 0).any():
             raise VaryError(name, f"{dists[name]}: draws must be > 0")
         if name == "h" and (df[name] <= 0).any():
@@ -354,9 +356,69 @@ def _start_stability(params: Parachute, scale: float) -> tuple[bool, str]:
     return bool(max_real_long(p) < 0), lateral_verdict(eq)
 
 
+def _pack(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool) -> dict:
+    """Vectorized set-up of every draw for the compiled path.
+
+    Returns a dict of arrays: ``y0s, ps, aps, eps`` (the rows of
+    :func:`parachute.fast.pack`), ``no_start`` (draws whose start is a glide that does
+    not exist) and, with ``stability``, ``long_stable`` and ``lat_verdict``.
+    """
+    from . import fast, kernel
+    from .aero import PolynomialAero
+    from .dynamics import pack_params
+
+    n = len(draws)
+    drawn = {k: draws[k].to_numpy(float) for k in draws.columns if k in _PARAM_NAMES}
+    batch = ParameterBatch.from_base(base, **drawn)  # validated, naming the field
+    scale = draws["density_scale"].to_numpy(float) if "density_scale" in draws else np.ones(n)
+    ps = pack_params(batch)
+    # the generalized mass matrix must be positive definite (Model checks it one by one)
+    a11, a33, a55, a15 = (batch.density * a for a in ps[:, 5:9].T)
+    k = ps[:, 1] + a15
+    mx = ps[:, 0] + a11
+    bad = ~((mx * (ps[:, 3] + a55) - k * k > 0) & (mx * (ps[:, 2] + a55) - k * k > 0)
+            & (ps[:, 0] + a33 > 0))  # fmt: skip
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise DrawError(int(draws.index[i]), ValueError(
+            "the generalized mass matrix is not positive definite (I_yy or I_xx < K_1^2/m)"))
+    if preset.aero is None:
+        pa = PolynomialAero.from_params(batch)
+        aps = np.column_stack(np.broadcast_arrays(
+            kernel.AERO_POLYNOMIAL, pa.cn_alpha, pa.ct_trim, pa.ct_alpha, pa.alpha_trim))
+    else:
+        aps = fast.pack_many([preset.aero(batch.params(i)).packed() for i in range(n)])
+    per_draw_env = bool({"density", "gravity"} & set(drawn))
+    env0 = preset.environment(base)
+    eps = np.array([
+        (preset.environment(batch.params(i)) if per_draw_env else env0).scaled(float(scale[i])).packed()
+        for i in range(n)
+    ])  # fmt: skip
+    y0s = np.zeros((n, kernel.N_STATE))
+    init = dict(preset.initial)
+    no_start = np.zeros(n, dtype=bool)
+    eq = None
+    if init.pop("equilibrium", False):
+        eq = equilibria(batch)
+        no_start = ~eq.glide
+        y0s[:, kernel.I_U], y0s[:, kernel.I_W], y0s[:, kernel.I_THETA] = eq.u, eq.w, eq.theta
+    for name, val in init.items():  # as simulate.initial_state: added to the start
+        y0s[:, IDX[name.removesuffix("_deg")]] += val * (DEG if name.endswith("_deg") else 1.0)
+    for name in _STATE_NAMES:  # drawn initial values replace the preset's
+        if name in draws:
+            y0s[:, IDX[name.removesuffix("_deg")]] = draws[name].to_numpy(float) * (
+                DEG if name.endswith("_deg") else 1.0)
+    out = {"y0s": y0s, "ps": ps, "aps": aps, "eps": eps, "no_start": no_start}
+    if stability:
+        st = analyze_many(batch.replace(density=batch.density * scale))
+        out["long_stable"] = st.long_stable
+        out["lat_verdict"] = st.lat_verdict
+    return out
+
+
 def pack_runs(draws: pd.DataFrame, preset: Preset | str, params: Parachute | None = None,
               stability: bool = True):  # fmt: skip
-    """The compiled path's inputs for every drawn run.
+    """The compiled path's inputs for every drawn run, set up together (vectorized).
 
     Parameters
     ----------
@@ -367,7 +429,8 @@ def pack_runs(draws: pd.DataFrame, preset: Preset | str, params: Parachute | Non
     params : Parachute, optional
         Nominal parameters the draws modify (default the preset's).
     stability : bool
-        Also analyse each run's start (``long_stable``, ``lat_verdict``).
+        Also analyse each run's start (``long_stable``, ``lat_verdict``) with
+        :func:`parachute.sweep.analyze_many`.
 
     Returns
     -------
@@ -378,28 +441,19 @@ def pack_runs(draws: pd.DataFrame, preset: Preset | str, params: Parachute | Non
     Raises
     ------
     DrawError
-        When a draw cannot be set up (e.g. a start on an equilibrium that does not exist).
+        When a draw cannot be set up (a start on a glide that does not exist, or a
+        mass matrix that is not positive definite).
     ValueError
         When the preset's aerodynamics or environment has no compiled form.
     """
-    from . import fast
-
     preset = get_preset(preset) if isinstance(preset, str) else preset
     base = preset.params if params is None else params
-    y0s, ps, aps, eps, stab = [], [], [], [], []
-    for run_id, row in draws.iterrows():
-        try:
-            model, scale, x0 = _setup(preset, base, row)
-        except NoEquilibriumError as exc:
-            raise DrawError(int(run_id), exc) from exc
-        p, ap, ep = fast.pack(model)
-        y0s.append(x0)
-        ps.append(p)
-        aps.append(ap)
-        eps.append(ep)
-        if stability:
-            stab.append(_start_stability(model.params, scale))
-    return np.array(y0s), np.array(ps), fast.pack_many(aps), np.array(eps), stab
+    pk = _pack(draws, preset, base, stability)
+    if pk["no_start"].any():
+        i = int(np.flatnonzero(pk["no_start"])[0])
+        raise DrawError(int(draws.index[i]), NoEquilibriumError("the start is a glide that does not exist"))
+    stab = list(zip(pk["long_stable"], pk["lat_verdict"])) if stability else []
+    return pk["y0s"], pk["ps"], pk["aps"], pk["eps"], stab
 
 
 def _chunk_fast(args):
@@ -520,12 +574,13 @@ def run(
     base = preset.params if params is None else params
     if method == "reference":
         rows = _run_reference(draws, preset, base, duration, dt, rtol, atol, progress, on_error)
+        cols = {c: [r[c] for r in rows] for c in SUMMARY_COLUMNS}
     else:
-        rows = _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk,
+        cols = _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk,
                          progress, on_error)  # fmt: skip
     out = draws.copy()
     for col in SUMMARY_COLUMNS:
-        out[col] = [r[col] for r in rows]
+        out[col] = cols[col]
     out["ground"] = out["ground"] == 1.0
     return out
 
@@ -558,24 +613,20 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
               on_error) -> list:  # fmt: skip
     from . import fast
 
-    failed: dict = {}
-    if on_error == "record":  # set-up failures are recorded; the rest fly
-        for run_id, row in draws.iterrows():
-            try:
-                _setup(preset, base, row)
-            except NoEquilibriumError as exc:
-                failed[run_id] = _failed_row(str(exc))
-    good = draws.drop(index=list(failed)) if failed else draws
-    n_good = len(good)
-    if n_good:
-        y0s, ps, aps, eps, stab = pack_runs(good, preset, base)
+    pk = _pack(draws, preset, base, stability=True)
+    if pk["no_start"].any() and on_error == "raise":
+        first = int(np.flatnonzero(pk["no_start"])[0])
+        raise DrawError(int(draws.index[first]), NoEquilibriumError("the start is a glide that does not exist"))
+    keep = ~pk["no_start"]
+    y0s, ps, aps, eps = (pk[k][keep] for k in ("y0s", "ps", "aps", "eps"))
+    n_good = int(keep.sum())
     parts = [
         (y0s[i : i + chunk], ps[i : i + chunk], aps[i : i + chunk], eps[i : i + chunk],
          duration, dt, rtol, atol)
         for i in range(0, n_good, chunk)
     ]  # fmt: skip
     res: list = [None] * len(parts)
-    done = len(failed)
+    done = len(draws) - n_good
     if scheduler:
         from dask.distributed import Client, as_completed
 
@@ -594,23 +645,32 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
             if progress is not None:
                 progress(done, len(draws))
     summ = np.vstack(res) if res else np.empty((0, len(fast.SUMMARY_FIELDS)))
-    i_status = fast.SUMMARY_FIELDS.index("status")
-    rows, i = [], 0
-    for run_id in draws.index:
-        if run_id in failed:
-            rows.append(failed[run_id])
-            continue
-        code = int(summ[i, i_status])
-        if code != fast.STATUS_OK:
-            msg = f"compiled integration failed: {fast.STATUS_MESSAGES.get(code, code)}"
-            if on_error == "raise":
-                raise DrawError(int(run_id), IntegrationError(msg, float(summ[i, 0]), y0s[i]))
-            rows.append(_failed_row(msg))
-        else:
-            vals = {k: float(v) for k, v in zip(fast.SUMMARY_FIELDS, summ[i]) if k != "status"}
-            rows.append({**vals, "long_stable": stab[i][0], "lat_verdict": stab[i][1], "failed": ""})
-        i += 1
-    return rows
+    status = summ[:, fast.SUMMARY_FIELDS.index("status")].astype(int)
+    bad = np.flatnonzero(status != fast.STATUS_OK)
+    good_ids = draws.index[keep]
+    if bad.size and on_error == "raise":
+        i = int(bad[0])
+        msg = f"compiled integration failed: {fast.STATUS_MESSAGES.get(int(status[i]), int(status[i]))}"
+        raise DrawError(int(good_ids[i]), IntegrationError(msg, float(summ[i, 0]), y0s[i]))
+    cols = {c: np.full(len(draws), np.nan) for c in RUN_COLUMNS}
+    for c in RUN_COLUMNS:
+        vals = summ[:, fast.SUMMARY_FIELDS.index(c)].copy()
+        vals[bad] = np.nan
+        cols[c][keep] = vals
+    long_stable = np.zeros(len(draws), dtype=bool)
+    long_stable[keep] = pk["long_stable"][keep] & (status == fast.STATUS_OK)
+    verdict = np.full(len(draws), "failed", dtype=object)
+    ok_verdict = pk["lat_verdict"][keep].copy()
+    ok_verdict[bad] = "failed"
+    verdict[keep] = ok_verdict
+    why = np.full(len(draws), "", dtype=object)
+    why[~keep] = "no equilibrium: the start is a glide that does not exist"
+    sub = why[keep]
+    for i in bad:
+        sub[i] = f"compiled integration failed: {fast.STATUS_MESSAGES.get(int(status[i]), int(status[i]))}"
+    why[keep] = sub
+    cols.update(long_stable=long_stable, lat_verdict=verdict, failed=why)
+    return cols
 
 
 def percentiles(df: pd.DataFrame, q=(5, 50, 95)) -> pd.DataFrame:
