@@ -51,6 +51,9 @@ __all__ = [
     "run",
     "run_model",
     "pack_runs",
+    "montecarlo",
+    "MonteCarloSummary",
+    "RESERVOIR",
     "percentiles",
     "omega_envelope",
     "trajectories",
@@ -546,8 +549,9 @@ def run(
         Integration tolerances (both paths use RK45 at these tolerances).
     method : {"fast", "reference"}
         Compiled path (numba) or ``solve_ivp`` RK45 one run at a time.
-    scheduler : str, optional
-        Address of a Dask scheduler; chunks of the fast path are sent there.
+    scheduler : str or dask.distributed.Client, optional
+        A Dask scheduler's address (or a connected client); chunks of the fast path
+        are sent there.
     chunk : int
         Runs per chunk (progress granularity and Dask task size).
     progress : callable, optional
@@ -628,9 +632,12 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     res: list = [None] * len(parts)
     done = len(draws) - n_good
     if scheduler:
+        import contextlib
+
         from dask.distributed import Client, as_completed
 
-        with Client(scheduler, timeout="10s") as client:
+        own = isinstance(scheduler, str)
+        with (Client(scheduler, timeout="10s") if own else contextlib.nullcontext(scheduler)) as client:
             futs = client.map(_chunk_fast, parts, pure=False)
             order = {f.key: i for i, f in enumerate(futs)}
             for fut in as_completed(futs):
@@ -754,3 +761,155 @@ def omega_envelope(draws, preset, n_runs: int = 100, bin_m: float = 250.0, **kwa
     b = np.floor(h / bin_m) * bin_m + bin_m / 2
     g = pd.DataFrame({"h": b, "omega": om}).groupby("h")["omega"]
     return pd.DataFrame({"p5": g.quantile(0.05), "p50": g.quantile(0.5), "p95": g.quantile(0.95)})
+
+
+#: Percentiles of :func:`montecarlo` come from a uniform sample of at most this many runs
+#: (exact up to it); the fractions and counts are exact at any ``n``.
+RESERVOIR = 1_000_000
+
+
+@dataclass(frozen=True)
+class MonteCarloSummary:
+    """Streamed summary of a Monte Carlo ensemble (:func:`montecarlo`).
+
+    Attributes
+    ----------
+    n : int
+        Runs flown.
+    seed : int
+        The seed.
+    ground_fraction : float
+        Share of runs that reached the ground.
+    long_stable_fraction : float
+        Share whose start is longitudinally stable.
+    lateral : dict
+        Count of each lateral verdict.
+    failed : int
+        Runs recorded as failed (``on_error="record"``).
+    percentiles : pandas.DataFrame
+        :func:`percentiles` of the numeric summaries (rows p5, p50, p95).
+    sample_size : int
+        How many runs the percentiles are taken over (all of them up to
+        :data:`RESERVOIR`, a uniform sample beyond).
+    """
+
+    n: int
+    seed: int
+    ground_fraction: float
+    long_stable_fraction: float
+    lateral: dict
+    failed: int
+    percentiles: pd.DataFrame
+    sample_size: int
+
+
+def montecarlo(
+    preset: Preset | str,
+    n: int,
+    seed: int,
+    vary: dict[str, Distribution] | None = None,
+    *,
+    params: Parachute | None = None,
+    defaults: bool = True,
+    batch: int = 20_000,
+    on_batch: Callable[[pd.DataFrame], None] | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    **run_kwargs,
+) -> MonteCarloSummary:
+    """Draw and fly ``n`` runs in batches, keeping memory bounded whatever ``n``.
+
+    Each batch is drawn from its own child of ``numpy.random.SeedSequence(seed)``
+    (so the same ``seed``, ``n`` and ``batch`` give the same bits), flown by
+    :func:`run`, summarized into exact counters and a uniform reservoir sample of at
+    most :data:`RESERVOIR` runs for the percentiles, handed to ``on_batch`` (the CLI
+    writes it to a Parquet file) and dropped.
+
+    Parameters
+    ----------
+    preset : Preset or str
+        The case.
+    n : int
+        Number of runs (> 0).
+    seed : int
+        Non-negative seed.
+    vary : dict, optional
+        Distributions (see :func:`draw`).
+    params : Parachute, optional
+        Nominal parameters (default the preset's).
+    defaults : bool
+        Start from :func:`default_vary`.
+    batch : int
+        Runs per batch (memory is about 2 kB per run of a batch).
+    on_batch : callable, optional
+        Called with each batch's :func:`run` frame (index: the global run number).
+    progress : callable, optional
+        ``progress(done, n)`` as runs finish.
+    **run_kwargs
+        Passed to :func:`run` (``duration``, ``dt``, ``method``, ``scheduler``,
+        ``chunk``, ``on_error``...).
+
+    Returns
+    -------
+    MonteCarloSummary
+
+    Raises
+    ------
+    ValueError
+        For bad arguments; :class:`VaryError` and :class:`DrawError` as :func:`draw`
+        and :func:`run` raise them.
+
+    Examples
+    --------
+    >>> s = montecarlo("mars-ringsail", 6, seed=1, duration=2.0, dt=0.5, batch=4)
+    >>> s.n, s.sample_size, s.ground_fraction
+    (6, 6, 0.0)
+    """
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n <= 0:
+        raise ValueError(f"n must be a positive integer, got {n!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    if isinstance(batch, bool) or not isinstance(batch, (int, np.integer)) or batch <= 0:
+        raise ValueError(f"batch must be a positive integer, got {batch!r}")
+    progress = _callback(progress)
+    preset = get_preset(preset) if isinstance(preset, str) else preset
+    n_batches = -(-int(n) // int(batch))
+    children = np.random.SeedSequence(int(seed)).spawn(n_batches + 1)
+    pick = np.random.default_rng(children[-1])  # the reservoir's own stream
+    numeric = [c for c in RUN_COLUMNS if c != "ground"]
+    sample = np.empty((min(int(n), RESERVOIR), len(numeric)))
+    ground = stable = failed = seen = 0
+    lateral: dict = {}
+    for b in range(n_batches):
+        size = min(int(batch), int(n) - b * int(batch))
+        d = draw(preset, size, np.random.default_rng(children[b]), vary, params=params, defaults=defaults)
+        d.index = pd.RangeIndex(seen, seen + size, name="run")
+
+        def part_progress(done, total, _seen=seen):
+            if progress is not None:
+                progress(_seen + done, int(n))
+
+        out = run(d, preset, params=params, progress=part_progress, **run_kwargs)
+        ground += int(out["ground"].sum())
+        stable += int(out["long_stable"].sum())
+        failed += int((out["failed"] != "").sum())
+        for k, v in out["lat_verdict"].value_counts().items():
+            lateral[k] = lateral.get(k, 0) + int(v)
+        vals = out[numeric].to_numpy(float)
+        k = np.arange(seen, seen + size)
+        fill = k < len(sample)
+        sample[k[fill]] = vals[fill]
+        if (~fill).any():  # Algorithm R, one batch at a time; the last write to a slot wins
+            ks = k[~fill]
+            j = pick.integers(0, ks + 1)
+            hit = j < len(sample)
+            slots, rows = j[hit], vals[~fill][hit]
+            last = len(slots) - 1 - np.unique(slots[::-1], return_index=True)[1]
+            sample[slots[last]] = rows[last]
+        seen += size
+        if on_batch is not None:
+            on_batch(out)
+    frame = pd.DataFrame(sample, columns=numeric)
+    return MonteCarloSummary(
+        n=int(n), seed=int(seed), ground_fraction=ground / n, long_stable_fraction=stable / n,
+        lateral=lateral, failed=failed, percentiles=percentiles(frame), sample_size=len(sample),
+    )  # fmt: skip

@@ -114,3 +114,36 @@ def test_invalid_draw_is_a_vary_error():
     assert exc.value.name == "k11"
     with pytest.raises(ensemble.VaryError, match="at or below the ground"):
         ensemble.draw("mars-ringsail", 5, 1, {"h": ensemble.Distribution("uniform", -10.0, 5.0)})
+
+
+def test_montecarlo_streams_exact_counts_and_percentiles():
+    frames = []
+    s = ensemble.montecarlo("mars-ringsail", 9, seed=4, batch=4, duration=3.0, dt=0.5,
+                            on_batch=frames.append)  # fmt: skip
+    allruns = pd.concat(frames)
+    assert list(allruns.index) == list(range(9)) and [len(f) for f in frames] == [4, 4, 1]
+    assert s.sample_size == 9 and s.failed == 0
+    assert s.ground_fraction == allruns["ground"].mean()
+    assert s.lateral == allruns["lat_verdict"].value_counts().to_dict()
+    pd.testing.assert_frame_equal(s.percentiles, ensemble.percentiles(allruns)[s.percentiles.columns])
+    again = ensemble.montecarlo("mars-ringsail", 9, seed=4, batch=4, duration=3.0, dt=0.5)
+    pd.testing.assert_frame_equal(again.percentiles, s.percentiles)
+
+
+def test_montecarlo_reservoir_is_a_sample_of_the_runs(monkeypatch):
+    monkeypatch.setattr(ensemble, "RESERVOIR", 5)
+    frames, picked = [], []
+    real = ensemble.percentiles
+
+    def spy(df, q=(5, 50, 95)):
+        picked.append(df.copy())
+        return real(df, q)
+
+    monkeypatch.setattr(ensemble, "percentiles", spy)
+    s = ensemble.montecarlo("mars-ringsail", 14, seed=2, batch=3, duration=2.0, dt=0.5,
+                            on_batch=frames.append)  # fmt: skip
+    assert s.n == 14 and s.sample_size == 5
+    runs = pd.concat(frames)[list(picked[-1].columns)].round(12)
+    rows = {tuple(r) for r in runs.itertuples(index=False)}
+    sample = [tuple(r) for r in picked[-1].round(12).itertuples(index=False)]
+    assert len(set(sample)) == 5 and all(r in rows for r in sample)
