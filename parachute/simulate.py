@@ -43,6 +43,7 @@ __all__ = [
     "OUTPUT_COLUMNS",
     "SUMMARY_COLUMNS",
     "MAX_SAMPLES",
+    "MAX_DURATION",
 ]
 
 #: Names accepted by ``--disturb`` and :func:`initial_state`, with their units.
@@ -151,6 +152,10 @@ class Trajectory:
         """The run's :func:`summarize` row (the same names as the ensembles' columns)."""
         return summarize(self)
 
+
+#: The cap of a run "until the ground" [s]: ten times the longest preset descent
+#: (the baseline from 1 km, 137 s; Mars with and without apparent inertia, 60-62 s).
+MAX_DURATION = 3600.0
 
 #: Most output samples one run may hold (12 states + time, 8 bytes each: about 1 GiB).
 MAX_SAMPLES = 10_000_000
@@ -373,7 +378,7 @@ def run_preset(
     name: str,
     params: Parachute | None = None,
     disturb: dict[str, float] | None = None,
-    duration: float = 60.0,
+    duration: float | None = None,
     dt: float = 0.05,
     aero: AeroModel | None = None,
     label: str | None = None,
@@ -389,8 +394,11 @@ def run_preset(
         Parameters (default the preset's).
     disturb : dict, optional
         Added to the start (see :data:`DISTURBANCES`).
-    duration, dt : float
-        Longest run and output interval [s].
+    duration : float, optional
+        Longest run [s]; the default flies until the ground, at most
+        :data:`MAX_DURATION` (every preset lands well within it).
+    dt : float
+        Output interval [s].
     aero : AeroModel, optional
         Aerodynamics (default the preset's ``aero``, else Eqs. 9-10).
     label : str, optional
@@ -409,6 +417,8 @@ def run_preset(
         aero = preset.aero(params)
     model = Model(params, aero, env)
     x0 = initial_state(preset, params, disturb)
+    if duration is None:
+        duration = MAX_DURATION
     return simulate(model, x0, duration, dt, label=label or name, **kwargs)
 
 

@@ -216,3 +216,11 @@ def test_cli_flies_the_books_table3_run(capsys):
     poly = simulate(Model(get_preset("eaton-comparison").params), initial_state(get_preset("eaton-comparison")),
                     20.0, 0.02, ground=False)  # fmt: skip
     assert abs(poly.summary()["V_end"] - cli["V_end"]) > 1e-4
+
+
+@pytest.mark.parametrize("name", ["baseline", "mars-ringsail", "eaton-comparison"])
+def test_every_preset_flies_to_the_ground_by_default(name):
+    from parachute.simulate import MAX_DURATION, run_preset
+
+    tr = run_preset(name, dt=0.5)
+    assert tr.reason == "ground" and tr.t[-1] < MAX_DURATION / 10
