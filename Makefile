@@ -31,7 +31,7 @@ venv: $(STAMP)
 
 ## unit, property, CLI and acceptance tests, every notebook under nbval, then the browser tier
 test: venv
-	$(PY) -m pytest -n $(JOBS) tests --ignore-glob='tests/test_browser*.py'
+	$(PY) -m pytest -n $(JOBS) tests --ignore=tests/test_browser_book.py --ignore=tests/test_browser_lab.py
 	$(PY) -m pytest -n $(JOBS) --nbval-lax --dist loadfile notebooks
 	$(MAKE) --no-print-directory test-browser
 
@@ -41,7 +41,7 @@ test: venv
 test-browser: venv
 	@if $(PY) -c "import sys; sys.path.insert(0, 'tools'); import browser; sys.exit(0 if browser.chromium() else 1)"; then \
 	  $(MAKE) --no-print-directory book && \
-	  $(PY) -m pytest tests/test_browser_book.py tests/test_browser_lab.py; \
+	  PARACHUTE_BROWSER_REQUIRED=1 $(PY) -m pytest tests/test_browser_book.py tests/test_browser_lab.py; \
 	else \
 	  echo "make test: SKIPPING the browser tier: no Chromium (apt-get install -y chromium, or set CHROMIUM=/path)"; \
 	fi

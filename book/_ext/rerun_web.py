@@ -33,7 +33,7 @@ def embedded_recordings(outdir: Path) -> dict[str, list[str]]:
     for page in sorted(outdir.rglob("*.html")):
         if "_static" in page.relative_to(outdir).parts:
             continue
-        for name in _FRAME.findall(page.read_text(encoding="utf-8", errors="replace")):
+        for name in sorted(set(_FRAME.findall(page.read_text(encoding="utf-8", errors="replace")))):
             found.setdefault(name, []).append(str(page.relative_to(outdir)))
     return found
 
