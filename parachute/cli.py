@@ -1,9 +1,29 @@
 """The ``parachute`` command line.
 
-Exit status (:data:`EXIT`): 0 success; 2 bad input (one line on stderr naming the
-parameter, the value and what is allowed); 3 no gliding equilibrium; 4 an integration
-failed; 5 a file could not be read or written; 130 interrupted (Ctrl-C) and 143
-terminated (SIGTERM).  No traceback is shown unless ``--debug`` is given.
+Exit status (:data:`EXIT`):
+
+* 0 success;
+* 2 bad input: one line on stderr naming the parameter or flag, the value and what
+  is allowed; also a result that is not finite or out of physical range (the line
+  names the result and the inputs given that caused it);
+* 3 no solution for these inputs: no gliding equilibrium (also for the nominal
+  case of ``montecarlo``), or no stability boundary in the searched C_N_alpha
+  range (``boundary``);
+* 4 an integration failed;
+* 5 a file could not be read or written, or stdout was closed early;
+* 6 something the command needs is unavailable: the rerun viewer or a display
+  (``--spawn``), a Dask scheduler that cannot be reached (``--scheduler``), an
+  optional package that is not installed;
+* 130 interrupted (Ctrl-C) and 143 terminated (SIGTERM): no output file is left
+  half-written;
+* 1 an internal error (a bug: please report it with the ``--debug`` traceback).
+
+``montecarlo`` draws that fail are named (``draw N:``) with the status of their
+cause; with ``--keep-going`` they are recorded and counted instead.  No traceback
+and no warning is shown unless ``--debug`` is given.
+
+Every output file (``--out``, ``--rrd``) is checked before any work starts, and all
+of a command's outputs are moved into place together once every one is written.
 
 Start-up stays light: the parser needs only the preset names and the parameter
 names, and each command imports what it uses when it runs.
@@ -15,12 +35,25 @@ import sys
 from typing import Sequence
 
 from . import __version__
-from .cli_common import InputError, Parser, add_common, emit, floats, number, resolve_params
+from .cli_common import (
+    InputError,
+    Parser,
+    Unavailable,
+    add_common,
+    check_results,
+    emit,
+    floats,
+    number,
+    resolve_params,
+)
 
 __all__ = ["main", "build_parser", "InputError", "EXIT"]
 
 #: Exit status by outcome.
-EXIT = {"ok": 0, "input": 2, "no_equilibrium": 3, "integration": 4, "io": 5, "interrupt": 130, "terminate": 143}
+EXIT = {
+    "ok": 0, "internal": 1, "input": 2, "no_equilibrium": 3, "no_boundary": 3, "integration": 4, "io": 5,
+    "unavailable": 6, "interrupt": 130, "terminate": 143,
+}  # fmt: skip
 
 
 # ------------------------------------------------------------------ commands
@@ -29,6 +62,7 @@ def cmd_equilibrium(args) -> int:
 
     params, _ = resolve_params(args)
     eq = find_equilibrium(params, args.model)
+    check_results(args, eq.to_dict())
     emit(args, eq.to_dict(), eq.to_frame().T)
     return 0
 
@@ -41,6 +75,7 @@ def cmd_stability(args) -> int:
     params, _ = resolve_params(args)
     rep = analyze(params, method=args.method)
     data = rep.to_dict()
+    check_results(args, data)
     if not args.json:
         lines = ["equilibrium", pd.Series(data["equilibrium"]).to_string(), ""]
         for key in ("longitudinal", "lateral"):
@@ -68,6 +103,7 @@ def cmd_boundary(args) -> int:
                 f"--values: {args.vary} must be {'> 0' if args.vary == 'density' else '>= 0'}, got {v!r}"
             )
     df = boundary(params, args.vary, values)
+    check_results(args, df.to_dict(orient="records"), {"--values": args.values})
     emit(args, df.to_dict(orient="records"), df)
     return 0
 
@@ -84,6 +120,7 @@ def cmd_apparent_inertia(args) -> int:
         if val is not None and not val > 0:
             raise InputError(f"{name} must be > 0, got {val!r}")
     est = ellipsoid_estimate(a, c, b)
+    check_results(args, est.to_dict(), {"--a": args.a, "--c": args.c, "--b": args.b})
     emit(args, est.to_dict(), pd.Series(est.to_dict()).to_string())
     return 0
 
@@ -173,6 +210,16 @@ def _exit_status(exc: BaseException) -> tuple[int, str]:
         return EXIT["no_equilibrium"], f"parachute: no equilibrium: {exc.reason}"
     if sim is not None and isinstance(exc, sim.IntegrationError):
         return EXIT["integration"], f"parachute: integration failed: {exc}"
+    stab = sys.modules.get("parachute.stability")
+    if stab is not None and isinstance(exc, stab.BoundaryNotFoundError):
+        return EXIT["no_boundary"], f"parachute: no boundary: {exc}"
+    if isinstance(exc, Unavailable):
+        return EXIT["unavailable"], f"parachute: unavailable: {exc}"
+    if isinstance(exc, ImportError) and getattr(exc, "name", None):
+        top = exc.name.split(".")[0]
+        extra = {"rerun": "viz", "distributed": "dask", "dask": "dask"}.get(top)
+        hint = f" (pip install 'parachute[{extra}]')" if extra else ""
+        return EXIT["unavailable"], f"parachute: unavailable: this command needs the package {top!r}{hint}"
     if isinstance(exc, (InputError, ValueError)):
         return EXIT["input"], f"parachute: error: {exc}"
     if isinstance(exc, OverflowError):
@@ -181,6 +228,8 @@ def _exit_status(exc: BaseException) -> tuple[int, str]:
         return EXIT["input"], f"parachute: error: these inputs divide by zero ({exc})"
     if isinstance(exc, MemoryError):
         return EXIT["input"], "parachute: error: out of memory; ask for a smaller run"
+    if isinstance(exc, BrokenPipeError):
+        return EXIT["io"], "parachute: stdout was closed before the output was written (broken pipe)"
     if isinstance(exc, OSError):
         where = f" {exc.filename!r}" if getattr(exc, "filename", None) else ""
         return EXIT["io"], f"parachute: I/O error{where}: {exc.strerror or exc}"
@@ -207,11 +256,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     import signal
     import threading
 
+    import warnings
+
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
     previous = None
     if threading.current_thread() is threading.main_thread():
         previous = signal.signal(signal.SIGTERM, _on_sigterm)
+    with warnings.catch_warnings():
+        if not debug:  # overflow and the like are caught by the result checks; one line only
+            warnings.simplefilter("ignore")
+        try:
+            return _main(argv, debug)
+        finally:
+            if previous is not None:
+                signal.signal(signal.SIGTERM, previous)
+
+
+def _main(argv: list[str], debug: bool) -> int:
     try:
         ap = build_parser()
         args = ap.parse_args(argv)
@@ -219,7 +281,15 @@ def main(argv: Sequence[str] | None = None) -> int:
             args.preset_given = args.preset is not None
             if args.preset is None:
                 args.preset = "baseline"
-        return args.func(args)
+        try:
+            return args.func(args)
+        except (OverflowError, ZeroDivisionError, FloatingPointError) as exc:
+            from .cli_common import ResultError, given_inputs
+
+            inputs = given_inputs(args)
+            cause = f"; check {', '.join(inputs)}" if inputs else ""
+            what = "overflows" if isinstance(exc, OverflowError) else "divides by zero"
+            raise ResultError(f"the arithmetic {what} for these inputs ({exc}){cause}") from exc
     except SystemExit:
         raise
     except BaseException as exc:  # noqa: BLE001 - every failure gets its status and one line
@@ -228,11 +298,21 @@ def main(argv: Sequence[str] | None = None) -> int:
 
             traceback.print_exc()
         code, line = _exit_status(exc)
+        if isinstance(exc, BrokenPipeError):
+            _silence_stdout()
         print(line, file=sys.stderr)
         return code
-    finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so that the exit's flush does not fail again."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):  # pragma: no cover - stdout without a descriptor
+        pass
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -15,6 +15,7 @@ from typing import Sequence
 
 __all__ = [
     "InputError",
+    "Unavailable",
     "Parser",
     "clean",
     "emit",
@@ -25,11 +26,41 @@ __all__ = [
     "number",
     "positive",
     "ProgressBar",
+    "ResultError",
+    "check_results",
+    "check_outputs",
+    "given_inputs",
+    "RESULT_LIMIT",
 ]
 
 
 class InputError(ValueError):
     """Bad command-line input (exit status 2)."""
+
+
+class Unavailable(RuntimeError):
+    """Something the command needs is not there: a viewer, a display, a scheduler (exit 6)."""
+
+
+class ResultError(InputError):
+    """A derived result is not finite or out of any physical range (exit status 2).
+
+    The inputs caused it (an overflow or a nonsensical combination), so it counts
+    as bad input; the message names the result and the inputs that were given.
+    """
+
+
+#: Largest magnitude a derived result may have.  Speeds, rates, eigenvalues and
+#: coefficients of any parachute are far below it; a result past it comes from an
+#: input that overflowed the arithmetic.
+RESULT_LIMIT = 1e30
+
+#: Speed of light [m/s]: no speed result may exceed it.
+_LIGHT = 299_792_458.0
+_SPEEDS = {"u", "v", "w", "V", "V_end"}
+#: Results that are legitimately infinite (a real mode has no period; a zero
+#: eigenvalue never doubles): checked through the eigenvalues they come from.
+_MAY_BE_INFINITE = {"period", "time_to_double_or_half", "zeta"}
 
 
 class Parser(argparse.ArgumentParser):
@@ -81,6 +112,145 @@ def emit(args, data, table=None) -> None:
         sys.stdout.write(text + "\n")
 
 
+def given_inputs(args, flags: dict[str, object] | None = None) -> list[str]:
+    """The inputs the user typed, as ``--set NAME=VALUE`` etc., extreme values first.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        Reads ``set``, ``params`` and ``disturb`` where present.
+    flags : dict, optional
+        Further ``{"--flag": value}`` inputs of the command.
+
+    Returns
+    -------
+    list of str
+        The inputs whose magnitude is past 1e12 or below 1e-12 (the likely cause
+        of an overflow) when there are any, else every input given.
+    """
+    items: list[tuple[str, str]] = []
+    for item in getattr(args, "set", None) or []:
+        items.append((f"--set {item}", item.split("=", 1)[-1]))
+    for item in getattr(args, "disturb", None) or []:
+        items.append((f"--disturb {item}", item.split("=", 1)[-1]))
+    for flag, value in (flags or {}).items():
+        if value is not None:
+            items.append((f"{flag} {value}", str(value)))
+    if getattr(args, "params", None):
+        items.append((f"--params {args.params}", ""))
+
+    def extreme(text: str) -> bool:
+        try:
+            v = abs(float(text))
+        except ValueError:
+            return False
+        return not math.isfinite(v) or v > 1e12 or 0 < v < 1e-12
+
+    wild = [label for label, value in items if extreme(value)]
+    return wild or [label for label, _ in items]
+
+
+def check_results(args, data, flags: dict[str, object] | None = None) -> None:
+    """Refuse to print a result that is not finite or out of physical range.
+
+    Every number in ``data`` (nested dicts and lists) must be finite and at most
+    :data:`RESULT_LIMIT` in magnitude, and a speed (``u, v, w, V``) at most the
+    speed of light; a mode's period, doubling time and damping ratio may be
+    infinite (they follow from its eigenvalue, which is checked).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments (the inputs are named from them).
+    data : object
+        The result, as the command would print it with ``--json``.
+    flags : dict, optional
+        The command's own numeric flags, ``{"--a": "1e200"}``.
+
+    Raises
+    ------
+    ResultError
+        Naming the first bad result and the inputs that were given.
+    """
+    bad = _first_bad(data, "")
+    if bad is None:
+        return
+    where, value, why = bad
+    inputs = given_inputs(args, flags)
+    cause = f"; check {', '.join(inputs)}" if inputs else ""
+    raise ResultError(f"the result {where} = {value!r} {why}: the inputs are out of the model's range{cause}")
+
+
+def _first_bad(obj, where: str):
+    """(name, value, why) of the first number of ``obj`` out of range, else None."""
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            name = f"{where}.{k}" if where else str(k)
+            if str(k) in _MAY_BE_INFINITE and _is_number(v):
+                if math.isnan(v) and str(k) != "zeta":
+                    return name, v, "is not a number"
+                continue
+            found = _first_bad(v, name)
+            if found is not None:
+                return found
+        return None
+    if isinstance(obj, (list, tuple)):
+        for i, v in enumerate(obj):
+            found = _first_bad(v, f"{where}[{i}]")
+            if found is not None:
+                return found
+        return None
+    if not _is_number(obj):
+        return None
+    value = float(obj)
+    where = where or "value"
+    if not math.isfinite(value):
+        return where, value, "is not finite"
+    if abs(value) > RESULT_LIMIT:
+        return where, value, f"is past any physical range (|x| > {RESULT_LIMIT:g})"
+    leaf = where.rsplit(".", 1)[-1].split("[", 1)[0]
+    if leaf in _SPEEDS and abs(value) > _LIGHT:
+        return where, value, "m/s exceeds the speed of light"
+    return None
+
+
+def _is_number(v) -> bool:
+    import numbers
+
+    return isinstance(v, numbers.Real) and not isinstance(v, bool)
+
+
+def check_outputs(**flags: str | None) -> None:
+    """Check every output file before any work (see :func:`parachute.io.check_writable`).
+
+    Parameters
+    ----------
+    **flags : str or None
+        ``out="x.csv", rrd=None``: flag name (without ``--``) to path.
+
+    Raises
+    ------
+    InputError
+        Naming the flag and why the file cannot be written.
+    """
+    import os
+
+    from .io import check_writable
+
+    seen: dict[str, str] = {}
+    for flag, path in flags.items():
+        if path is None:
+            continue
+        try:
+            check_writable(path)
+        except ValueError as exc:
+            raise InputError(f"--{flag}: {exc}") from None
+        key = os.path.abspath(path)
+        if key in seen:
+            raise InputError(f"--{seen[key]} and --{flag} name the same file {path!r}")
+        seen[key] = flag
+
+
 def parse_sets(items: Sequence[str]) -> dict[str, str]:
     """``["NAME=VALUE", ...]`` from ``--set`` as a dict of strings.
 
@@ -96,14 +266,18 @@ def parse_sets(items: Sequence[str]) -> dict[str, str]:
     Raises
     ------
     InputError
-        For an item without ``=``.
+        For an item without ``=``, an empty name, or a name given twice.
     """
-    out = {}
+    out: dict[str, str] = {}
     for item in items or []:
         if "=" not in item:
             raise InputError(f"--set expects NAME=VALUE, got {item!r}")
-        name, value = item.split("=", 1)
-        out[name.strip()] = value.strip()
+        name, value = (part.strip() for part in item.split("=", 1))
+        if not name:
+            raise InputError(f"--set {item!r}: the name before '=' is empty")
+        if name in out:
+            raise InputError(f"--set {name} is given twice ({out[name]!r} and {value!r}); give it once")
+        out[name] = value
     return out
 
 
@@ -177,7 +351,7 @@ def floats(text: str, what: str) -> list[float]:
     Raises
     ------
     InputError
-        For a non-number or an empty list.
+        For a non-number, inf or nan, or an empty list.
     """
     try:
         vals = [float(x) for x in text.split(",") if x.strip()]
@@ -185,6 +359,9 @@ def floats(text: str, what: str) -> list[float]:
         raise InputError(f"{what}: {text!r} is not a comma-separated list of numbers") from None
     if not vals:
         raise InputError(f"{what}: no values given")
+    for v in vals:
+        if not math.isfinite(v):
+            raise InputError(f"{what}: every value must be finite, got {v!r}")
     return vals
 
 

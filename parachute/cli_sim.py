@@ -4,7 +4,17 @@ from __future__ import annotations
 
 import sys
 
-from .cli_common import InputError, ProgressBar, emit, number, positive, resolve_params
+from .cli_common import (
+    InputError,
+    ProgressBar,
+    Unavailable,
+    check_outputs,
+    check_results,
+    emit,
+    number,
+    positive,
+    resolve_params,
+)
 
 __all__ = ["register"]
 
@@ -26,11 +36,36 @@ def _parse_disturb(items) -> dict[str, float]:
                     f"--disturb: unknown name {name!r}; known: {', '.join(DISTURBANCES)}"
                 )
             out[name] = out.get(name, 0.0) + number(value, f"--disturb {name}")
+    for name, value in out.items():
+        if name.endswith("_deg") and abs(value) > 360.0:
+            raise InputError(f"--disturb {name}={value:g}: an angle disturbance must be within +-360 deg")
     return out
 
 
+def _check_spawn() -> None:
+    """Fail before any work when ``--spawn`` cannot open a viewer (exit 6)."""
+    from .viewer import ViewerUnavailable, check_spawn
+
+    try:
+        check_spawn()
+    except ViewerUnavailable as exc:
+        raise Unavailable(f"--spawn: {exc}; write a recording with --rrd and open it where there is one") from None
+
+
 def cmd_simulate(args) -> int:
-    from .io import write_trajectory
+    """``parachute simulate``: fly the preset's start, print the summary, write the outputs.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments.
+
+    Returns
+    -------
+    int
+        The exit status.
+    """
+    from .io import atomic_paths, write_frame
     from .simulate import run_preset
 
     params, _ = resolve_params(args)
@@ -42,19 +77,28 @@ def cmd_simulate(args) -> int:
     for opt, allowed in ((args.out, (".csv", ".parquet")), (args.rrd, (".rrd",))):
         if opt is not None and not opt.lower().endswith(allowed):
             raise InputError(f"output file {opt!r}: suffix must be one of {', '.join(allowed)}")
-    with ProgressBar(args.preset, "s") as bar:
-        traj = run_preset(args.preset, params=params, disturb=disturb, duration=duration, dt=dt,
-                          progress=bar)  # fmt: skip
-    if args.out:
-        write_trajectory(traj, args.out)
-    if args.rrd or args.spawn:
-        from .viewer import log_trajectories
-
-        from .presets import get_preset
-
-        log_trajectories([traj], path=args.rrd, spawn=args.spawn,
-                         shape=get_preset(args.preset).canopy_shape)  # fmt: skip
+    check_outputs(out=args.out, rrd=args.rrd)  # before the run, not after it
+    if args.spawn:
+        _check_spawn()
+    try:
+        with ProgressBar(args.preset, "s") as bar:
+            traj = run_preset(args.preset, params=params, disturb=disturb, duration=duration, dt=dt,
+                              progress=bar)  # fmt: skip
+    except ValueError as exc:
+        if "h" in disturb and "ground" in str(exc):
+            raise InputError(f"--disturb h={disturb['h']:g}: {exc}") from None
+        raise
     summary = traj.summary()
+    check_results(args, summary, {"--duration": args.duration, "--dt": args.dt})
+    with atomic_paths([args.out, args.rrd]) as (tmp_out, tmp_rrd):  # all outputs or none
+        if tmp_out is not None:
+            write_frame(traj.to_frame(), tmp_out, "." + args.out.rsplit(".", 1)[-1].lower())
+        if tmp_rrd is not None or args.spawn:
+            from .presets import get_preset
+            from .viewer import log_trajectories
+
+            log_trajectories([traj], path=tmp_rrd, spawn=args.spawn,
+                             shape=get_preset(args.preset).canopy_shape)  # fmt: skip
     import pandas as pd
 
     emit(args, summary, pd.Series(summary).to_string())
@@ -62,16 +106,32 @@ def cmd_simulate(args) -> int:
 
 
 def cmd_view(args) -> int:
-    from .io import read_trajectory
-    from .viewer import log_frames
+    """``parachute view``: turn a saved trajectory into a rerun recording.
 
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments.
+
+    Returns
+    -------
+    int
+        The exit status.
+    """
+    from .io import read_trajectory
+
+    out = args.rrd or str(args.file).rsplit(".", 1)[0] + ".rrd"
+    if not out.lower().endswith(".rrd"):
+        raise InputError(f"--rrd {out!r}: suffix must be .rrd")
+    check_outputs(rrd=out)
+    if args.spawn:
+        _check_spawn()
     try:
         df = read_trajectory(args.file)
     except FileNotFoundError:
         raise InputError(f"trajectory file {args.file!r} does not exist") from None
-    out = args.rrd or str(args.file).rsplit(".", 1)[0] + ".rrd"
-    if not out.lower().endswith(".rrd"):
-        raise InputError(f"--rrd {out!r}: suffix must be .rrd")
+    from .viewer import log_frames
+
     log_frames({args.label or "trajectory": df}, path=out, spawn=args.spawn)
     print(out, file=sys.stdout)
     return 0

@@ -11,7 +11,10 @@ import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["atomic_path", "check_writable", "write_trajectory", "read_trajectory", "save_toml", "TRAJECTORY_SUFFIXES"]
+__all__ = [
+    "atomic_path", "atomic_paths", "check_writable", "write_frame", "write_trajectory", "read_trajectory",
+    "save_toml", "TRAJECTORY_SUFFIXES",
+]  # fmt: skip
 
 #: File types of :func:`write_trajectory` and :func:`read_trajectory`.
 TRAJECTORY_SUFFIXES = (".csv", ".parquet")
@@ -39,21 +42,64 @@ def atomic_path(path: str | os.PathLike):
     ValueError
         If the target cannot be written (see :func:`check_writable`).
     """
-    target = check_writable(path)
+    with atomic_paths([path]) as (tmp,):
+        yield tmp
+
+
+@contextlib.contextmanager
+def atomic_paths(paths):
+    """Temporaries for several outputs, moved into place together when the block succeeds.
+
+    Every target is checked (:func:`check_writable`) before the block runs, so a bad
+    second output fails before the first is written; if the block raises (or is
+    interrupted), no target is created or changed and no temporary is left.
+
+    Parameters
+    ----------
+    paths : sequence of (str or os.PathLike or None)
+        The files to write; ``None`` entries are skipped (their temporary is ``None``).
+
+    Yields
+    ------
+    list of (pathlib.Path or None)
+        The temporaries, in the order of ``paths``.
+
+    Raises
+    ------
+    ValueError
+        If a target cannot be written, or two targets are the same file.
+    """
+    targets = [None if p is None else check_writable(p) for p in paths]
+    seen = {}
+    for t in targets:
+        if t is not None:
+            key = os.path.abspath(t)
+            if key in seen:
+                raise ValueError(f"output file {str(t)!r} is named twice")
+            seen[key] = t
+    with contextlib.ExitStack() as stack:
+        tmps = [None if t is None else stack.enter_context(_temporary(t)) for t in targets]
+        yield tmps
+        for tmp, t in zip(tmps, targets):  # same-folder renames: all or (barring a crash) none
+            if tmp is not None:
+                os.replace(tmp, t)
+
+
+@contextlib.contextmanager
+def _temporary(target: Path):
+    """A temporary file beside ``target`` (mode from the umask), removed unless moved away."""
     folder = target.parent
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".part", dir=folder)
     except OSError as exc:
         raise ValueError(f"cannot write in {str(folder)!r}: {exc.strerror}") from None
     os.close(fd)
-    os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; new files follow the umask
     try:
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; new files follow the umask
         yield Path(tmp)
-        os.replace(tmp, target)
-    except BaseException:
+    finally:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
-        raise
 
 
 def _umask() -> int:
@@ -122,11 +168,34 @@ def write_trajectory(traj, path: str | os.PathLike) -> Path:
     suffix = _suffix(path, "output file")
     df = traj.to_frame()
     with atomic_path(path) as tmp:
-        if suffix == ".csv":
-            df.to_csv(tmp, index=False)
-        else:
-            df.to_parquet(tmp, index=False)
+        write_frame(df, tmp, suffix)
     return path
+
+
+def write_frame(df, path: str | os.PathLike, suffix: str | None = None) -> None:
+    """Write a DataFrame as CSV or Parquet (not atomically: give it a temporary).
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        The table (written without its index).
+    path : str or os.PathLike
+        Where to write.
+    suffix : {".csv", ".parquet"}, optional
+        The format (default from ``path``'s suffix).
+
+    Raises
+    ------
+    ValueError
+        For another suffix.
+    """
+    suffix = _suffix(Path(path), "output file") if suffix is None else suffix
+    if suffix == ".csv":
+        df.to_csv(path, index=False)
+    elif suffix == ".parquet":
+        df.to_parquet(path, index=False)
+    else:
+        raise ValueError(f"output file {str(path)!r}: suffix must be .csv or .parquet")
 
 
 def read_trajectory(path: str | os.PathLike):
@@ -144,7 +213,10 @@ def read_trajectory(path: str | os.PathLike):
     Raises
     ------
     ValueError
-        For another suffix or missing columns.
+        For another suffix, a directory, a file that is not a table of that kind,
+        missing or non-numeric columns, or no rows (the message names the file).
+    FileNotFoundError
+        If the file does not exist.
     """
     import pandas as pd
 
@@ -152,10 +224,28 @@ def read_trajectory(path: str | os.PathLike):
 
     path = Path(path)
     suffix = _suffix(path, "trajectory file")
-    df = pd.read_csv(path) if suffix == ".csv" else pd.read_parquet(path)
+    what = f"trajectory file {str(path)!r}"
+    if path.is_dir():
+        raise ValueError(f"{what} is a directory")
+    if not path.exists():
+        raise FileNotFoundError(2, "No such file or directory", str(path))
+    try:
+        df = pd.read_csv(path) if suffix == ".csv" else pd.read_parquet(path)
+    except pd.errors.EmptyDataError:
+        raise ValueError(f"{what} is empty") from None
+    except (ValueError, UnicodeDecodeError, OSError) as exc:  # parser, Arrow and decode errors
+        if isinstance(exc, OSError) and exc.errno is not None:
+            raise
+        kind = "CSV" if suffix == ".csv" else "Parquet"
+        raise ValueError(f"{what} is not a readable {kind} table: {str(exc).splitlines()[0][:200]}") from None
     missing = [c for c in OUTPUT_COLUMNS if c not in df.columns]
     if missing:
-        raise ValueError(f"trajectory file {str(path)!r} lacks columns {missing}")
+        raise ValueError(f"{what} lacks columns {missing}")
+    if len(df) == 0:
+        raise ValueError(f"{what} has a header and no rows")
+    for c in OUTPUT_COLUMNS:
+        if df[c].dtype.kind not in "fiu":
+            raise ValueError(f"{what}: column {c!r} is not numeric (dtype {df[c].dtype})")
     return df
 
 

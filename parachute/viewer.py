@@ -36,6 +36,7 @@ from .io import atomic_path
 
 __all__ = [
     "attitude_quaternions", "log_frames", "log_trajectories", "show_inline", "PLOT_COLUMNS", "TIMELINE",
+    "check_spawn", "ViewerUnavailable",
 ]  # fmt: skip
 
 TIMELINE = "time"
@@ -62,6 +63,54 @@ def attitude_quaternions(phi, theta, psi) -> np.ndarray:
     ``scipy``'s ``as_quat`` is scalar-last, which is rerun's order.
     """
     return Rotation.from_euler("ZYX", np.column_stack([psi, theta, phi])).as_quat()
+
+
+class ViewerUnavailable(RuntimeError):
+    """The rerun viewer cannot be opened here (not installed, or no display)."""
+
+
+def _viewer_executable() -> str:
+    """The ``rerun`` viewer: on the PATH, else beside this Python (an unactivated venv)."""
+    import shutil
+    import sys
+
+    found = shutil.which("rerun")
+    if found:
+        return found
+    beside = Path(sys.executable).parent / "rerun"
+    if beside.is_file() and os.access(beside, os.X_OK):
+        return str(beside)
+    raise ViewerUnavailable("the rerun viewer is not installed: no 'rerun' executable on the PATH (pip install rerun-sdk)")
+
+
+def check_spawn(environ: Mapping[str, str] | None = None, platform: str | None = None) -> str:
+    """Check, before any work, that a viewer can be opened; return its executable.
+
+    Parameters
+    ----------
+    environ : mapping, optional
+        The environment to look for a display in (default ``os.environ``).
+    platform : str, optional
+        ``sys.platform`` (default the running one).
+
+    Returns
+    -------
+    str
+        The path of the ``rerun`` executable.
+
+    Raises
+    ------
+    ViewerUnavailable
+        If no viewer is installed, or (on Linux) neither ``DISPLAY`` nor
+        ``WAYLAND_DISPLAY`` is set, so that a viewer could not show a window.
+    """
+    import sys
+
+    environ = os.environ if environ is None else environ
+    platform = sys.platform if platform is None else platform
+    if platform.startswith("linux") and not (environ.get("DISPLAY") or environ.get("WAYLAND_DISPLAY")):
+        raise ViewerUnavailable("no display: neither DISPLAY nor WAYLAND_DISPLAY is set, so no viewer window can open")
+    return _viewer_executable()
 
 
 def _geometry(params, shape: tuple[float, float] | None):
@@ -111,10 +160,15 @@ def log_frames(
     Returns
     -------
     rerun.RecordingStream
+
+    Raises
+    ------
+    ViewerUnavailable
+        With ``spawn``, when no viewer can be opened (see :func:`check_spawn`).
     """
     rec = rr.RecordingStream(application_id, recording_id=f"{application_id}-{'-'.join(runs)}")
     if spawn:
-        rec.spawn()
+        rr.spawn(executable_path=check_spawn(), recording=rec)
     views_3d, views_ts = [], []
     for name, df in runs.items():
         ent = f"runs/{_entity(name)}"
