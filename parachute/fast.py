@@ -35,7 +35,7 @@ from .dynamics import pack_params
 __all__ = [
     "available", "pack", "pack_many", "solve_one", "solve_many", "SUMMARY_FIELDS",
     "STATUS_OK", "STATUS_STEP_COLLAPSE", "STATUS_NONFINITE", "STATUS_BUFFER_FULL",
-    "REASON_DURATION", "REASON_GROUND", "STATUS_MESSAGES",
+    "REASON_DURATION", "REASON_GROUND", "STATUS_MESSAGES", "threads",
 ]  # fmt: skip
 
 try:
@@ -201,11 +201,11 @@ if nb is not None:
             out[i] = y_old[i] + h * (q[i, 0] * p1 + q[i, 1] * p2 + q[i, 2] * p3 + q[i, 3] * p4)
 
     @nb.njit(cache=True)
-    def _integrate(y0, p, ap, ep, t_bound, dt, rtol, atol, ground, samples, steps, i_alt):
+    def _integrate(y0, p, ap, ep, t_bound, dt, rtol, atol, ground, samples, steps):
         """RK45 as in scipy.  Fills ``samples`` (rows t_k = k dt, then the end state)
         and ``steps`` (accepted step end times).  Returns (n_samples, n_steps, t_end,
-        reason, status): see REASON_* and STATUS_*.  ``i_alt`` is the altitude's
-        index in the state (the ground event)."""
+        reason, status): see REASON_* and STATUS_*.  The ground event watches the
+        altitude ``y[_I_H]``."""
         n = y0.size
         k = np.empty((7, n))  # the six stages and f(t + h, y_new)
         y = y0.copy()
@@ -305,14 +305,14 @@ if nb is not None:
                     q[i, c] = acc
             t_end_step = t_new
             hit = False
-            if ground and y[i_alt] > 0.0 and y_new[i_alt] <= 0.0:
+            if ground and y[_I_H] > 0.0 and y_new[_I_H] <= 0.0:
                 lo, hi = t, t_new
                 for _ in range(200):
                     mid = 0.5 * (lo + hi)
                     if mid <= lo or mid >= hi:
                         break
                     _dense(y, q, h, (mid - t) / h, yd)
-                    if yd[i_alt] > 0.0:
+                    if yd[_I_H] > 0.0:
                         lo = mid
                     else:
                         hi = mid
@@ -347,15 +347,16 @@ if nb is not None:
             samples[n_samp - 1, :] = y_new if reason == REASON_GROUND else y
         return n_samp, n_steps, t, reason, status
 
-    @nb.njit(cache=True, parallel=True)
+    @nb.njit(cache=True, nogil=True)
     def _many(y0s, ps, aps, eps, t_bound, dt, rtol, atol, ground, out):
-        n_runs = y0s.shape[0]
+        # serial and without the GIL: solve_many runs blocks of rows on threads (a
+        # parallel=True prange compiled 40 % slower for the same speed)
         max_samp = int(t_bound / dt) + 3
-        for r in nb.prange(n_runs):
-            samples = np.empty((max_samp, y0s.shape[1]))
-            steps = np.empty(0)
+        samples = np.empty((max_samp, y0s.shape[1]))
+        steps = np.empty(0)
+        for r in range(y0s.shape[0]):
             ns, _, t_end, reason, status = _integrate(
-                y0s[r], ps[r], aps[r], eps[r], t_bound, dt, rtol, atol, ground, samples, steps, _I_H
+                y0s[r], ps[r], aps[r], eps[r], t_bound, dt, rtol, atol, ground, samples, steps
             )
             _summarize(samples, ns, t_end, reason, status, out[r])
 
@@ -391,8 +392,9 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
     samples = np.empty((max_samp, y0.size))
     steps = np.empty(max_steps)
     ns, nst, t_end, reason, status = _integrate(
-        y0, np.asarray(p, float), np.asarray(ap, float), np.asarray(ep, float), float(duration),
-        float(dt), rtol, atol, ground, samples, steps, _I_H,
+        y0, np.ascontiguousarray(p, float), np.ascontiguousarray(ap, float),
+        np.ascontiguousarray(ep, float), float(duration), float(dt), float(rtol), float(atol),
+        bool(ground), samples, steps,
     )  # fmt: skip
     from .simulate import sample_times
 
@@ -401,7 +403,7 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
 
 
 def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=True) -> np.ndarray:
-    """Summaries of many compiled runs, in parallel threads (``numba.prange``).
+    """Summaries of many compiled runs, in parallel threads (blocks of rows, GIL released).
 
     Parameters
     ----------
@@ -423,7 +425,33 @@ def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=Tru
     if nb is None:  # pragma: no cover
         raise ImportError("the fast path needs numba: pip install '.[fast]'")
     y0s = np.ascontiguousarray(y0s, float)
+    ps, aps, eps = (np.ascontiguousarray(a, float) for a in (ps, aps, eps))
     out = np.empty((y0s.shape[0], len(SUMMARY_FIELDS)))
-    _many(y0s, np.ascontiguousarray(ps, float), np.ascontiguousarray(aps, float),
-          np.ascontiguousarray(eps, float), float(duration), float(dt), rtol, atol, ground, out)  # fmt: skip
+    args = (float(duration), float(dt), float(rtol), float(atol), bool(ground))
+    n = y0s.shape[0]
+    workers = max(1, min(threads(), n))
+    bounds = np.linspace(0, n, workers + 1).astype(int)
+    if workers == 1:
+        _many(y0s, ps, aps, eps, *args, out)
+        return out
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(workers) as pool:  # _many releases the GIL
+        jobs = [pool.submit(_many, y0s[a:b], ps[a:b], aps[a:b], eps[a:b], *args, out[a:b])
+                for a, b in zip(bounds[:-1], bounds[1:]) if b > a]  # fmt: skip
+        for job in jobs:
+            job.result()
     return out
+
+
+def threads() -> int:
+    """Threads :func:`solve_many` uses: ``PARACHUTE_THREADS``, else the usable CPUs."""
+    import os
+
+    env = os.environ.get("PARACHUTE_THREADS")
+    if env:
+        try:
+            return max(1, int(env))
+        except ValueError:
+            raise ValueError(f"PARACHUTE_THREADS must be an integer, got {env!r}") from None
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
