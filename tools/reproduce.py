@@ -7,7 +7,8 @@ runs; no cache), then writes into one folder (default ``_build/reproduce``):
   myst-nb name ``figNN`` (the kernels run with IPython's inline backend set to PNG + SVG,
   so both come from the notebook's own figure: there is no second copy of plotting code);
 * ``scorecard.csv``: :func:`parachute.scorecard.scorecard`, the paper's claims against ours;
-* ``notebooks/*.ipynb``: the executed notebooks, outputs included.
+* ``notebooks/*.ipynb``: the executed notebooks, outputs included (``logs/``: each
+  kernel's stderr).
 
 It prints each notebook's time, the figures found, the scorecard's status counts and the
 total time.  Exits 1 (one line per failure, no traceback) when a notebook or the
@@ -63,12 +64,21 @@ def _execute(path: str, out_dir: str, timeout: int) -> tuple[str, float, str | N
     client = NotebookClient(nb, timeout=timeout, kernel_name="python3",
                             resources={"metadata": {"path": str(src.parent)}})  # fmt: skip
     error = None
+    # the kernel's own stderr (its start-up warnings, a crash) goes to logs/NAME.log
+    log = Path(out_dir) / "logs" / f"{src.stem}.log"
+    log.parent.mkdir(exist_ok=True)
+    fd, saved = os.open(log, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644), os.dup(2)
+    os.dup2(fd, 2)
     try:
         client.execute()
     except CellExecutionError as e:
         error = f"{getattr(e, 'ename', 'error')}: {getattr(e, 'evalue', str(e).splitlines()[-1])}"
     except Exception as e:  # a kernel that died or timed out: report, do not raise
-        error = f"{type(e).__name__}: {e}"
+        error = f"{type(e).__name__}: {e} (see {log})"
+    finally:
+        os.dup2(saved, 2)
+        os.close(fd)
+        os.close(saved)
     nbformat.write(nb, Path(out_dir) / "notebooks" / src.name)
     return src.name, time.perf_counter() - t0, error, glued_figures(nb)
 
