@@ -95,6 +95,14 @@ class ParameterBatch:
 
     __slots__ = ("_cols", "n")
 
+    @classmethod
+    def _trusted(cls, columns: dict[str, np.ndarray]) -> "ParameterBatch":
+        """A batch from columns known to be valid (subsets, repeats, new C_Nα values)."""
+        self = object.__new__(cls)
+        self._cols = columns
+        self.n = next(iter(columns.values())).size
+        return self
+
     def __init__(self, columns: Mapping[str, object]):
         unknown = set(columns) - set(FIELDS)
         if unknown:
@@ -208,7 +216,7 @@ class ParameterBatch:
         -------
         ParameterBatch
         """
-        return ParameterBatch({k: v[index] for k, v in self._cols.items()})
+        return ParameterBatch._trusted({k: v[index] for k, v in self._cols.items()})
 
     def repeat(self, times: int) -> "ParameterBatch":
         """Each set repeated ``times`` times in a row (set i at rows i*times ... i*times+times-1).
@@ -222,7 +230,7 @@ class ParameterBatch:
         -------
         ParameterBatch
         """
-        return ParameterBatch({k: np.repeat(v, times) for k, v in self._cols.items()})
+        return ParameterBatch._trusted({k: np.repeat(v, times) for k, v in self._cols.items()})
 
     def params(self, i: int) -> Parachute:
         """Set ``i`` as a :class:`Parachute`.
@@ -335,7 +343,7 @@ def _h(alpha):
 
 def _newton_g(lo, hi, at, kappa, iters: int = 60):
     """Root of G(α) = α/α_t − 1 + κ h(α), increasing on [lo, hi] with G(lo) < 0 < G(hi)."""
-    x = hi.copy()
+    x = np.clip(at * (1.0 - kappa * _h(at)), lo, hi)  # first order in κ
     lo, hi = lo.copy(), hi.copy()
     active = np.ones(x.shape, bool)
     for _ in range(iters):
@@ -639,7 +647,9 @@ def max_real_long_many(batch: ParameterBatch, eq: EquilibriumBatch | None = None
 
 
 def _max_real_at(batch: ParameterBatch, cn_alpha: np.ndarray) -> np.ndarray:
-    return max_real_long_many(batch.replace(cn_alpha=cn_alpha))
+    cols = dict(batch._cols)
+    cols["cn_alpha"] = np.asarray(cn_alpha, dtype=float)  # finite trial values: still valid
+    return max_real_long_many(ParameterBatch._trusted(cols))
 
 
 def min_cn_alpha_many(
