@@ -36,6 +36,7 @@ __all__ = [
     "available", "pack", "pack_many", "solve_one", "solve_many", "SUMMARY_FIELDS",
     "STATUS_OK", "STATUS_STEP_COLLAPSE", "STATUS_NONFINITE", "STATUS_BUFFER_FULL",
     "REASON_DURATION", "REASON_GROUND", "STATUS_MESSAGES", "threads",
+    "cache_ready", "warm",
 ]  # fmt: skip
 
 try:
@@ -455,3 +456,46 @@ def threads() -> int:
         except ValueError:
             raise ValueError(f"PARACHUTE_THREADS must be an integer, got {env!r}") from None
     return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+
+
+def cache_ready() -> bool:
+    """Whether numba's on-disk cache already holds the compiled path (no compile ahead).
+
+    Reads where numba keeps the index of each entry point (``_cache._cache_file``, a
+    numba internal: numba has no public query for it); ``False`` when it cannot tell.
+
+    Returns
+    -------
+    bool
+    """
+    import os
+
+    if nb is None:
+        return False
+    try:
+        return all(os.path.exists(f._cache._cache_file._index_path) for f in (_many, _integrate))
+    except AttributeError:  # pragma: no cover - another numba layout
+        return False
+
+
+def warm() -> None:
+    """Compile (or load) the compiled path once, by flying two tiny runs.
+
+    ``make venv`` calls it so that the first ensemble of a fresh install does not wait
+    for numba.  It writes only numba's own cache.
+
+    Raises
+    ------
+    ImportError
+        Without numba.
+    """
+    if nb is None:  # pragma: no cover
+        raise ImportError("the fast path needs numba: pip install '.[fast]'")
+    y0 = np.zeros((2, kernel.N_STATE))
+    y0[:, kernel.I_W] = 10.0
+    y0[:, kernel.I_H] = 100.0
+    p = np.tile([100.0, 800.0, 7000.0, 7000.0, 80.0, 10.0, 15.0, 1.0, 0.0, 7.6, 33.0], (2, 1))
+    ap = np.tile([kernel.AERO_POLYNOMIAL, 23.0, 0.7, -5.7, 0.44], (2, 1))
+    ep = np.tile([kernel.ATM_CONSTANT, 1.2, 1.0, kernel.GRAVITY_CONSTANT, 9.8, 1.0], (2, 1))
+    solve_many(y0, p, ap, ep, 0.5, 0.25)
+    solve_one(y0[0], p[0], ap[0], ep[0], 0.5, 0.25)

@@ -174,3 +174,19 @@ def test_dense_trajectories_match_summaries():
         assert f["t"].iloc[-1] == pytest.approx(s.t_end[i], rel=1e-12)
         assert f["cone_deg"].max() == pytest.approx(s.cone_deg_max[i], rel=1e-12)
         assert f["omega_deg_s"].median() == pytest.approx(s.omega_deg_s_median[i], rel=1e-12)
+
+
+@pytest.mark.slow
+def test_warm_fills_the_cache(tmp_path):
+    """fast.warm() (run by make venv) leaves nothing to compile in a fresh process."""
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    code = "from parachute import fast; a = fast.cache_ready(); fast.warm(); print(a, fast.cache_ready())"
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "True"]
+    again = subprocess.run([sys.executable, "-c", "from parachute import fast; print(fast.cache_ready())"],
+                           env=env, capture_output=True, text=True, check=True)  # fmt: skip
+    assert again.stdout.strip() == "True"
