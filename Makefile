@@ -87,7 +87,10 @@ book-full: book-clean book
 book-clean:
 	rm -rf _build/html _build/jupyter_execute _build/.jupyter_cache _build/.doctrees
 
+## the speed figures of README's performance table, each as a ratio measured in one run
 bench: venv
+	$(PY) benchmarks/bench_speed.py
+	$(PY) benchmarks/bench_sweeps.py
 	$(PY) benchmarks/bench_simulate.py
 
 clean:
