@@ -19,7 +19,6 @@ from typing import Callable
 
 import numpy as np
 import pandas as pd
-from scipy.integrate import solve_ivp
 
 from . import kernel
 from .aero import DEG, AeroModel
@@ -293,6 +292,8 @@ def simulate(
     hit_ground.terminal = True
     hit_ground.direction = -1
     events = [hit_ground] if ground else None
+    from scipy.integrate import solve_ivp  # loaded on first use: slow to import
+
     sol = solve_ivp(
         fun, (0.0, duration), x0, method=method, rtol=rtol, atol=atol,
         dense_output=True, events=events,
