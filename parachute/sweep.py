@@ -36,6 +36,8 @@ from typing import Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 
+from .aero import PolynomialAero
+from .inertia import apparent_terms
 from .params import Parachute
 
 __all__ = [
@@ -281,14 +283,8 @@ class ParameterBatch:
         tuple of numpy.ndarray
             ``(a11, a33, a55, a15)``, as :func:`parachute.inertia.apparent_terms`.
         """
-        d = self._cols["diameter"]
-        s = self._cols["ai_scale"] * math.pi * self._cols["density"]
-        return (
-            s * self._cols["k11"] * d**3 / 6.0,
-            s * self._cols["k33"] * d**3 / 6.0,
-            s * self._cols["k55"] * d**5 / 60.0,
-            s * self._cols["k15"] * d**4 / 6.0,
-        )
+        t = apparent_terms(self)  # the one formula, on arrays
+        return t.a11, t.a33, t.a55, t.a15
 
     def aero(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Eqs. (9)-(10) in radians: ``(cn_alpha, ct_trim, ct_alpha, alpha_trim)``.
@@ -298,8 +294,8 @@ class ParameterBatch:
         tuple of numpy.ndarray
             Slopes per radian and the trim angle [rad].
         """
-        c = self._cols
-        return c["cn_alpha"] / _DEG, c["ct_trim"], c["ct_alpha"] / _DEG, c["alpha_trim_deg"] * _DEG
+        a = PolynomialAero.from_params(self)  # the one per-degree conversion, on arrays
+        return a.cn_alpha, a.ct_trim, a.ct_alpha, a.alpha_trim
 
 
 @dataclass(frozen=True)
