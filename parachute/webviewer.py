@@ -10,9 +10,10 @@ The viewer is WebAssembly, which browsers refuse to load from ``file://``: serve
 book over HTTP (``make serve``).  On ``file://`` the frame is replaced by a short note
 and the page's matplotlib still stands on its own.
 
-The recordings written here carry their own blueprint: a 3D view that follows each
-chosen run (the eye tracks the run's body, so the canopy, lines and payload fill the
-view), the world view of every path, and the time series.
+The recordings written here carry their own blueprint: for each chosen run, a 3D view
+whose origin moves with the run's body without rotating (``runs/<name>/follow``, logged
+beside :mod:`parachute.viewer`'s entities), so the canopy, lines and payload stay in
+view at a readable size while they cone; the world view of every path; the time series.
 """
 
 from __future__ import annotations
