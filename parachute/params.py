@@ -196,7 +196,7 @@ def with_updates(params: Parachute, updates: dict[str, object]) -> Parachute:
         For an unknown name (the message lists the known ones), a value that does
         not parse, or a value out of its range.
     """
-    known = {f.name for f in fields(Parachute)}
+    known = {f.name for f in fields(type(params))}  # a subclass (the two-body set) adds fields
     parsed: dict[str, float | None] = {}
     for name, raw in updates.items():
         if name not in known:
@@ -268,20 +268,34 @@ def load_toml(path: str | Path, base: Parachute | None = None) -> Parachute:
         raise ValueError(f"parameter file {str(path)!r}: unknown table [{tables[0]}]; use [parachute]")
     if base is not None:
         return with_updates(base, data)
-    known = {f.name for f in fields(Parachute)}
+    cls = _class_for(data)  # Parachute, or a subclass whose extra fields the file names
+    known = {f.name for f in fields(cls)}
     unknown = set(data) - known
     if unknown:
         raise ValueError(
             f"unknown parameter {sorted(unknown)[0]!r} in {str(path)!r}; "
             f"known parameters: {', '.join(sorted(known))}"
         )
-    missing = [f.name for f in fields(Parachute) if f.name not in data and f.name != "first_moment"]
+    missing = [f.name for f in fields(cls) if f.name not in data and f.default is dataclasses.MISSING]
     if missing:
         raise ValueError(f"parameter file {str(path)!r} lacks {', '.join(missing)}")
     try:
-        return Parachute(**data)
+        return cls(**data)
     except TypeError as exc:  # pragma: no cover - guarded by the checks above
         raise ValueError(str(exc)) from None
+
+
+def _class_for(data: dict) -> type:
+    """Parachute, or the first loaded subclass of it whose fields hold every key of ``data``."""
+    pending, seen = [Parachute], []
+    while pending:
+        cls = pending.pop(0)
+        seen.append(cls)
+        pending.extend(cls.__subclasses__())
+    for cls in seen:
+        if set(data) <= {f.name for f in fields(cls)}:
+            return cls
+    return Parachute
 
 
 def to_toml(params: Parachute) -> str:

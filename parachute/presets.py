@@ -124,6 +124,11 @@ class Preset:
         the parameters; ``None`` means Eqs. (9)-(10) from the parameters.  The CLI,
         the ensembles and :func:`parachute.simulate.run_preset` all fly it, so a
         preset is flown the same way everywhere.
+    model : callable or None
+        ``model(params, aero, environment)`` builds a model other than the 6-DoF
+        :class:`~parachute.dynamics.Model` (the two-body presets build a
+        :class:`~parachute.twobody.TwoBodyModel`); the model's own
+        ``initial_state(initial, disturb)`` then gives the start.  ``None``: 6-DoF.
     """
 
     name: str
@@ -136,10 +141,11 @@ class Preset:
     )
     canopy_shape: tuple[float, float] | None = None
     aero: Callable[[Parachute], AeroModel] | None = None
+    model: Callable | None = None
 
 
 #: Names of the paper's presets (known without building them; ``PRESETS`` holds them).
-PRESET_NAMES = ("baseline", "mars-ringsail", "eaton-comparison")
+PRESET_NAMES = ("baseline", "mars-ringsail", "eaton-comparison", "mars-ringsail-9dof", "baseline-9dof")
 #: The values built on first use (the ellipsoid integrals load scipy.special, which is
 #: slow to import; ``parachute --help`` and ``import parachute`` need none of it).
 _LAZY = ("BASELINE", "MARS_RINGSAIL", "K55_ESTIMATE", "PRESETS")
@@ -248,6 +254,25 @@ def _build() -> dict:
     simulations take them from the altitude instead.
     """
 
+    from .twobody import TwoBodyModel, TwoBodyParachute
+
+    def _two_body_model(p, aero, environment):
+        return TwoBodyModel(p, aero, environment)
+
+    MARS_RINGSAIL_9DOF = TwoBodyParachute.from_rigid(MARS_RINGSAIL, confluence=35.0)
+    """Table 4's system split (:mod:`parachute.twobody`): a 31.0 kg canopy shell of radius
+    D_P/2 at O and a 3323 kg payload sphere of radius 1.71 m whose centre is 47.40 m below
+    O, which reproduce m, K_1, I_yy and I_zz exactly; the confluence is 35 m below O
+    (issue 16), so the payload hangs 12.40 m below it.  The joint is free
+    (``joint_stiffness = joint_damping = 0``); ``--set`` changes either.
+    """
+
+    BASELINE_9DOF = TwoBodyParachute.from_rigid(BASELINE, confluence=6.5)
+    """Table 1's system split: the 10 kg canopy shell and the 95.8 kg payload sphere of
+    radius 0.3 m of :func:`lumped_inertia` (the split gives them back), the payload's
+    centre 8.38 m below O; the confluence is set at one projected diameter, 6.5 m below
+    O (a stated choice: the paper gives no rigging), 1.88 m above the payload's centre.
+    """
 
     PRESETS: dict[str, Preset] = {
         "baseline": Preset(
@@ -273,6 +298,24 @@ def _build() -> dict:
             description="Baseline flown from Table 3 (u=-3, w=5 m/s, theta=30 deg), Figs. 18-20",
             initial={"u": -3.0, "w": 5.0, "theta_deg": 30.0, "h": 1000.0},
             aero=eaton_standin_aero,
+        ),
+        "mars-ringsail-9dof": Preset(
+            name="mars-ringsail-9dof",
+            params=MARS_RINGSAIL_9DOF,
+            tables="Tables 4-7, split into canopy and payload",
+            description="Mars ringsail with the payload on a free joint 35 m below the canopy (9-DoF)",
+            initial={"u": 35.0, "v": 20.0, "w": 405.0, "phi_deg": 0.5, "theta_deg": 50.0, "h": 8000.0},
+            environment=lambda p: Environment.mars(),
+            canopy_shape=(_TABLE6.a, _TABLE6.c),
+            model=_two_body_model,
+        ),
+        "baseline-9dof": Preset(
+            name="baseline-9dof",
+            params=BASELINE_9DOF,
+            tables="Tables 1-2, split into a 10 kg canopy and the payload",
+            description="Baseline with the payload on a free joint 6.5 m below O (9-DoF), free-joint glide",
+            initial={"equilibrium": True, "h": 1000.0},
+            model=_two_body_model,
         ),
     }
     return {"_TABLE6": _TABLE6, "K55_ESTIMATE": K55_ESTIMATE, "_BASE_IT": _BASE_IT, "_BASE_IZ": _BASE_IZ, "BASELINE": BASELINE, "_MARS_M": _MARS_M, "_MARS_K1": _MARS_K1, "_MARS_H0": _MARS_H0, "MARS_RINGSAIL": MARS_RINGSAIL, "PRESETS": PRESETS}

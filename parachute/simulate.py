@@ -416,8 +416,12 @@ def run_preset(
     env = preset.environment(params)
     if aero is None and preset.aero is not None:
         aero = preset.aero(params)
-    model = Model(params, aero, env)
-    x0 = initial_state(preset, params, disturb)
+    if preset.model is not None:  # another model (the 9-DoF presets): its own start
+        model = preset.model(params, aero, env)
+        x0 = model.initial_state(preset.initial, disturb)
+    else:
+        model = Model(params, aero, env)
+        x0 = initial_state(preset, params, disturb)
     if duration is None:
         duration = MAX_DURATION
     return simulate(model, x0, duration, dt, label=label or name, **kwargs)

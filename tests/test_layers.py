@@ -16,8 +16,9 @@ PKG = pathlib.Path(parachute.__file__).parent
 #: Each module's layer; a module may import its own layer or those below.
 LAYERS = {
     "kernel": 0,
+    "kernel9": 0,
     # model: parameters, presets, aerodynamics, environment, apparent inertia, dynamics
-    **dict.fromkeys(["params", "presets", "aero", "environment", "inertia", "dynamics"], 1),
+    **dict.fromkeys(["params", "presets", "aero", "environment", "inertia", "dynamics", "twobody"], 1),
     # analyses: no printing, no files, no arguments, no bars
     **dict.fromkeys(
         ["equilibrium", "linear", "stability", "sweep", "simulate", "fast", "ensemble", "symbolic",

@@ -1,0 +1,430 @@
+"""The 9-DoF two-body right-hand side: canopy and payload joined at the confluence.
+
+Plain-float kernel, like :mod:`parachute.kernel` (whose atmosphere, gravity and
+aerodynamics it shares): scalar arithmetic and numpy ufuncs only, so it runs on
+floats, on complex numbers (complex step; no conjugation anywhere) and under numba.
+:class:`parachute.twobody.TwoBodyModel` calls it.
+
+Bodies, frames and the joint
+----------------------------
+* Body 1, the canopy: mass m_c with its centre of mass at O, own inertia
+  diag(I_ct, I_ct, I_cz) about O, the whole apparent-inertia tensor (A11, A33, A55,
+  A15 per unit density, as in the 6-DoF kernel) and the aerodynamic force at O.
+  Its frame is the 6-DoF body frame (z down the canopy axis) and its attitude the
+  3-2-1 Euler angles φ, θ, ψ.
+* Body 2, the payload: a homogeneous sphere (mass m_p, inertia I_p about its
+  centre, isotropic) without drag, whose centre hangs L2 along its own z axis
+  below the confluence C.  Its attitude is the unit quaternion
+  ``e0 e1 e2 e3`` (scalar first, payload to NED): no Euler singularity.
+* The joint: spherical, at C = (0, 0, l_c) in canopy axes.  A torsional spring of
+  potential V = (K_j/2)(3 − tr R12) (K_j (1 − cos ϑ) for a relative rotation ϑ;
+  K_j ϑ²/2 when small) and a damper D_j on the relative angular velocity act
+  between the bodies.  R12 = R1ᵀ R2 turns payload axes into canopy axes.
+
+State (:data:`STATE9`, 19): the 6-DoF state ``u v w p q r phi theta psi north
+east h`` (velocity of O and ω1 in canopy axes, canopy Euler angles, NED position of
+O), then ``p2 q2 r2`` (ω2 in payload axes) and the quaternion ``e0 e1 e2 e3``.
+
+Parameters ``p`` (:data:`N_PARAMS9`): ``m_c, I_ct, I_cz, m_p, I_p, l_c, L2, K_j,
+D_j, A11/ρ, A33/ρ, A55/ρ, A15/ρ, S``.
+
+Equations (Newton-Euler per body, the joint force eliminated)
+-------------------------------------------------------------
+With ν = (v, ω1, ω2) the velocity of the payload's centre in canopy axes is
+v2 = v + ω1 × c + R12 (ω2 × ℓ), c = (0, 0, l_c), ℓ = (0, 0, L2), and its
+acceleration a2 = J ν̇ + b with J = [1, −[c]×, −R12 [ℓ]×] and
+b = ω1 × v + ω1 × (ω1 × c) + R12 (ω2 × (ω2 × ℓ)).  The joint force on the canopy is
+F_J = W_p − m_p a2.  Kirchhoff's equations for the canopy (impulse (P1, H1) = M1 ν1,
+M1 = B1 + ρA) and Euler's for the payload then combine into
+
+    M9 ν̇ = f9,   M9 = diag(M1, I_p 1) + m_p Jᵀ J,
+    f9 = [F_a + W_c − ω1 × P1;  −ω1 × H1 − v × P1 + T_J;  −R21 T_J] + Jᵀ (W_p − m_p b),
+
+where T_J = (K_j/2) vee(R12 − R12ᵀ) + D_j (R12 ω2 − ω1) is the joint torque on
+the canopy.  M9 is symmetric positive definite and is solved by elimination.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import kernel
+
+__all__ = [
+    "STATE9", "N_STATE9", "N_DYNAMIC9", "N_PARAMS9", "I_P2", "I_Q2", "I_R2", "I_E0", "I_E1", "I_E2",
+    "I_E3", "DYNAMIC9", "euler_dcm", "quaternion_dcm", "relative_dcm", "system", "solve", "rhs",
+    "energy", "impulse_ned", "joint_angle",
+]  # fmt: skip
+
+#: Names of the state components, in order: the 6-DoF state, then the payload's.
+STATE9: tuple[str, ...] = kernel.STATE + ("p2", "q2", "r2", "e0", "e1", "e2", "e3")
+#: Length of the state vector.
+N_STATE9 = len(STATE9)
+#: Index of the payload's angular velocity and quaternion.
+I_P2, I_Q2, I_R2, I_E0, I_E1, I_E2, I_E3 = range(kernel.N_STATE, N_STATE9)
+#: Number of generalized speeds (v, ω1, ω2).
+N_DYNAMIC9 = 9
+#: The states that enter the dynamics (all but the position of O).
+DYNAMIC9: tuple[str, ...] = kernel.STATE[: kernel.N_DYNAMIC] + STATE9[kernel.N_STATE :]
+
+#: Length of the parameter vector.
+N_PARAMS9 = 14
+_MC, _ICT, _ICZ, _MP, _IP, _LC, _L2, _KJ, _DJ, _A11, _A33, _A55, _A15, _S = range(N_PARAMS9)
+
+
+def euler_dcm(phi, theta, psi, out):
+    """Fill ``out`` (3x3) with R1, canopy to NED, for 3-2-1 Euler angles [rad].
+
+    Parameters
+    ----------
+    phi, theta, psi : float or complex
+        Roll, pitch, yaw [rad].
+    out : array, shape (3, 3)
+    """
+    sf, cf = np.sin(phi), np.cos(phi)
+    st, ct = np.sin(theta), np.cos(theta)
+    sp, cp = np.sin(psi), np.cos(psi)
+    out[0, 0] = ct * cp
+    out[0, 1] = sf * st * cp - cf * sp
+    out[0, 2] = cf * st * cp + sf * sp
+    out[1, 0] = ct * sp
+    out[1, 1] = sf * st * sp + cf * cp
+    out[1, 2] = cf * st * sp - sf * cp
+    out[2, 0] = -st
+    out[2, 1] = sf * ct
+    out[2, 2] = cf * ct
+
+
+def quaternion_dcm(e0, e1, e2, e3, out):
+    """Fill ``out`` (3x3) with R2, payload to NED, of the quaternion (normalized here).
+
+    Parameters
+    ----------
+    e0, e1, e2, e3 : float or complex
+        Quaternion, scalar first (any non-zero norm).
+    out : array, shape (3, 3)
+    """
+    n = np.sqrt(e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3)
+    a, b, c, d = e0 / n, e1 / n, e2 / n, e3 / n
+    out[0, 0] = a * a + b * b - c * c - d * d
+    out[0, 1] = 2.0 * (b * c - a * d)
+    out[0, 2] = 2.0 * (b * d + a * c)
+    out[1, 0] = 2.0 * (b * c + a * d)
+    out[1, 1] = a * a - b * b + c * c - d * d
+    out[1, 2] = 2.0 * (c * d - a * b)
+    out[2, 0] = 2.0 * (b * d - a * c)
+    out[2, 1] = 2.0 * (c * d + a * b)
+    out[2, 2] = a * a - b * b - c * c + d * d
+
+
+def relative_dcm(x, r1, r2, r12):
+    """Fill R1, R2 and R12 = R1ᵀ R2 (payload to canopy axes) from the state.
+
+    Parameters
+    ----------
+    x : array, shape (19,)
+        State (:data:`STATE9`).
+    r1, r2, r12 : array, shape (3, 3)
+        Filled.
+    """
+    euler_dcm(x[kernel.I_PHI], x[kernel.I_THETA], x[kernel.I_PSI], r1)
+    quaternion_dcm(x[I_E0], x[I_E1], x[I_E2], x[I_E3], r2)
+    for i in range(3):
+        for j in range(3):
+            r12[i, j] = r1[0, i] * r2[0, j] + r1[1, i] * r2[1, j] + r1[2, i] * r2[2, j]
+
+
+def system(x, p, rho, g, cn, ct, mm, f):
+    """Fill the mass matrix ``mm`` (9x9) and the forcing ``f`` (9): M9 ν̇ = f9.
+
+    Parameters
+    ----------
+    x : array, shape (19,)
+        State (:data:`STATE9`).
+    p : array, shape (14,)
+        Parameters (module docstring).
+    rho, g : float
+        Density [kg/m^3] and gravity [m/s^2] at the canopy.
+    cn, ct : float
+        Aerodynamic coefficients at the canopy's total angle of attack.
+    mm : array, shape (9, 9)
+        Filled with M9 (generalized speeds v, ω1 in canopy axes, ω2 in payload axes).
+    f : array, shape (9,)
+        Filled with f9.
+
+    Notes
+    -----
+    The derivation is in the module docstring; aerodynamics as in
+    :func:`parachute.kernel.loads` (normal force against the cross-flow, tangential
+    force against w, both at O).
+    """
+    u, v, w = x[kernel.I_U], x[kernel.I_V], x[kernel.I_W]
+    pp, q, r = x[kernel.I_P], x[kernel.I_Q], x[kernel.I_R]
+    p2, q2, r2 = x[I_P2], x[I_Q2], x[I_R2]
+    zero = 0.0 * u
+    r1 = np.zeros((3, 3)) + zero
+    rr2 = np.zeros((3, 3)) + zero
+    r12 = np.zeros((3, 3)) + zero
+    relative_dcm(x, r1, rr2, r12)
+    mc, mp, ip = p[_MC], p[_MP], p[_IP]
+    lc, l2, kj, dj = p[_LC], p[_L2], p[_KJ], p[_DJ]
+    # canopy + fluid impulse, as the 6-DoF kernel with no own first moment
+    mx = mc + rho * p[_A11]
+    mz = mc + rho * p[_A33]
+    ix = p[_ICT] + rho * p[_A55]
+    iz = p[_ICZ]
+    k = rho * p[_A15]
+    p1 = mx * u + k * q
+    p2_ = mx * v - k * pp
+    p3 = mz * w
+    h1 = ix * pp - k * v
+    h2 = ix * q + k * u
+    h3 = iz * r
+    # gravity direction (down) in canopy axes
+    gx, gy, gz = r1[2, 0], r1[2, 1], r1[2, 2]
+    # aerodynamics at O
+    s = np.sqrt(u * u + v * v)
+    qs = 0.5 * rho * (u * u + v * v + w * w) * p[_S]
+    if s.real > 1e-300:
+        fn = cn * qs / s
+    else:
+        fn = 0.0 * s
+    # bias acceleration of the payload centre, b = w1 x v + w1 x (w1 x c) + R12 (w2 x (w2 x l))
+    wcx, wcy = q * lc, -pp * lc  # w1 x c
+    bx = (q * w - r * v) + (q * 0.0 - r * wcy)
+    by = (r * u - pp * w) + (r * wcx - pp * 0.0)
+    bz = (pp * v - q * u) + (pp * wcy - q * wcx)
+    lx, ly, lz = r2 * p2 * l2, r2 * q2 * l2, -(p2 * p2 + q2 * q2) * l2  # payload axes
+    bx = bx + r12[0, 0] * lx + r12[0, 1] * ly + r12[0, 2] * lz
+    by = by + r12[1, 0] * lx + r12[1, 1] * ly + r12[1, 2] * lz
+    bz = bz + r12[2, 0] * lx + r12[2, 1] * ly + r12[2, 2] * lz
+    # y = W_p - m_p b, the joint force on the canopy less the payload's inertial part
+    yx = mp * (g * gx - bx)
+    yy = mp * (g * gy - by)
+    yz = mp * (g * gz - bz)
+    # joint torque on the canopy: spring (K_j/2) vee(R12 - R12^T) + damper D_j (R12 w2 - w1)
+    wr1 = r12[0, 0] * p2 + r12[0, 1] * q2 + r12[0, 2] * r2 - pp
+    wr2 = r12[1, 0] * p2 + r12[1, 1] * q2 + r12[1, 2] * r2 - q
+    wr3 = r12[2, 0] * p2 + r12[2, 1] * q2 + r12[2, 2] * r2 - r
+    tj1 = 0.5 * kj * (r12[2, 1] - r12[1, 2]) + dj * wr1
+    tj2 = 0.5 * kj * (r12[0, 2] - r12[2, 0]) + dj * wr2
+    tj3 = 0.5 * kj * (r12[1, 0] - r12[0, 1]) + dj * wr3
+    # J = [1, -[c]x, -R12 [l]x] (3 x 9); [c]x = [[0,-lc,0],[lc,0,0],[0,0,0]]
+    jac = np.zeros((3, 9)) + zero
+    for i in range(3):
+        jac[i, i] = 1.0
+    jac[0, 4] = lc  # -[c]x
+    jac[1, 3] = -lc
+    for i in range(3):  # -R12 [l]x, [l]x = [[0,-L2,0],[L2,0,0],[0,0,0]]
+        jac[i, 6] = -r12[i, 1] * l2
+        jac[i, 7] = r12[i, 0] * l2
+    for i in range(9):
+        for j in range(9):
+            mm[i, j] = mp * (jac[0, i] * jac[0, j] + jac[1, i] * jac[1, j] + jac[2, i] * jac[2, j])
+    mm[0, 0] += mx
+    mm[1, 1] += mx
+    mm[2, 2] += mz
+    mm[3, 3] += ix
+    mm[4, 4] += ix
+    mm[5, 5] += iz
+    mm[0, 4] += k
+    mm[4, 0] += k
+    mm[1, 3] -= k
+    mm[3, 1] -= k
+    for i in range(6, 9):
+        mm[i, i] += ip
+    wc = mc * g
+    f[0] = -fn * u + wc * gx - (q * p3 - r * p2_)
+    f[1] = -fn * v + wc * gy - (r * p1 - pp * p3)
+    f[2] = -ct * qs + wc * gz - (pp * p2_ - q * p1)
+    f[3] = -(q * h3 - r * h2) - (v * p3 - w * p2_) + tj1
+    f[4] = -(r * h1 - pp * h3) - (w * p1 - u * p3) + tj2
+    f[5] = -(pp * h2 - q * h1) - (u * p2_ - v * p1) + tj3
+    f[6] = -(r12[0, 0] * tj1 + r12[1, 0] * tj2 + r12[2, 0] * tj3)
+    f[7] = -(r12[0, 1] * tj1 + r12[1, 1] * tj2 + r12[2, 1] * tj3)
+    f[8] = -(r12[0, 2] * tj1 + r12[1, 2] * tj2 + r12[2, 2] * tj3)
+    for i in range(9):
+        f[i] += jac[0, i] * yx + jac[1, i] * yy + jac[2, i] * yz
+
+
+def solve(mm, f, out):
+    """Solve ``mm @ out = f`` by Gaussian elimination without pivoting (M9 is SPD).
+
+    Parameters
+    ----------
+    mm : array, shape (n, n)
+        Symmetric positive definite; overwritten.
+    f : array, shape (n,)
+        Right-hand side; overwritten.
+    out : array, shape (n,)
+        Filled with the solution.
+    """
+    n = f.shape[0]
+    for c in range(n):
+        piv = mm[c, c]
+        for i in range(c + 1, n):
+            fac = mm[i, c] / piv
+            if fac != 0.0:
+                for j in range(c, n):
+                    mm[i, j] -= fac * mm[c, j]
+                f[i] -= fac * f[c]
+    for i in range(n - 1, -1, -1):
+        acc = f[i]
+        for j in range(i + 1, n):
+            acc -= mm[i, j] * out[j]
+        out[i] = acc / mm[i, i]
+
+
+def rhs(x, p, rho, g, cn, ct, out):
+    """Fill ``out`` (19) with the state derivative of the two-body system.
+
+    Parameters
+    ----------
+    x : array, shape (19,)
+        State (:data:`STATE9`).
+    p : array, shape (14,)
+        Parameters (module docstring).
+    rho, g : float
+        Density [kg/m^3] and gravity [m/s^2] at the canopy.
+    cn, ct : float
+        Aerodynamic coefficients at the canopy's total angle of attack.
+    out : array, shape (19,)
+
+    Notes
+    -----
+    Accelerations from :func:`system` and :func:`solve`; the canopy's Euler and
+    position kinematics as :func:`parachute.kernel.rhs`; the quaternion rate
+    ė = ½ e ⊗ (0, ω2).
+    """
+    zero = 0.0 * x[0]
+    mm = np.zeros((9, 9)) + zero
+    f = np.zeros(9) + zero
+    acc = np.zeros(9) + zero
+    system(x, p, rho, g, cn, ct, mm, f)
+    solve(mm, f, acc)
+    out[kernel.I_U] = acc[0]
+    out[kernel.I_V] = acc[1]
+    out[kernel.I_W] = acc[2]
+    out[kernel.I_P] = acc[3]
+    out[kernel.I_Q] = acc[4]
+    out[kernel.I_R] = acc[5]
+    out[I_P2] = acc[6]
+    out[I_Q2] = acc[7]
+    out[I_R2] = acc[8]
+    u, v, w = x[kernel.I_U], x[kernel.I_V], x[kernel.I_W]
+    pp, q, r = x[kernel.I_P], x[kernel.I_Q], x[kernel.I_R]
+    phi, theta, psi = x[kernel.I_PHI], x[kernel.I_THETA], x[kernel.I_PSI]
+    sf, cf = np.sin(phi), np.cos(phi)
+    st, cth = np.sin(theta), np.cos(theta)
+    sp, cp = np.sin(psi), np.cos(psi)
+    a = q * sf + r * cf
+    out[kernel.I_PHI] = pp + a * st / cth
+    out[kernel.I_THETA] = q * cf - r * sf
+    out[kernel.I_PSI] = a / cth
+    out[kernel.I_NORTH] = cth * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w
+    out[kernel.I_EAST] = cth * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w
+    out[kernel.I_H] = st * u - sf * cth * v - cf * cth * w
+    e0, e1, e2, e3 = x[I_E0], x[I_E1], x[I_E2], x[I_E3]
+    p2, q2, r2 = x[I_P2], x[I_Q2], x[I_R2]
+    out[I_E0] = -0.5 * (e1 * p2 + e2 * q2 + e3 * r2)
+    out[I_E1] = 0.5 * (e0 * p2 + e2 * r2 - e3 * q2)
+    out[I_E2] = 0.5 * (e0 * q2 + e3 * p2 - e1 * r2)
+    out[I_E3] = 0.5 * (e0 * r2 + e1 * q2 - e2 * p2)
+
+
+def _payload_velocity(x, p, r12):
+    """v2 = v + ω1 × c + R12 (ω2 × ℓ), canopy axes [m/s]."""
+    lc, l2 = p[_LC], p[_L2]
+    u, v, w = x[kernel.I_U], x[kernel.I_V], x[kernel.I_W]
+    pp, q = x[kernel.I_P], x[kernel.I_Q]
+    ax, ay = x[I_Q2] * l2, -x[I_P2] * l2
+    return (
+        u + q * lc + r12[0, 0] * ax + r12[0, 1] * ay,
+        v - pp * lc + r12[1, 0] * ax + r12[1, 1] * ay,
+        w + r12[2, 0] * ax + r12[2, 1] * ay,
+    )
+
+
+def energy(x, p, rho):
+    """Kinetic energy of the bodies and the fluid plus the joint spring's [J].
+
+    Parameters
+    ----------
+    x : array, shape (19,)
+        State (:data:`STATE9`).
+    p : array, shape (14,)
+        Parameters.
+    rho : float
+        Density at the canopy [kg/m^3].
+
+    Returns
+    -------
+    float
+        ½ ν1ᵀ M1 ν1 + ½ m_p |v2|² + ½ I_p |ω2|² + (K_j/2)(3 − tr R12).
+    """
+    r1 = np.zeros((3, 3))
+    r2 = np.zeros((3, 3))
+    r12 = np.zeros((3, 3))
+    relative_dcm(x, r1, r2, r12)
+    u, v, w = x[kernel.I_U], x[kernel.I_V], x[kernel.I_W]
+    pp, q, r = x[kernel.I_P], x[kernel.I_Q], x[kernel.I_R]
+    mx = p[_MC] + rho * p[_A11]
+    mz = p[_MC] + rho * p[_A33]
+    ix = p[_ICT] + rho * p[_A55]
+    k = rho * p[_A15]
+    t1 = 0.5 * (mx * (u * u + v * v) + mz * w * w + ix * (pp * pp + q * q) + p[_ICZ] * r * r)
+    t1 += k * (u * q - v * pp)
+    vx, vy, vz = _payload_velocity(x, p, r12)
+    t2 = 0.5 * p[_MP] * (vx * vx + vy * vy + vz * vz)
+    t2 += 0.5 * p[_IP] * (x[I_P2] ** 2 + x[I_Q2] ** 2 + x[I_R2] ** 2)
+    spring = 0.5 * p[_KJ] * (3.0 - r12[0, 0] - r12[1, 1] - r12[2, 2])
+    return t1 + t2 + spring
+
+
+def impulse_ned(x, p, rho, out):
+    """Fill ``out`` (3) with the linear impulse of bodies and fluid in NED axes [kg m/s].
+
+    Parameters
+    ----------
+    x : array, shape (19,)
+        State (:data:`STATE9`).
+    p : array, shape (14,)
+        Parameters.
+    rho : float
+        Density at the canopy [kg/m^3].
+    out : array, shape (3,)
+        R1 (P1 + m_p v2).
+    """
+    r1 = np.zeros((3, 3))
+    r2 = np.zeros((3, 3))
+    r12 = np.zeros((3, 3))
+    relative_dcm(x, r1, r2, r12)
+    u, v, w = x[kernel.I_U], x[kernel.I_V], x[kernel.I_W]
+    pp, q = x[kernel.I_P], x[kernel.I_Q]
+    mx = p[_MC] + rho * p[_A11]
+    mz = p[_MC] + rho * p[_A33]
+    k = rho * p[_A15]
+    vx, vy, vz = _payload_velocity(x, p, r12)
+    b = (mx * u + k * q + p[_MP] * vx, mx * v - k * pp + p[_MP] * vy, mz * w + p[_MP] * vz)
+    for i in range(3):
+        out[i] = r1[i, 0] * b[0] + r1[i, 1] * b[1] + r1[i, 2] * b[2]
+
+
+def joint_angle(x):
+    """Angle between the canopy's and the payload's z axes [rad].
+
+    Parameters
+    ----------
+    x : array, shape (19,)
+        State (:data:`STATE9`).
+
+    Returns
+    -------
+    float
+        acos of (R12)_zz, the swing of the payload off the canopy axis.
+    """
+    r1 = np.zeros((3, 3))
+    r2 = np.zeros((3, 3))
+    r12 = np.zeros((3, 3))
+    relative_dcm(x, r1, r2, r12)
+    return np.arccos(min(1.0, max(-1.0, r12[2, 2])))

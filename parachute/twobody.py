@@ -1,0 +1,644 @@
+"""The 9-DoF two-body model: canopy and payload joined at the riser confluence.
+
+The paper treats canopy and payload as one rigid body.  Here the payload hangs
+from a spherical joint at the confluence C, ``confluence`` metres below O on the
+canopy axis, with a torsional spring ``joint_stiffness`` [N m/rad] and damper
+``joint_damping`` [N m s/rad] about it.  The equations are in
+:mod:`parachute.kernel9`; this module holds the parameters, the split of a rigid
+system into canopy shell and payload sphere, the model and the free-joint glide.
+
+The split
+---------
+The canopy is a thin spherical shell of radius R = D_P/2 with its centre of mass
+at O (own inertia (2/3) m_c R² about every axis); the payload is a homogeneous
+sphere of radius r_p (inertia (2/5) m_p r_p²) whose centre lies at the distance
+d = l_c + L2 below O when the joint is straight.  Matching the rigid system's
+mass m, first moment K_1, I_yy (= I_xx) and I_zz about O,
+
+    m_c + m_p = m,   m_p d = K_1,   m_p d² = I_yy − I_zz,
+    (2/3) m_c R² + (2/5) m_p r_p² = I_zz,
+
+gives d = (I_yy − I_zz)/K_1, m_p = K_1/d, m_c = m − m_p and r_p from the last
+line; L2 = d − l_c.  The split is exact: the locked joint reproduces the rigid
+mass matrix (:meth:`TwoBodyModel.projected_mass_matrix`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import kernel, kernel9
+from .aero import DEG, AeroModel, PolynomialAero
+from .environment import ConstantDensity, ConstantGravity, Environment
+from .inertia import apparent_terms
+from .params import Parachute
+
+__all__ = [
+    "TwoBodyParachute", "Split", "split", "pack_params9", "TwoBodyModel", "critical_damping",
+    "FreeJointEquilibrium", "NoFreeJointEquilibriumError", "free_joint_equilibrium",
+    "euler_to_quaternion", "joint_angles", "TWO_BODY_FIELD_DOCS",
+]  # fmt: skip
+
+#: One-line description (symbol, unit) of the two-body fields, for the CLI and the docs.
+TWO_BODY_FIELD_DOCS: dict[str, str] = {
+    "confluence": "l_c, O to the riser confluence along the canopy axis [m]",
+    "joint_stiffness": "K_j, torsional spring of the joint, all three axes [N m/rad]",
+    "joint_damping": "D_j, torsional damper of the joint, all three axes [N m s/rad]",
+}
+
+
+@dataclass(frozen=True)
+class Split:
+    """The rigid system split into canopy shell and payload sphere (module docstring).
+
+    Attributes
+    ----------
+    canopy_mass : float
+        m_c [kg].
+    payload_mass : float
+        m_p [kg].
+    distance : float
+        d, O to the payload's centre with the joint straight [m].
+    hang : float
+        L2 = d − l_c, confluence to the payload's centre [m].
+    payload_radius : float
+        r_p [m].
+    canopy_inertia : float
+        (2/3) m_c R² about O, every axis [kg m^2].
+    payload_inertia : float
+        (2/5) m_p r_p² about its centre [kg m^2].
+    """
+
+    canopy_mass: float
+    payload_mass: float
+    distance: float
+    hang: float
+    payload_radius: float
+    canopy_inertia: float
+    payload_inertia: float
+
+
+def _split_values(mass, k1, iyy, izz, radius, confluence):
+    """The split, or ``(None, message)`` naming what makes it impossible."""
+    if not k1 > 0:
+        return None, f"the first moment K_1 must be > 0 for a payload below the canopy, got {k1!r}"
+    d = (iyy - izz) / k1
+    if not d > 0:
+        return None, f"iyy - izz must be > 0 (the payload's m_p d^2), got iyy={iyy!r}, izz={izz!r}"
+    mp = k1 / d
+    mc = mass - mp
+    if not mc > 0:
+        return None, (f"the split leaves no canopy mass: m_p = K_1^2/(iyy - izz) = {mp:.6g} kg "
+                      f">= mass = {mass!r} kg")  # fmt: skip
+    ic = 2.0 / 3.0 * mc * radius**2
+    ip = izz - ic
+    if not ip >= 0:
+        return None, (f"izz = {izz!r} is below the canopy shell's own (2/3) m_c R^2 = {ic:.6g} kg m^2; "
+                      "raise izz or lower the canopy mass")  # fmt: skip
+    hang = d - confluence
+    if not hang > 0:
+        return None, (f"confluence must be < d = (iyy - izz)/K_1 = {d:.6g} m (the payload's centre), "
+                      f"got {confluence!r}")  # fmt: skip
+    return Split(mc, mp, d, hang, math.sqrt(ip / (0.4 * mp)), ic, ip), ""
+
+
+@dataclass(frozen=True, kw_only=True)
+class TwoBodyParachute(Parachute):
+    """A :class:`~parachute.params.Parachute` whose payload swings on a spherical joint.
+
+    The inherited fields describe the whole system as the 6-DoF model sees it
+    (mass, K_1, I_xx = I_yy, I_zz about O); :func:`split` turns them into canopy
+    and payload.  ``--set`` changes any field by name.
+
+    Parameters
+    ----------
+    confluence : float
+        l_c, distance from O down the canopy axis to the riser confluence [m], > 0
+        and below the payload's centre d.
+    joint_stiffness : float
+        K_j, torsional spring about the joint on all three axes [N m/rad], >= 0.
+    joint_damping : float
+        D_j, torsional damper about the joint on all three axes [N m s/rad], >= 0.
+    mass, diameter, density, gravity, k11, k33, k55, k15, ai_scale : float
+        As :class:`~parachute.params.Parachute`: the whole system (mass m).
+    cn_alpha, ct_trim, ct_alpha, alpha_trim_deg : float
+        As :class:`~parachute.params.Parachute`: the canopy's aerodynamics.
+    z_cg, first_moment, ixx, iyy, izz : float
+        As :class:`~parachute.params.Parachute`: the whole system about O with the
+        joint straight; :func:`split` derives canopy and payload from K_1, I_yy, I_zz.
+    """
+
+    confluence: float  # l_c [m]
+    joint_stiffness: float = 0.0  # K_j [N m/rad]
+    joint_damping: float = 0.0  # D_j [N m s/rad]
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not self.confluence > 0:
+            raise ValueError(f"confluence must be > 0, got {self.confluence!r}")
+        for name in ("joint_stiffness", "joint_damping"):
+            if not getattr(self, name) >= 0:
+                raise ValueError(f"{name} must be >= 0, got {getattr(self, name)!r}")
+        if abs(self.ixx - self.iyy) > 1e-12 * self.iyy:
+            raise ValueError(
+                f"ixx must equal iyy for the axisymmetric two-body split, got ixx={self.ixx!r}, "
+                f"iyy={self.iyy!r}; set both"
+            )
+        _, why = _split_values(self.mass, self.k1, self.iyy, self.izz, self.diameter / 2, self.confluence)
+        if why:
+            raise ValueError(why)
+
+    @classmethod
+    def from_rigid(cls, params: Parachute, confluence: float, joint_stiffness: float = 0.0,
+                   joint_damping: float = 0.0) -> "TwoBodyParachute":  # fmt: skip
+        """The two-body version of a rigid parameter set.
+
+        Parameters
+        ----------
+        params : Parachute
+            The rigid system (its fields are kept).
+        confluence : float
+            l_c [m].
+        joint_stiffness : float
+            K_j [N m/rad].
+        joint_damping : float
+            D_j [N m s/rad].
+
+        Returns
+        -------
+        TwoBodyParachute
+        """
+        base = {f.name: getattr(params, f.name) for f in dataclasses.fields(Parachute)}
+        return cls(**base, confluence=confluence, joint_stiffness=joint_stiffness,
+                   joint_damping=joint_damping)  # fmt: skip
+
+    def rigid(self) -> Parachute:
+        """The same system as one rigid body (the 6-DoF parameters)."""
+        return Parachute(**{f.name: getattr(self, f.name) for f in dataclasses.fields(Parachute)})
+
+
+def split(params: TwoBodyParachute) -> Split:
+    """Canopy shell and payload sphere of ``params`` (module docstring).
+
+    Parameters
+    ----------
+    params : TwoBodyParachute
+
+    Returns
+    -------
+    Split
+    """
+    out, why = _split_values(params.mass, params.k1, params.iyy, params.izz, params.diameter / 2,
+                             params.confluence)  # fmt: skip
+    if out is None:  # pragma: no cover - refused at construction
+        raise ValueError(why)
+    return out
+
+
+def pack_params9(params: TwoBodyParachute) -> np.ndarray:
+    """The 9-DoF kernel's parameter vector (see :mod:`parachute.kernel9`).
+
+    Parameters
+    ----------
+    params : TwoBodyParachute
+
+    Returns
+    -------
+    numpy.ndarray, shape (14,)
+        ``m_c, I_ct, I_cz, m_p, I_p, l_c, L2, K_j, D_j, A11/ρ, A33/ρ, A55/ρ, A15/ρ, S``.
+    """
+    s = split(params)
+    t = apparent_terms(params, density=1.0)
+    return np.array([
+        s.canopy_mass, s.canopy_inertia, s.canopy_inertia, s.payload_mass, s.payload_inertia,
+        params.confluence, s.hang, params.joint_stiffness, params.joint_damping,
+        t.a11, t.a33, t.a55, t.a15, params.area,
+    ], dtype=float)  # fmt: skip
+
+
+def critical_damping(params: TwoBodyParachute, gravity: float | None = None) -> float:
+    """Critical damping of the payload pendulum about the confluence [N m s/rad].
+
+    Parameters
+    ----------
+    params : TwoBodyParachute
+    gravity : float, optional
+        g [m/s^2] (default ``params.gravity``).
+
+    Returns
+    -------
+    float
+        2 √(I_C (m_p g L2 + K_j)) with I_C = I_p + m_p L2², the canopy held still.
+    """
+    s = split(params)
+    g = params.gravity if gravity is None else gravity
+    ic = s.payload_inertia + s.payload_mass * s.hang**2
+    return 2.0 * math.sqrt(ic * (s.payload_mass * g * s.hang + params.joint_stiffness))
+
+
+def euler_to_quaternion(phi: float, theta: float, psi: float) -> np.ndarray:
+    """Quaternion (scalar first) of the 3-2-1 Euler angles [rad].
+
+    Parameters
+    ----------
+    phi, theta, psi : float
+        Roll, pitch and yaw [rad].
+
+    Returns
+    -------
+    numpy.ndarray, shape (4,)
+        ``e0 e1 e2 e3`` with the rotation matrix :func:`parachute.kernel9.euler_dcm`.
+    """
+    cf, sf = math.cos(phi / 2), math.sin(phi / 2)
+    ct, st = math.cos(theta / 2), math.sin(theta / 2)
+    cp, sp = math.cos(psi / 2), math.sin(psi / 2)
+    return np.array([
+        cf * ct * cp + sf * st * sp,
+        sf * ct * cp - cf * st * sp,
+        cf * st * cp + sf * ct * sp,
+        cf * ct * sp - sf * st * cp,
+    ])  # fmt: skip
+
+
+def joint_angles(x: np.ndarray) -> np.ndarray:
+    """Swing of the payload off the canopy axis at each sampled state [rad].
+
+    Parameters
+    ----------
+    x : numpy.ndarray, shape (n, 19)
+        States (:data:`parachute.kernel9.STATE9`).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+    """
+    return np.array([kernel9.joint_angle(row) for row in np.asarray(x, dtype=float)])
+
+
+class TwoBodyModel:
+    """The 9-DoF canopy-payload model (:mod:`parachute.kernel9`).
+
+    Parameters
+    ----------
+    params : TwoBodyParachute
+        Parameters, including the joint's.
+    aero : AeroModel, optional
+        Canopy aerodynamics; defaults to Eqs. (9)-(10) from ``params``.
+    environment : Environment, optional
+        Defaults to the constant ``params.density`` and ``params.gravity``.
+    locked : bool
+        Lock the joint straight: the payload turns with the canopy (ω2 = R21 ω1)
+        and the motion is that of the projected 6-DoF system.
+
+    Notes
+    -----
+    Works with :func:`parachute.simulate.simulate` and
+    :func:`parachute.linear.jacobian` like the 6-DoF :class:`~parachute.dynamics.Model`.
+    """
+
+    #: Names of the state components (:data:`parachute.kernel9.STATE9`).
+    state_names: tuple[str, ...] = kernel9.STATE9
+    #: The states that enter the dynamics (all but the position of O).
+    dynamic_states: tuple[str, ...] = kernel9.DYNAMIC9
+
+    def __init__(self, params: TwoBodyParachute, aero: AeroModel | None = None,
+                 environment: Environment | None = None, locked: bool = False):  # fmt: skip
+        if not isinstance(params, TwoBodyParachute):
+            raise ValueError(f"params must be a TwoBodyParachute, got {type(params).__name__}")
+        self.params = params
+        self.aero = PolynomialAero.from_params(params) if aero is None else aero
+        self.environment = (
+            Environment.constant(params.density, params.gravity) if environment is None else environment
+        )
+        self.locked = bool(locked)
+        self.split = split(params)
+        self._p = pack_params9(params)
+        self._const = isinstance(self.environment.atmosphere, ConstantDensity) and isinstance(
+            self.environment.gravity, ConstantGravity
+        )
+        if self._const:
+            self._rho_g = self.environment.at(0.0)
+
+    def _env(self, x):
+        if self._const:
+            return self._rho_g
+        return self.environment.at(float(np.real(x[kernel.I_H])))
+
+    def _coefficients(self, x):
+        return self.aero.coefficients(kernel.total_alpha(x[kernel.I_U], x[kernel.I_V], x[kernel.I_W]))
+
+    def system(self, x) -> tuple[np.ndarray, np.ndarray]:
+        """M9 and f9 at the state ``x`` (:func:`parachute.kernel9.system`).
+
+        Parameters
+        ----------
+        x : array_like, shape (19,)
+            State.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            The 9x9 mass matrix and the 9 forcing terms.
+        """
+        rho, g = self._env(x)
+        cn, ct = self._coefficients(x)
+        dtype = np.result_type(x, cn, ct)
+        mm = np.zeros((9, 9), dtype=dtype)
+        f = np.zeros(9, dtype=dtype)
+        kernel9.system(x, self._p, rho, g, cn, ct, mm, f)
+        return mm, f
+
+    def projection(self, x) -> np.ndarray:
+        """T (9x6) with ν9 = T ν6 for a locked joint: v, ω1 kept, ω2 = R21 ω1.
+
+        Parameters
+        ----------
+        x : array_like, shape (19,)
+            State (the attitudes give R21).
+
+        Returns
+        -------
+        numpy.ndarray, shape (9, 6)
+        """
+        r1, r2, r12 = (np.zeros((3, 3), dtype=np.result_type(x)) for _ in range(3))
+        kernel9.relative_dcm(x, r1, r2, r12)
+        t = np.zeros((9, 6), dtype=r12.dtype)
+        t[:6, :6] = np.eye(6)
+        t[6:, 3:] = r12.T
+        return t
+
+    def projected_mass_matrix(self, x) -> np.ndarray:
+        """Tᵀ M9 T, the locked system's 6x6 mass matrix about O.
+
+        Parameters
+        ----------
+        x : array_like, shape (19,)
+            State.
+
+        Returns
+        -------
+        numpy.ndarray, shape (6, 6)
+        """
+        mm, _ = self.system(x)
+        t = self.projection(x)
+        return t.T @ mm @ t
+
+    def rhs(self, t: float, x) -> np.ndarray:
+        """Time derivative of the 19-state vector (scipy ``fun(t, y)`` order).
+
+        Parameters
+        ----------
+        t : float
+            Time [s] (autonomous).
+        x : array_like, shape (19,)
+            State (:data:`parachute.kernel9.STATE9`).
+
+        Returns
+        -------
+        numpy.ndarray, shape (19,)
+        """
+        rho, g = self._env(x)
+        cn, ct = self._coefficients(x)
+        out = np.empty(kernel9.N_STATE9, dtype=np.result_type(x, cn, ct))
+        kernel9.rhs(x, self._p, rho, g, cn, ct, out)
+        if self.locked:
+            mm, f = self.system(x)
+            tt = self.projection(x)
+            acc = tt @ np.linalg.solve(tt.T @ mm @ tt, tt.T @ f)
+            out[:6] = acc[:6]
+            out[kernel9.I_P2 : kernel9.I_R2 + 1] = acc[6:]
+        return out
+
+    def energy(self, x) -> float:
+        """Kinetic energy of bodies and fluid plus the joint spring's [J] (:func:`parachute.kernel9.energy`).
+
+        Parameters
+        ----------
+        x : array_like, shape (19,)
+            State.
+
+        Returns
+        -------
+        float
+        """
+        rho, _ = self.environment.at(float(x[kernel.I_H]))
+        return float(kernel9.energy(np.asarray(x, dtype=float), self._p, rho))
+
+    def impulse_ned(self, x) -> np.ndarray:
+        """Linear impulse of bodies and fluid in NED axes [kg m/s].
+
+        Parameters
+        ----------
+        x : array_like, shape (19,)
+            State.
+
+        Returns
+        -------
+        numpy.ndarray, shape (3,)
+        """
+        rho, _ = self.environment.at(float(x[kernel.I_H]))
+        out = np.zeros(3)
+        kernel9.impulse_ned(np.asarray(x, dtype=float), self._p, rho, out)
+        return out
+
+    def start(self, x6) -> np.ndarray:
+        """The 19-state of a 6-DoF state with the joint straight and not turning.
+
+        Parameters
+        ----------
+        x6 : array_like, shape (12,)
+            6-DoF state (:data:`parachute.kernel.STATE`).
+
+        Returns
+        -------
+        numpy.ndarray, shape (19,)
+            The payload's attitude is the canopy's and ω2 = ω1.
+        """
+        x6 = np.asarray(x6, dtype=float)
+        x = np.zeros(kernel9.N_STATE9)
+        x[: kernel.N_STATE] = x6
+        x[kernel9.I_P2 : kernel9.I_R2 + 1] = x6[kernel.I_P : kernel.I_R + 1]
+        x[kernel9.I_E0 :] = euler_to_quaternion(x6[kernel.I_PHI], x6[kernel.I_THETA], x6[kernel.I_PSI])
+        return x
+
+    def initial_state(self, initial: dict, disturb: dict[str, float] | None = None) -> np.ndarray:
+        """A preset's start: the free-joint glide or explicit values, plus disturbances.
+
+        Parameters
+        ----------
+        initial : dict
+            ``{"equilibrium": True, "h": ...}`` starts on :func:`free_joint_equilibrium`;
+            otherwise values by name (``u, v, w`` [m/s], ``p, q, r`` [rad/s],
+            ``phi_deg, theta_deg, psi_deg`` [deg], ``h`` [m]) with the joint straight.
+        disturb : dict, optional
+            Added to the canopy's state by the same names before the payload is set.
+
+        Returns
+        -------
+        numpy.ndarray, shape (19,)
+
+        Raises
+        ------
+        ValueError
+            For an unknown name.
+        """
+        init = dict(initial)
+        x6 = np.zeros(kernel.N_STATE)
+        base = None
+        if init.pop("equilibrium", False):
+            base = free_joint_equilibrium(self.params, self.aero).state(h=init.pop("h", 0.0))
+            x6 = base[: kernel.N_STATE].copy()
+        items = list(init.items()) + list((disturb or {}).items())
+        for name, val in items:
+            key = name[:-4] if name.endswith("_deg") else name
+            if key not in kernel.STATE[: kernel.N_DYNAMIC] + ("h",):
+                raise ValueError(f"unknown start or disturbance {name!r}; known: u, v, w, p, q, r, "
+                                 "phi_deg, theta_deg, psi_deg, h")  # fmt: skip
+            x6[kernel.STATE.index(key)] += val * DEG if name.endswith("_deg") else val
+        if base is not None and not (disturb or init):
+            return base
+        x = self.start(x6)
+        if base is not None:  # keep the hanging payload, disturb the canopy
+            x[kernel9.I_E0 :] = base[kernel9.I_E0 :]
+            x[kernel9.I_P2 : kernel9.I_R2 + 1] = base[kernel9.I_P2 : kernel9.I_R2 + 1]
+        return x
+
+
+class NoFreeJointEquilibriumError(RuntimeError):
+    """The free-joint glide was not found.
+
+    Parameters
+    ----------
+    message : str
+        Why.
+    residual : float
+        The largest |rhs| where the search stopped.
+    """
+
+    def __init__(self, message: str, residual: float):
+        super().__init__(f"{message} (residual {residual:.3g})")
+        self.residual = residual
+
+
+@dataclass(frozen=True)
+class FreeJointEquilibrium:
+    """The steady glide of the two-body system.
+
+    Attributes
+    ----------
+    u, w : float
+        Canopy body velocity of O [m/s].
+    theta : float
+        Canopy pitch [rad].
+    theta_payload : float
+        Payload pitch [rad] (0: hanging vertically).
+    residual : float
+        Largest |ẋ| of the dynamic states there.
+    params : TwoBodyParachute
+    solution : object
+        The raw ``scipy.optimize.root`` result.
+    """
+
+    u: float
+    w: float
+    theta: float
+    theta_payload: float
+    residual: float
+    params: TwoBodyParachute = dataclasses.field(repr=False)
+    solution: object = dataclasses.field(repr=False, default=None)
+
+    @property
+    def V(self) -> float:  # noqa: N802
+        """Speed of O [m/s]."""
+        return math.hypot(self.u, self.w)
+
+    @property
+    def alpha(self) -> float:
+        """Angle of attack atan(u/w) [rad], Eq. (17)."""
+        return math.atan2(self.u, self.w)
+
+    def state(self, h: float = 0.0) -> np.ndarray:
+        """The 19-state at this glide, altitude ``h`` [m].
+
+        Parameters
+        ----------
+        h : float
+            Altitude [m].
+
+        Returns
+        -------
+        numpy.ndarray, shape (19,)
+        """
+        return _glide_state(self.u, self.w, self.theta, self.theta_payload, h)
+
+    def to_dict(self) -> dict[str, float]:
+        """``u, w, V`` [m/s], ``alpha_deg, theta_deg, theta_payload_deg`` and ``residual``."""
+        return {
+            "u": self.u, "w": self.w, "V": self.V, "alpha_deg": self.alpha / DEG,
+            "theta_deg": self.theta / DEG, "theta_payload_deg": self.theta_payload / DEG,
+            "residual": self.residual,
+        }  # fmt: skip
+
+
+def _glide_state(u, w, theta, theta2, h=0.0):
+    x = np.zeros(kernel9.N_STATE9, dtype=np.result_type(u, w, theta, theta2))
+    x[kernel.I_U], x[kernel.I_W], x[kernel.I_THETA], x[kernel.I_H] = u, w, theta, h
+    x[kernel9.I_E0] = np.cos(theta2 / 2)
+    x[kernel9.I_E2] = np.sin(theta2 / 2)
+    return x
+
+
+def free_joint_equilibrium(params: TwoBodyParachute, aero: AeroModel | None = None,
+                           *, tol: float = 1e-10) -> FreeJointEquilibrium:  # fmt: skip
+    """The glide with the joint free to turn: canopy tilted, payload hanging.
+
+    Parameters
+    ----------
+    params : TwoBodyParachute
+        At its ``density`` and ``gravity``.
+    aero : AeroModel, optional
+        Canopy aerodynamics (default Eqs. 9-10).
+    tol : float
+        Largest accepted |ẋ| relative to g.
+
+    Returns
+    -------
+    FreeJointEquilibrium
+
+    Raises
+    ------
+    NoFreeJointEquilibriumError
+        If the root search fails.
+
+    Notes
+    -----
+    Unknowns u, w, θ (canopy) and θ2 (payload pitch); equations u̇ = ẇ = q̇ = q̇2 = 0
+    of :func:`parachute.kernel9.rhs` with v = p = q = r = 0 (the planar glide of
+    Eqs. 14-17).  Started from the White-Wolf glide, Eqs. (11)-(13).  With K_j = 0
+    the payload hangs vertically (θ2 = 0): its weight must pass through C.
+    """
+    from scipy.optimize import root
+
+    model = TwoBodyModel(params, aero)
+    idx = [kernel.I_U, kernel.I_W, kernel.I_Q, kernel9.I_Q2]
+    at = params.alpha_trim_deg * DEG
+    v0 = math.sqrt(2 * params.mass * params.gravity / (params.density * params.area * params.ct_trim))
+    guess = np.array([v0 * math.sin(at), v0 * math.cos(at), 0.0, 0.0])
+    scale = np.array([params.gravity, params.gravity, 1.0, 1.0])
+
+    def resid(z):
+        return model.rhs(0.0, _glide_state(*z))[idx] / scale
+
+    sol = root(resid, guess, method="hybr", options={"xtol": 1e-14})
+    x = _glide_state(*sol.x)
+    d = model.rhs(0.0, x)
+    dyn = [model.state_names.index(n) for n in model.dynamic_states]
+    res = float(np.max(np.abs(d[dyn])))
+    if not (sol.success or res < tol * params.gravity) or res > tol * params.gravity:
+        raise NoFreeJointEquilibriumError(f"no free-joint glide found: {sol.message}", res)
+    return FreeJointEquilibrium(*(float(v) for v in sol.x), residual=res, params=params, solution=sol)
+
