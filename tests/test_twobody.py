@@ -1,0 +1,279 @@
+"""The 9-DoF two-body model (issue 16): the four checks, the split, the presets, the CLI.
+
+The checks of the issue:
+
+* locked joint = 6-DoF: projected mass matrix to 1e-12, right-hand sides and
+  trajectories agree;
+* stiff joint: the motion converges to the rigid run like 1/K_j;
+* conservation with aerodynamics and gravity off and no damping: energy of bodies,
+  fluid and spring, and the linear impulse, to 1e-9;
+* free-joint glide: residual about zero, and its linearization predicts the motion.
+"""
+
+import json
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from parachute import kernel, kernel9
+from parachute.dynamics import Model
+from parachute.environment import Environment
+from parachute.inertia import mass_matrix
+from parachute.linear import jacobian
+from parachute.params import load_toml, to_toml, with_updates
+from parachute.presets import get_preset
+from parachute.simulate import equilibrium_start, run_preset, simulate
+from parachute.twobody import (
+    TwoBodyModel,
+    TwoBodyParachute,
+    critical_damping,
+    free_joint_equilibrium,
+    joint_angles,
+    split,
+)
+
+MARS9 = get_preset("mars-ringsail-9dof").params
+BASE9 = get_preset("baseline-9dof").params
+
+
+class NoAero:
+    """Aerodynamics switched off (zero coefficients, complex-step safe)."""
+
+    def coefficients(self, alpha):
+        return 0.0 * alpha, 0.0 * alpha
+
+
+def _random_state(model, rng, relative=True):
+    """A state with random velocities, rates and attitudes (payload turned if ``relative``)."""
+    x6 = np.zeros(kernel.N_STATE)
+    x6[:3] = rng.normal(0, 20, 3)
+    x6[3:6] = rng.normal(0, 0.5, 3)
+    x6[6:9] = rng.uniform(-1.0, 1.0, 3)
+    x6[kernel.I_H] = 5000.0
+    x = model.start(x6)
+    if relative:
+        q = rng.normal(size=4)
+        x[kernel9.I_E0 :] = q / np.linalg.norm(q)
+        x[kernel9.I_P2 : kernel9.I_R2 + 1] = rng.normal(0, 0.5, 3)
+    return x
+
+
+# --------------------------------------------------------------------------- the split
+@pytest.mark.parametrize("params", [MARS9, BASE9], ids=["mars", "baseline"])
+def test_split_reproduces_the_rigid_system(params):
+    s = split(params)
+    r = params.diameter / 2
+    d = s.distance
+    assert s.canopy_mass + s.payload_mass == pytest.approx(params.mass, rel=1e-14)
+    assert s.payload_mass * d == pytest.approx(params.k1, rel=1e-14)
+    iyy = s.canopy_inertia + s.payload_inertia + s.payload_mass * d**2
+    assert iyy == pytest.approx(params.iyy, rel=1e-14)
+    assert s.canopy_inertia + s.payload_inertia == pytest.approx(params.izz, rel=1e-13)
+    assert s.canopy_inertia == pytest.approx(2 / 3 * s.canopy_mass * r**2)
+    assert s.payload_inertia == pytest.approx(0.4 * s.payload_mass * s.payload_radius**2)
+    assert s.hang == pytest.approx(d - params.confluence)
+
+
+def test_baseline_split_gives_back_its_stated_canopy():
+    """The baseline's inertia came from a 10 kg shell and a 0.3 m payload: the split returns them."""
+    s = split(BASE9)
+    assert s.canopy_mass == pytest.approx(10.0, rel=1e-12)
+    assert s.payload_radius == pytest.approx(0.3, rel=1e-10)
+
+
+def test_mars_split_values():
+    s = split(MARS9)
+    assert MARS9.confluence == 35.0
+    assert s.canopy_mass == pytest.approx(30.97, abs=0.01)
+    assert s.distance == pytest.approx(47.397, abs=1e-3)
+    assert s.payload_radius == pytest.approx(1.710, abs=1e-3)
+
+
+@pytest.mark.parametrize(
+    "changes,match",
+    [({"confluence": 50.0}, "confluence must be <"), ({"confluence": -1.0}, "confluence must be > 0"),
+     ({"joint_damping": -1.0}, "joint_damping must be >= 0"), ({"ixx": 1.0}, "ixx must equal iyy"),
+     ({"izz": 10.0}, "izz = 10.0 is below the canopy shell"), ({"first_moment": -5.0}, "K_1 must be > 0")],
+)  # fmt: skip
+def test_bad_two_body_parameters(changes, match):
+    with pytest.raises(ValueError, match=match):
+        MARS9.replace(**changes)
+
+
+def test_set_names_and_toml_round_trip(tmp_path):
+    p = with_updates(MARS9, {"joint_damping": "2.5e4", "confluence": "30"})
+    assert isinstance(p, TwoBodyParachute) and p.joint_damping == 2.5e4 and p.confluence == 30.0
+    with pytest.raises(ValueError, match="known parameters: .*joint_stiffness"):
+        with_updates(MARS9, {"joint_stifness": "1"})
+    f = tmp_path / "p.toml"
+    f.write_text(to_toml(p))
+    assert load_toml(f) == p
+    assert p.rigid() == get_preset("mars-ringsail").params
+
+
+# --------------------------------------------------------------------------- check 1: locked joint
+@pytest.mark.parametrize("params", [MARS9, BASE9], ids=["mars", "baseline"])
+def test_locked_joint_mass_matrix_is_the_rigid_one(params):
+    model = TwoBodyModel(params)
+    rng = np.random.default_rng(16)
+    for rho in (0.0, params.density, 1.225):
+        m = TwoBodyModel(params, environment=Environment.constant(rho if rho > 0 else 1e-300, 1.0))
+        rigid = mass_matrix(params.rigid(), rho)
+        for _ in range(5):
+            x = _random_state(model, rng, relative=False)
+            gap = np.max(np.abs(m.projected_mass_matrix(x) - rigid)) / np.max(np.abs(rigid))
+            assert gap < 1e-12
+
+
+def test_full_mass_matrix_is_symmetric_positive_definite():
+    model = TwoBodyModel(MARS9)
+    x = _random_state(model, np.random.default_rng(1))
+    mm, _ = model.system(x)
+    assert np.allclose(mm, mm.T, rtol=0, atol=1e-9 * np.abs(mm).max())
+    assert np.linalg.eigvalsh(mm).min() > 0
+
+
+def test_locked_joint_rhs_is_the_6dof_rhs():
+    rng = np.random.default_rng(3)
+    for params in (MARS9, BASE9):
+        six, nine = Model(params.rigid()), TwoBodyModel(params, locked=True)
+        for _ in range(5):
+            x = _random_state(nine, rng, relative=False)
+            d6, d9 = six.rhs(0.0, x[: kernel.N_STATE]), nine.rhs(0.0, x)
+            assert np.max(np.abs(d9[: kernel.N_STATE] - d6)) < 1e-11 * max(1.0, np.abs(d6).max())
+            # the payload turns with the canopy
+            assert np.allclose(d9[kernel9.I_P2 : kernel9.I_R2 + 1], d6[3:6], rtol=0, atol=1e-11)
+
+
+@pytest.mark.slow
+def test_locked_joint_trajectory_is_the_6dof_trajectory():
+    p = BASE9.rigid()
+    x6 = equilibrium_start(p, h=1000.0, disturb={"phi_deg": 5.0, "theta_deg": 10.0})
+    tol = dict(rtol=1e-11, atol=1e-11, ground=False)
+    r6 = simulate(Model(p), x6, 10.0, 0.1, **tol)
+    nine = TwoBodyModel(BASE9, locked=True)
+    r9 = simulate(nine, nine.start(x6), 10.0, 0.1, **tol)
+    assert np.max(np.abs(r9.x[:, : kernel.N_STATE] - r6.x)) < 1e-7
+    assert np.max(joint_angles(r9.x)) < 1e-7
+
+
+# --------------------------------------------------------------------------- check 2: stiff joint
+@pytest.mark.slow
+def test_stiff_joint_converges_like_inverse_stiffness():
+    """max |canopy attitude - rigid| and the largest joint angle fall like 1/K_j.
+
+    The body rates also carry the joint's fast mode (frequency √(K_j/I)), whose
+    rate amplitude falls like K_j^-1/2; the attitude and the swing fall like 1/K_j.
+    """
+    p = BASE9.rigid()
+    x6 = equilibrium_start(p, h=1000.0, disturb={"phi_deg": 5.0, "theta_deg": 5.0})
+    tol = dict(rtol=1e-11, atol=1e-11, ground=False)
+    rigid = simulate(Model(p), x6, 2.0, 0.05, **tol)
+    stiff = np.array([1e4, 2e4, 4e4])
+    err, swing = [], []
+    for k in stiff:
+        m = TwoBodyModel(BASE9.replace(joint_stiffness=float(k)))
+        tr = simulate(m, m.start(x6), 2.0, 0.05, **tol)
+        err.append(np.max(np.abs(tr.x[:, kernel.I_PHI : kernel.I_PSI + 1] - rigid.x[:, kernel.I_PHI : kernel.I_PSI + 1])))
+        swing.append(np.max(joint_angles(tr.x)))
+    slope_err = np.polyfit(np.log(stiff), np.log(err), 1)[0]
+    slope_swing = np.polyfit(np.log(stiff), np.log(swing), 1)[0]
+    assert -1.15 < slope_err < -0.85
+    assert -1.1 < slope_swing < -0.9
+
+
+# --------------------------------------------------------------------------- check 3: conservation
+@pytest.mark.parametrize(
+    "stiffness", [0.0, pytest.param(2e5, marks=pytest.mark.slow)], ids=["free", "spring"]
+)
+def test_energy_and_impulse_conserved_without_aero_gravity_damping(stiffness):
+    params = MARS9.replace(joint_stiffness=stiffness, joint_damping=0.0)
+    m = TwoBodyModel(params, NoAero(), Environment.constant(0.01, 0.0))
+    x = _random_state(m, np.random.default_rng(7))
+    tr = simulate(m, x, 10.0, 0.5, ground=False, rtol=1e-12, atol=1e-12)
+    e = np.array([m.energy(s) for s in tr.x])
+    p = np.array([m.impulse_ned(s) for s in tr.x])
+    assert np.max(np.abs(e / e[0] - 1)) < 1e-9
+    assert np.max(np.abs(p - p[0])) / np.linalg.norm(p[0]) < 1e-9
+    assert np.max(joint_angles(tr.x)) > 0.05  # the joint did move
+
+
+@pytest.mark.slow
+def test_damping_dissipates():
+    params = MARS9.replace(joint_stiffness=2e5, joint_damping=5e4)
+    m = TwoBodyModel(params, NoAero(), Environment.constant(0.01, 0.0))
+    x = _random_state(m, np.random.default_rng(8))
+    tr = simulate(m, x, 5.0, 0.25, ground=False, rtol=1e-12, atol=1e-12)
+    e = np.array([m.energy(s) for s in tr.x])
+    assert np.all(np.diff(e) < 1e-9 * e[0]) and e[-1] < e[0] * (1 - 1e-4)
+
+
+# --------------------------------------------------------------------------- check 4: equilibrium
+@pytest.mark.parametrize("params", [BASE9, MARS9], ids=["baseline", "mars"])
+def test_free_joint_glide(params):
+    eq = free_joint_equilibrium(params)
+    m = TwoBodyModel(params)
+    d = m.rhs(0.0, eq.state(h=100.0))
+    dyn = [m.state_names.index(n) for n in m.dynamic_states]
+    assert np.max(np.abs(d[dyn])) < 1e-10 * params.gravity
+    assert abs(eq.theta_payload) < 1e-10  # a free joint: the payload hangs vertically
+    rigid = Model(params.rigid())
+    from parachute.equilibrium import eaton_equilibrium
+
+    r = eaton_equilibrium(params.rigid())
+    assert np.max(np.abs(rigid.rhs(0.0, r.state(h=100.0))[:9])) < 1e-8
+    assert eq.theta != pytest.approx(r.theta, rel=1e-3)  # the canopy tilts differently
+
+
+def test_free_joint_glide_with_a_spring_bends_the_payload():
+    p = BASE9.replace(joint_stiffness=100.0)
+    eq = free_joint_equilibrium(p)
+    assert 0 < eq.theta_payload < eq.theta  # the spring pulls the payload towards the canopy axis
+
+
+def test_linearized_modes_predict_a_small_disturbance():
+    """The Jacobian at the free-joint glide predicts the nonlinear motion from it."""
+    p = BASE9.replace(joint_damping=0.05 * critical_damping(BASE9))
+    m = TwoBodyModel(p)
+    eq = free_joint_equilibrium(p)
+    x0 = eq.state(h=1000.0)
+    jac = jacobian(m, x0)
+    dyn = [m.state_names.index(n) for n in m.dynamic_states]
+    dx = np.zeros(len(dyn))
+    dx[m.dynamic_states.index("phi")] = 1e-6
+    dx[m.dynamic_states.index("q2")] = 1e-6
+    t = 4.0
+    lin = expm(jac * t) @ dx
+    x = x0.copy()
+    x[dyn] += dx
+    tr = simulate(m, x, t, t, ground=False, rtol=1e-12, atol=1e-14)
+    nonlin = tr.x[-1, dyn] - x0[dyn]
+    assert np.max(np.abs(nonlin - lin)) < 1e-3 * np.max(np.abs(lin))
+    ev = np.linalg.eigvals(jac)
+    assert np.any(ev.real > 1e-3)  # A33 > A11: the coning instability survives the free joint
+
+
+# --------------------------------------------------------------------------- presets and CLI
+@pytest.mark.slow
+def test_run_preset_mars_9dof_reaches_the_ground():
+    tr = run_preset("mars-ringsail-9dof", params=MARS9.replace(joint_damping=0.05 * critical_damping(MARS9)),
+                    dt=0.5)  # fmt: skip
+    assert tr.reason == "ground" and tr.x.shape[1] == kernel9.N_STATE9
+    assert 50.0 < tr.t[-1] < 80.0
+
+
+def test_unknown_disturbance_name():
+    with pytest.raises(ValueError, match="unknown start or disturbance 'x'"):
+        TwoBodyModel(MARS9).initial_state({}, {"x": 1.0})
+
+
+@pytest.mark.slow
+def test_cli_simulate_9dof_json(capsys):
+    from parachute.cli import main
+
+    rc = main(["simulate", "--preset", "mars-ringsail-9dof", "--set", "joint_damping=28000",
+               "--duration", "3600", "--dt", "0.5", "--json"])  # fmt: skip
+    assert rc == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["ground"] is True and out["t_end"] > 50.0
