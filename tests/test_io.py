@@ -1,0 +1,195 @@
+"""File output at the edge: checked before work, all outputs or none, no .part left, umask modes."""
+
+import os
+import signal
+import stat
+import subprocess
+import sys
+import textwrap
+
+import pytest
+
+from parachute.io import atomic_path, atomic_paths, check_writable, read_trajectory
+
+
+def _leftovers(folder):
+    return sorted(p.name for p in folder.iterdir() if p.name.endswith(".part"))
+
+
+# ------------------------------------------------------------------ check_writable
+def test_check_writable_accepts_new_and_existing_files(tmp_path):
+    assert check_writable(tmp_path / "new.csv") == tmp_path / "new.csv"
+    (tmp_path / "old.csv").write_text("x")
+    assert check_writable(tmp_path / "old.csv") == tmp_path / "old.csv"
+
+
+@pytest.mark.parametrize(
+    "make,match",
+    [
+        (lambda d: d / "sub", "is a directory"),
+        (lambda d: d / "nodir" / "x.csv", "output folder .* does not exist"),
+        (lambda d: d / "afile" / "x.csv", "output folder .* does not exist"),
+    ],
+    ids=["directory", "missing-folder", "folder-is-a-file"],
+)
+def test_check_writable_refuses(tmp_path, make, match):
+    (tmp_path / "sub").mkdir()
+    (tmp_path / "afile").write_text("x")
+    with pytest.raises(ValueError, match=match):
+        check_writable(make(tmp_path))
+
+
+def test_check_writable_read_only_folder_and_target(tmp_path, monkeypatch):
+    """As root every file is writable, so os.access is what the check asks: answer it 'no'."""
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    (ro / "x.csv").write_text("x")
+    real = os.access
+    monkeypatch.setattr(os, "access", lambda p, mode: False if str(p).startswith(str(ro)) else real(p, mode))
+    with pytest.raises(ValueError, match="output folder .*ro' is not writable"):
+        check_writable(ro / "new.csv")
+    monkeypatch.setattr(os, "access", lambda p, mode: False if str(p).endswith("x.csv") else real(p, mode))
+    with pytest.raises(ValueError, match="exists and is read-only; not replacing it"):
+        check_writable(ro / "x.csv")
+
+
+@pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="root writes anywhere")
+def test_check_writable_real_read_only_folder(tmp_path):
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o555)
+    try:
+        with pytest.raises(ValueError, match="not writable"):
+            check_writable(ro / "x.csv")
+    finally:
+        ro.chmod(0o755)
+
+
+# ------------------------------------------------------------------ atomic writes
+def test_atomic_path_moves_into_place_and_follows_umask(tmp_path):
+    old = os.umask(0o022)
+    try:
+        with atomic_path(tmp_path / "a.txt") as tmp:
+            assert tmp.name.endswith(".part") and tmp.parent == tmp_path
+            tmp.write_text("hello")
+    finally:
+        os.umask(old)
+    assert (tmp_path / "a.txt").read_text() == "hello"
+    assert stat.S_IMODE((tmp_path / "a.txt").stat().st_mode) == 0o644
+    assert _leftovers(tmp_path) == []
+
+
+def test_atomic_path_failure_leaves_old_file_and_no_part(tmp_path):
+    (tmp_path / "a.txt").write_text("old")
+    with pytest.raises(RuntimeError):
+        with atomic_path(tmp_path / "a.txt") as tmp:
+            tmp.write_text("half")
+            raise RuntimeError("boom")
+    assert (tmp_path / "a.txt").read_text() == "old"
+    assert _leftovers(tmp_path) == []
+
+
+def test_atomic_paths_all_or_none(tmp_path):
+    with pytest.raises(KeyboardInterrupt):
+        with atomic_paths([tmp_path / "a.csv", None, tmp_path / "b.rrd"]) as (ta, none, tb):
+            assert none is None
+            ta.write_text("a")
+            raise KeyboardInterrupt  # the second output never came
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
+    with atomic_paths([tmp_path / "a.csv", tmp_path / "b.rrd"]) as (ta, tb):
+        ta.write_text("a")
+        tb.write_text("b")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv", "b.rrd"]
+
+
+def test_atomic_paths_checks_every_target_first(tmp_path):
+    with pytest.raises(ValueError, match="does not exist"):
+        with atomic_paths([tmp_path / "a.csv", tmp_path / "nodir" / "b.rrd"]):
+            pytest.fail("the block must not run")  # pragma: no cover
+    assert list(tmp_path.iterdir()) == []
+    with pytest.raises(ValueError, match="named twice"):
+        with atomic_paths([tmp_path / "a.csv", tmp_path / "." / "a.csv"]):
+            pytest.fail("the block must not run")  # pragma: no cover
+
+
+# ------------------------------------------------------------------ reading
+@pytest.mark.parametrize(
+    "name,content,match",
+    [
+        ("empty.csv", b"", "is empty"),
+        ("hdr.csv", None, "has a header and no rows"),
+        ("bin.csv", b"\x00\xff\xfe\xfa\n\x01", "not a readable CSV table"),
+        ("bin.parquet", b"\x00\xff\xfe junk", "not a readable Parquet table"),
+        ("few.csv", b"t,u\n0,1\n", "lacks columns"),
+        ("x.txt", b"t\n", "suffix must be .csv or .parquet"),
+    ],
+)
+def test_read_trajectory_bad_files_named(tmp_path, name, content, match):
+    from parachute.simulate import OUTPUT_COLUMNS
+
+    f = tmp_path / name
+    f.write_bytes((",".join(OUTPUT_COLUMNS) + "\n").encode() if content is None else content)
+    with pytest.raises(ValueError, match=match) as info:
+        read_trajectory(f)
+    assert name in str(info.value)
+
+
+def test_read_trajectory_directory_and_missing(tmp_path):
+    (tmp_path / "d.csv").mkdir()
+    with pytest.raises(ValueError, match="is a directory"):
+        read_trajectory(tmp_path / "d.csv")
+    with pytest.raises(FileNotFoundError):
+        read_trajectory(tmp_path / "none.csv")
+
+
+def test_read_trajectory_non_numeric_column(tmp_path):
+    from parachute.simulate import OUTPUT_COLUMNS
+
+    f = tmp_path / "s.csv"
+    f.write_text(",".join(OUTPUT_COLUMNS) + "\n" + ",".join(["abc"] + ["1"] * (len(OUTPUT_COLUMNS) - 1)) + "\n")
+    with pytest.raises(ValueError, match="column 't' is not numeric"):
+        read_trajectory(f)
+
+
+# ------------------------------------------------------------------ SIGTERM during a write
+_SLOW_WRITE = textwrap.dedent(
+    """
+    import sys, time
+    import pandas as pd
+    from parachute.cli import main
+
+    real = pd.DataFrame.to_csv
+
+    def slow(self, path, *a, **k):  # write half, then hang until the signal comes
+        with open(path, "w") as f:
+            f.write("t,u\\n0,1\\n")
+            f.flush()
+        print("WRITING", flush=True)
+        time.sleep(60)
+        return real(self, path, *a, **k)
+
+    pd.DataFrame.to_csv = slow
+    sys.exit(main(sys.argv[1:]))
+    """
+)
+
+
+@pytest.mark.skipif(os.name != "posix", reason="SIGTERM")
+@pytest.mark.parametrize("sig,code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_signal_during_write_leaves_nothing(tmp_path, sig, code):
+    proc = subprocess.Popen(
+        [sys.executable, "-c", _SLOW_WRITE, "simulate", "--duration", "1", "--out", "a.csv", "--rrd", "a.rrd"],
+        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )  # fmt: skip
+    try:
+        line = proc.stdout.readline()
+        assert line.strip() == "WRITING", proc.stderr.read()
+        assert _leftovers(tmp_path), "the temporary should exist while writing"
+        proc.send_signal(sig)
+        out, err = proc.communicate(timeout=30)
+    finally:
+        if proc.poll() is None:  # pragma: no cover
+            proc.kill()
+    assert proc.returncode == code
+    assert err.strip().splitlines() == ["parachute: terminated" if code == 143 else "parachute: interrupted"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == []
