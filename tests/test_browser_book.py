@@ -122,3 +122,19 @@ def test_viewer_page(site, page):
     assert not failed, f"failed requests: {failed}"
     away = sorted({u for u in requests if not browser.is_local(u)})
     assert not away, f"requests left 127.0.0.1: {away}"
+
+
+def test_file_url_page_reads_well(site):
+    """Opened from disk, a viewer page shows a note instead of a frame that cannot load."""
+    page = HTML / "notebooks" / "08_mars_descent.html"
+    requests = []
+    with browser.launch() as ctx:
+        ctx.on("request", lambda r: requests.append(r.url))
+        pg = ctx.new_page()
+        pg.goto(page.as_uri(), wait_until="load")
+        assert pg.locator("iframe.rerun-viewer").count() == 0
+        assert "needs the book served over HTTP" in pg.inner_text(".rerun-embed")
+        assert pg.locator("img").count() > 0  # the matplotlib stills are there
+        pg.screenshot(path=str(SHOTS / "08_mars_descent-file.png"))
+    away = sorted({u for u in requests if not (u.startswith("file:") or browser.is_local(u))})
+    assert not away, f"requests left the machine: {away}"
