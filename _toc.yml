@@ -16,6 +16,7 @@ parts:
       - file: notebooks/09_ensembles
       - file: notebooks/10_atlas
       - file: notebooks/11_sensitivity
+      - file: notebooks/12_two_body
   - caption: Reference
     chapters:
       - file: book/nomenclature

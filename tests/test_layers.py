@@ -22,7 +22,7 @@ LAYERS = {
     # analyses: no printing, no files, no arguments, no bars
     **dict.fromkeys(
         ["equilibrium", "linear", "stability", "sweep", "simulate", "fast", "ensemble", "symbolic",
-         "atlas", "sensitivity", "response"], 2,
+         "atlas", "sensitivity", "response", "rigidity"], 2,
     ),  # fmt: skip
     # edges: command line, plots, viewers, files, the paper's runs and printed values
     **dict.fromkeys(

@@ -1,0 +1,186 @@
+"""Is the rigid body safe?  The Mars descent, rigid against a free joint (issue 16).
+
+The analyses behind the chapter ``notebooks/12_two_body``: the descent of Section V
+flown as one rigid body (the 6-DoF preset ``mars-ringsail``) and as canopy and
+payload on a free joint (``mars-ringsail-9dof``, undamped and damped), with and
+without apparent inertia; a sweep of the confluence; and the glide's modes of both
+models.  No printing, no files: the notebook shows the results.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .aero import DEG
+from .dynamics import Model
+from .equilibrium import eaton_equilibrium
+from .linear import jacobian
+from .params import Parachute
+from .presets import get_preset
+from .simulate import Trajectory, run_preset
+from .twobody import TwoBodyModel, TwoBodyParachute, critical_damping, free_joint_equilibrium, joint_angles
+
+__all__ = [
+    "DAMPING_FRACTION", "CONFLUENCES", "descent_summary", "mars_runs", "compare", "glide_modes",
+    "confluence_sweep",
+]  # fmt: skip
+
+#: The damped joint of the comparison: 5 % of the payload pendulum's critical damping.
+DAMPING_FRACTION = 0.05
+#: The confluence sweep of issue 16 [m].
+CONFLUENCES = (25.0, 29.0, 33.0, 35.0, 38.0, 42.0)
+#: Largest imaginary part of the coning pair [rad/s]; faster pairs are the joint's.
+_CONING_BAND = 1.0
+
+
+def descent_summary(traj: Trajectory) -> dict:
+    """Time to ground, ground speed, the canopy's median Ω and the joint angle of a run.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A 6-DoF (12 states) or 9-DoF (19 states) run.
+
+    Returns
+    -------
+    dict
+        ``t_end`` [s], ``ground`` (bool), ``V_end`` [m/s] (speed of O),
+        ``omega_deg_s_median`` [deg/s] (canopy, Eq. 31), ``cone_deg_max`` [deg] and
+        ``joint_deg_max``, ``joint_deg_median`` [deg] (0 for the rigid body).
+    """
+    s = traj.summary()
+    joint = joint_angles(traj.x) / DEG if traj.x.shape[1] > 12 else np.zeros(1)
+    return {
+        "t_end": s["t_end"], "ground": s["ground"], "V_end": s["V_end"],
+        "omega_deg_s_median": s["omega_deg_s_median"], "cone_deg_max": s["cone_deg_max"],
+        "joint_deg_max": float(joint.max()), "joint_deg_median": float(np.median(joint)),
+    }  # fmt: skip
+
+
+def mars_runs(damping_fraction: float = DAMPING_FRACTION, dt: float = 0.1,
+              params: TwoBodyParachute | None = None) -> dict[tuple[str, bool], Trajectory]:  # fmt: skip
+    """The Table 7 descent, rigid and on a free joint (undamped, damped), with and without apparent inertia.
+
+    Parameters
+    ----------
+    damping_fraction : float
+        Joint damping of the damped case, as a fraction of :func:`~parachute.twobody.critical_damping`.
+    dt : float
+        Output interval [s].
+    params : TwoBodyParachute, optional
+        Default the ``mars-ringsail-9dof`` preset's (its rigid part flies the 6-DoF).
+
+    Returns
+    -------
+    dict
+        ``{(case, apparent_inertia): Trajectory}`` with the cases ``"rigid"``,
+        ``"free"`` and ``"damped"``.
+    """
+    p9 = get_preset("mars-ringsail-9dof").params if params is None else params
+    damped = damping_fraction * critical_damping(p9)
+    out = {}
+    for ai in (True, False):
+        k = 1.0 if ai else 0.0
+        out[("rigid", ai)] = run_preset("mars-ringsail", params=p9.rigid().replace(ai_scale=k), dt=dt)
+        out[("free", ai)] = run_preset("mars-ringsail-9dof", params=p9.replace(ai_scale=k, joint_damping=0.0), dt=dt)
+        out[("damped", ai)] = run_preset("mars-ringsail-9dof", params=p9.replace(ai_scale=k, joint_damping=damped),
+                                         dt=dt)  # fmt: skip
+    return out
+
+
+def compare(runs: dict[tuple[str, bool], Trajectory]) -> pd.DataFrame:
+    """One :func:`descent_summary` row per run of :func:`mars_runs`.
+
+    Parameters
+    ----------
+    runs : dict
+        ``{(case, apparent_inertia): Trajectory}``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Indexed by (case, apparent_inertia).
+    """
+    rows = {key: descent_summary(tr) for key, tr in runs.items()}
+    frame = pd.DataFrame.from_dict(rows, orient="index")
+    frame.index = pd.MultiIndex.from_tuples(frame.index, names=["joint", "apparent_inertia"])
+    return frame
+
+
+def glide_modes(params: Parachute) -> dict:
+    """The coning pair and the fastest-growing fast pair at the glide of ``params``.
+
+    Parameters
+    ----------
+    params : Parachute or TwoBodyParachute
+        A rigid set flies the 6-DoF model about :func:`~parachute.equilibrium.eaton_equilibrium`;
+        a two-body set the 9-DoF one about :func:`~parachute.twobody.free_joint_equilibrium`.
+
+    Returns
+    -------
+    dict
+        ``coning`` and ``fast`` (complex eigenvalues [1/s]), ``theta_deg`` (canopy
+        pitch at the glide) and ``eigenvalues``.
+
+    Notes
+    -----
+    The coning pair is the one with |Im λ| below 1 rad/s and the largest real part
+    (at a short confluence it turns into a real divergence); ``fast`` is the pair
+    with |Im λ| of 1 rad/s or more and the largest real part: the pitching pair of
+    the rigid body, and with a joint also the canopy rocking about the confluence.
+    """
+    if isinstance(params, TwoBodyParachute):
+        eq = free_joint_equilibrium(params)
+        model, x0 = TwoBodyModel(params), eq.state(h=0.0)
+    else:
+        eq = eaton_equilibrium(params)
+        model, x0 = Model(params), eq.state(h=0.0)
+    ev = np.linalg.eigvals(jacobian(model, x0))
+    ev = ev[np.abs(ev) > 1e-9]
+    slow = ev[np.abs(ev.imag) < _CONING_BAND]
+    fast = ev[np.abs(ev.imag) >= _CONING_BAND]
+    coning = complex(slow[np.argmax(slow.real + 1e-12 * slow.imag)]) if len(slow) else None
+    quick = complex(fast[np.argmax(fast.real + 1e-12 * fast.imag)]) if len(fast) else None
+    return {"coning": coning, "fast": quick, "theta_deg": float(eq.theta / DEG), "eigenvalues": ev}
+
+
+def confluence_sweep(confluences=CONFLUENCES, damping_fraction: float = DAMPING_FRACTION,
+                     dt: float = 0.1, fly: bool = True) -> pd.DataFrame:  # fmt: skip
+    """The 9-DoF Mars case over the confluence distance: descents and glide modes.
+
+    Parameters
+    ----------
+    confluences : sequence of float
+        l_c [m]; each must stay above the payload's centre (47.4 m).
+    damping_fraction : float
+        Joint damping as a fraction of the critical damping at each l_c.
+    dt : float
+        Output interval of the descents [s].
+    fly : bool
+        Fly the descents (False: modes only).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per l_c: ``hang`` L2 [m], the coning and fast pairs' growth rates
+        [1/s] and frequencies [rad/s] (:func:`glide_modes`) at the 8 km glide, and (with ``fly``) the damped
+        descent's :func:`descent_summary`.
+    """
+    from .twobody import split
+
+    base = get_preset("mars-ringsail-9dof").params
+    rows = []
+    for lc in confluences:
+        p = base.replace(confluence=float(lc))
+        p = p.replace(joint_damping=damping_fraction * critical_damping(p))
+        modes = glide_modes(p)
+        row = {
+            "confluence": float(lc), "hang": split(p).hang,
+            "coning_re": modes["coning"].real, "coning_im": abs(modes["coning"].imag),
+            "fast_re": modes["fast"].real, "fast_im": abs(modes["fast"].imag),
+        }  # fmt: skip
+        if fly:
+            row.update(descent_summary(run_preset("mars-ringsail-9dof", params=p, dt=dt)))
+        rows.append(row)
+    return pd.DataFrame(rows).set_index("confluence")
