@@ -499,3 +499,129 @@ def warm() -> None:
     ep = np.tile([kernel.ATM_CONSTANT, 1.2, 1.0, kernel.GRAVITY_CONSTANT, 9.8, 1.0], (2, 1))
     solve_many(y0, p, ap, ep, 0.5, 0.25)
     solve_one(y0[0], p[0], ap[0], ep[0], 0.5, 0.25)
+
+
+# ----------------------------------------------------------------------------- the 9-DoF path
+# The two-body kernel (parachute/kernel9.py) compiled from its own file, as kernel.py is
+# above, and the RK45 integrator above compiled once more from its own source with the
+# 9-DoF right-hand side in place of the 6-DoF one: no equation and no integrator step is
+# written twice.  Compiled on first use (not cached: the integrator's second
+# specialization is built from source text, which numba cannot cache).
+
+__all__ += ["pack9", "solve_one9"]
+
+_NINE: dict = {}
+
+
+def _compiled_nine() -> dict:
+    """kernel9 under ``njit`` and the integrator rebuilt around its right-hand side."""
+    if _NINE:
+        return _NINE
+    import inspect
+    import sys
+    import textwrap
+    import types
+
+    from . import kernel9
+
+    name = "parachute._kernel9_jit"
+    mod = sys.modules.get(name)
+    if mod is None:
+        path = kernel9.__file__
+        with open(path, encoding="utf-8") as fh:
+            code = compile(fh.read(), path, "exec")
+        mod = types.ModuleType(name)
+        mod.__file__ = path
+        mod.__package__ = "parachute"  # its ``from . import kernel`` (constants only)
+        sys.modules[name] = mod
+        exec(code, mod.__dict__)  # noqa: S102 - our own module's source, compiled from its file
+        jit = nb.njit(cache=False)
+        for fn in ("euler_dcm", "quaternion_dcm", "relative_dcm", "system", "solve", "rhs"):
+            mod.__dict__[fn] = jit(mod.__dict__[fn])
+    rhs9 = mod.__dict__["rhs"]
+
+    @nb.njit
+    def _fun9(y, p, ap, ep, out):
+        h = y[_I_H]
+        cn, ct = _aero_k(_alpha_k(y[0], y[1], y[2]), ap)
+        rhs9(y, p, _density_k(ep, h), _gravity_k(ep, h), cn, ct, out)
+
+    src = textwrap.dedent(inspect.getsource(_integrate.py_func))
+    src = "\n".join(line for line in src.splitlines() if not line.lstrip().startswith("@"))
+    space = dict(globals())
+    space["_fun"] = _fun9  # the altitude index _I_H is the same: kernel9 keeps kernel's 12 first
+    exec(compile(src, __file__, "exec"), space)  # noqa: S102 - this module's own integrator source
+    _NINE["integrate"] = nb.njit(space["_integrate"])
+    _NINE["rhs"] = rhs9
+    return _NINE
+
+
+def pack9(model):
+    """The vectors the compiled path flies for a :class:`~parachute.twobody.TwoBodyModel`.
+
+    Parameters
+    ----------
+    model : TwoBodyModel
+        Parameters, aerodynamics and environment (not ``locked``).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+        :func:`~parachute.twobody.pack_params9`, aerodynamics and environment vectors.
+
+    Raises
+    ------
+    ValueError
+        For a locked model, or aerodynamics without a compiled form.
+    """
+    from .twobody import pack_params9
+
+    if getattr(model, "locked", False):
+        raise ValueError("the compiled path flies the free joint only; fly a locked model on the reference path")
+    if not hasattr(model.aero, "packed"):
+        raise ValueError(
+            f"the compiled path has no form of the aerodynamics {type(model.aero).__name__} "
+            "(it defines no packed()); use the reference path"
+        )
+    return pack_params9(model.params), np.asarray(model.aero.packed(), float), model.environment.packed()
+
+
+def solve_one9(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, max_steps=100_000):
+    """One compiled 9-DoF run (:func:`solve_one` with the two-body kernel).
+
+    Parameters
+    ----------
+    y0 : array_like, shape (19,)
+        Initial state (:data:`parachute.kernel9.STATE9`).
+    p, ap, ep : numpy.ndarray
+        From :func:`pack9`.
+    duration, dt : float
+        Longest run and output interval [s].
+    rtol, atol : float
+        RK45 tolerances.
+    ground : bool
+        Stop at h = 0.
+    max_steps : int
+        How many accepted step times to keep.
+
+    Returns
+    -------
+    (t, x, steps, reason, status)
+        As :func:`solve_one`, with 19 states per sample.
+    """
+    if nb is None:  # pragma: no cover
+        raise ImportError("the fast path needs numba: pip install '.[fast]'")
+    integrate = _compiled_nine()["integrate"]
+    max_samp = int(duration / dt) + 3
+    y0 = np.asarray(y0, float)
+    samples = np.empty((max_samp, y0.size))
+    steps = np.empty(max_steps)
+    ns, nst, t_end, reason, status = integrate(
+        y0, np.ascontiguousarray(p, float), np.ascontiguousarray(ap, float),
+        np.ascontiguousarray(ep, float), float(duration), float(dt), float(rtol), float(atol),
+        bool(ground), samples, steps,
+    )  # fmt: skip
+    from .simulate import sample_times
+
+    t = sample_times(t_end, dt)
+    return t[:ns], samples[:ns].copy(), steps[: min(nst, max_steps)].copy(), int(reason), int(status)

@@ -277,3 +277,23 @@ def test_cli_simulate_9dof_json(capsys):
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
     assert out["ground"] is True and out["t_end"] > 50.0
+
+
+# --------------------------------------------------------------------------- the compiled path
+@pytest.mark.slow
+def test_compiled_9dof_run_is_the_reference_run():
+    """fast.solve_one9 (kernel9 and the RK45 step compiled from their own source) = solve_ivp RK45."""
+    from parachute import fast
+
+    if not fast.available():
+        pytest.skip("numba not installed")
+    p = MARS9.replace(joint_damping=0.05 * critical_damping(MARS9))
+    m = TwoBodyModel(p, environment=Environment.mars())
+    x0 = m.initial_state(get_preset("mars-ringsail-9dof").initial)
+    t, x, _, reason, status = fast.solve_one9(x0, *fast.pack9(m), 3600.0, 0.1, rtol=1e-10, atol=1e-10)
+    ref = run_preset("mars-ringsail-9dof", params=p, dt=0.1, rtol=1e-10, atol=1e-10, method="RK45")
+    assert status == 0 and reason == 1 and ref.reason == "ground"
+    assert len(t) == len(ref.t) and t[-1] == pytest.approx(ref.t[-1], abs=1e-9)
+    assert np.max(np.abs(x - ref.x)) < 1e-8
+    with pytest.raises(ValueError, match="free joint only"):
+        fast.pack9(TwoBodyModel(p, locked=True))
