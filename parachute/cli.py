@@ -283,13 +283,20 @@ def _main(argv: list[str], debug: bool) -> int:
                 args.preset = "baseline"
         try:
             return args.func(args)
-        except (OverflowError, ZeroDivisionError, FloatingPointError) as exc:
+        except (OverflowError, ZeroDivisionError, FloatingPointError, ValueError) as exc:
+            if isinstance(exc, ValueError) and (isinstance(exc, InputError) or not _foreign(exc)):
+                raise  # our own messages already name the input
             from .cli_common import ResultError, given_inputs
 
             inputs = given_inputs(args)
             cause = f"; check {', '.join(inputs)}" if inputs else ""
-            what = "overflows" if isinstance(exc, OverflowError) else "divides by zero"
-            raise ResultError(f"the arithmetic {what} for these inputs ({exc}){cause}") from exc
+            if isinstance(exc, OverflowError):
+                what = "the arithmetic overflows"
+            elif isinstance(exc, ValueError):  # numpy/scipy refusing what the inputs led to
+                what = "a computation fails"
+            else:
+                what = "the arithmetic divides by zero"
+            raise ResultError(f"{what} for these inputs ({exc}){cause}") from exc
     except SystemExit:
         raise
     except BaseException as exc:  # noqa: BLE001 - every failure gets its status and one line
@@ -302,6 +309,19 @@ def _main(argv: list[str], debug: bool) -> int:
             _silence_stdout()
         print(line, file=sys.stderr)
         return code
+
+
+def _foreign(exc: BaseException) -> bool:
+    """Whether ``exc`` was raised outside this package (numpy, scipy: no input named)."""
+    import os
+
+    tb = exc.__traceback__
+    if tb is None:
+        return False
+    while tb.tb_next is not None:
+        tb = tb.tb_next
+    here = os.path.dirname(os.path.abspath(__file__))
+    return not os.path.abspath(tb.tb_frame.f_code.co_filename).startswith(here + os.sep)
 
 
 def _silence_stdout() -> None:

@@ -247,7 +247,8 @@ def load_toml(path: str | Path, base: Parachute | None = None) -> Parachute:
     ------
     ValueError
         If the file is missing, is not UTF-8 TOML, holds keys outside its
-        ``[parachute]`` table, or holds unknown or invalid values.
+        ``[parachute]`` table, or holds unknown or invalid values (a TOML string,
+        boolean or array is not a number).
     """
     path = Path(path)
     try:
@@ -273,6 +274,11 @@ def load_toml(path: str | Path, base: Parachute | None = None) -> Parachute:
     tables = sorted(k for k, v in data.items() if isinstance(v, dict))
     if tables:
         raise ValueError(f"parameter file {str(path)!r}: unknown table [{tables[0]}]; use [parachute]")
+    for name, value in data.items():  # a TOML string, boolean or array is not a number
+        try:
+            _real(name, value)
+        except ValueError as exc:
+            raise ValueError(f"parameter file {str(path)!r}: {exc}") from None
     if base is not None:
         return with_updates(base, data)
     cls = _class_for(data)  # Parachute, or a subclass whose extra fields the file names

@@ -74,7 +74,10 @@ def test_boundary_json(capsys):
 def test_presets(capsys):
     rc, out, _ = run(capsys, "presets", "--json")
     names = [p["name"] for p in json.loads(out)]
-    assert names == ["baseline", "mars-ringsail", "eaton-comparison"]
+    from parachute.presets import PRESETS
+
+    assert names[:3] == ["baseline", "mars-ringsail", "eaton-comparison"]  # the paper's cases first
+    assert names == list(PRESETS)
 
 
 def test_params_file(capsys, tmp_path):

@@ -65,7 +65,11 @@ def test_toml_partial_with_base(tmp_path):
 @pytest.mark.parametrize(
     "text,match",
     [("mass = [1", "not valid TOML"), ("mass = 1\nbogus = 2\n", "unknown parameter 'bogus'"),
-     ('mass = "x"\n', "'mass': value 'x' is not a number")],
+     ('mass = "x"\n', "bad.toml': mass must be a real number, got 'x'"),
+     ('mass = "100"\n', "mass must be a real number, got '100'"),  # a TOML string is not a number
+     ("mass = true\n", "mass must be a real number, got True"),
+     ("mass = 1" + "0" * 400 + "\n", "mass must be finite, got an integer of 401 digits"),
+     ("mass = 150.0\n[parachute]\ndiameter = 1.0\n", "'mass' is outside the \\[parachute\\] table")],
 )  # fmt: skip
 def test_toml_bad_files(tmp_path, text, match):
     f = tmp_path / "bad.toml"
