@@ -360,7 +360,7 @@ def energy(x, p, rho):
     Returns
     -------
     float
-        ½ ν1ᵀ M1 ν1 + ½ m_p |v2|² + ½ I_p |ω2|² + (K_j/2)(3 − tr R12).
+        ½ ν1ᵀ M1 ν1 + ½ m_p v2·v2 + ½ I_p ω2·ω2 + (K_j/2)(3 − tr R12).
     """
     r1 = np.zeros((3, 3))
     r2 = np.zeros((3, 3))

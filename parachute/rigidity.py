@@ -60,7 +60,10 @@ def descent_summary(traj: Trajectory) -> dict:
 
 def mars_runs(damping_fraction: float = DAMPING_FRACTION, dt: float = 0.1,
               params: TwoBodyParachute | None = None) -> dict[tuple[str, bool], Trajectory]:  # fmt: skip
-    """The Table 7 descent, rigid and on a free joint (undamped, damped), with and without apparent inertia.
+    """The Table 7 descent: rigid, on a free joint and on a damped one, with and without k.
+
+    The six runs: apparent inertia on (k = 1) and off (k = 0), each rigid, undamped
+    and damped.
 
     Parameters
     ----------
@@ -125,9 +128,9 @@ def glide_modes(params: Parachute) -> dict:
 
     Notes
     -----
-    The coning pair is the one with |Im λ| below 1 rad/s and the largest real part
+    The coning pair is the one with abs(Im λ) below 1 rad/s and the largest real part
     (at a short confluence it turns into a real divergence); ``fast`` is the pair
-    with |Im λ| of 1 rad/s or more and the largest real part: the pitching pair of
+    with abs(Im λ) of 1 rad/s or more and the largest real part: the pitching pair of
     the rigid body, and with a joint also the canopy rocking about the confluence.
     """
     if isinstance(params, TwoBodyParachute):

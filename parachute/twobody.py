@@ -516,7 +516,7 @@ class NoFreeJointEquilibriumError(RuntimeError):
     message : str
         Why.
     residual : float
-        The largest |rhs| where the search stopped.
+        The largest absolute rate of the right-hand side where the search stopped.
     """
 
     def __init__(self, message: str, residual: float):
@@ -537,7 +537,7 @@ class FreeJointEquilibrium:
     theta_payload : float
         Payload pitch [rad] (0: hanging vertically).
     residual : float
-        Largest |ẋ| of the dynamic states there.
+        Largest absolute rate of the dynamic states there.
     params : TwoBodyParachute
     solution : object
         The raw ``scipy.optimize.root`` result.
@@ -603,7 +603,7 @@ def free_joint_equilibrium(params: TwoBodyParachute, aero: AeroModel | None = No
     aero : AeroModel, optional
         Canopy aerodynamics (default Eqs. 9-10).
     tol : float
-        Largest accepted |ẋ| relative to g.
+        Largest accepted absolute rate of a dynamic state, relative to g.
 
     Returns
     -------

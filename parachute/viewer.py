@@ -139,6 +139,7 @@ def log_frames(
     shape: tuple[float, float] | None = None,
     spawn: bool = False,
     application_id: str = "parachute",
+    payloads: Mapping[str, dict] | None = None,
 ) -> rr.RecordingStream:
     """Log trajectories given as DataFrames (``Trajectory.to_frame`` columns).
 
@@ -156,6 +157,10 @@ def log_frames(
         Also open a viewer.
     application_id : str
         The recording's application id in the viewer.
+    payloads : mapping, optional
+        ``{name: {"confluence", "hang", "center", "quaternion"}}`` for two-body runs:
+        the payload is posed on its own (centre in NED, xyzw attitude per sample)
+        and the riser drawn from the confluence to it (see :func:`log_trajectories`).
 
     Returns
     -------
@@ -172,7 +177,8 @@ def log_frames(
     views_3d, views_ts = [], []
     for name, df in runs.items():
         ent = f"runs/{_entity(name)}"
-        _log_run(rec, ent, df, None if params is None else params.get(name), shape)
+        _log_run(rec, ent, df, None if params is None else params.get(name), shape,
+                 None if payloads is None else payloads.get(name))  # fmt: skip
         views_3d.append(ent)
         views_ts.append(ent)
     blueprint = rrb.Blueprint(
@@ -200,7 +206,7 @@ def log_frames(
     return rec
 
 
-def _log_run(rec, ent: str, df: pd.DataFrame, params, shape) -> None:
+def _log_run(rec, ent: str, df: pd.DataFrame, params, shape, payload=None) -> None:
     t = df["t"].to_numpy(float)
     times = [rr.TimeColumn(TIMELINE, duration=t)]
     pos = np.column_stack([df["north"], df["east"], -(df["h"] - df["h"].iloc[0])])
@@ -225,10 +231,20 @@ def _log_run(rec, ent: str, df: pd.DataFrame, params, shape) -> None:
     n = 16
     ang = np.linspace(0, 2 * math.pi, n, endpoint=False)
     rim = np.column_stack([a * np.cos(ang), a * np.sin(ang), np.zeros(n)])
+    if payload is not None:  # two bodies: lines to the confluence, the payload posed on its own
+        zp = payload["confluence"]
+        centre = pos + np.asarray(payload["center"], float) - np.column_stack([df["north"], df["east"], -df["h"]])
+        rec.send_columns(f"{ent}/payload", indexes=times,
+                         columns=rr.Transform3D.columns(translation=centre, quaternion=payload["quaternion"]))  # fmt: skip
+        rec.log(f"{ent}/payload/riser", rr.LineStrips3D([[[0.0, 0.0, 0.0], [0.0, 0.0, -payload["hang"]]]],
+                colors=[[40, 40, 40]]), static=True)  # fmt: skip
+        rec.log(f"{ent}/payload/box", rr.Boxes3D(centers=[[0, 0, 0]], half_sizes=[[0.06 * a + 0.3] * 3],
+                colors=[[60, 60, 200]], fill_mode="solid"), static=True)  # fmt: skip
     lines = [[r, [0.0, 0.0, zp]] for r in rim]
     rec.log(f"{ent}/body/lines", rr.LineStrips3D(lines, colors=[[120, 120, 120]]), static=True)
-    rec.log(f"{ent}/body/payload", rr.Boxes3D(centers=[[0, 0, zp]], half_sizes=[[0.06 * a + 0.3] * 3],
-            colors=[[60, 60, 200]], fill_mode="solid"), static=True)  # fmt: skip
+    if payload is None:
+        rec.log(f"{ent}/body/payload", rr.Boxes3D(centers=[[0, 0, zp]], half_sizes=[[0.06 * a + 0.3] * 3],
+                colors=[[60, 60, 200]], fill_mode="solid"), static=True)  # fmt: skip
     rec.log(f"{ent}/body/axes", rr.TransformAxes3D(axis_length=a), static=True)
     name = ent.split("/", 1)[1]
     for col in PLOT_COLUMNS:
@@ -248,13 +264,35 @@ def log_trajectories(trajectories, path=None, *, spawn: bool = False, shape=None
         Also open a viewer.
     shape : (a, c), optional
         Canopy ellipsoid proportions (``Preset.canopy_shape``; Table 6 for the ringsail).
+
+    Notes
+    -----
+    A two-body (9-DoF) run poses its payload separately, hanging from the riser at
+    the confluence (``payloads`` of :func:`log_frames`).
     """
-    runs, params = {}, {}
+    runs, params, payloads = {}, {}, {}
     for i, tr in enumerate(trajectories):
         name = tr.label or f"run{i}"
         runs[name] = tr.to_frame()
         params[name] = tr.params
-    return log_frames(runs, path, params=params, shape=shape, spawn=spawn)
+        if tr.x.shape[1] > 12:
+            payloads[name] = _payload_pose(tr)
+    return log_frames(runs, path, params=params, shape=shape, spawn=spawn, payloads=payloads)
+
+
+def _payload_pose(tr) -> dict:
+    """Confluence, hang, NED centre and xyzw attitude of a two-body run's payload."""
+    from .twobody import split
+
+    x = tr.x
+    lc, hang = tr.params.confluence, split(tr.params).hang
+    r1 = Rotation.from_quat(attitude_quaternions(x[:, 6], x[:, 7], x[:, 8]))
+    q = x[:, [16, 17, 18, 15]]  # e1 e2 e3 e0: rerun's xyzw
+    q = q / np.linalg.norm(q, axis=1, keepdims=True)
+    r2 = Rotation.from_quat(q)
+    o = np.column_stack([x[:, 9], x[:, 10], -x[:, 11]])
+    centre = o + r1.apply([0.0, 0.0, lc]) + r2.apply([0.0, 0.0, hang])
+    return {"confluence": lc, "hang": hang, "center": centre, "quaternion": q}
 
 
 def show_inline(trajectories, *, shape=None) -> bool:

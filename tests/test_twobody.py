@@ -297,3 +297,24 @@ def test_compiled_9dof_run_is_the_reference_run():
     assert np.max(np.abs(x - ref.x)) < 1e-8
     with pytest.raises(ValueError, match="free joint only"):
         fast.pack9(TwoBodyModel(p, locked=True))
+
+
+def test_viewer_poses_the_payload_on_its_riser(tmp_path):
+    pytest.importorskip("rerun")
+    from parachute.viewer import _payload_pose, log_trajectories
+
+    tr = run_preset("mars-ringsail-9dof", duration=4.0, dt=0.5)
+    pose = _payload_pose(tr)
+    o = np.column_stack([tr["north"], tr["east"], -tr["h"]])
+    conf = pose["center"] - o
+    s = split(MARS9)
+    # the payload's centre is L2 from the confluence, which is l_c down the canopy axis
+    from parachute.dynamics import euler_to_dcm
+
+    for i in range(len(tr.t)):
+        c = euler_to_dcm(*tr.x[i, 6:9]) @ np.array([0.0, 0.0, MARS9.confluence])
+        assert np.linalg.norm(conf[i] - c) == pytest.approx(s.hang, rel=1e-9)
+    assert np.allclose(np.linalg.norm(pose["quaternion"], axis=1), 1.0)
+    path = tmp_path / "two.rrd"
+    log_trajectories([tr], path=path)
+    assert path.stat().st_size > 0
