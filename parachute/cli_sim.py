@@ -52,6 +52,29 @@ def _check_spawn() -> None:
         raise Unavailable(f"--spawn: {exc}; write a recording with --rrd and open it where there is one") from None
 
 
+def _check_start(args, params, disturb: dict[str, float]) -> None:
+    """Refuse a start speed past any physical range before integrating (it would crawl for minutes)."""
+    from .equilibrium import eaton_equilibrium
+    from .presets import get_preset
+
+    from .equilibrium import NoEquilibriumError
+
+    start = {k: 0.0 for k in ("u", "v", "w")}
+    on_glide = bool(dict(get_preset(args.preset).initial).get("equilibrium"))
+    try:  # the glide speed of these parameters: past light speed, the parameters are nonsense
+        glide = {k: v for k, v in eaton_equilibrium(params).to_dict().items() if k in start}
+    except NoEquilibriumError:
+        if on_glide:
+            raise
+        glide = {}  # a preset that starts off the glide may fly without one
+    check_results(args, {"glide": glide})
+    if on_glide:
+        start.update(glide)
+    for k in start:
+        start[k] += disturb.get(k, 0.0)
+    check_results(args, {"start": start})
+
+
 def cmd_simulate(args) -> int:
     """``parachute simulate``: fly the preset's start, print the summary, write the outputs.
 
@@ -80,6 +103,7 @@ def cmd_simulate(args) -> int:
     check_outputs(out=args.out, rrd=args.rrd)  # before the run, not after it
     if args.spawn:
         _check_spawn()
+    _check_start(args, params, disturb)
     try:
         with ProgressBar(args.preset, "s") as bar:
             traj = run_preset(args.preset, params=params, disturb=disturb, duration=duration, dt=dt,
