@@ -50,7 +50,7 @@ test-browser: venv
 
 ## the fast tier only (no slow simulations, no notebooks)
 test-fast: venv
-	$(PY) -m pytest -m "not slow" tests
+	$(PY) -m pytest -m "not slow" tests --ignore=tests/test_browser_book.py --ignore=tests/test_browser_lab.py
 
 $(MATHJAX_DIR)/mathjax/tex-chtml.js:
 	mkdir -p $(MATHJAX_DIR)

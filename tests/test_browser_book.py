@@ -5,7 +5,8 @@ embeds the viewer and asserts: the page's recording was fetched; the viewer's ca
 shows the scene (the canopy's orange in the 3D views, not only the viewer's chrome);
 no page error; no failed request of ours; not one request left 127.0.0.1.  Screenshots
 go to ``_build/browser/``.  ``make test-browser`` builds the book first and sets
-``PARACHUTE_BROWSER_REQUIRED=1``, which turns a missing book or Chromium into a failure.
+``PARACHUTE_BROWSER_REQUIRED=1``, which turns a missing book or Chromium into a failure;
+elsewhere the tier runs only with ``PARACHUTE_BROWSER=1``.
 """
 
 from __future__ import annotations
@@ -43,6 +44,8 @@ def _missing(reason: str):
 
 @pytest.fixture(scope="module")
 def site():
+    if not REQUIRED and not os.environ.get("PARACHUTE_BROWSER"):
+        pytest.skip("browser tier: `make test-browser` (or PARACHUTE_BROWSER=1) runs it")
     if browser.chromium() is None:
         _missing("no Chromium (apt-get install -y chromium, or set CHROMIUM=/path)")
     if not (HTML / "_static" / "rerun" / "re_viewer_bg.wasm").is_file():

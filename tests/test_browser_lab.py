@@ -41,6 +41,8 @@ def _free_port() -> int:
 
 @pytest.fixture(scope="module")
 def server(tmp_path_factory):
+    if not REQUIRED and not os.environ.get("PARACHUTE_BROWSER"):
+        pytest.skip("browser tier: `make test-browser` (or PARACHUTE_BROWSER=1) runs it")
     if browser.chromium() is None:
         reason = "no Chromium (apt-get install -y chromium, or set CHROMIUM=/path)"
         pytest.fail(reason) if REQUIRED else pytest.skip(reason)
