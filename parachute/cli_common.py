@@ -297,7 +297,8 @@ def resolve_params(args):
     Raises
     ------
     ValueError
-        For an unknown preset, a bad file or a bad value.
+        For an unknown preset, a bad file or a bad value (also a subnormal ``--set``
+        value: nonzero, below 2.2e-308, a few digits of precision).
     """
     from .params import load_toml, with_updates
     from .presets import get_preset
@@ -310,7 +311,18 @@ def resolve_params(args):
     else:
         params = preset.params
         name = preset.name
-    return with_updates(params, parse_sets(args.set)), name
+    sets = parse_sets(args.set)
+    for key, text in sets.items():
+        try:
+            value = float(text)
+        except ValueError:
+            continue  # with_updates names it
+        if 0.0 < abs(value) < sys.float_info.min:
+            raise InputError(
+                f"--set {key}={text}: {key} = {value!r} is subnormal (nonzero but below "
+                f"{sys.float_info.min:.3g}), where floats keep only a few digits; use 0 or a larger value"
+            )
+    return with_updates(params, sets), name
 
 
 def add_common(sp: argparse.ArgumentParser) -> None:

@@ -82,10 +82,11 @@ def cmd_montecarlo(args) -> int:
         draws = draw(preset, n, seed, vary, params=params, defaults=not args.no_defaults)
     except VaryError as exc:
         raise InputError(f"--vary {exc}") from None
-    try:  # the nominal case must glide, as for `parachute equilibrium` (exit 3)
-        find_equilibrium(params)
+    try:  # the nominal case must glide, as for `parachute equilibrium` (exit 3), and in range
+        nominal = find_equilibrium(params)
     except NoEquilibriumError as exc:
         raise NoEquilibriumError(f"the nominal case (before any draw): {exc.reason}") from None
+    check_results(args, {"nominal": nominal.to_dict()})
     if args.scheduler is not None:
         _check_scheduler(args.scheduler)
     method = "reference" if args.reference else "fast"

@@ -52,27 +52,22 @@ def _check_spawn() -> None:
         raise Unavailable(f"--spawn: {exc}; write a recording with --rrd and open it where there is one") from None
 
 
-def _check_start(args, params, disturb: dict[str, float]) -> None:
-    """Refuse a start speed past any physical range before integrating (it would crawl for minutes)."""
-    from .equilibrium import eaton_equilibrium
+def _check_start(args, params) -> None:
+    """Refuse parameters whose glide speed is past any physical range, before integrating.
+
+    Such a start crawls for minutes in the integrator (``--set diameter=1e-12`` glides at
+    2e13 m/s).  A disturbance is left to the integrator: it fails with exit 4 if it must.
+    """
+    from .equilibrium import NoEquilibriumError, eaton_equilibrium
     from .presets import get_preset
 
-    from .equilibrium import NoEquilibriumError
-
-    start = {k: 0.0 for k in ("u", "v", "w")}
-    on_glide = bool(dict(get_preset(args.preset).initial).get("equilibrium"))
-    try:  # the glide speed of these parameters: past light speed, the parameters are nonsense
-        glide = {k: v for k, v in eaton_equilibrium(params).to_dict().items() if k in start}
+    try:
+        glide = eaton_equilibrium(params).to_dict()
     except NoEquilibriumError:
-        if on_glide:
-            raise
-        glide = {}  # a preset that starts off the glide may fly without one
+        if dict(get_preset(args.preset).initial).get("equilibrium"):
+            raise  # the run starts on it: exit 3, as run_preset would
+        return  # a preset that starts off the glide may fly without one
     check_results(args, {"glide": glide})
-    if on_glide:
-        start.update(glide)
-    for k in start:
-        start[k] += disturb.get(k, 0.0)
-    check_results(args, {"start": start})
 
 
 def cmd_simulate(args) -> int:
@@ -103,7 +98,7 @@ def cmd_simulate(args) -> int:
     check_outputs(out=args.out, rrd=args.rrd)  # before the run, not after it
     if args.spawn:
         _check_spawn()
-    _check_start(args, params, disturb)
+    _check_start(args, params)
     try:
         with ProgressBar(args.preset, "s") as bar:
             traj = run_preset(args.preset, params=params, disturb=disturb, duration=duration, dt=dt,

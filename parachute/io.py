@@ -80,9 +80,26 @@ def atomic_paths(paths):
     with contextlib.ExitStack() as stack:
         tmps = [None if t is None else stack.enter_context(_temporary(t)) for t in targets]
         yield tmps
-        for tmp, t in zip(tmps, targets):  # same-folder renames: all or (barring a crash) none
-            if tmp is not None:
-                os.replace(tmp, t)
+        with _signals_held():  # same-folder renames: all or (barring a crash) none
+            for tmp, t in zip(tmps, targets):
+                if tmp is not None:
+                    os.replace(tmp, t)
+
+
+@contextlib.contextmanager
+def _signals_held():
+    """Hold SIGINT and SIGTERM for the few renames, so that they land all or none."""
+    import signal
+
+    held = {signal.SIGINT, signal.SIGTERM}
+    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover - not POSIX
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
 @contextlib.contextmanager

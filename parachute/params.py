@@ -15,7 +15,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import numbers
-import sys
 import tomllib
 from dataclasses import dataclass, fields
 from pathlib import Path
@@ -130,8 +129,8 @@ def _real(name: str, value: object) -> float:
     """``value`` as a finite float, or a ValueError naming the field.
 
     Accepts Python and numpy reals (``int``, ``float``, ``np.float32``, ``np.int64``,
-    ``fractions.Fraction``); refuses booleans, strings, containers, integers past the
-    float range and subnormal floats (nonzero, below 2.2e-308: a few bits of precision).
+    ``fractions.Fraction``); refuses booleans, strings, containers and integers past
+    the float range.
     """
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         shown = repr(value) if len(repr(value)) <= 60 else repr(value)[:57] + "..."
@@ -145,11 +144,6 @@ def _real(name: str, value: object) -> float:
         ) from None
     if not math.isfinite(out):
         raise ValueError(f"{name} must be finite, got {value!r}")
-    if 0.0 < abs(out) < sys.float_info.min:
-        raise ValueError(
-            f"{name} = {value!r} is subnormal (nonzero but below {sys.float_info.min:.3g}), "
-            "where floats lose their precision; use 0 or a larger value"
-        )
     return out
 
 

@@ -347,7 +347,6 @@ def test_numpy_and_other_reals_accepted(value):
         ([100.0], "mass must be a real number"),
         (np.array([100.0]), "mass must be a real number"),
         (np.float32("nan"), "mass must be finite"),
-        (5e-324, "mass = 5e-324 is subnormal"),
     ],
 )
 def test_bad_reals_named(value, match):
@@ -472,3 +471,23 @@ def test_broken_pipe_one_line():
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     lines = r.stderr.strip().splitlines()
     assert lines == ["parachute: stdout was closed before the output was written (broken pipe)", "RC=5"]
+
+
+def test_ctrl_c_while_loading_exits_130(monkeypatch, capsys):
+    """The console script: a KeyboardInterrupt while importing the CLI is one line and 130."""
+    import builtins
+
+    from parachute import _entry
+
+    real = builtins.__import__
+
+    def interrupted(name, globals=None, locals=None, fromlist=(), level=0):
+        if name == "cli" and level == 1:
+            raise KeyboardInterrupt
+        return real(name, globals, locals, fromlist, level)
+
+    monkeypatch.setattr(builtins, "__import__", interrupted)
+    with pytest.raises(SystemExit) as info:
+        _entry.run()
+    assert info.value.code == 130
+    assert capsys.readouterr().err == "parachute: interrupted\n"
