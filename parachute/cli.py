@@ -14,8 +14,8 @@ Exit status (:data:`EXIT`):
 * 6 something the command needs is unavailable: the rerun viewer or a display
   (``--spawn``), a Dask scheduler that cannot be reached (``--scheduler``), an
   optional package that is not installed;
-* 130 interrupted (Ctrl-C) and 143 terminated (SIGTERM): no output file is left
-  half-written;
+* 130 interrupted (Ctrl-C), 143 terminated (SIGTERM) and 129 hung up (SIGHUP, the
+  terminal closed): no output file is left half-written;
 * 1 an internal error (a bug: please report it with the ``--debug`` traceback).
 
 ``montecarlo`` draws that fail are named (``draw N:``) with the status of their
@@ -52,7 +52,7 @@ __all__ = ["main", "build_parser", "InputError", "EXIT"]
 #: Exit status by outcome.
 EXIT = {
     "ok": 0, "internal": 1, "input": 2, "no_equilibrium": 3, "no_boundary": 3, "integration": 4, "io": 5,
-    "unavailable": 6, "interrupt": 130, "terminate": 143,
+    "unavailable": 6, "interrupt": 130, "terminate": 143, "hangup": 129,
 }  # fmt: skip
 
 
@@ -191,11 +191,15 @@ def build_parser() -> Parser:
 
 
 class _Terminated(BaseException):
-    """SIGTERM, raised in the main thread so that open writes clean up (no .part file)."""
+    """SIGTERM or SIGHUP, raised in the main thread so that open writes clean up (no .part file)."""
+
+    def __init__(self, signum: int = 15):
+        super().__init__(signum)
+        self.signum = signum
 
 
 def _on_sigterm(signum, frame):
-    raise _Terminated()
+    raise _Terminated(signum)
 
 
 def _exit_status(exc: BaseException) -> tuple[int, str]:
@@ -236,6 +240,8 @@ def _exit_status(exc: BaseException) -> tuple[int, str]:
     if isinstance(exc, KeyboardInterrupt):
         return EXIT["interrupt"], "parachute: interrupted"
     if isinstance(exc, _Terminated):
+        if exc.signum == getattr(__import__("signal"), "SIGHUP", None):
+            return EXIT["hangup"], "parachute: hung up (SIGHUP)"
         return EXIT["terminate"], "parachute: terminated"
     return 1, f"parachute: internal error: {type(exc).__name__}: {exc} (run with --debug for the traceback)"
 
@@ -255,22 +261,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     """
     import signal
     import threading
-
     import warnings
 
     argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
-    previous = None
+    previous = {}
     if threading.current_thread() is threading.main_thread():
-        previous = signal.signal(signal.SIGTERM, _on_sigterm)
+        for name in ("SIGTERM", "SIGHUP"):
+            if hasattr(signal, name):
+                sig = getattr(signal, name)
+                previous[sig] = signal.signal(sig, _on_sigterm)
     with warnings.catch_warnings():
         if not debug:  # overflow and the like are caught by the result checks; one line only
             warnings.simplefilter("ignore")
         try:
             return _main(argv, debug)
         finally:
-            if previous is not None:
-                signal.signal(signal.SIGTERM, previous)
+            for sig, handler in previous.items():
+                signal.signal(sig, handler)
 
 
 def _main(argv: list[str], debug: bool) -> int:

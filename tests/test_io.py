@@ -175,15 +175,20 @@ _SLOW_WRITE = textwrap.dedent(
 
 
 @pytest.mark.skipif(os.name != "posix", reason="SIGTERM")
-@pytest.mark.parametrize("sig,code", [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
-def test_signal_during_write_leaves_nothing(tmp_path, sig, code):
+@pytest.mark.parametrize(
+    "sig,code,line",
+    [(signal.SIGTERM, 143, "parachute: terminated"), (signal.SIGINT, 130, "parachute: interrupted"),
+     (getattr(signal, "SIGHUP", signal.SIGTERM), 129 if hasattr(signal, "SIGHUP") else 143,
+      "parachute: hung up (SIGHUP)" if hasattr(signal, "SIGHUP") else "parachute: terminated")],
+)  # fmt: skip
+def test_signal_during_write_leaves_nothing(tmp_path, sig, code, line):
     proc = subprocess.Popen(
         [sys.executable, "-c", _SLOW_WRITE, "simulate", "--duration", "1", "--out", "a.csv", "--rrd", "a.rrd"],
         cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
     try:
-        line = proc.stdout.readline()
-        assert line.strip() == "WRITING", proc.stderr.read()
+        first = proc.stdout.readline()
+        assert first.strip() == "WRITING", proc.stderr.read()
         assert _leftovers(tmp_path), "the temporary should exist while writing"
         proc.send_signal(sig)
         out, err = proc.communicate(timeout=30)
@@ -191,5 +196,5 @@ def test_signal_during_write_leaves_nothing(tmp_path, sig, code):
         if proc.poll() is None:  # pragma: no cover
             proc.kill()
     assert proc.returncode == code
-    assert err.strip().splitlines() == ["parachute: terminated" if code == 143 else "parachute: interrupted"]
+    assert err.strip().splitlines() == [line]
     assert sorted(p.name for p in tmp_path.iterdir()) == []
