@@ -231,7 +231,8 @@ def read_trajectory(path: str | os.PathLike):
     ------
     ValueError
         For another suffix, a directory, a file that is not a table of that kind,
-        missing or non-numeric columns, or no rows (the message names the file).
+        missing, non-numeric or non-finite columns, time that goes backwards, or
+        no rows (the message names the file).
     FileNotFoundError
         If the file does not exist.
     """
@@ -260,9 +261,19 @@ def read_trajectory(path: str | os.PathLike):
         raise ValueError(f"{what} lacks columns {missing}")
     if len(df) == 0:
         raise ValueError(f"{what} has a header and no rows")
+    import numpy as np
+
     for c in OUTPUT_COLUMNS:
         if df[c].dtype.kind not in "fiu":
             raise ValueError(f"{what}: column {c!r} is not numeric (dtype {df[c].dtype})")
+        bad = ~np.isfinite(df[c].to_numpy(float))
+        if bad.any():
+            row = int(np.flatnonzero(bad)[0])
+            raise ValueError(f"{what}: column {c!r} is not finite in row {row} ({df[c].iloc[row]!r})")
+    t = df["t"].to_numpy(float)
+    if (np.diff(t) < 0).any():
+        row = int(np.flatnonzero(np.diff(t) < 0)[0]) + 1
+        raise ValueError(f"{what}: time goes backwards at row {row} (t = {t[row]!r} after {t[row - 1]!r})")
     return df
 
 

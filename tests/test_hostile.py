@@ -136,7 +136,8 @@ for name, msg in (("adir.csv", "'adir.csv' is a directory"), ("empty.csv", "'emp
                   ("binary.csv", "'binary.csv' is not a readable CSV table"),
                   ("binary.parquet", "'binary.parquet' is not a readable Parquet table"),
                   ("few.csv", "'few.csv' lacks columns"), ("none.csv", "'none.csv' does not exist"),
-                  ("full.txt", "'full.txt': suffix must be")):  # fmt: skip
+                  ("full.txt", "'full.txt': suffix must be"), ("nan.csv", "column 't' is not finite in row 1"),
+                  ("back.csv", "time goes backwards at row 1")):  # fmt: skip
     case(2, msg, "view", name, "--rrd", "out.rrd")
 for name, msg in (("adir.toml", "is a directory"), ("binary.toml", "is not UTF-8 text"), ("none.toml", "cannot be read"),
                   ("bad.toml", "is not valid TOML"), ("stray.toml", "outside the [parachute] table"),
@@ -173,7 +174,7 @@ def _files(tmp):
         (tmp / d).mkdir()
     files = {
         "empty.csv": "", "header.csv": header, "full.csv": header + row + row, "full.txt": header + row,
-        "few.csv": "t,u\n0,1\n", "bad.toml": "mass = [\n", "stray.toml": "mass = 1.0\n[parachute]\ndiameter = 2.0\n",
+        "few.csv": "t,u\n0,1\n", "nan.csv": header + row + "nan" + row[1:], "back.csv": header + row + "0" + row[1:], "bad.toml": "mass = [\n", "stray.toml": "mass = 1.0\n[parachute]\ndiameter = 2.0\n",
         "table.toml": "[other]\nmass = 1.0\n", "string.toml": "[parachute]\nmass = 'heavy'\n",
         "bool.toml": "mass = true\n", "array.toml": "mass = [1, 2]\n", "hugeint.toml": "mass = 1" + "0" * 400 + "\n",
         "unknown.toml": "nope = 1.0\n", "partial.toml": "mass = 1.0\n",

@@ -142,6 +142,22 @@ def test_read_trajectory_directory_and_missing(tmp_path):
         read_trajectory(tmp_path / "none.csv")
 
 
+@pytest.mark.parametrize(
+    "column,row,value,match",
+    [("t", 1, "nan", "column 't' is not finite in row 1"), ("h", 0, "inf", "column 'h' is not finite in row 0"),
+     ("t", 2, "0.01", "time goes backwards at row 2")],
+)  # fmt: skip
+def test_read_trajectory_non_finite_or_backwards(tmp_path, column, row, value, match):
+    from parachute.simulate import OUTPUT_COLUMNS
+
+    rows = [[str(0.05 * i)] + ["1"] * (len(OUTPUT_COLUMNS) - 1) for i in range(4)]
+    rows[row][OUTPUT_COLUMNS.index(column)] = value
+    f = tmp_path / "x.csv"
+    f.write_text(",".join(OUTPUT_COLUMNS) + "\n" + "".join(",".join(r) + "\n" for r in rows))
+    with pytest.raises(ValueError, match=match):
+        read_trajectory(f)
+
+
 def test_read_trajectory_non_numeric_column(tmp_path):
     from parachute.simulate import OUTPUT_COLUMNS
 
