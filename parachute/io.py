@@ -247,6 +247,8 @@ def read_trajectory(path: str | os.PathLike):
         raise ValueError(f"{what} is a directory")
     if not path.exists():
         raise FileNotFoundError(2, "No such file or directory", str(path))
+    if not path.is_file():  # a FIFO or a device: reading it may never end
+        raise ValueError(f"{what} is not a regular file")
     try:
         df = pd.read_csv(path) if suffix == ".csv" else pd.read_parquet(path)
     except pd.errors.EmptyDataError:

@@ -19,7 +19,7 @@ import tomllib
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-__all__ = ["Parachute", "load_toml", "to_toml", "FIELD_DOCS", "with_updates"]
+__all__ = ["Parachute", "load_toml", "to_toml", "FIELD_DOCS", "with_updates", "MAX_TOML_BYTES"]
 
 
 @dataclass(frozen=True)
@@ -219,6 +219,10 @@ def with_updates(params: Parachute, updates: dict[str, object]) -> Parachute:
     return dataclasses.replace(params, **parsed)
 
 
+#: Largest parameter file :func:`load_toml` reads [bytes].
+MAX_TOML_BYTES = 1_000_000
+
+
 def load_toml(path: str | Path, base: Parachute | None = None) -> Parachute:
     """Read a parameter set from a TOML file.
 
@@ -240,11 +244,19 @@ def load_toml(path: str | Path, base: Parachute | None = None) -> Parachute:
     Raises
     ------
     ValueError
-        If the file is missing, is not UTF-8 TOML, holds keys outside its
+        If the file is missing, is not a regular file or is larger than
+        :data:`MAX_TOML_BYTES`, is not UTF-8 TOML, holds keys outside its
         ``[parachute]`` table, or holds unknown or invalid values (a TOML string,
         boolean or array is not a number).
     """
     path = Path(path)
+    if path.exists() and not path.is_dir() and not path.is_file():  # /dev/zero, a FIFO: never ends
+        raise ValueError(f"parameter file {str(path)!r} is not a regular file")
+    if path.is_file() and path.stat().st_size > MAX_TOML_BYTES:
+        raise ValueError(
+            f"parameter file {str(path)!r} is {path.stat().st_size:,} bytes; a parameter file "
+            f"is a few hundred (the limit is {MAX_TOML_BYTES:,})"
+        )
     try:
         text = path.read_text(encoding="utf-8")
     except IsADirectoryError:

@@ -145,7 +145,8 @@ for name, msg in (("adir.toml", "is a directory"), ("binary.toml", "is not UTF-8
                   ("bool.toml", "mass must be a real number"), ("array.toml", "mass must be a real number"),
                   ("hugeint.toml", "mass must be finite, got an integer of 401 digits"),
                   ("unknown.toml", "unknown parameter 'nope'"),
-                  ("partial.toml", "lacks")):  # fmt: skip
+                  ("partial.toml", "lacks"), ("/dev/zero", "'/dev/zero' is not a regular file"),
+                  ("big.toml", "bytes; a parameter file is a few hundred")):  # fmt: skip
     case(2, msg, "equilibrium", "--params", name)
     if name in ("string.toml", "bool.toml", "array.toml", "hugeint.toml", "unknown.toml"):
         case(2, msg, "equilibrium", "--preset", "baseline", "--params", name)
@@ -177,7 +178,7 @@ def _files(tmp):
         "few.csv": "t,u\n0,1\n", "nan.csv": header + row + "nan" + row[1:], "back.csv": header + row + "0" + row[1:], "bad.toml": "mass = [\n", "stray.toml": "mass = 1.0\n[parachute]\ndiameter = 2.0\n",
         "table.toml": "[other]\nmass = 1.0\n", "string.toml": "[parachute]\nmass = 'heavy'\n",
         "bool.toml": "mass = true\n", "array.toml": "mass = [1, 2]\n", "hugeint.toml": "mass = 1" + "0" * 400 + "\n",
-        "unknown.toml": "nope = 1.0\n", "partial.toml": "mass = 1.0\n",
+        "unknown.toml": "nope = 1.0\n", "partial.toml": "mass = 1.0\n", "big.toml": "# padding\n" * 110_000,
     }  # fmt: skip
     for name, text in files.items():
         (tmp / name).write_text(text)
