@@ -359,6 +359,10 @@ def _start_stability(params: Parachute, scale: float) -> tuple[bool, str]:
     return bool(max_real_long(p) < 0), lateral_verdict(eq)
 
 
+#: Why a draw that starts on its glide cannot start (the batch solver gives no reason).
+_NO_START = "the start is a glide that does not exist for this draw: Eqs. (14)-(17) have no root"
+
+
 def _pack(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool) -> dict:
     """Vectorized set-up of every draw for the compiled path.
 
@@ -454,7 +458,7 @@ def pack_runs(draws: pd.DataFrame, preset: Preset | str, params: Parachute | Non
     pk = _pack(draws, preset, base, stability)
     if pk["no_start"].any():
         i = int(np.flatnonzero(pk["no_start"])[0])
-        raise DrawError(int(draws.index[i]), NoEquilibriumError("the start is a glide that does not exist"))
+        raise DrawError(int(draws.index[i]), NoEquilibriumError(_NO_START))
     stab = list(zip(pk["long_stable"], pk["lat_verdict"])) if stability else []
     return pk["y0s"], pk["ps"], pk["aps"], pk["eps"], stab
 
@@ -620,7 +624,7 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     pk = _pack(draws, preset, base, stability=True)
     if pk["no_start"].any() and on_error == "raise":
         first = int(np.flatnonzero(pk["no_start"])[0])
-        raise DrawError(int(draws.index[first]), NoEquilibriumError("the start is a glide that does not exist"))
+        raise DrawError(int(draws.index[first]), NoEquilibriumError(_NO_START))
     keep = ~pk["no_start"]
     y0s, ps, aps, eps = (pk[k][keep] for k in ("y0s", "ps", "aps", "eps"))
     n_good = int(keep.sum())
@@ -671,7 +675,7 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     ok_verdict[bad] = "failed"
     verdict[keep] = ok_verdict
     why = np.full(len(draws), "", dtype=object)
-    why[~keep] = "no equilibrium: the start is a glide that does not exist"
+    why[~keep] = f"no equilibrium: {_NO_START}"
     sub = why[keep]
     for i in bad:
         sub[i] = f"compiled integration failed: {fast.STATUS_MESSAGES.get(int(status[i]), int(status[i]))}"
@@ -779,18 +783,18 @@ class MonteCarloSummary:
     seed : int
         The seed.
     ground_fraction : float
-        Share of runs that reached the ground.
+        Share of the runs that flew which reached the ground.
     long_stable_fraction : float
-        Share whose start is longitudinally stable.
+        Share of them whose start is longitudinally stable.
     lateral : dict
-        Count of each lateral verdict.
+        Count of each lateral verdict among them.
     failed : int
-        Runs recorded as failed (``on_error="record"``).
+        Draws recorded as failed (``on_error="record"``), left out of the rest.
     percentiles : pandas.DataFrame
         :func:`percentiles` of the numeric summaries (rows p5, p50, p95).
     sample_size : int
-        How many runs the percentiles are taken over (all of them up to
-        :data:`RESERVOIR`, a uniform sample beyond).
+        How many runs the percentiles are taken over (every run that flew, up to
+        :data:`RESERVOIR`; a uniform sample of them beyond).
     """
 
     n: int
@@ -877,7 +881,7 @@ def montecarlo(
     pick = np.random.default_rng(children[-1])  # the reservoir's own stream
     numeric = [c for c in RUN_COLUMNS if c != "ground"]
     sample = np.empty((min(int(n), RESERVOIR), len(numeric)))
-    ground = stable = failed = seen = 0
+    ground = stable = failed = seen = ok = 0  # the counters cover the draws that flew
     lateral: dict = {}
     for b in range(n_batches):
         size = min(int(batch), int(n) - b * int(batch))
@@ -889,13 +893,15 @@ def montecarlo(
                 progress(_seen + done, int(n))
 
         out = run(d, preset, params=params, progress=part_progress, **run_kwargs)
-        ground += int(out["ground"].sum())
-        stable += int(out["long_stable"].sum())
-        failed += int((out["failed"] != "").sum())
-        for k, v in out["lat_verdict"].value_counts().items():
+        flew = out[out["failed"] == ""]
+        failed += size - len(flew)
+        ground += int(flew["ground"].sum())
+        stable += int(flew["long_stable"].sum())
+        for k, v in flew["lat_verdict"].value_counts().items():
             lateral[k] = lateral.get(k, 0) + int(v)
-        vals = out[numeric].to_numpy(float)
-        k = np.arange(seen, seen + size)
+        vals = flew[numeric].to_numpy(float)
+        k = np.arange(ok, ok + len(flew))
+        ok += len(flew)
         fill = k < len(sample)
         sample[k[fill]] = vals[fill]
         if (~fill).any():  # Algorithm R, one batch at a time; the last write to a slot wins
@@ -908,8 +914,9 @@ def montecarlo(
         seen += size
         if on_batch is not None:
             on_batch(out)
-    frame = pd.DataFrame(sample, columns=numeric)
+    frame = pd.DataFrame(sample[: min(ok, len(sample))], columns=numeric)
+    flown = max(ok, 1)
     return MonteCarloSummary(
-        n=int(n), seed=int(seed), ground_fraction=ground / n, long_stable_fraction=stable / n,
-        lateral=lateral, failed=failed, percentiles=percentiles(frame), sample_size=len(sample),
+        n=int(n), seed=int(seed), ground_fraction=ground / flown, long_stable_fraction=stable / flown,
+        lateral=lateral, failed=failed, percentiles=percentiles(frame), sample_size=len(frame),
     )  # fmt: skip
