@@ -15,9 +15,9 @@ from .cli_common import (
 
 __all__ = ["register", "cmd_montecarlo", "MAX_RUNS"]
 
-#: Most runs one ``montecarlo`` call may ask for (the draws and summaries are held
-#: in memory: about 1 kB a run).
-MAX_RUNS = 1_000_000
+#: Most runs one ``montecarlo`` call may ask for: a guard against a mistyped ``--n``
+#: (memory does not grow with it: the runs stream in batches).
+MAX_RUNS = 100_000_000
 
 
 def _check_scheduler(address: str) -> None:
@@ -40,7 +40,11 @@ def _check_scheduler(address: str) -> None:
 
 
 def cmd_montecarlo(args) -> int:
-    """``parachute montecarlo``: draw, fly, and print percentiles.
+    """``parachute montecarlo``: draw, fly, and print percentiles, streaming in batches.
+
+    Memory stays bounded whatever ``--n``: :func:`parachute.ensemble.montecarlo` draws
+    and flies batches, keeps exact counters and a bounded sample for the percentiles,
+    and each batch is appended to the ``--out`` Parquet file as it finishes.
 
     Parameters
     ----------
@@ -52,7 +56,10 @@ def cmd_montecarlo(args) -> int:
     int
         The exit status.
     """
-    from .ensemble import VaryError, draw, parse_vary, percentiles, run
+    import contextlib
+    import sys
+
+    from .ensemble import RESERVOIR, VaryError, draw, montecarlo, parse_vary, run
     from .equilibrium import NoEquilibriumError, find_equilibrium
     from .io import atomic_path
     from .presets import get_preset
@@ -79,7 +86,7 @@ def cmd_montecarlo(args) -> int:
     preset = get_preset(args.preset)
     try:
         vary = parse_vary(args.vary)
-        draws = draw(preset, n, seed, vary, params=params, defaults=not args.no_defaults)
+        draw(preset, 1, seed, vary, params=params, defaults=not args.no_defaults)  # fail fast on bad ranges
     except VaryError as exc:
         raise InputError(f"--vary {exc}") from None
     try:  # the nominal case must glide, as for `parachute equilibrium` (exit 3), and in range
@@ -91,35 +98,66 @@ def cmd_montecarlo(args) -> int:
         _check_scheduler(args.scheduler)
     method = "reference" if args.reference else "fast"
     on_error = "record" if args.keep_going else "raise"
-    with ProgressBar("montecarlo", "run") as bar:
-        df = run(draws, preset, params=params, method=method, scheduler=args.scheduler,
-                 duration=duration, progress=bar, on_error=on_error)  # fmt: skip
-    ok = df["failed"] == ""
-    n_failed = int((~ok).sum())
-    if n_failed == n:  # nothing to summarize: fly the first alone to raise its own error (draw N:)
-        run(draws.iloc[:1], preset, params=params, method=method, duration=duration)
-        raise InputError(f"every one of the {n} draws failed; the first: {df['failed'].iloc[0]}")
-    pct = percentiles(df[ok])
+    if method == "fast":
+        from . import fast
+
+        if not fast.cache_ready():
+            print("parachute: compiling the fast path with numba (once per install, about 15-30 s; "
+                  "make venv does it ahead)", file=sys.stderr)  # fmt: skip
+    writer = None
+
+    def append(batch):
+        nonlocal writer
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        table = pa.Table.from_pandas(batch.reset_index(), preserve_index=False)
+        if writer is None:
+            writer = pq.ParquetWriter(tmp, table.schema)
+        writer.write_table(table.cast(writer.schema))
+
+    try:
+        with contextlib.ExitStack() as stack:
+            tmp = stack.enter_context(atomic_path(args.out)) if args.out else None
+            scheduler = args.scheduler
+            if scheduler is not None:
+                from dask.distributed import Client
+
+                scheduler = stack.enter_context(Client(args.scheduler, timeout="10s"))
+            bar = stack.enter_context(ProgressBar("montecarlo", "run"))
+            summ = montecarlo(preset, n, seed, vary, params=params, defaults=not args.no_defaults,
+                              on_batch=append if args.out else None, progress=bar, method=method,
+                              scheduler=scheduler, duration=duration, on_error=on_error)  # fmt: skip
+            if summ.failed == n:  # nothing to summarize: fly the first alone to raise its own error
+                first = draw(preset, 1, seed, vary, params=params, defaults=not args.no_defaults)
+                run(first, preset, params=params, method=method, duration=duration)
+                raise InputError(f"every one of the {n} draws failed")
+            if writer is not None:
+                writer.close()
+                writer = None
+    finally:
+        if writer is not None:
+            writer.close()
+    pct = summ.percentiles
     data = {
         "n": n,
         "seed": seed,
         "method": method,
-        "failed": n_failed,
-        "ground_fraction": float(df.loc[ok, "ground"].mean()),
-        "lateral": df.loc[ok, "lat_verdict"].value_counts().to_dict(),
-        "long_stable_fraction": float(df.loc[ok, "long_stable"].mean()),
+        "failed": summ.failed,
+        "ground_fraction": summ.ground_fraction,
+        "lateral": summ.lateral,
+        "long_stable_fraction": summ.long_stable_fraction,
+        "percentiles_over": summ.sample_size,
         "percentiles": {c: {i: float(v) for i, v in pct[c].items()} for c in pct.columns},
     }
     check_results(args, data["percentiles"], {"--duration": args.duration})
-    if args.out:
-        with atomic_path(args.out) as tmp:
-            df.to_parquet(tmp)
     text = pct.T.to_string()
-    if n_failed:
-        import sys
-
+    if summ.sample_size < n - summ.failed:
+        text += (f"\n\npercentiles over a uniform sample of {summ.sample_size:,} of the runs "
+                 f"(at most {RESERVOIR:,} are kept); counts and fractions over all of them")  # fmt: skip
+    if summ.failed:
         where = f"in the 'failed' column of {args.out}" if args.out else "in the 'failed' column of --out"
-        line = f"{n_failed} of {n} draws failed and are left out of the summary (each reason is {where})"
+        line = f"{summ.failed} of {n} draws failed and are left out of the summary (each reason is {where})"
         print(f"parachute: warning: {line}", file=sys.stderr)
         text += f"\n\n{line}"
     emit(args, data, text)
@@ -142,7 +180,7 @@ def register(sub, add_common) -> None:
     sp.add_argument("--seed", required=True, help="random seed (same seed, same numbers)")
     sp.add_argument("--vary", action="append", default=[], metavar="NAME=uniform(A,B)|normal(MU,SIGMA)")
     sp.add_argument("--no-defaults", action="store_true", help="vary only what --vary names")
-    sp.add_argument("--duration", default="400", help="longest run [s] (default 400)")
+    sp.add_argument("--duration", default="400", help="longest run [s] (default 400; every preset lands well before)")
     sp.add_argument("--out", default=None, metavar="FILE.parquet")
     sp.add_argument("--reference", action="store_true", help="solve_ivp RK45 path (slow)")
     sp.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address")

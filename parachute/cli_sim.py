@@ -88,7 +88,9 @@ def cmd_simulate(args) -> int:
 
     params, _ = resolve_params(args)
     disturb = _parse_disturb(args.disturb)
-    duration = positive(args.duration, "--duration")
+    from .simulate import MAX_DURATION
+
+    duration = MAX_DURATION if args.duration is None else positive(args.duration, "--duration")
     dt = positive(args.dt, "--dt")
     if dt > duration:
         raise InputError(f"--dt ({dt}) must not exceed --duration ({duration})")
@@ -170,7 +172,8 @@ def register(sub, add_common) -> None:
     add_common(sp)
     sp.add_argument("--disturb", action="append", default=[], metavar="NAME=VALUE,...",
                     help="add to the initial state: u,v,w [m/s], p,q,r [rad/s], phi_deg,theta_deg,psi_deg")
-    sp.add_argument("--duration", default="60", help="longest run [s] (default 60)")
+    sp.add_argument("--duration", default=None,
+                    help="longest run [s] (default: until the ground, at most 3600 s)")  # fmt: skip
     sp.add_argument("--dt", default="0.05", help="output interval [s] (default 0.05)")
     sp.add_argument("--out", default=None, metavar="FILE.csv|FILE.parquet")
     sp.add_argument("--rrd", default=None, metavar="FILE.rrd", help="write a rerun recording")

@@ -85,7 +85,7 @@ for cmd, flag in [(["simulate"], "--duration"), (["simulate"], "--dt"), (["monte
 case(2, "must not exceed --duration", "simulate", "--duration", "1", "--dt", "2")
 case(2, "output samples", "simulate", "--dt", "1e-6", "--duration", "60")
 for value, msg in (("0", "--n must be in 1.."), ("-3", "--n must be in 1.."), ("x", "is not an integer"),
-                   ("1.5", "is not an integer"), ("1e3", "is not an integer"), ("100000000", "--n must be in 1..")):  # fmt: skip
+                   ("1.5", "is not an integer"), ("1e3", "is not an integer"), ("1000000000", "--n must be in 1..")):  # fmt: skip
     case(2, msg, "montecarlo", "--n", value, "--seed", "1")
 for value, msg in (("-1", "non-negative"), ("x", "is not an integer"), ("0.5", "is not an integer")):
     case(2, msg, "montecarlo", "--n", "2", "--seed", value)
