@@ -7,7 +7,7 @@ Bad names or ranges exit with status 2 and a message naming the parameter.
 
 from __future__ import annotations
 
-from .cli_common import InputError, ProgressBar, emit, resolve_params
+from .cli_common import InputError, ProgressBar, check_outputs, check_results, emit, resolve_params
 
 __all__ = ["register", "cmd_atlas", "cmd_sensitivity"]
 
@@ -43,6 +43,7 @@ def cmd_atlas(args) -> int:
     for opt, allowed in ((args.out, (".csv", ".parquet")), (args.plot, (".png", ".pdf", ".svg"))):
         if opt is not None and not opt.lower().endswith(allowed):
             raise InputError(f"output file {opt!r}: suffix must be one of {', '.join(allowed)}")
+    check_outputs(out=args.out, plot=args.plot)  # both, before any work
     try:
         with ProgressBar("atlas", "cell") as bar:
             result = atlas(params, x, y, progress=bar)
@@ -52,25 +53,26 @@ def cmd_atlas(args) -> int:
                 raise InputError(f"{flag} {exc}") from None
         raise
     df = result.to_frame()
-    if args.out:
-        from .io import atomic_path
+    check_results(args, {"cells": [{k: v for k, v in c.items() if k != "lateral"} for c in result.to_dict()["cells"]
+                                   if c.get("cn_alpha_min") is not None]})  # fmt: skip
+    from .io import atomic_paths
 
-        with atomic_path(args.out) as tmp:
-            if args.out.lower().endswith(".csv"):
-                df.to_csv(tmp, index=False)
-            else:
-                df.to_parquet(tmp, index=False)
+    fig = None
     if args.plot:
         import matplotlib
 
         matplotlib.use("Agg")
-        from .io import atomic_path
         from .plots_analysis import atlas_plot
 
         fig = atlas_plot(result)
-        suffix = args.plot.rsplit(".", 1)[1]
-        with atomic_path(args.plot) as tmp:
-            fig.savefig(tmp, format=suffix, dpi=150)
+    with atomic_paths([args.out, args.plot]) as (out_tmp, plot_tmp):  # all outputs or none
+        if out_tmp is not None:
+            if args.out.lower().endswith(".csv"):
+                df.to_csv(out_tmp, index=False)
+            else:
+                df.to_parquet(out_tmp, index=False)
+        if plot_tmp is not None:
+            fig.savefig(plot_tmp, format=args.plot.rsplit(".", 1)[1], dpi=150)
     emit(args, result.to_dict(), _atlas_text(result, df))
     return 0
 
@@ -118,6 +120,7 @@ def cmd_sensitivity(args) -> int:
     int
         The exit status.
     """
+    from .ensemble import VaryError
     from .sensitivity import OUTPUT_PRESETS, OUTPUTS, sobol
 
     if args.output not in OUTPUTS:
@@ -135,14 +138,16 @@ def cmd_sensitivity(args) -> int:
         seed = int(args.seed)
     except ValueError:
         raise InputError(f"--seed: {args.seed!r} is not an integer") from None
+    if seed < 0:
+        raise InputError(f"--seed must be a non-negative integer, got {seed}")
     vary = _parse_vary(args.vary)
     try:
         with ProgressBar(f"sensitivity {args.output}", "eval") as bar:
             res = sobol(args.output, args.preset, vary=vary, defaults=not args.no_defaults, n=n, seed=seed,
                         params=params, progress=bar)  # fmt: skip
-    except ValueError as exc:
-        msg = str(exc)
-        raise InputError(msg if msg.startswith("--") else f"--vary {msg}") from None
+    except VaryError as exc:  # a varied input's own problem is the --vary flag's
+        raise InputError(f"--vary {exc}") from None
+    check_results(args, res.to_dict()["indices"])
     text = "\n".join([
         f"Sobol' indices of {res.output} ({res.preset}), n = {res.n} ({len(res.values)} evaluations), "
         f"seed {res.seed}, {round(100 * res.conf_level)} % intervals",

@@ -40,7 +40,7 @@ from typing import Callable
 import numpy as np
 import pandas as pd
 
-from .ensemble import Distribution
+from .ensemble import Distribution, VaryError
 from .params import Parachute
 from .presets import BASELINE_PAYLOAD_RADIUS, Preset, get_preset, lumped_inertia
 from .simulate import SECTION4_DENSITY
@@ -192,8 +192,10 @@ def problem(inputs: dict[str, Distribution]) -> dict:
         raise ValueError("a sensitivity analysis needs at least one varied input")
     names, bounds, dists = [], [], []
     for name, d in inputs.items():
+        if not (np.isfinite(d.a) and np.isfinite(d.b)):
+            raise VaryError(name, f"{d} is not finite (a default range follows the nominal parameters)")
         if (d.kind == "uniform" and not d.b > d.a) or (d.kind == "normal" and not d.b > 0):
-            raise ValueError(f"--vary {name}={d}: the distribution has zero width")
+            raise VaryError(name, f"{d}: the distribution has zero width")
         names.append(name)
         bounds.append([d.a, d.b])
         dists.append("unif" if d.kind == "uniform" else "norm")
@@ -235,12 +237,12 @@ def _check_names(output: str, preset: Preset, names) -> None:
     known = _PARAM_NAMES + ("density_scale", "canopy_mass") + _STATE_NAMES
     for name in names:
         if name not in known:
-            raise ValueError(f"--vary: unknown name {name!r}; known: {', '.join(known)}")
+            raise VaryError("", f"unknown name {name!r}; known: {', '.join(known)}")
         if name in _STATE_NAMES and output not in ("omega_median", "t_ground"):
-            raise ValueError(f"--vary {name}: initial-state names are inputs of omega_median and t_ground only")
+            raise VaryError(name, "initial-state names are inputs of omega_median and t_ground only")
         if name == "canopy_mass" and preset.name not in _LUMPED_PRESETS:
-            raise ValueError(
-                f"--vary canopy_mass: only presets whose inertia is lumped from a canopy mass "
+            raise VaryError(
+                "canopy_mass", f"only presets whose inertia is lumped from a canopy mass "
                 f"({', '.join(_LUMPED_PRESETS)}) have one; {preset.name} prints its inertia"
             )
 
@@ -257,7 +259,7 @@ def _columns(samples: pd.DataFrame, base: Parachute, preset: Preset) -> pd.DataF
             try:
                 it[i], iz[i] = lumped_inertia(float(m), float(zc), float(mc), float(dd) / 2, BASELINE_PAYLOAD_RADIUS)
             except ValueError as exc:
-                raise ValueError(f"--vary canopy_mass: {exc}") from None
+                raise VaryError("canopy_mass", str(exc)) from None
         cols["izz"] = iz
         for name in ("ixx", "iyy"):
             if name not in samples:

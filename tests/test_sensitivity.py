@@ -106,9 +106,9 @@ def test_time_to_ground_is_density_dominated():
         (dict(output="cn_alpha_max"), "unknown output 'cn_alpha_max'"),
         (dict(output="cn_alpha_min", vary={"k1": U(0, 1)}), "unknown name 'k1'"),
         (dict(output="cn_alpha_min", n=100), "n must be a power of 2"),
-        (dict(output="cn_alpha_min", vary={"phi_deg": U(0, 1)}), "--vary phi_deg: initial-state names"),
-        (dict(output="omega_median", vary={"canopy_mass": U(5, 20)}), "--vary canopy_mass"),
-        (dict(output="cn_alpha_min", vary={"k33": U(0.4, 0.4)}), "--vary k33=.*zero width"),
+        (dict(output="cn_alpha_min", vary={"phi_deg": U(0, 1)}), "phi_deg: initial-state names"),
+        (dict(output="omega_median", vary={"canopy_mass": U(5, 20)}), "canopy_mass: only presets"),
+        (dict(output="cn_alpha_min", vary={"k33": U(0.4, 0.4)}), "k33: .*zero width"),
         (dict(output="cn_alpha_min", vary={"k33": U(-0.4, 0.4)}), "k33 must be >= 0"),
     ],
 )
