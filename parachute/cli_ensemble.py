@@ -27,7 +27,7 @@ def _check_scheduler(address: str) -> None:
     try:
         from dask.distributed import Client
     except ImportError:
-        raise Unavailable("--scheduler needs dask.distributed (pip install 'parachute[dask]')") from None
+        raise Unavailable("--scheduler needs dask.distributed (pip install 'parachute[fast]')") from None
     logging.getLogger("distributed").setLevel(logging.CRITICAL)  # one line, not its retries
     try:
         with Client(address, timeout="10s"):
