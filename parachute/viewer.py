@@ -36,7 +36,7 @@ from .io import atomic_path
 
 __all__ = [
     "attitude_quaternions", "log_frames", "log_trajectories", "show_inline", "PLOT_COLUMNS", "TIMELINE",
-    "check_spawn", "ViewerUnavailable",
+    "check_spawn", "ViewerUnavailable", "tracking_blueprint", "FOLLOW",
 ]  # fmt: skip
 
 TIMELINE = "time"
@@ -131,6 +131,82 @@ def _entity(name: str) -> str:
     return "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in name).strip("_") or "run"
 
 
+#: Child of ``runs/<name>`` that moves with the body's origin O without rotating: the
+#: origin of the tracking views, so the eye follows the parachute in north-east-down axes.
+FOLLOW = "follow"
+
+
+def _default_distance(params: Mapping[str, object]) -> float:
+    """An eye distance [m] that shows canopy, lines and payload: a few body lengths."""
+    sizes = [max(abs(p.z_cg), p.diameter) for p in params.values() if p is not None]
+    return 2.5 * max(sizes) if sizes else 60.0
+
+
+def tracking_blueprint(names: Sequence[str], follow: Sequence[str] | None = None, *,
+                       distance: float = 60.0):  # fmt: skip
+    """A blueprint: 3D views that follow runs, the world view, and the time series.
+
+    Parameters
+    ----------
+    names : sequence of str
+        Run names as logged by :func:`parachute.viewer.log_frames` (``runs/<name>``).
+    follow : sequence of str, optional
+        Runs that get a 3D view tracking their body (default: the first run).
+    distance : float
+        Initial eye distance from the tracked body [m]; a few times the canopy-to-payload
+        length reads well.
+
+    Returns
+    -------
+    rerun.blueprint.Blueprint
+    """
+    names = [_entity(n) for n in names]
+    follow = names[:1] if follow is None else [_entity(n) for n in follow]
+    unknown = sorted(set(follow) - set(names))
+    if unknown:
+        raise ValueError(f"follow: {unknown} not among the runs {names}")
+    d = float(distance)
+    if not d > 0:
+        raise ValueError(f"distance must be > 0 m, got {distance}")
+    # eye offset in the run's north-east-down axes: behind, to the side and above
+    offset = np.array([-0.8, -0.6, -0.45]) * d
+    tracking = [
+        rrb.Spatial3DView(
+            origin=f"runs/{n}/{FOLLOW}", name=f"following {n}",
+            contents=[f"runs/{n}/body/**", f"runs/{n}/velocity"],
+            eye_controls=rrb.EyeControls3D(
+                kind=rrb.Eye3DKind.Orbital, position=offset.tolist(), look_target=[0.0, 0.0, 0.0],
+            ),
+        )  # fmt: skip
+        for n in follow
+    ]
+    plots = rrb.Grid(
+        *[
+            rrb.TimeSeriesView(origin="plots", name=label,
+                               contents=[f"plots/{n}/{col}" for n in names])  # fmt: skip
+            for col, label in PLOT_COLUMNS.items()
+        ]
+    )
+    world = rrb.Spatial3DView(origin="runs", name="world (NED)")
+    left = rrb.Vertical(rrb.Horizontal(*tracking), world, row_shares=[3, 2])
+    return rrb.Blueprint(
+        rrb.Horizontal(left, plots, column_shares=[3, 2]),
+        rrb.TimePanel(state="collapsed"),
+        collapse_panels=True,
+    )
+
+
+def _log_follow_frames(rec, frames: Mapping[str, pd.DataFrame]) -> None:
+    """Log ``runs/<name>/follow``: the translation of ``runs/<name>/body``, no rotation."""
+    for name, df in frames.items():
+        t = df["t"].to_numpy(float)
+        # the same NED position of O that parachute.viewer gives runs/<name>/body
+        pos = np.column_stack([df["north"], df["east"], -(df["h"] - df["h"].iloc[0])])
+        rec.send_columns(f"runs/{_entity(name)}/{FOLLOW}",
+                         indexes=[rr.TimeColumn(TIMELINE, duration=t)],
+                         columns=rr.Transform3D.columns(translation=pos))  # fmt: skip
+
+
 def log_frames(
     runs: Mapping[str, pd.DataFrame],
     path: str | Path | None = None,
@@ -174,29 +250,13 @@ def log_frames(
     rec = rr.RecordingStream(application_id, recording_id=f"{application_id}-{'-'.join(runs)}")
     if spawn:
         rr.spawn(executable_path=check_spawn(), recording=rec)
-    views_3d, views_ts = [], []
     for name, df in runs.items():
         ent = f"runs/{_entity(name)}"
         _log_run(rec, ent, df, None if params is None else params.get(name), shape,
                  None if payloads is None else payloads.get(name))  # fmt: skip
-        views_3d.append(ent)
-        views_ts.append(ent)
-    blueprint = rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Spatial3DView(origin="runs", name="3D (NED)"),
-            rrb.Grid(
-                *[
-                    rrb.TimeSeriesView(
-                        origin="plots", name=label,
-                        contents=[f"plots/{_entity(n)}/{col}" for n in runs],
-                    )  # fmt: skip
-                    for col, label in PLOT_COLUMNS.items()
-                ]
-            ),
-            column_shares=[3, 2],
-        ),
-        collapse_panels=True,
-    )
+    _log_follow_frames(rec, runs)
+    # the parachute in view on load: a 3D view following the first run, the world, the plots
+    blueprint = tracking_blueprint(list(runs), distance=_default_distance(params or {}))
     rec.send_blueprint(blueprint)
     if path is not None:
         with atomic_path(path) as tmp:

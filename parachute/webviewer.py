@@ -26,16 +26,14 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-__all__ = ["FOLLOW", "RECORDINGS_DIR", "VIEWER_PATH", "embed", "iframe_html", "tracking_blueprint",
-           "write_recording"]  # fmt: skip
+__all__ = ["RECORDINGS_DIR", "VIEWER_PATH", "embed", "iframe_html", "write_recording"]
+
+from .viewer import FOLLOW, _default_distance, tracking_blueprint  # noqa: E402,F401 - re-exported for callers
 
 #: Where notebooks write recordings, relative to the notebook (``notebooks/_recordings``).
 RECORDINGS_DIR = "_recordings"
 #: The viewer inside the built book, relative to a page under ``notebooks/``.
 VIEWER_PATH = "../_static/rerun/index.html"
-#: Child of ``runs/<name>`` that moves with the body's origin O without rotating: the
-#: origin of the tracking views, so the eye follows the parachute in north-east-down axes.
-FOLLOW = "follow"
 
 
 def _frames(runs) -> tuple[dict[str, pd.DataFrame], dict[str, object]]:
@@ -50,70 +48,6 @@ def _frames(runs) -> tuple[dict[str, pd.DataFrame], dict[str, object]]:
         frames[name] = run.to_frame()
         params[name] = run.params
     return frames, params
-
-
-def _default_distance(params: Mapping[str, object]) -> float:
-    """An eye distance [m] that shows canopy, lines and payload: a few body lengths."""
-    sizes = [max(abs(p.z_cg), p.diameter) for p in params.values()]
-    return 2.5 * max(sizes) if sizes else 60.0
-
-
-def tracking_blueprint(names: Sequence[str], follow: Sequence[str] | None = None, *,
-                       distance: float = 60.0):  # fmt: skip
-    """A blueprint: 3D views that follow runs, the world view, and the time series.
-
-    Parameters
-    ----------
-    names : sequence of str
-        Run names as logged by :func:`parachute.viewer.log_frames` (``runs/<name>``).
-    follow : sequence of str, optional
-        Runs that get a 3D view tracking their body (default: the first run).
-    distance : float
-        Initial eye distance from the tracked body [m]; a few times the canopy-to-payload
-        length reads well.
-
-    Returns
-    -------
-    rerun.blueprint.Blueprint
-    """
-    import rerun.blueprint as rrb
-
-    from .viewer import PLOT_COLUMNS, _entity
-
-    names = [_entity(n) for n in names]
-    follow = names[:1] if follow is None else [_entity(n) for n in follow]
-    unknown = sorted(set(follow) - set(names))
-    if unknown:
-        raise ValueError(f"follow: {unknown} not among the runs {names}")
-    d = float(distance)
-    if not d > 0:
-        raise ValueError(f"distance must be > 0 m, got {distance}")
-    # eye offset in the run's north-east-down axes: behind, to the side and above
-    offset = np.array([-0.8, -0.6, -0.45]) * d
-    tracking = [
-        rrb.Spatial3DView(
-            origin=f"runs/{n}/{FOLLOW}", name=f"following {n}",
-            contents=[f"runs/{n}/body/**", f"runs/{n}/velocity"],
-            eye_controls=rrb.EyeControls3D(
-                kind=rrb.Eye3DKind.Orbital, position=offset.tolist(), look_target=[0.0, 0.0, 0.0],
-            ),
-        )  # fmt: skip
-        for n in follow
-    ]
-    plots = rrb.Grid(
-        *[
-            rrb.TimeSeriesView(origin="plots", name=label,
-                               contents=[f"plots/{n}/{col}" for n in names])  # fmt: skip
-            for col, label in PLOT_COLUMNS.items()
-        ]
-    )
-    world = rrb.Spatial3DView(origin="runs", name="world (NED)")
-    left = rrb.Vertical(rrb.Horizontal(*tracking), world, row_shares=[3, 2])
-    return rrb.Blueprint(
-        rrb.Horizontal(left, plots, column_shares=[3, 2]),
-        rrb.TimePanel(state="collapsed"),
-        collapse_panels=True,
-    )
 
 
 def write_recording(runs, name: str, *, shape: tuple[float, float] | None = None,
@@ -152,7 +86,7 @@ def write_recording(runs, name: str, *, shape: tuple[float, float] | None = None
         If ``name`` is not a plain file name or ``follow`` names an unknown run.
     """
     from .io import atomic_path
-    from .viewer import log_frames
+    from .viewer import _default_distance, log_frames, tracking_blueprint
 
     if not name or Path(name).name != name:
         raise ValueError(f"name must be a plain file name, got {name!r}")
@@ -165,8 +99,7 @@ def write_recording(runs, name: str, *, shape: tuple[float, float] | None = None
     if distance is None:
         distance = _default_distance(params)
     blueprint = tracking_blueprint(list(frames), follow, distance=distance)
-    rec = log_frames(frames, None, params=params or None, shape=shape)
-    _log_follow_frames(rec, frames)
+    rec = log_frames(frames, None, params=params or None, shape=shape)  # logs the follow frames
     out = Path(directory) / name
     out.parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(out) as tmp:
@@ -175,21 +108,6 @@ def write_recording(runs, name: str, *, shape: tuple[float, float] | None = None
         rec.flush()
         rec.disconnect()
     return out
-
-
-def _log_follow_frames(rec, frames: Mapping[str, pd.DataFrame]) -> None:
-    """Log ``runs/<name>/follow``: the translation of ``runs/<name>/body``, no rotation."""
-    import rerun as rr
-
-    from .viewer import TIMELINE, _entity
-
-    for name, df in frames.items():
-        t = df["t"].to_numpy(float)
-        # the same NED position of O that parachute.viewer gives runs/<name>/body
-        pos = np.column_stack([df["north"], df["east"], -(df["h"] - df["h"].iloc[0])])
-        rec.send_columns(f"runs/{_entity(name)}/{FOLLOW}",
-                         indexes=[rr.TimeColumn(TIMELINE, duration=t)],
-                         columns=rr.Transform3D.columns(translation=pos))  # fmt: skip
 
 
 def iframe_html(recording: str, *, height: int = 620, title: str = "rerun viewer",
