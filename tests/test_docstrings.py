@@ -28,6 +28,7 @@ ENTRY_POINTS = [
     "parachute.inertia.ellipsoid_estimate",
     "parachute.ensemble",
     "parachute.fast.pack",
+    "parachute.ensemble.montecarlo",
 ]
 
 
