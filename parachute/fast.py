@@ -388,11 +388,16 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
     """
     if nb is None:  # pragma: no cover
         raise ImportError("the fast path needs numba: pip install '.[fast]'")
+    return _solve_with(_integrate, y0, p, ap, ep, duration, dt, rtol, atol, ground, max_steps)
+
+
+def _solve_with(integrate, y0, p, ap, ep, duration, dt, rtol, atol, ground, max_steps):
+    """One run of a compiled ``integrate`` (6- or 9-DoF), sampled like ``Trajectory``."""
     max_samp = int(duration / dt) + 3
     y0 = np.asarray(y0, float)
     samples = np.empty((max_samp, y0.size))
     steps = np.empty(max_steps)
-    ns, nst, t_end, reason, status = _integrate(
+    ns, nst, t_end, reason, status = integrate(
         y0, np.ascontiguousarray(p, float), np.ascontiguousarray(ap, float),
         np.ascontiguousarray(ep, float), float(duration), float(dt), float(rtol), float(atol),
         bool(ground), samples, steps,
@@ -611,17 +616,5 @@ def solve_one9(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, m
     """
     if nb is None:  # pragma: no cover
         raise ImportError("the fast path needs numba: pip install '.[fast]'")
-    integrate = _compiled_nine()["integrate"]
-    max_samp = int(duration / dt) + 3
-    y0 = np.asarray(y0, float)
-    samples = np.empty((max_samp, y0.size))
-    steps = np.empty(max_steps)
-    ns, nst, t_end, reason, status = integrate(
-        y0, np.ascontiguousarray(p, float), np.ascontiguousarray(ap, float),
-        np.ascontiguousarray(ep, float), float(duration), float(dt), float(rtol), float(atol),
-        bool(ground), samples, steps,
-    )  # fmt: skip
-    from .simulate import sample_times
-
-    t = sample_times(t_end, dt)
-    return t[:ns], samples[:ns].copy(), steps[: min(nst, max_steps)].copy(), int(reason), int(status)
+    return _solve_with(_compiled_nine()["integrate"], y0, p, ap, ep, duration, dt, rtol, atol,
+                       ground, max_steps)  # fmt: skip
