@@ -156,6 +156,10 @@ class Trajectory:
 #: (the baseline from 1 km, 137 s; Mars with and without apparent inertia, 60-62 s).
 MAX_DURATION = 3600.0
 
+#: Right-hand-side evaluations one reference run may use (the longest paper run needs
+#: about 1 % of it); past it the run is a runaway and stops with IntegrationError.
+MAX_EVALUATIONS = 2_000_000
+
 #: Most output samples one run may hold (12 states + time, 8 bytes each: about 1 GiB).
 MAX_SAMPLES = 10_000_000
 
@@ -197,6 +201,7 @@ def simulate(
     ground: bool = True,
     label: str = "",
     progress: Callable[[float, float], None] | None = None,
+    max_evaluations: int = MAX_EVALUATIONS,
 ) -> Trajectory:
     """Integrate the 6-DoF equations from ``x0``.
 
@@ -221,6 +226,9 @@ def simulate(
     progress : callable, optional
         Called as ``progress(t, duration)`` as the integration advances (the CLI
         draws a bar with it); the library itself never prints.  None or False: none.
+    max_evaluations : int
+        Budget of right-hand-side evaluations; a run that needs more (a runaway or
+        stiff case, e.g. absurd parameters) stops with :class:`IntegrationError`.
 
     Returns
     -------
@@ -274,8 +282,15 @@ def simulate(
         raise ValueError(f"progress must be a callable progress(t, duration) or None, got {progress!r}")
     i_alt = i_h
     reported = [0.0]
+    evaluations = [0]
 
     def fun(t, y):
+        evaluations[0] += 1
+        if evaluations[0] > max_evaluations:
+            raise IntegrationError(
+                f"more than {max_evaluations:,} right-hand-side evaluations (a runaway or stiff run)",
+                float(t), np.asarray(y),
+            )  # fmt: skip
         if progress is not None and t > reported[0]:
             reported[0] = t
             progress(float(t), float(duration))

@@ -224,3 +224,12 @@ def test_every_preset_flies_to_the_ground_by_default(name):
 
     tr = run_preset(name, dt=0.5)
     assert tr.reason == "ground" and tr.t[-1] < MAX_DURATION / 10
+
+
+def test_a_runaway_run_stops_on_its_evaluation_budget(section4):
+    from parachute.simulate import MAX_EVALUATIONS
+
+    eq = eaton_equilibrium(section4)
+    with pytest.raises(IntegrationError, match="more than 50 right-hand-side evaluations"):
+        simulate(Model(section4), eq.state(h=5000.0), duration=60.0, max_evaluations=50)
+    assert MAX_EVALUATIONS >= 50 * 20_655  # 50x the baseline's whole descent to the ground
