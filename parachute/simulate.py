@@ -280,7 +280,6 @@ def simulate(
         progress = None
     if progress is not None and not callable(progress):
         raise ValueError(f"progress must be a callable progress(t, duration) or None, got {progress!r}")
-    i_alt = i_h
     reported = [0.0]
     evaluations = [0]
 
@@ -302,7 +301,7 @@ def simulate(
         return dy
 
     def hit_ground(t, y):
-        return y[i_alt]
+        return y[i_h]
 
     hit_ground.terminal = True
     hit_ground.direction = -1
