@@ -181,7 +181,8 @@ _SLOW_WRITE = textwrap.dedent(
             f.write("t,u\\n0,1\\n")
             f.flush()
         print("WRITING", flush=True)
-        time.sleep(60)
+        for _ in range(600):  # short sleeps: the signal may land on one of rerun's threads,
+            time.sleep(0.1)  # and Python runs its handler at the main thread's next bytecode
         return real(self, path, *a, **k)
 
     pd.DataFrame.to_csv = slow
