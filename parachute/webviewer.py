@@ -54,7 +54,7 @@ def write_recording(runs, name: str, *, shape: tuple[float, float] | None = None
                     follow: Sequence[str] | None = None, distance: float | None = None,
                     params: Mapping[str, object] | None = None,
                     directory: str | Path = RECORDINGS_DIR) -> Path:  # fmt: skip
-    """Write a recording for the embedded viewer, with :func:`tracking_blueprint`.
+    """Write a recording for the embedded viewer, with :func:`parachute.viewer.tracking_blueprint`.
 
     Parameters
     ----------
