@@ -19,7 +19,7 @@ import tomllib
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-__all__ = ["Parachute", "load_toml", "to_toml", "FIELD_DOCS", "with_updates", "MAX_TOML_BYTES"]
+__all__ = ["Parachute", "load_toml", "to_toml", "FIELD_DOCS", "FIELD_RULES", "with_updates", "MAX_TOML_BYTES"]
 
 
 @dataclass(frozen=True)
@@ -92,19 +92,9 @@ class Parachute:
                 continue
             # a plain float from here on (numpy scalars and ints accepted; bool is not a number)
             object.__setattr__(self, f.name, _real(f.name, value))
-        for name in ("mass", "diameter", "density", "gravity"):
-            _require(name, getattr(self, name), "> 0", getattr(self, name) > 0)
-        for name in ("k11", "k33", "k55", "ai_scale"):
-            _require(name, getattr(self, name), ">= 0", getattr(self, name) >= 0)
-        for name in ("ixx", "iyy", "izz"):
-            _require(name, getattr(self, name), "> 0", getattr(self, name) > 0)
-        _require("ct_trim", self.ct_trim, "> 0", self.ct_trim > 0)
-        _require(
-            "alpha_trim_deg",
-            self.alpha_trim_deg,
-            "in (0, 90) deg",
-            0 < self.alpha_trim_deg < 90,
-        )
+        for names, test, rule in FIELD_RULES:
+            for name in names:
+                _require(name, getattr(self, name), rule, bool(test(getattr(self, name))))
 
     @property
     def k1(self) -> float:
@@ -145,6 +135,16 @@ def _real(name: str, value: object) -> float:
     if not math.isfinite(out):
         raise ValueError(f"{name} must be finite, got {value!r}")
     return out
+
+
+#: The range rules of the fields: ``(names, test, text)``.  The tests work on floats and
+#: on numpy arrays alike, so :class:`parachute.sweep.ParameterBatch` checks a batch by
+#: the same rules, element by element.
+FIELD_RULES = (
+    (("mass", "diameter", "density", "gravity", "ixx", "iyy", "izz", "ct_trim"), lambda v: v > 0, "> 0"),
+    (("k11", "k33", "k55", "ai_scale"), lambda v: v >= 0, ">= 0"),
+    (("alpha_trim_deg",), lambda v: (v > 0) & (v < 90), "in (0, 90) deg"),
+)
 
 
 def _require(name: str, value: float, rule: str, ok: bool) -> None:

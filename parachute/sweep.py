@@ -38,7 +38,7 @@ import numpy as np
 
 from .aero import PolynomialAero
 from .inertia import apparent_terms
-from .params import Parachute
+from .params import FIELD_RULES, Parachute
 
 __all__ = [
     "FIELDS",
@@ -65,12 +65,6 @@ _NO_GLIDE = 1e3
 #: The equilibrium scan of :func:`parachute.equilibrium.eaton_equilibrium`.
 _SCAN = np.linspace(1e-4, 89.0 * _DEG, 1781)
 
-# validation rules of Parachute.__post_init__: (fields, test, text)
-_RULES = (
-    (("mass", "diameter", "density", "gravity", "ixx", "iyy", "izz", "ct_trim"), lambda v: v > 0, "> 0"),
-    (("k11", "k33", "k55", "ai_scale"), lambda v: v >= 0, ">= 0"),
-    (("alpha_trim_deg",), lambda v: (v > 0) & (v < 90), "in (0, 90) deg"),
-)
 
 
 class ParameterBatch:
@@ -134,7 +128,7 @@ class ParameterBatch:
                 bad &= ~np.isnan(arr)
             if bad.any():
                 raise ValueError(f"{name} must be finite, got {arr[bad][0]!r}")
-        for names, test, text in _RULES:
+        for names, test, text in FIELD_RULES:
             for name in names:
                 ok = test(arrays[name])
                 if not ok.all():
