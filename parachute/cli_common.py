@@ -333,7 +333,7 @@ def add_common(sp: argparse.ArgumentParser) -> None:
     sp : argparse.ArgumentParser
         The subcommand's parser.
     """
-    from .params import FIELD_DOCS
+    from .params import FIELD_DOCS, TWO_BODY_FIELD_DOCS
     from .presets import PRESET_NAMES
 
     sp.add_argument("--preset", default=None,
@@ -341,7 +341,8 @@ def add_common(sp: argparse.ArgumentParser) -> None:
     sp.add_argument("--params", default=None, metavar="FILE.toml", help="parameter file (TOML)")
     sp.add_argument(
         "--set", action="append", default=[], metavar="NAME=VALUE",
-        help="change a parameter; names: " + ", ".join(FIELD_DOCS),
+        help="change a parameter; names: " + ", ".join(FIELD_DOCS)
+        + "; the two-body (9-DoF) presets also: " + ", ".join(TWO_BODY_FIELD_DOCS),
     )  # fmt: skip
     sp.add_argument("--json", action="store_true", help="machine-readable output on stdout")
 

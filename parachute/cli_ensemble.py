@@ -142,6 +142,7 @@ def cmd_montecarlo(args) -> int:
     data = {
         "n": n,
         "seed": seed,
+        "model": "two-body (9-DoF)" if preset.model is not None else "rigid (6-DoF)",
         "method": method,
         "failed": summ.failed,
         "ground_fraction": summ.ground_fraction,
@@ -178,7 +179,9 @@ def register(sub, add_common) -> None:
     add_common(sp)
     sp.add_argument("--n", required=True, help="number of runs")
     sp.add_argument("--seed", required=True, help="random seed (same seed, same numbers)")
-    sp.add_argument("--vary", action="append", default=[], metavar="NAME=uniform(A,B)|normal(MU,SIGMA)")
+    sp.add_argument("--vary", action="append", default=[], metavar="NAME=uniform(A,B)|normal(MU,SIGMA)",
+                    help="draw NAME from a distribution: a --set name, density_scale, or a start value "
+                         "(u v w p q r phi_deg theta_deg psi_deg h); repeatable")  # fmt: skip
     sp.add_argument("--no-defaults", action="store_true", help="vary only what --vary names")
     sp.add_argument("--duration", default="400", help="longest run [s] (default 400; every preset lands well before)")
     sp.add_argument("--out", default=None, metavar="FILE.parquet")

@@ -9,7 +9,11 @@ Distributions are written ``uniform(A,B)`` or ``normal(MU,SIGMA)``.  Names are
 fields of :class:`~parachute.params.Parachute`, ``density_scale`` (multiplies the
 atmosphere's density everywhere) and initial-state values (``u v w`` [m/s],
 ``p q r`` [rad/s], ``phi_deg theta_deg psi_deg``, ``h`` [m]), which replace the
-preset's starting value.
+preset's starting value.  The two-body presets (``mars-ringsail-9dof``,
+``baseline-9dof``) fly the 9-DoF model on the same paths and add the joint's names
+``confluence``, ``joint_stiffness`` and ``joint_damping``; their ``long_stable`` and
+``lat_verdict`` are those of the same system as one rigid body (the paper's
+small-disturbance analysis; :mod:`parachute.rigidity` has the free joint's modes).
 
 Examples
 --------
@@ -39,6 +43,7 @@ from .presets import Preset, get_preset
 from .simulate import DISTURBANCES, IntegrationError, initial_state, simulate, summarize
 from .simulate import SUMMARY_COLUMNS as RUN_COLUMNS
 from .sweep import ParameterBatch, analyze_many, equilibria
+from .twobody import TWO_BODY_FIELD_DOCS, NoFreeJointEquilibriumError, TwoBodyParachute
 
 __all__ = [
     "VaryError",
@@ -100,6 +105,13 @@ class DrawError(RuntimeError):
 
 _STATE_NAMES = tuple(n for n in DISTURBANCES)
 _PARAM_NAMES = tuple(f.name for f in dataclasses.fields(Parachute) if f.name != "first_moment")
+#: The joint's fields, which only the two-body (9-DoF) presets have.
+_JOINT_NAMES = tuple(TWO_BODY_FIELD_DOCS)
+
+
+def _two_body(preset: Preset) -> bool:
+    """Whether ``preset`` flies the two-body (9-DoF) model."""
+    return isinstance(preset.params, TwoBodyParachute)
 
 
 @dataclass(frozen=True)
@@ -207,7 +219,7 @@ def parse_vary(items) -> dict[str, Distribution]:
         if "=" not in item:
             raise VaryError("", f"expects NAME=uniform(A,B) or NAME=normal(MU,SIGMA), got {item!r}")
         name, spec = (s.strip() for s in item.split("=", 1))
-        known = _PARAM_NAMES + ("density_scale",) + _STATE_NAMES
+        known = _PARAM_NAMES + _JOINT_NAMES + ("density_scale",) + _STATE_NAMES
         if name not in known:
             raise VaryError("", f"unknown name {name!r}; known: {', '.join(known)}")
         out[name] = parse_distribution(spec, name)
@@ -300,8 +312,12 @@ def draw(
     base = preset.params if params is None else params
     dists = dict(default_vary(preset, base)) if defaults else {}
     dists.update(vary or {})
+    for name in dists:
+        if name in _JOINT_NAMES and not isinstance(base, TwoBodyParachute):
+            raise VaryError(name, f"{name} is a field of the two-body (9-DoF) presets only; "
+                                  f"{preset.name} is one rigid body")  # fmt: skip
     for name, d in dists.items():  # a range that gives invalid parameters fails up front
-        if name in _PARAM_NAMES and d.kind == "uniform":
+        if name in _PARAM_NAMES + _JOINT_NAMES and d.kind == "uniform":
             for v in d.bounds():
                 if (why := _invalid(base, name, v)) is not None:
                     raise VaryError(name, f"{d}: {why}")
@@ -315,6 +331,10 @@ def draw(
                 ParameterBatch.from_base(base, **{name: df[name].to_numpy()})
             except ValueError as exc:
                 raise VaryError(name, f"{dists[name]}: a draw is not a valid {name} ({exc})") from None
+        if name in _JOINT_NAMES:
+            for v in df[name].to_numpy():
+                if (why := _invalid(base, name, v)) is not None:
+                    raise VaryError(name, f"{dists[name]}: a draw is not a valid {name} ({why})")
         if name == "density_scale" and (df[name] <= 0).any():
             raise VaryError(name, f"{dists[name]}: draws must be > 0")
         if name == "h" and (df[name] <= 0).any():
@@ -332,25 +352,45 @@ def _invalid(base, name, v) -> str | None:
 
 
 def _setup(preset: Preset, base: Parachute, row: pd.Series):
-    """The model, density scale and initial state of one drawn run."""
-    changes = {k: float(v) for k, v in row.items() if k in _PARAM_NAMES}
+    """The model, density scale and initial state of one drawn run.
+
+    A two-body preset gives its :class:`~parachute.twobody.TwoBodyModel` and a 19-state
+    start: drawn canopy values replace the preset's; an explicit start keeps the joint
+    straight (the payload turns with the canopy), a free-joint glide start keeps the
+    payload hanging.
+    """
+    changes = {k: float(v) for k, v in row.items() if k in _PARAM_NAMES + _JOINT_NAMES}
     params = base.replace(**changes) if changes else base
     scale = float(row.get("density_scale", 1.0))
     aero = preset.aero(params) if preset.aero is not None else None
-    model = Model(params, aero, preset.environment(params).scaled(scale))
-    x0 = initial_state(preset, params)
-    for name in _STATE_NAMES:  # drawn initial values replace the preset's
-        if name in row:
-            deg = name.endswith("_deg")
-            x0[IDX[name.removesuffix("_deg")]] = float(row[name]) * (DEG if deg else 1.0)
+    env = preset.environment(params).scaled(scale)
+    drawn = {name: float(row[name]) for name in _STATE_NAMES if name in row}
+    if preset.model is not None:
+        model = preset.model(params, aero, env)
+        initial = dict(preset.initial)
+        if initial.get("equilibrium"):
+            x0 = model.initial_state(initial)
+        else:  # explicit values: the drawn ones replace them, the joint straight
+            x0 = model.initial_state({**initial, **drawn})
+            drawn = {}
+    else:
+        model = Model(params, aero, env)
+        x0 = initial_state(preset, params)
+    for name, val in drawn.items():  # drawn initial values replace the preset's
+        x0[IDX[name.removesuffix("_deg")]] = val * (DEG if name.endswith("_deg") else 1.0)
     return model, scale, x0
 
 
 def _start_stability(params: Parachute, scale: float) -> tuple[bool, str]:
-    """(A_long stable, lateral verdict) at the glide of the run's parameters."""
+    """(A_long stable, lateral verdict) at the glide of the run's parameters.
+
+    For a two-body parameter set: of the same system as one rigid body.
+    """
     from .equilibrium import eaton_equilibrium
     from .stability import lateral_verdict, max_real_long
 
+    if isinstance(params, TwoBodyParachute):
+        params = params.rigid()
     p = params.replace(density=params.density * scale)
     try:
         eq = eaton_equilibrium(p)
@@ -361,6 +401,46 @@ def _start_stability(params: Parachute, scale: float) -> tuple[bool, str]:
 
 #: Why a draw that starts on its glide cannot start (the batch solver gives no reason).
 _NO_START = "the start is a glide that does not exist for this draw: Eqs. (14)-(17) have no root"
+
+
+def _pack_two_body(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool) -> dict:
+    """:func:`_pack` for a two-body preset: one draw at a time (each start may need its
+    own free-joint glide, a root search), stability of the rigid counterpart batched."""
+    from . import fast, kernel9
+
+    n = len(draws)
+    y0s = np.zeros((n, kernel9.N_STATE9))
+    ps = np.zeros((n, kernel9.N_PARAMS9))
+    aps, eps = [], []
+    no_start = np.zeros(n, dtype=bool)
+    why = np.full(n, "", dtype=object)
+    fallback = None
+    for i, (run_id, row) in enumerate(draws.iterrows()):
+        try:
+            model, _, x0 = _setup(preset, base, row)
+        except NoFreeJointEquilibriumError as exc:
+            no_start[i], why[i] = True, str(exc)
+            if fallback is None:
+                fallback = fast.pack(preset.model(base, preset.aero(base) if preset.aero else None,
+                                                  preset.environment(base)))  # fmt: skip
+            ps[i], ap, ep = fallback
+        except ValueError as exc:  # a combination the split refuses
+            raise DrawError(int(run_id), exc) from None
+        else:
+            y0s[i] = x0
+            ps[i], ap, ep = fast.pack(model)
+        aps.append(ap)
+        eps.append(ep)
+    out = {"y0s": y0s, "ps": ps, "aps": fast.pack_many(aps), "eps": np.array(eps),
+           "no_start": no_start, "no_start_why": why}  # fmt: skip
+    if stability:
+        drawn = {k: draws[k].to_numpy(float) for k in draws.columns if k in _PARAM_NAMES}
+        batch = ParameterBatch.from_base(base.rigid(), **drawn)
+        scale = draws["density_scale"].to_numpy(float) if "density_scale" in draws else np.ones(n)
+        st = analyze_many(batch.replace(density=batch.density * scale))
+        out["long_stable"] = st.long_stable
+        out["lat_verdict"] = st.lat_verdict
+    return out
 
 
 def _pack(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool) -> dict:
@@ -374,6 +454,8 @@ def _pack(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool)
     from .aero import PolynomialAero
     from .dynamics import pack_params
 
+    if _two_body(preset):
+        return _pack_two_body(draws, preset, base, stability)
     n = len(draws)
     drawn = {k: draws[k].to_numpy(float) for k in draws.columns if k in _PARAM_NAMES}
     batch = ParameterBatch.from_base(base, **drawn)  # validated, naming the field
@@ -415,7 +497,8 @@ def _pack(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool)
         if name in draws:
             y0s[:, IDX[name.removesuffix("_deg")]] = draws[name].to_numpy(float) * (
                 DEG if name.endswith("_deg") else 1.0)
-    out = {"y0s": y0s, "ps": ps, "aps": aps, "eps": eps, "no_start": no_start}
+    why = np.where(no_start, _NO_START, "").astype(object)
+    out = {"y0s": y0s, "ps": ps, "aps": aps, "eps": eps, "no_start": no_start, "no_start_why": why}
     if stability:
         st = analyze_many(batch.replace(density=batch.density * scale))
         out["long_stable"] = st.long_stable
@@ -458,7 +541,7 @@ def pack_runs(draws: pd.DataFrame, preset: Preset | str, params: Parachute | Non
     pk = _pack(draws, preset, base, stability)
     if pk["no_start"].any():
         i = int(np.flatnonzero(pk["no_start"])[0])
-        raise DrawError(int(draws.index[i]), NoEquilibriumError(_NO_START))
+        raise DrawError(int(draws.index[i]), NoEquilibriumError(pk["no_start_why"][i]))
     stab = list(zip(pk["long_stable"], pk["lat_verdict"])) if stability else []
     return pk["y0s"], pk["ps"], pk["aps"], pk["eps"], stab
 
@@ -605,7 +688,7 @@ def _run_reference(draws, preset, base, duration, dt, rtol, atol, progress, on_e
         try:
             model, scale, x0 = _setup(preset, base, row)
             summ = run_model(model, x0, duration, dt, rtol, atol)
-        except (NoEquilibriumError, IntegrationError) as exc:
+        except (NoEquilibriumError, NoFreeJointEquilibriumError, IntegrationError) as exc:
             if on_error == "raise":
                 raise DrawError(int(run_id), exc) from exc
             rows.append(_failed_row(str(exc)))
@@ -624,7 +707,7 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     pk = _pack(draws, preset, base, stability=True)
     if pk["no_start"].any() and on_error == "raise":
         first = int(np.flatnonzero(pk["no_start"])[0])
-        raise DrawError(int(draws.index[first]), NoEquilibriumError(_NO_START))
+        raise DrawError(int(draws.index[first]), NoEquilibriumError(pk["no_start_why"][first]))
     keep = ~pk["no_start"]
     y0s, ps, aps, eps = (pk[k][keep] for k in ("y0s", "ps", "aps", "eps"))
     n_good = int(keep.sum())
@@ -675,7 +758,7 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     ok_verdict[bad] = "failed"
     verdict[keep] = ok_verdict
     why = np.full(len(draws), "", dtype=object)
-    why[~keep] = f"no equilibrium: {_NO_START}"
+    why[~keep] = [f"no equilibrium: {w}" for w in pk["no_start_why"][~keep]]
     sub = why[keep]
     for i in bad:
         sub[i] = f"compiled integration failed: {fast.STATUS_MESSAGES.get(int(status[i]), int(status[i]))}"

@@ -2,8 +2,10 @@
 
 * The right-hand side, the environment, the aerodynamics and the run summary are
   :mod:`parachute.kernel` — the very source the reference path runs — compiled by
-  numba (``_compiled_kernel`` executes that file's code once more with numba's
-  ``njit`` applied; nothing is copied by hand).
+  numba (``_compiled`` executes that file's code once more with numba's ``njit``
+  applied; nothing is copied by hand).  The two-body right-hand side is
+  :mod:`parachute.kernel9`, compiled the same way; one integrator flies both, the
+  state's length (12 or 19) choosing the right-hand side, and both are cached.
 * The integrator is scipy's ``RK45`` (Dormand-Prince 5(4), its step-size controller,
   initial-step rule and quartic dense output) written in numba.  Its Butcher tables
   and controller constants are copied below from scipy 1.17.1,
@@ -29,7 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import kernel
+from . import kernel, kernel9
 from .dynamics import pack_params
 
 __all__ = [
@@ -87,6 +89,7 @@ _ERROR_ESTIMATOR_ORDER = 4
 _EXPONENT = -1.0 / (_ERROR_ESTIMATOR_ORDER + 1)
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
 _I_H = kernel.I_H
+_N_STATE9 = kernel9.N_STATE9
 
 
 def available() -> bool:
@@ -99,8 +102,10 @@ def pack(model, density_scale: float = 1.0):
 
     Parameters
     ----------
-    model : Model
-        Parameters, aerodynamics and environment.
+    model : Model or TwoBodyModel
+        Parameters, aerodynamics and environment: the 6-DoF
+        :class:`~parachute.dynamics.Model` or the free-joint
+        :class:`~parachute.twobody.TwoBodyModel` (9-DoF).
     density_scale : float
         Multiplies the environment's density everywhere
         (:meth:`~parachute.environment.Environment.scaled`).
@@ -108,13 +113,15 @@ def pack(model, density_scale: float = 1.0):
     Returns
     -------
     (numpy.ndarray, numpy.ndarray, numpy.ndarray)
-        Parameters (:func:`~parachute.dynamics.pack_params`), aerodynamics and
-        environment vectors in the layouts of :mod:`parachute.kernel`.
+        Parameters (:func:`~parachute.dynamics.pack_params`, or
+        :func:`~parachute.twobody.pack_params9` for a two-body model), aerodynamics
+        and environment vectors in the layouts of :mod:`parachute.kernel`.
 
     Raises
     ------
     ValueError
-        If the aerodynamics or environment has no compiled form (no ``packed()``).
+        If the aerodynamics or environment has no compiled form (no ``packed()``), or
+        for a locked two-body model (fly it on the reference path: it is the 6-DoF).
 
     Examples
     --------
@@ -124,14 +131,22 @@ def pack(model, density_scale: float = 1.0):
     >>> p.shape, bool(ap[0] == kernel.AERO_POLYNOMIAL), ep.shape
     ((11,), True, (6,))
     """
+    from .twobody import TwoBodyModel, pack_params9
+
     aero = model.aero
     if not hasattr(aero, "packed"):
         raise ValueError(
             f"the compiled path has no form of the aerodynamics {type(aero).__name__} "
             "(it defines no packed()); use the reference path"
         )
+    if isinstance(model, TwoBodyModel):
+        if model.locked:
+            raise ValueError("the compiled path flies the free joint only; fly a locked model on the reference path")
+        p = pack_params9(model.params)
+    else:
+        p = pack_params(model.params)
     env = model.environment.scaled(density_scale)
-    return pack_params(model.params), np.asarray(aero.packed(), float), env.packed()
+    return p, np.asarray(aero.packed(), float), env.packed()
 
 
 def pack_many(aero_vectors) -> np.ndarray:
@@ -152,40 +167,60 @@ def pack_many(aero_vectors) -> np.ndarray:
     return out
 
 
-def _compiled_kernel():
-    """Execute ``kernel.py``'s own code with its functions wrapped by ``njit``."""
+def _compiled(module, functions):
+    """Execute ``module``'s own source once more, its ``functions`` wrapped by ``njit``."""
     import sys
     import types
 
-    name = "parachute._kernel_jit"
+    name = f"{module.__name__}_jit".replace("parachute.", "parachute._")
     if name in sys.modules:
         return sys.modules[name].__dict__
-    path = kernel.__file__
+    path = module.__file__
     with open(path, encoding="utf-8") as fh:
         code = compile(fh.read(), path, "exec")
     mod = types.ModuleType(name)
     mod.__file__ = path
+    mod.__package__ = "parachute"  # kernel9's ``from . import kernel`` (its constants)
     sys.modules[name] = mod  # numba's cache finds the globals by module name
     exec(code, mod.__dict__)  # noqa: S102 - our own module's source, compiled from its file
     jit = nb.njit(cache=True)
-    for fn in (
-        "exponential_density", "inverse_square_gravity", "density", "gravity", "polynomial_aero",
-        "_piece", "table_aero", "aero_coefficients", "total_alpha", "loads", "rhs", "summarize",
-    ):  # fmt: skip
+    for fn in functions:
         mod.__dict__[fn] = jit(mod.__dict__[fn])
     return mod.__dict__
+
+
+def _compiled_kernel():
+    """``kernel.py`` under ``njit``."""
+    return _compiled(kernel, (
+        "exponential_density", "inverse_square_gravity", "density", "gravity", "polynomial_aero",
+        "_piece", "table_aero", "aero_coefficients", "total_alpha", "loads", "rhs", "summarize",
+    ))  # fmt: skip
+
+
+def _compiled_kernel9():
+    """``kernel9.py`` (the two-body right-hand side) under ``njit``."""
+    from . import kernel9
+
+    return _compiled(kernel9, ("euler_dcm", "quaternion_dcm", "relative_dcm", "system", "solve", "rhs"))
 
 
 if nb is not None:
     _K = _compiled_kernel()
     _rhs_k, _alpha_k, _aero_k = _K["rhs"], _K["total_alpha"], _K["aero_coefficients"]
     _density_k, _gravity_k, _summarize = _K["density"], _K["gravity"], _K["summarize"]
+    _rhs9_k = _compiled_kernel9()["rhs"]
 
     @nb.njit(cache=True)
     def _fun(y, p, ap, ep, out):
+        # the model is told by the state's length: 12 (kernel, 6-DoF) or 19 (kernel9,
+        # canopy and payload); both share the first 12 states, so the altitude, the
+        # canopy's angle of attack and the summary read the same indices
         h = y[_I_H]
         cn, ct = _aero_k(_alpha_k(y[0], y[1], y[2]), ap)
-        _rhs_k(y, p, _density_k(ep, h), _gravity_k(ep, h), cn, ct, out)
+        if y.size == _N_STATE9:
+            _rhs9_k(y, p, _density_k(ep, h), _gravity_k(ep, h), cn, ct, out)
+        else:
+            _rhs_k(y, p, _density_k(ep, h), _gravity_k(ep, h), cn, ct, out)
 
     @nb.njit(cache=True)
     def _rms(x):
@@ -367,10 +402,11 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
 
     Parameters
     ----------
-    y0 : array_like, shape (12,)
-        Initial state.
+    y0 : array_like, shape (12,) or (19,)
+        Initial state: 6-DoF (:data:`parachute.kernel.STATE`) or two-body
+        (:data:`parachute.kernel9.STATE9`); the length picks the right-hand side.
     p, ap, ep : numpy.ndarray
-        From :func:`pack`.
+        From :func:`pack` (of a model with that many states).
     duration, dt : float
         Longest run and output interval [s].
     rtol, atol : float
@@ -413,8 +449,8 @@ def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=Tru
 
     Parameters
     ----------
-    y0s : array_like, shape (n, 12)
-        Initial states.
+    y0s : array_like, shape (n, 12) or (n, 19)
+        Initial states, all of one model (the length picks it, as in :func:`solve_one`).
     ps, aps, eps : array_like, shape (n, ...)
         Rows from :func:`pack` (aerodynamics rows padded by :func:`pack_many`).
     duration, dt : float
@@ -504,117 +540,3 @@ def warm() -> None:
     ep = np.tile([kernel.ATM_CONSTANT, 1.2, 1.0, kernel.GRAVITY_CONSTANT, 9.8, 1.0], (2, 1))
     solve_many(y0, p, ap, ep, 0.5, 0.25)
     solve_one(y0[0], p[0], ap[0], ep[0], 0.5, 0.25)
-
-
-# ----------------------------------------------------------------------------- the 9-DoF path
-# The two-body kernel (parachute/kernel9.py) compiled from its own file, as kernel.py is
-# above, and the RK45 integrator above compiled once more from its own source with the
-# 9-DoF right-hand side in place of the 6-DoF one: no equation and no integrator step is
-# written twice.  Compiled on first use (not cached: the integrator's second
-# specialization is built from source text, which numba cannot cache).
-
-__all__ += ["pack9", "solve_one9"]
-
-_NINE: dict = {}
-
-
-def _compiled_nine() -> dict:
-    """kernel9 under ``njit`` and the integrator rebuilt around its right-hand side."""
-    if _NINE:
-        return _NINE
-    import inspect
-    import sys
-    import textwrap
-    import types
-
-    from . import kernel9
-
-    name = "parachute._kernel9_jit"
-    mod = sys.modules.get(name)
-    if mod is None:
-        path = kernel9.__file__
-        with open(path, encoding="utf-8") as fh:
-            code = compile(fh.read(), path, "exec")
-        mod = types.ModuleType(name)
-        mod.__file__ = path
-        mod.__package__ = "parachute"  # its ``from . import kernel`` (constants only)
-        sys.modules[name] = mod
-        exec(code, mod.__dict__)  # noqa: S102 - our own module's source, compiled from its file
-        jit = nb.njit(cache=False)
-        for fn in ("euler_dcm", "quaternion_dcm", "relative_dcm", "system", "solve", "rhs"):
-            mod.__dict__[fn] = jit(mod.__dict__[fn])
-    rhs9 = mod.__dict__["rhs"]
-
-    @nb.njit
-    def _fun9(y, p, ap, ep, out):
-        h = y[_I_H]
-        cn, ct = _aero_k(_alpha_k(y[0], y[1], y[2]), ap)
-        rhs9(y, p, _density_k(ep, h), _gravity_k(ep, h), cn, ct, out)
-
-    src = textwrap.dedent(inspect.getsource(_integrate.py_func))
-    src = "\n".join(line for line in src.splitlines() if not line.lstrip().startswith("@"))
-    space = dict(globals())
-    space["_fun"] = _fun9  # the altitude index _I_H is the same: kernel9 keeps kernel's 12 first
-    exec(compile(src, __file__, "exec"), space)  # noqa: S102 - this module's own integrator source
-    _NINE["integrate"] = nb.njit(space["_integrate"])
-    _NINE["rhs"] = rhs9
-    return _NINE
-
-
-def pack9(model):
-    """The vectors the compiled path flies for a :class:`~parachute.twobody.TwoBodyModel`.
-
-    Parameters
-    ----------
-    model : TwoBodyModel
-        Parameters, aerodynamics and environment (not ``locked``).
-
-    Returns
-    -------
-    (numpy.ndarray, numpy.ndarray, numpy.ndarray)
-        :func:`~parachute.twobody.pack_params9`, aerodynamics and environment vectors.
-
-    Raises
-    ------
-    ValueError
-        For a locked model, or aerodynamics without a compiled form.
-    """
-    from .twobody import pack_params9
-
-    if getattr(model, "locked", False):
-        raise ValueError("the compiled path flies the free joint only; fly a locked model on the reference path")
-    if not hasattr(model.aero, "packed"):
-        raise ValueError(
-            f"the compiled path has no form of the aerodynamics {type(model.aero).__name__} "
-            "(it defines no packed()); use the reference path"
-        )
-    return pack_params9(model.params), np.asarray(model.aero.packed(), float), model.environment.packed()
-
-
-def solve_one9(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, max_steps=100_000):
-    """One compiled 9-DoF run (:func:`solve_one` with the two-body kernel).
-
-    Parameters
-    ----------
-    y0 : array_like, shape (19,)
-        Initial state (:data:`parachute.kernel9.STATE9`).
-    p, ap, ep : numpy.ndarray
-        From :func:`pack9`.
-    duration, dt : float
-        Longest run and output interval [s].
-    rtol, atol : float
-        RK45 tolerances.
-    ground : bool
-        Stop at h = 0.
-    max_steps : int
-        How many accepted step times to keep.
-
-    Returns
-    -------
-    (t, x, steps, reason, status)
-        As :func:`solve_one`, with 19 states per sample.
-    """
-    if nb is None:  # pragma: no cover
-        raise ImportError("the fast path needs numba: pip install '.[fast]'")
-    return _solve_with(_compiled_nine()["integrate"], y0, p, ap, ep, duration, dt, rtol, atol,
-                       ground, max_steps)  # fmt: skip

@@ -19,7 +19,10 @@ import tomllib
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-__all__ = ["Parachute", "load_toml", "to_toml", "FIELD_DOCS", "FIELD_RULES", "with_updates", "MAX_TOML_BYTES"]
+__all__ = [
+    "Parachute", "load_toml", "to_toml", "FIELD_DOCS", "TWO_BODY_FIELD_DOCS", "FIELD_RULES", "with_updates",
+    "MAX_TOML_BYTES",
+]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -172,6 +175,13 @@ FIELD_DOCS: dict[str, str] = {
     "ixx": "I_xx about O [kg m^2]",
     "iyy": "I_yy about O [kg m^2]",
     "izz": "I_zz about O [kg m^2]",
+}
+
+#: One-line description (symbol, unit) of the two-body fields, for the CLI and the docs.
+TWO_BODY_FIELD_DOCS: dict[str, str] = {
+    "confluence": "l_c, O to the riser confluence along the canopy axis [m]",
+    "joint_stiffness": "K_j, torsional spring of the joint, all three axes [N m/rad]",
+    "joint_damping": "D_j, torsional damper of the joint, all three axes [N m s/rad]",
 }
 
 

@@ -35,7 +35,7 @@ from . import kernel, kernel9
 from .aero import DEG, AeroModel, PolynomialAero
 from .environment import ConstantDensity, ConstantGravity, Environment
 from .inertia import apparent_terms
-from .params import Parachute
+from .params import TWO_BODY_FIELD_DOCS, Parachute
 
 __all__ = [
     "TwoBodyParachute", "Split", "split", "pack_params9", "TwoBodyModel", "critical_damping",
@@ -43,12 +43,6 @@ __all__ = [
     "euler_to_quaternion", "joint_angles", "TWO_BODY_FIELD_DOCS",
 ]  # fmt: skip
 
-#: One-line description (symbol, unit) of the two-body fields, for the CLI and the docs.
-TWO_BODY_FIELD_DOCS: dict[str, str] = {
-    "confluence": "l_c, O to the riser confluence along the canopy axis [m]",
-    "joint_stiffness": "K_j, torsional spring of the joint, all three axes [N m/rad]",
-    "joint_damping": "D_j, torsional damper of the joint, all three axes [N m s/rad]",
-}
 
 
 @dataclass(frozen=True)

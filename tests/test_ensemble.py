@@ -147,3 +147,91 @@ def test_montecarlo_reservoir_is_a_sample_of_the_runs(monkeypatch):
     rows = {tuple(r) for r in runs.itertuples(index=False)}
     sample = [tuple(r) for r in picked[-1].round(12).itertuples(index=False)]
     assert len(set(sample)) == 5 and all(r in rows for r in sample)
+
+
+# --------------------------------------------------------------------------- two-body presets
+def test_two_body_fast_equals_reference_and_carries_the_joint():
+    """A 9-DoF ensemble: compiled = solve_ivp run for run, and a drawn joint_damping
+    reaches the kernel (the runs equal run_preset with that damping)."""
+    from parachute.simulate import run_preset, summarize
+
+    vary = ensemble.parse_vary(["joint_damping=uniform(0,3000)"])
+    d = ensemble.draw("mars-ringsail-9dof", 3, seed=4, vary=vary, defaults=False)
+    fast_runs = ensemble.run(d, "mars-ringsail-9dof", duration=120.0, dt=0.1)
+    ref_runs = ensemble.run(d, "mars-ringsail-9dof", duration=120.0, dt=0.1, method="reference")
+    cols = ["t_end", "V_end", "cone_deg_max", "omega_deg_s_median", "omega_deg_s_max"]
+    np.testing.assert_allclose(fast_runs[cols].to_numpy(float), ref_runs[cols].to_numpy(float), rtol=1e-6)
+    assert fast_runs["ground"].all()
+    base = get_preset("mars-ringsail-9dof").params
+    for run_id, dj in d["joint_damping"].items():
+        want = summarize(run_preset("mars-ringsail-9dof", params=base.replace(joint_damping=float(dj)), dt=0.1))
+        assert fast_runs.loc[run_id, "t_end"] == pytest.approx(want["t_end"], rel=1e-6)
+    # different dampings give different descents: the column is not ignored
+    assert fast_runs["omega_deg_s_median"].nunique() == len(d)
+
+
+def test_two_body_drawn_start_keeps_the_joint_straight_or_the_payload_hanging():
+    from parachute import kernel, kernel9
+    from parachute.twobody import euler_to_quaternion
+
+    mars = get_preset("mars-ringsail-9dof")
+    d = ensemble.draw(mars, 4, seed=9)
+    y0s, ps, *_ = ensemble.pack_runs(d, mars, stability=False)
+    assert y0s.shape == (4, kernel9.N_STATE9) and ps.shape == (4, kernel9.N_PARAMS9)
+    for i, (_, row) in enumerate(d.iterrows()):
+        assert y0s[i, kernel.I_THETA] == pytest.approx(row["theta_deg"] * np.pi / 180, rel=1e-14)
+        want = euler_to_quaternion(*y0s[i, [kernel.I_PHI, kernel.I_THETA, kernel.I_PSI]])
+        np.testing.assert_allclose(y0s[i, kernel9.I_E0 :], want, atol=1e-15)  # joint straight
+    base9 = get_preset("baseline-9dof")
+    d = ensemble.draw(base9, 3, seed=9, vary=ensemble.parse_vary(["theta_deg=normal(20,1)"]), defaults=False)
+    y0s, *_ = ensemble.pack_runs(d, base9, stability=False)
+    glide = base9.model(base9.params, None, base9.environment(base9.params)).initial_state(base9.initial)
+    for i, (_, row) in enumerate(d.iterrows()):
+        assert y0s[i, kernel.I_THETA] == pytest.approx(row["theta_deg"] * np.pi / 180, rel=1e-14)
+        np.testing.assert_allclose(y0s[i, kernel9.I_E0 :], glide[kernel9.I_E0 :], atol=1e-15)  # hanging
+
+
+def test_two_body_stability_columns_are_the_rigid_systems():
+    mars = get_preset("mars-ringsail-9dof")
+    d = ensemble.draw(mars, 3, seed=2)
+    *_, stab = ensemble.pack_runs(d, mars)
+    for i, (_, row) in enumerate(d.iterrows()):
+        rigid = mars.params.rigid().replace(**{k: float(v) for k, v in row.items() if k in mars.params.to_dict()})
+        p = rigid.replace(density=rigid.density * float(row["density_scale"]))
+        assert stab[i] == (max_real_long(p) < 0, lateral_verdict(eaton_equilibrium(p)))
+
+
+def test_joint_names_only_on_two_body_presets_and_checked():
+    with pytest.raises(ensemble.VaryError, match="two-body .*mars-ringsail is one rigid body"):
+        ensemble.draw("mars-ringsail", 2, seed=1, vary=ensemble.parse_vary(["confluence=uniform(30,40)"]))
+    with pytest.raises(ensemble.VaryError, match="confluence must be < d"):
+        ensemble.draw("mars-ringsail-9dof", 2, seed=1, vary=ensemble.parse_vary(["confluence=uniform(30,60)"]))
+    with pytest.raises(ensemble.VaryError, match="joint_damping: .*a draw is not a valid joint_damping"):
+        ensemble.draw("mars-ringsail-9dof", 50, seed=1,
+                      vary=ensemble.parse_vary(["joint_damping=normal(0,100)"]))  # fmt: skip
+
+
+def test_two_body_trajectories_have_the_payload():
+    from parachute import kernel9
+    from parachute.twobody import TwoBodyModel
+
+    mars = get_preset("mars-ringsail-9dof")
+    d = ensemble.draw(mars, 1, seed=3)
+    frames = ensemble.trajectories(d, mars, duration=3.0, dt=0.5)
+    y0s, ps, aps, eps, _ = ensemble.pack_runs(d, mars, stability=False)
+    t, x, *_ = fast.solve_one(y0s[0], ps[0], aps[0], eps[0], 3.0, 0.5)
+    assert x.shape[1] == kernel9.N_STATE9 and len(frames[0]) == len(t)
+    np.testing.assert_allclose(frames[0]["h"], x[:, kernel9.kernel.I_H])
+    assert isinstance(mars.model(mars.params, None, mars.environment(mars.params)), TwoBodyModel)
+
+
+def test_cli_montecarlo_two_body(capsys):
+    import json
+
+    from parachute.cli import main
+
+    rc = main(["montecarlo", "--preset", "mars-ringsail-9dof", "--n", "3", "--seed", "1", "--json",
+               "--set", "joint_damping=400", "--vary", "confluence=uniform(30,40)"])  # fmt: skip
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0 and out["failed"] == 0 and out["ground_fraction"] == 1.0
+    assert out["model"] == "two-body (9-DoF)"

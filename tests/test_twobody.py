@@ -282,21 +282,31 @@ def test_cli_simulate_9dof_json(capsys):
 # --------------------------------------------------------------------------- the compiled path
 @pytest.mark.slow
 def test_compiled_9dof_run_is_the_reference_run():
-    """fast.solve_one9 (kernel9 and the RK45 step compiled from their own source) = solve_ivp RK45."""
+    """fast.solve_one on a 19-state start (kernel9 compiled from its own file) = solve_ivp RK45."""
     from parachute import fast
+    from parachute.simulate import summarize
 
     if not fast.available():
         pytest.skip("numba not installed")
     p = MARS9.replace(joint_damping=0.05 * critical_damping(MARS9))
     m = TwoBodyModel(p, environment=Environment.mars())
     x0 = m.initial_state(get_preset("mars-ringsail-9dof").initial)
-    t, x, _, reason, status = fast.solve_one9(x0, *fast.pack9(m), 3600.0, 0.1, rtol=1e-10, atol=1e-10)
+    packed = fast.pack(m)
+    assert packed[0].shape == (kernel9.N_PARAMS9,)
+    t, x, _, reason, status = fast.solve_one(x0, *packed, 3600.0, 0.1, rtol=1e-10, atol=1e-10)
     ref = run_preset("mars-ringsail-9dof", params=p, dt=0.1, rtol=1e-10, atol=1e-10, method="RK45")
     assert status == 0 and reason == 1 and ref.reason == "ground"
     assert len(t) == len(ref.t) and t[-1] == pytest.approx(ref.t[-1], abs=1e-9)
     assert np.max(np.abs(x - ref.x)) < 1e-8
+    # the batched path flies 19-state rows too, and summarizes the canopy as the reference does
+    rows = fast.solve_many(np.tile(x0, (3, 1)), *(np.tile(a, (3, 1)) for a in packed), 3600.0, 0.1,
+                           rtol=1e-10, atol=1e-10)  # fmt: skip
+    want = summarize(ref)
+    for col in ("t_end", "V_end", "cone_deg_max", "omega_deg_s_median", "omega_deg_s_max"):
+        got = rows[:, fast.SUMMARY_FIELDS.index(col)]
+        assert np.allclose(got, want[col], rtol=1e-7, atol=1e-7), col
     with pytest.raises(ValueError, match="free joint only"):
-        fast.pack9(TwoBodyModel(p, locked=True))
+        fast.pack(TwoBodyModel(p, locked=True))
 
 
 def test_viewer_poses_the_payload_on_its_riser(tmp_path):
