@@ -435,7 +435,7 @@ def _pack_two_body(draws: pd.DataFrame, preset: Preset, base: Parachute, stabili
            "no_start": no_start, "no_start_why": why}  # fmt: skip
     if stability:
         drawn = {k: draws[k].to_numpy(float) for k in draws.columns if k in _PARAM_NAMES}
-        batch = ParameterBatch.from_base(base.rigid(), **drawn)
+        batch = ParameterBatch.from_base(base.rigid(), **(drawn or {"mass": np.full(n, base.mass)}))
         scale = draws["density_scale"].to_numpy(float) if "density_scale" in draws else np.ones(n)
         st = analyze_many(batch.replace(density=batch.density * scale))
         out["long_stable"] = st.long_stable
@@ -458,7 +458,8 @@ def _pack(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool)
         return _pack_two_body(draws, preset, base, stability)
     n = len(draws)
     drawn = {k: draws[k].to_numpy(float) for k in draws.columns if k in _PARAM_NAMES}
-    batch = ParameterBatch.from_base(base, **drawn)  # validated, naming the field
+    # n rows even when only start values are drawn (a batch of scalars would be one row)
+    batch = ParameterBatch.from_base(base, **(drawn or {"mass": np.full(n, base.mass)}))  # validated
     scale = draws["density_scale"].to_numpy(float) if "density_scale" in draws else np.ones(n)
     ps = pack_params(batch)
     # the generalized mass matrix must be positive definite (Model checks it one by one)

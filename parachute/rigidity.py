@@ -23,7 +23,7 @@ from .twobody import TwoBodyModel, TwoBodyParachute, critical_damping, free_join
 
 __all__ = [
     "DAMPING_FRACTION", "CONFLUENCES", "descent_summary", "mars_runs", "compare", "glide_modes",
-    "confluence_sweep",
+    "confluence_sweep", "PAIRED_ENSEMBLE", "paired_ensemble",
 ]  # fmt: skip
 
 #: The damped joint of the comparison: 5 % of the payload pendulum's critical damping.
@@ -187,3 +187,64 @@ def confluence_sweep(confluences=CONFLUENCES, damping_fraction: float = DAMPING_
             row.update(descent_summary(run_preset("mars-ringsail-9dof", params=p, dt=dt)))
         rows.append(row)
     return pd.DataFrame(rows).set_index("confluence")
+
+
+#: The seeded ensemble of :func:`paired_ensemble`.
+PAIRED_ENSEMBLE = {"n": 40, "seed": 16, "confluence": (30.0, 40.0)}
+
+
+def paired_ensemble(n: int | None = None, seed: int | None = None,
+                    damping_fraction: float = DAMPING_FRACTION) -> pd.DataFrame:  # fmt: skip
+    """Median canopy Ω of seeded Mars descents, rigid and on the joint, with and without k.
+
+    One set of draws flies six ways (paired runs): rigid (6-DoF), on the free joint and
+    on the damped joint, each with apparent inertia (k = 1) and without (k = 0).  The
+    draws: the start as :func:`parachute.scorecard.mars_ensemble` draws it (φ
+    normal(0.5°, 0.1°), θ normal(50°, 0.5°), p, q, r normal(0, 0.002 rad/s)) and the
+    confluence uniform over ``PAIRED_ENSEMBLE["confluence"]`` (the rigging is not
+    printed; the rigid runs do not see it).  The damped joint has ``damping_fraction``
+    of each draw's own :func:`~parachute.twobody.critical_damping`.  Compiled path.
+
+    Parameters
+    ----------
+    n : int, optional
+        Draws (default ``PAIRED_ENSEMBLE["n"]``).
+    seed : int, optional
+        Seed (default ``PAIRED_ENSEMBLE["seed"]``).
+    damping_fraction : float
+        Damping of the damped joint as a fraction of the critical damping.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per draw; the drawn values, then ``omega_{case}_{ai}`` [deg/s] (median
+        canopy Ω), ``t_end_{case}_{ai}`` [s] and ``V_end_{case}_{ai}`` [m/s] for case in
+        rigid, free, damped and ai in ``ai`` / ``k0``.
+    """
+    from . import ensemble
+    from .ensemble import Distribution as D
+
+    n = PAIRED_ENSEMBLE["n"] if n is None else n
+    seed = PAIRED_ENSEMBLE["seed"] if seed is None else seed
+    pr9, pr6 = get_preset("mars-ringsail-9dof"), get_preset("mars-ringsail")
+    lo, hi = PAIRED_ENSEMBLE["confluence"]
+    vary = {"phi_deg": D("normal", 0.5, 0.1), "theta_deg": D("normal", 50.0, 0.5),
+            "p": D("normal", 0.0, 0.002), "q": D("normal", 0.0, 0.002), "r": D("normal", 0.0, 0.002),
+            "confluence": D("uniform", lo, hi)}  # fmt: skip
+    draws = ensemble.draw(pr9, n, seed, vary, defaults=False)
+    base = pr9.params
+    crit = np.array([critical_damping(base.replace(confluence=float(c))) for c in draws["confluence"]])
+    out = draws.copy()
+    for ai, k in (("ai", 1.0), ("k0", 0.0)):
+        p9 = base.replace(ai_scale=k)
+        cases = {
+            "rigid": (pr6, p9.rigid(), draws.drop(columns="confluence")),
+            "free": (pr9, p9, draws.assign(joint_damping=0.0)),
+            "damped": (pr9, p9, draws.assign(joint_damping=damping_fraction * crit)),
+        }
+        for case, (pr, p, d) in cases.items():
+            r = ensemble.run(d, pr, params=p, progress=False)
+            out[f"omega_{case}_{ai}"] = r["omega_deg_s_median"]
+            out[f"t_end_{case}_{ai}"] = r["t_end"]
+            out[f"V_end_{case}_{ai}"] = r["V_end"]
+    return out

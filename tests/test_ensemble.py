@@ -235,3 +235,14 @@ def test_cli_montecarlo_two_body(capsys):
     out = json.loads(capsys.readouterr().out)
     assert rc == 0 and out["failed"] == 0 and out["ground_fraction"] == 1.0
     assert out["model"] == "two-body (9-DoF)"
+
+
+@pytest.mark.parametrize("name", ["mars-ringsail", "baseline", "eaton-comparison", "mars-ringsail-9dof"])
+def test_an_ensemble_of_start_values_only(name):
+    """Drawing nothing but start values (every run has the nominal parameters) packs one
+    row per run (it used to pack one parameter row for all and fail with an IndexError)."""
+    vary = ensemble.parse_vary(["phi_deg=normal(3,0.5)"])
+    d = ensemble.draw(name, 4, seed=1, vary=vary, defaults=False)
+    r = ensemble.run(d, name, duration=5.0, dt=0.5)
+    assert len(r) == 4 and (r["failed"] == "").all()
+    assert r["omega_deg_s_median"].nunique() == 4  # each run flew its own start

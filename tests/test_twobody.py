@@ -328,3 +328,24 @@ def test_viewer_poses_the_payload_on_its_riser(tmp_path):
     path = tmp_path / "two.rrd"
     log_trajectories([tr], path=path)
     assert path.stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_paired_ensemble_flies_each_draw_six_ways():
+    """rigidity.paired_ensemble: each column is the run it names (checked against
+    run_preset on the reference path for one draw), and the pairs share their draws."""
+    from parachute import rigidity
+    from parachute.simulate import summarize
+
+    d = rigidity.paired_ensemble(n=2, seed=3)
+    row = d.iloc[0]
+    init = get_preset("mars-ringsail-9dof").initial
+    disturb = {k: float(row[k]) - init.get(k, 0.0) for k in ("phi_deg", "theta_deg", "p", "q", "r")}
+    p9 = MARS9.replace(confluence=float(row["confluence"]))
+    free = summarize(run_preset("mars-ringsail-9dof", params=p9, disturb=disturb, dt=0.05))
+    assert row["omega_free_ai"] == pytest.approx(free["omega_deg_s_median"], rel=1e-5)
+    damped = p9.replace(joint_damping=rigidity.DAMPING_FRACTION * critical_damping(p9), ai_scale=0.0)
+    ref = summarize(run_preset("mars-ringsail-9dof", params=damped, disturb=disturb, dt=0.05))
+    assert row["t_end_damped_k0"] == pytest.approx(ref["t_end"], rel=1e-6)
+    rigid = summarize(run_preset("mars-ringsail", params=MARS9.rigid(), disturb=disturb, dt=0.05))
+    assert row["V_end_rigid_ai"] == pytest.approx(rigid["V_end"], rel=1e-6)
