@@ -129,6 +129,11 @@ def cmd_simulate(args) -> int:
 def cmd_view(args) -> int:
     """``parachute view``: turn a saved trajectory into a rerun recording.
 
+    A two-body file (with :data:`~parachute.simulate.PAYLOAD_COLUMNS`, as
+    ``simulate --preset mars-ringsail-9dof --out`` writes) poses canopy and payload
+    separately, with the riser between them; a file with some payload columns but
+    not all, or a payload quaternion that is not of unit length, is refused (exit 2).
+
     Parameters
     ----------
     args : argparse.Namespace
@@ -168,7 +173,8 @@ def register(sub, add_common) -> None:
     add_common : callable
         Adds the shared options (:func:`parachute.cli_common.add_common`).
     """
-    sp = sub.add_parser("simulate", help="nonlinear 6-DoF run from the preset's initial state")
+    sp = sub.add_parser("simulate", help="nonlinear run (6-DoF, or 9-DoF for a two-body preset) "
+                                        "from the preset's initial state")  # fmt: skip
     add_common(sp)
     sp.add_argument("--disturb", action="append", default=[], metavar="NAME=VALUE,...",
                     help="add to the initial state: u,v,w [m/s], p,q,r [rad/s], phi_deg,theta_deg,psi_deg")
@@ -180,7 +186,8 @@ def register(sub, add_common) -> None:
     sp.add_argument("--spawn", action="store_true", help="open the rerun viewer")
     sp.set_defaults(func=cmd_simulate)
 
-    sp = sub.add_parser("view", help="turn a saved trajectory into a rerun recording")
+    sp = sub.add_parser("view", help="turn a saved trajectory into a rerun recording "
+                                    "(a two-body file: canopy, riser and payload)")  # fmt: skip
     sp.add_argument("file", metavar="FILE.csv|FILE.parquet")
     sp.add_argument("--rrd", default=None, metavar="FILE.rrd", help="output (default FILE.rrd)")
     sp.add_argument("--label", default=None)

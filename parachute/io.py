@@ -1,7 +1,8 @@
 """File input and output at the edge: atomic writes and trajectory files.
 
 A failed or interrupted write leaves no partial file.  Trajectories are written as
-CSV or Parquet with the columns of :data:`parachute.simulate.OUTPUT_COLUMNS`.
+CSV or Parquet with the columns of :data:`parachute.simulate.OUTPUT_COLUMNS`, and for
+a two-body run those of :data:`parachute.simulate.PAYLOAD_COLUMNS` after them.
 """
 
 from __future__ import annotations
@@ -13,11 +14,15 @@ from pathlib import Path
 
 __all__ = [
     "atomic_path", "atomic_paths", "check_writable", "write_frame", "write_trajectory", "read_trajectory",
-    "save_toml", "TRAJECTORY_SUFFIXES",
+    "save_toml", "TRAJECTORY_SUFFIXES", "QUATERNION_TOLERANCE",
 ]  # fmt: skip
 
 #: File types of :func:`write_trajectory` and :func:`read_trajectory`.
 TRAJECTORY_SUFFIXES = (".csv", ".parquet")
+
+#: Largest accepted | |e| - 1 | of a payload quaternion read back (the integrated one
+#: drifts by about 1e-11 over a Mars descent).
+QUATERNION_TOLERANCE = 1e-6
 
 
 @contextlib.contextmanager
@@ -168,7 +173,8 @@ def write_trajectory(traj, path: str | os.PathLike) -> Path:
     Parameters
     ----------
     traj : Trajectory
-        The run (:meth:`~parachute.simulate.Trajectory.to_frame` gives the columns).
+        The run (:meth:`~parachute.simulate.Trajectory.to_frame` gives the columns,
+        with the payload's for a two-body run).
     path : str or os.PathLike
         ``*.csv`` or ``*.parquet``.
 
@@ -226,19 +232,24 @@ def read_trajectory(path: str | os.PathLike):
     Returns
     -------
     pandas.DataFrame
+        :data:`~parachute.simulate.OUTPUT_COLUMNS`, with
+        :data:`~parachute.simulate.PAYLOAD_COLUMNS` for a two-body run (and any
+        other columns the file has).
 
     Raises
     ------
     ValueError
         For another suffix, a directory, a file that is not a table of that kind,
-        missing, non-numeric or non-finite columns, time that goes backwards, or
-        no rows (the message names the file).
+        missing, non-numeric or non-finite columns, time that goes backwards, no
+        rows, some but not all of the payload columns, or a payload quaternion
+        ``e0 e1 e2 e3`` that is not of unit length (the message names the file
+        and the column).
     FileNotFoundError
         If the file does not exist.
     """
     import pandas as pd
 
-    from .simulate import OUTPUT_COLUMNS
+    from .simulate import OUTPUT_COLUMNS, PAYLOAD_COLUMNS
 
     path = Path(path)
     suffix = _suffix(path, "trajectory file")
@@ -261,11 +272,16 @@ def read_trajectory(path: str | os.PathLike):
     missing = [c for c in OUTPUT_COLUMNS if c not in df.columns]
     if missing:
         raise ValueError(f"{what} lacks columns {missing}")
+    payload = [c for c in PAYLOAD_COLUMNS if c in df.columns]
+    if payload and len(payload) < len(PAYLOAD_COLUMNS):
+        lacking = [c for c in PAYLOAD_COLUMNS if c not in df.columns]
+        raise ValueError(f"{what} has {len(payload)} of the {len(PAYLOAD_COLUMNS)} payload columns and "
+                         f"lacks {lacking}: a two-body trajectory has all of them or none")  # fmt: skip
     if len(df) == 0:
         raise ValueError(f"{what} has a header and no rows")
     import numpy as np
 
-    for c in OUTPUT_COLUMNS:
+    for c in OUTPUT_COLUMNS + tuple(payload):
         if df[c].dtype.kind not in "fiu":
             raise ValueError(f"{what}: column {c!r} is not numeric (dtype {df[c].dtype})")
         bad = ~np.isfinite(df[c].to_numpy(float))
@@ -276,6 +292,13 @@ def read_trajectory(path: str | os.PathLike):
     if (np.diff(t) < 0).any():
         row = int(np.flatnonzero(np.diff(t) < 0)[0]) + 1
         raise ValueError(f"{what}: time goes backwards at row {row} (t = {t[row]!r} after {t[row - 1]!r})")
+    if payload:
+        norm = np.linalg.norm(df[["e0", "e1", "e2", "e3"]].to_numpy(float), axis=1)
+        off = np.abs(norm - 1.0) > QUATERNION_TOLERANCE
+        if off.any():
+            row = int(np.flatnonzero(off)[0])
+            raise ValueError(f"{what}: columns 'e0'..'e3' are not a unit quaternion in row {row} "
+                             f"(norm {float(norm[row])!r}; within {QUATERNION_TOLERANCE:g} of 1 expected)")  # fmt: skip
     return df
 
 

@@ -20,12 +20,13 @@ from typing import Callable
 import numpy as np
 import pandas as pd
 
-from . import kernel
+from . import kernel, kernel9
 from .aero import DEG, AeroModel
 from .dynamics import IDX, N_STATE, STATE, Model
 from .equilibrium import eaton_equilibrium
 from .params import Parachute
 from .presets import Preset, get_preset
+from .twobody import TwoBodyParachute, joint_angles, split
 
 __all__ = [
     "Trajectory",
@@ -40,6 +41,7 @@ __all__ = [
     "sample_times",
     "summarize",
     "OUTPUT_COLUMNS",
+    "PAYLOAD_COLUMNS",
     "SUMMARY_COLUMNS",
     "MAX_SAMPLES",
     "MAX_DURATION",
@@ -51,10 +53,26 @@ DISTURBANCES = {
     "phi_deg": "deg", "theta_deg": "deg", "psi_deg": "deg", "h": "m",
 }  # fmt: skip
 
-#: Columns of :meth:`Trajectory.to_frame`, in order.
+#: Columns of :meth:`Trajectory.to_frame`, in order: time ``t`` [s], altitude ``h`` [m],
+#: speed ``V`` [m/s], body velocity ``u v w`` [m/s] and rates ``p q r`` [rad/s] (canopy
+#: axes), the 3-2-1 Euler angles, total angle of attack, cone angle [deg], Ω [deg/s]
+#: and the NED position ``north east`` of O [m].
 OUTPUT_COLUMNS = (
     "t", "h", "V", "u", "v", "w", "p", "q", "r", "phi_deg", "theta_deg", "psi_deg",
     "alpha_deg", "cone_deg", "omega_deg_s", "north", "east",
+)  # fmt: skip
+
+#: Columns a two-body (19-state, :mod:`parachute.kernel9`) run adds after
+#: :data:`OUTPUT_COLUMNS`, in order: the payload's angular velocity ``p2 q2 r2``
+#: [rad/s] in payload axes; its payload-to-NED quaternion ``e0 e1 e2 e3`` (scalar
+#: first, as integrated); the swing ``joint_deg`` of the payload off the canopy axis
+#: [deg] (:func:`parachute.twobody.joint_angles`); and the two ends of the riser, the
+#: confluence C = O + R1 (0, 0, l_c) and the payload's centre P = C + R2 (0, 0, L2),
+#: as ``north east`` [m] and altitude ``h`` [m] like O's own columns.  A file with
+#: them needs no parameter set to draw canopy, riser and payload.
+PAYLOAD_COLUMNS = (
+    "p2", "q2", "r2", "e0", "e1", "e2", "e3", "joint_deg",
+    "confluence_north", "confluence_east", "confluence_h", "payload_north", "payload_east", "payload_h",
 )  # fmt: skip
 
 
@@ -130,7 +148,20 @@ class Trajectory:
         return np.sqrt(np.sum(self.x[:, 3:6] ** 2, axis=1))
 
     def to_frame(self) -> pd.DataFrame:
-        """One row per sample with :data:`OUTPUT_COLUMNS` (angles in degrees)."""
+        """One row per sample with :data:`OUTPUT_COLUMNS` (angles in degrees).
+
+        Returns
+        -------
+        pandas.DataFrame
+            :data:`OUTPUT_COLUMNS`; a two-body run (19 states) has
+            :data:`PAYLOAD_COLUMNS` after them.
+
+        Raises
+        ------
+        ValueError
+            For a 19-state run whose ``params`` are not a
+            :class:`~parachute.twobody.TwoBodyParachute` (the riser's geometry).
+        """
         d = {
             "t": self.t,
             "h": self["h"],
@@ -145,11 +176,43 @@ class Trajectory:
             "north": self["north"],
             "east": self["east"],
         }
-        return pd.DataFrame(d, columns=list(OUTPUT_COLUMNS))
+        if self.x.shape[1] == N_STATE:
+            return pd.DataFrame(d, columns=list(OUTPUT_COLUMNS))
+        d.update(_payload_columns(self.x, self.params))
+        return pd.DataFrame(d, columns=list(OUTPUT_COLUMNS + PAYLOAD_COLUMNS))
 
     def summary(self) -> dict:
         """The run's :func:`summarize` row (the same names as the ensembles' columns)."""
         return summarize(self)
+
+
+def _payload_columns(x: np.ndarray, params) -> dict[str, np.ndarray]:
+    """:data:`PAYLOAD_COLUMNS` of 19-state samples ``x`` (the riser from ``params``' split)."""
+    if not isinstance(params, TwoBodyParachute):
+        raise ValueError(
+            f"a {x.shape[1]}-state (two-body) trajectory needs TwoBodyParachute params for the riser, "
+            f"got {type(params).__name__}"
+        )
+    lc, hang = params.confluence, split(params).hang
+    phi, theta, psi = x[:, IDX["phi"]], x[:, IDX["theta"]], x[:, IDX["psi"]]
+    # canopy z axis in NED: the third column of kernel9.euler_dcm
+    z1 = np.column_stack([
+        np.cos(phi) * np.sin(theta) * np.cos(psi) + np.sin(phi) * np.sin(psi),
+        np.cos(phi) * np.sin(theta) * np.sin(psi) - np.sin(phi) * np.cos(psi),
+        np.cos(phi) * np.cos(theta),
+    ])  # fmt: skip
+    # payload z axis in NED: the third column of kernel9.quaternion_dcm (normalized there too)
+    e = x[:, kernel9.I_E0 : kernel9.I_E3 + 1]
+    a, b, c, dd = (e / np.linalg.norm(e, axis=1, keepdims=True)).T
+    z2 = np.column_stack([2 * (b * dd + a * c), 2 * (c * dd - a * b), a * a - b * b - c * c + dd * dd])
+    o = np.column_stack([x[:, IDX["north"]], x[:, IDX["east"]], -x[:, IDX["h"]]])
+    conf = o + lc * z1
+    centre = conf + hang * z2
+    out = {n: x[:, kernel9.STATE9.index(n)] for n in PAYLOAD_COLUMNS[:7]}
+    out["joint_deg"] = joint_angles(x) / DEG
+    for name, pt in (("confluence", conf), ("payload", centre)):
+        out[f"{name}_north"], out[f"{name}_east"], out[f"{name}_h"] = pt[:, 0], pt[:, 1], -pt[:, 2]
+    return out
 
 
 #: The cap of a run "until the ground" [s]: ten times the longest preset descent

@@ -12,6 +12,12 @@ Only this module imports ``rerun``.  A recording holds, per run, under
   the suspension lines to the payload at z_CG, the payload, and body axes;
 * ``velocity``: the velocity vector of O in NED;
 * ``trail``: the path so far (static line strip);
+* for a two-body run (a frame with :data:`parachute.simulate.PAYLOAD_COLUMNS`):
+  ``payload``, a transform per sample (translation = the payload's centre, rotation
+  = its own quaternion) with the payload drawn as its child; ``riser``, the line
+  from the confluence to the payload's centre, per sample; and the suspension lines
+  of ``body`` run to the confluence instead of z_CG.  Everything comes from the
+  frame's columns, so a live run and a file read back draw the same;
 * ``plots/<name>``: φ, θ, ψ, α, cone angle, Ω, V, h, one sample per output row,
   on the timeline ``time`` (seconds).
 
@@ -136,9 +142,17 @@ def _entity(name: str) -> str:
 FOLLOW = "follow"
 
 
-def _default_distance(params: Mapping[str, object]) -> float:
-    """An eye distance [m] that shows canopy, lines and payload: a few body lengths."""
+def _default_distance(params: Mapping[str, object], frames: Mapping[str, pd.DataFrame] | None = None) -> float:
+    """An eye distance [m] that shows canopy, lines and payload: a few body lengths.
+
+    A two-body frame adds its O-to-payload length (:func:`_payload_pose`).
+    """
     sizes = [max(abs(p.z_cg), p.diameter) for p in params.values() if p is not None]
+    for df in (frames or {}).values():
+        pose = _payload_pose(df)
+        if pose is not None:
+            o = np.column_stack([df["north"], df["east"], -df["h"]])
+            sizes.append(float(np.max(np.linalg.norm(pose["center"] - o, axis=1))))
     return 2.5 * max(sizes) if sizes else 60.0
 
 
@@ -173,7 +187,7 @@ def tracking_blueprint(names: Sequence[str], follow: Sequence[str] | None = None
     tracking = [
         rrb.Spatial3DView(
             origin=f"runs/{n}/{FOLLOW}", name=f"following {n}",
-            contents=[f"runs/{n}/body/**", f"runs/{n}/velocity"],
+            contents=[f"runs/{n}/body/**", f"runs/{n}/payload/**", f"runs/{n}/riser", f"runs/{n}/velocity"],
             eye_controls=rrb.EyeControls3D(
                 kind=rrb.Eye3DKind.Orbital, position=offset.tolist(), look_target=[0.0, 0.0, 0.0],
             ),
@@ -215,9 +229,12 @@ def log_frames(
     shape: tuple[float, float] | None = None,
     spawn: bool = False,
     application_id: str = "parachute",
-    payloads: Mapping[str, dict] | None = None,
 ) -> rr.RecordingStream:
     """Log trajectories given as DataFrames (``Trajectory.to_frame`` columns).
+
+    A frame with :data:`~parachute.simulate.PAYLOAD_COLUMNS` (a two-body run, live or
+    read back with :func:`parachute.io.read_trajectory`) poses its payload on its
+    own, hanging from the riser at the confluence, all from its columns.
 
     Parameters
     ----------
@@ -233,10 +250,6 @@ def log_frames(
         Also open a viewer.
     application_id : str
         The recording's application id in the viewer.
-    payloads : mapping, optional
-        ``{name: {"confluence", "hang", "center", "quaternion"}}`` for two-body runs:
-        the payload is posed on its own (centre in NED, xyzw attitude per sample)
-        and the riser drawn from the confluence to it (see :func:`log_trajectories`).
 
     Returns
     -------
@@ -252,11 +265,10 @@ def log_frames(
         rr.spawn(executable_path=check_spawn(), recording=rec)
     for name, df in runs.items():
         ent = f"runs/{_entity(name)}"
-        _log_run(rec, ent, df, None if params is None else params.get(name), shape,
-                 None if payloads is None else payloads.get(name))  # fmt: skip
+        _log_run(rec, ent, df, None if params is None else params.get(name), shape)
     _log_follow_frames(rec, runs)
     # the parachute in view on load: a 3D view following the first run, the world, the plots
-    blueprint = tracking_blueprint(list(runs), distance=_default_distance(params or {}))
+    blueprint = tracking_blueprint(list(runs), distance=_default_distance(params or {}, runs))
     rec.send_blueprint(blueprint)
     if path is not None:
         with atomic_path(path) as tmp:
@@ -266,10 +278,13 @@ def log_frames(
     return rec
 
 
-def _log_run(rec, ent: str, df: pd.DataFrame, params, shape, payload=None) -> None:
+def _log_run(rec, ent: str, df: pd.DataFrame, params, shape) -> None:
     t = df["t"].to_numpy(float)
     times = [rr.TimeColumn(TIMELINE, duration=t)]
-    pos = np.column_stack([df["north"], df["east"], -(df["h"] - df["h"].iloc[0])])
+    # the run's world: NED with the start's altitude as zero, so the body starts at the origin
+    shift = np.array([0.0, 0.0, float(df["h"].iloc[0])])
+    o = np.column_stack([df["north"], df["east"], -df["h"]])
+    pos = o + shift
     phi, th, psi = (np.radians(df[c].to_numpy(float)) for c in ("phi_deg", "theta_deg", "psi_deg"))
     quat = attitude_quaternions(phi, th, psi)
     rec.log(ent, rr.ViewCoordinates.FRD, static=True)
@@ -291,20 +306,25 @@ def _log_run(rec, ent: str, df: pd.DataFrame, params, shape, payload=None) -> No
     n = 16
     ang = np.linspace(0, 2 * math.pi, n, endpoint=False)
     rim = np.column_stack([a * np.cos(ang), a * np.sin(ang), np.zeros(n)])
-    if payload is not None:  # two bodies: lines to the confluence, the payload posed on its own
-        zp = payload["confluence"]
-        centre = pos + np.asarray(payload["center"], float) - np.column_stack([df["north"], df["east"], -df["h"]])
+    half = [[0.06 * a + 0.3] * 3]
+    apex = np.array([0.0, 0.0, zp])
+    pose = _payload_pose(df)
+    if pose is None:  # one rigid body: the payload at z_CG
+        rec.log(f"{ent}/body/payload", rr.Boxes3D(centers=[apex], half_sizes=half, colors=[[60, 60, 200]],
+                fill_mode="solid"), static=True)  # fmt: skip
+    else:  # two bodies: lines to the confluence, the payload posed on its own, the riser between
+        apex = pose["apex"]
         rec.send_columns(f"{ent}/payload", indexes=times,
-                         columns=rr.Transform3D.columns(translation=centre, quaternion=payload["quaternion"]))  # fmt: skip
-        rec.log(f"{ent}/payload/riser", rr.LineStrips3D([[[0.0, 0.0, 0.0], [0.0, 0.0, -payload["hang"]]]],
-                colors=[[40, 40, 40]]), static=True)  # fmt: skip
-        rec.log(f"{ent}/payload/box", rr.Boxes3D(centers=[[0, 0, 0]], half_sizes=[[0.06 * a + 0.3] * 3],
-                colors=[[60, 60, 200]], fill_mode="solid"), static=True)  # fmt: skip
-    lines = [[r, [0.0, 0.0, zp]] for r in rim]
+                         columns=rr.Transform3D.columns(translation=pose["center"] + shift,
+                                                        quaternion=pose["quaternion"]))  # fmt: skip
+        rec.log(f"{ent}/payload/box", rr.Boxes3D(centers=[[0, 0, 0]], half_sizes=half, colors=[[60, 60, 200]],
+                fill_mode="solid"), static=True)  # fmt: skip
+        riser = np.stack([pose["top"] + shift, pose["center"] + shift], axis=1)  # (n, 2, 3): C to P
+        grey = np.tile([40, 40, 40], (len(t), 1))
+        rec.send_columns(f"{ent}/riser", indexes=times,
+                         columns=rr.LineStrips3D.columns(strips=riser, colors=grey))  # fmt: skip
+    lines = [[r, apex] for r in rim]
     rec.log(f"{ent}/body/lines", rr.LineStrips3D(lines, colors=[[120, 120, 120]]), static=True)
-    if payload is None:
-        rec.log(f"{ent}/body/payload", rr.Boxes3D(centers=[[0, 0, zp]], half_sizes=[[0.06 * a + 0.3] * 3],
-                colors=[[60, 60, 200]], fill_mode="solid"), static=True)  # fmt: skip
     rec.log(f"{ent}/body/axes", rr.TransformAxes3D(axis_length=a), static=True)
     name = ent.split("/", 1)[1]
     for col in PLOT_COLUMNS:
@@ -325,34 +345,68 @@ def log_trajectories(trajectories, path=None, *, spawn: bool = False, shape=None
     shape : (a, c), optional
         Canopy ellipsoid proportions (``Preset.canopy_shape``; Table 6 for the ringsail).
 
+    Returns
+    -------
+    rerun.RecordingStream
+
     Notes
     -----
-    A two-body (9-DoF) run poses its payload separately, hanging from the riser at
-    the confluence (``payloads`` of :func:`log_frames`).
+    Each run is logged from its :meth:`~parachute.simulate.Trajectory.to_frame`
+    by :func:`log_frames`, the path a file read back takes too: a two-body (9-DoF)
+    run poses its payload separately, hanging from the riser at the confluence.
     """
-    runs, params, payloads = {}, {}, {}
+    runs, params = {}, {}
     for i, tr in enumerate(trajectories):
         name = tr.label or f"run{i}"
         runs[name] = tr.to_frame()
         params[name] = tr.params
-        if tr.x.shape[1] > 12:
-            payloads[name] = _payload_pose(tr)
-    return log_frames(runs, path, params=params, shape=shape, spawn=spawn, payloads=payloads)
+    return log_frames(runs, path, params=params, shape=shape, spawn=spawn)
 
 
-def _payload_pose(tr) -> dict:
-    """Confluence, hang, NED centre and xyzw attitude of a two-body run's payload."""
-    from .twobody import split
+#: Columns of a frame's payload quaternion, in rerun's (x, y, z, w) order.
+_XYZW = ("e1", "e2", "e3", "e0")
 
-    x = tr.x
-    lc, hang = tr.params.confluence, split(tr.params).hang
-    r1 = Rotation.from_quat(attitude_quaternions(x[:, 6], x[:, 7], x[:, 8]))
-    q = x[:, [16, 17, 18, 15]]  # e1 e2 e3 e0: rerun's xyzw
-    q = q / np.linalg.norm(q, axis=1, keepdims=True)
-    r2 = Rotation.from_quat(q)
-    o = np.column_stack([x[:, 9], x[:, 10], -x[:, 11]])
-    centre = o + r1.apply([0.0, 0.0, lc]) + r2.apply([0.0, 0.0, hang])
-    return {"confluence": lc, "hang": hang, "center": centre, "quaternion": q}
+
+def _payload_pose(frame) -> dict | None:
+    """Where a two-body frame's payload and riser are, from its payload columns.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame or Trajectory
+        ``Trajectory.to_frame`` columns (a Trajectory is converted).
+
+    Returns
+    -------
+    dict or None
+        None for a frame without :data:`~parachute.simulate.PAYLOAD_COLUMNS`; else
+        ``center`` and ``top`` (n, 3), the payload's centre and the confluence in
+        NED (down = -h) [m]; ``quaternion`` (n, 4), the payload's attitude as unit
+        xyzw; ``apex`` (3,), the confluence in canopy axes (the median over the
+        samples; (0, 0, l_c) for a run of the kernel) [m].
+
+    Raises
+    ------
+    ValueError
+        For a frame with some of the payload columns but not all
+        (:func:`parachute.io.read_trajectory` refuses such a file first).
+    """
+    from .simulate import PAYLOAD_COLUMNS
+
+    df = frame.to_frame() if hasattr(frame, "to_frame") else frame
+    missing = [c for c in PAYLOAD_COLUMNS if c not in df.columns]
+    if len(missing) == len(PAYLOAD_COLUMNS):
+        return None
+    if missing:
+        raise ValueError(f"a two-body frame has all of the payload columns or none; this one lacks {missing}")
+    q = df[list(_XYZW)].to_numpy(float, copy=True)
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    centre = np.column_stack([df["payload_north"], df["payload_east"], -df["payload_h"]])
+    top = np.column_stack([df["confluence_north"], df["confluence_east"], -df["confluence_h"]])
+    o = np.column_stack([df["north"], df["east"], -df["h"]])
+    phi, th, psi = (np.radians(df[c].to_numpy(float)) for c in ("phi_deg", "theta_deg", "psi_deg"))
+    r1 = Rotation.from_quat(attitude_quaternions(phi, th, psi))
+    apex = np.median(r1.inv().apply(top - o), axis=0)
+    return {"center": centre, "top": top, "quaternion": q, "apex": apex}
 
 
 def show_inline(trajectories, *, shape=None) -> bool:

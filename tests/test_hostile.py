@@ -139,6 +139,13 @@ for name, msg in (("adir.csv", "'adir.csv' is a directory"), ("empty.csv", "'emp
                   ("full.txt", "'full.txt': suffix must be"), ("nan.csv", "column 't' is not finite in row 1"),
                   ("back.csv", "time goes backwards at row 1")):  # fmt: skip
     case(2, msg, "view", name, "--rrd", "out.rrd")
+# ... and two-body files whose payload columns are malformed (exit 2, naming file and column)
+for name, msg in (("partial9.csv", "'partial9.csv' has 13 of the 14 payload columns and lacks ['e3']"),
+                  ("nan9.csv", "'nan9.csv': column 'e1' is not finite in row 1"),
+                  ("text9.csv", "'text9.csv': column 'joint_deg' is not numeric"),
+                  ("quat9.csv", "'quat9.csv': columns 'e0'..'e3' are not a unit quaternion in row 0 (norm 2.0;"),
+                  ("zero9.csv", "'zero9.csv': columns 'e0'..'e3' are not a unit quaternion in row 1 (norm 0.0;")):  # fmt: skip
+    case(2, msg, "view", name, "--rrd", "out.rrd")
 for name, msg in (("adir.toml", "is a directory"), ("binary.toml", "is not UTF-8 text"), ("none.toml", "cannot be read"),
                   ("bad.toml", "is not valid TOML"), ("stray.toml", "outside the [parachute] table"),
                   ("table.toml", "unknown table [other]"), ("string.toml", "mass must be a real number"),
@@ -167,7 +174,7 @@ case(2, "expected one argument", "simulate", "--out")
 
 def _files(tmp):
     """Every input file the cases read, written into a fresh folder."""
-    from parachute.simulate import OUTPUT_COLUMNS
+    from parachute.simulate import OUTPUT_COLUMNS, PAYLOAD_COLUMNS
 
     header = ",".join(OUTPUT_COLUMNS) + "\n"
     row = ",".join("1" for _ in OUTPUT_COLUMNS) + "\n"
@@ -184,6 +191,25 @@ def _files(tmp):
         (tmp / name).write_text(text)
     for name in ("binary.csv", "binary.parquet", "binary.toml"):
         (tmp / name).write_bytes(b"\x00\xff\xfe\x80 not text \x01\x02")
+    # two-body files: the 6-DoF columns, then the payload's; a valid row has e0 = 1, e1 = e2 = e3 = 0
+    cols = OUTPUT_COLUMNS + PAYLOAD_COLUMNS
+
+    def table(rows, drop=()):
+        keep = [i for i, c in enumerate(cols) if c not in drop]
+        lines = [[cols[i] for i in keep]] + [[r[i] for i in keep] for r in rows]
+        return "".join(",".join(line) + "\n" for line in lines)
+
+    def row(**values):
+        base = {c: "0" if c in ("e1", "e2", "e3") else "1" for c in cols}
+        return [{**base, **values}[c] for c in cols]
+
+    two_body = {
+        "partial9.csv": table([row(), row()], drop=("e3",)), "nan9.csv": table([row(), row(e1="nan")]),
+        "text9.csv": table([row(), row(joint_deg="abc")]), "quat9.csv": table([row(e1="1", e2="1", e3="1")]),
+        "zero9.csv": table([row(), row(e0="0")]),
+    }  # fmt: skip
+    for name, text in two_body.items():
+        (tmp / name).write_text(text)
     return {p.name: p.stat().st_mtime_ns for p in tmp.iterdir()}
 
 

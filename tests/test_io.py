@@ -215,3 +215,115 @@ def test_signal_during_write_leaves_nothing(tmp_path, sig, code, line):
     assert proc.returncode == code
     assert err.strip().splitlines() == [line]
     assert sorted(p.name for p in tmp_path.iterdir()) == []
+
+
+# ------------------------------------------------------------------ two-body (9-DoF) trajectories
+@pytest.fixture(scope="module")
+def two_body_run():
+    from parachute.simulate import run_preset
+
+    return run_preset("mars-ringsail-9dof", duration=3.0, dt=0.25)
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+def test_two_body_trajectory_round_trips(tmp_path, two_body_run, suffix):
+    """All payload columns come back equal to 1e-12 (CSV keeps every digit of a float)."""
+    import numpy as np
+
+    from parachute.io import write_trajectory
+    from parachute.simulate import OUTPUT_COLUMNS, PAYLOAD_COLUMNS
+
+    want = two_body_run.to_frame()
+    assert list(want.columns) == list(OUTPUT_COLUMNS + PAYLOAD_COLUMNS)
+    back = read_trajectory(write_trajectory(two_body_run, tmp_path / f"r9{suffix}"))
+    assert list(back.columns) == list(want.columns) and len(back) == len(want) == len(two_body_run.t)
+    np.testing.assert_allclose(back.to_numpy(float), want.to_numpy(float), rtol=1e-12, atol=1e-12)
+    # the quaternion columns are the integrated state itself
+    np.testing.assert_array_equal(back[["e0", "e1", "e2", "e3"]].to_numpy(), two_body_run.x[:, 15:19])
+
+
+def test_two_body_frame_columns_are_the_kernels(two_body_run):
+    """joint_deg, confluence_* and payload_* from the kernel's own rotations, row by row."""
+    import numpy as np
+
+    from parachute import kernel9
+    from parachute.aero import DEG
+    from parachute.twobody import split
+
+    df = two_body_run.to_frame()
+    p = two_body_run.params
+    lc, hang = p.confluence, split(p).hang
+    r1, r2, r12 = np.zeros((3, 3)), np.zeros((3, 3)), np.zeros((3, 3))
+    for i, x in enumerate(two_body_run.x):
+        kernel9.relative_dcm(x, r1, r2, r12)
+        o = np.array([x[9], x[10], -x[11]])
+        c = o + r1 @ [0.0, 0.0, lc]
+        pc = c + r2 @ [0.0, 0.0, hang]
+        row = df.iloc[i]
+        np.testing.assert_allclose([row.confluence_north, row.confluence_east, -row.confluence_h], c, rtol=0, atol=1e-9)
+        np.testing.assert_allclose([row.payload_north, row.payload_east, -row.payload_h], pc, rtol=0, atol=1e-9)
+        assert row.joint_deg == pytest.approx(kernel9.joint_angle(x) / DEG, abs=1e-12)
+    assert df["joint_deg"].iloc[-1] > 0.1  # the payload does swing in these 3 s
+
+
+def test_rigid_trajectory_has_no_payload_columns(tmp_path):
+    from parachute.io import write_trajectory
+    from parachute.simulate import OUTPUT_COLUMNS, run_preset
+
+    tr = run_preset("baseline", duration=1.0, dt=0.5)
+    assert list(tr.to_frame().columns) == list(OUTPUT_COLUMNS)
+    for suffix in (".csv", ".parquet"):
+        assert list(read_trajectory(write_trajectory(tr, tmp_path / f"r6{suffix}")).columns) == list(OUTPUT_COLUMNS)
+
+
+def test_two_body_frame_needs_two_body_params(two_body_run):
+    import dataclasses
+
+    tr = dataclasses.replace(two_body_run, params=two_body_run.params.rigid())
+    with pytest.raises(ValueError, match="19-state .* needs TwoBodyParachute params for the riser, got Parachute"):
+        tr.to_frame()
+
+
+def _spoil(df, how):
+    import numpy as np
+
+    df = df.copy()
+    if how == "drop-e3":
+        return df.drop(columns="e3")
+    if how == "only-quaternion":
+        return df.drop(columns=[c for c in df.columns if c.startswith(("payload_", "confluence_"))])
+    if how == "nan-q2":
+        df.loc[1, "q2"] = np.nan
+    elif how == "inf-payload_h":
+        df.loc[2, "payload_h"] = -np.inf
+    elif how == "text-e0":
+        df["e0"] = df["e0"].astype(str)
+        df.loc[0, "e0"] = "one"
+    elif how == "zero-quaternion":
+        df.loc[1, ["e0", "e1", "e2", "e3"]] = 0.0
+    elif how == "long-quaternion":
+        df.loc[2, ["e0", "e1", "e2", "e3"]] *= 1.01
+    return df
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+@pytest.mark.parametrize(
+    "how,match",
+    [
+        ("drop-e3", r"has 13 of the 14 payload columns and lacks \['e3'\]: a two-body trajectory has all of them or none"),
+        ("only-quaternion", r"has 8 of the 14 payload columns and lacks \['confluence_north', .*'payload_h'\]"),
+        ("nan-q2", "column 'q2' is not finite in row 1"),
+        ("inf-payload_h", "column 'payload_h' is not finite in row 2"),
+        ("text-e0", "column 'e0' is not numeric"),
+        ("zero-quaternion", r"columns 'e0'..'e3' are not a unit quaternion in row 1 \(norm 0.0;"),
+        ("long-quaternion", r"columns 'e0'..'e3' are not a unit quaternion in row 2 \(norm 1.01"),
+    ],
+)  # fmt: skip
+def test_bad_payload_columns_named(tmp_path, two_body_run, how, match, suffix):
+    from parachute.io import write_frame
+
+    f = tmp_path / f"bad{suffix}"
+    write_frame(_spoil(two_body_run.to_frame(), how), f)
+    with pytest.raises(ValueError, match=match) as info:
+        read_trajectory(f)
+    assert f"bad{suffix}" in str(info.value)

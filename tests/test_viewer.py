@@ -95,3 +95,129 @@ def test_show_inline_is_off_in_static_runs(monkeypatch, recording):
 
     monkeypatch.setenv("PARACHUTE_STATIC", "1")
     assert show_inline([recording[1]]) is False
+
+
+# --------------------------------------------------------------------------- two bodies (9-DoF)
+def _logged(path, entity, component):
+    """The batches of ``entity``'s ``component`` in a recording, one per sample (time order)."""
+    from rerun.chunk import RrdReader
+
+    rows = []
+    for chunk in RrdReader(path).stream().filter(content=entity).to_chunks():
+        rb = chunk.to_record_batch()
+        if component in rb.schema.names:
+            vals = rb.column(component).to_pylist()
+            t = rb.column("time").to_numpy() if "time" in rb.schema.names else [0] * len(vals)  # static
+            rows += list(zip(t, vals))
+    rows.sort(key=lambda r: r[0])
+    return [v for _, v in rows]
+
+
+def _kernel_riser(traj):
+    """Confluence and payload centre in NED (down = -h) from the kernel's own rotations."""
+    from parachute import kernel9
+    from parachute.twobody import split
+
+    lc, hang = traj.params.confluence, split(traj.params).hang
+    r1, r2, r12 = np.zeros((3, 3)), np.zeros((3, 3)), np.zeros((3, 3))
+    tops, centres = [], []
+    for x in traj.x:
+        kernel9.relative_dcm(x, r1, r2, r12)
+        c = np.array([x[9], x[10], -x[11]]) + r1 @ [0.0, 0.0, lc]
+        tops.append(c)
+        centres.append(c + r2 @ [0.0, 0.0, hang])
+    return np.array(tops), np.array(centres)
+
+
+@pytest.fixture(scope="module")
+def two_body(tmp_path_factory):
+    """A 9-DoF run, its CSV, the recording of the file (``parachute view``) and of the live run."""
+    from parachute.cli import main
+    from parachute.simulate import run_preset
+
+    folder = tmp_path_factory.mktemp("rrd9")
+    csv, live = folder / "r9.csv", folder / "live.rrd"
+    assert main(["simulate", "--preset", "mars-ringsail-9dof", "--duration", "4", "--dt", "0.25",
+                 "--out", str(csv), "--rrd", str(live)]) == 0  # fmt: skip
+    viewed = folder / "viewed.rrd"
+    assert main(["view", str(csv), "--rrd", str(viewed), "--label", "mars-ringsail-9dof"]) == 0
+    traj = run_preset("mars-ringsail-9dof", duration=4.0, dt=0.25)
+    return traj, csv, live, viewed
+
+
+def test_two_body_file_poses_payload_where_the_kernel_has_it(two_body, capsys):
+    traj, _, _, viewed = two_body
+    capsys.readouterr()
+    ent = "/runs/mars-ringsail-9dof"
+    shift = np.array([0.0, 0.0, traj["h"][0]])  # the run's world starts at the first altitude
+    top, centre = _kernel_riser(traj)
+    got = np.array([v[0] for v in _logged(viewed, f"{ent}/payload", "Transform3D:translation")], dtype=float)
+    assert got.shape == (len(traj.t), 3)
+    # rerun stores float32: equal to a few units in its last place
+    np.testing.assert_allclose(got, centre + shift, rtol=4 * 2.0**-24, atol=1e-9)
+    strips = _logged(viewed, f"{ent}/riser", "LineStrips3D:strips")
+    riser = np.array([s[0] for s in strips], dtype=float)  # one strip of two points per sample
+    assert riser.shape == (len(traj.t), 2, 3)
+    np.testing.assert_allclose(riser[:, 0], top + shift, rtol=4 * 2.0**-24, atol=1e-9)
+    np.testing.assert_allclose(riser[:, 1], centre + shift, rtol=4 * 2.0**-24, atol=1e-9)
+    # the payload's attitude: its own quaternion, xyzw, not the canopy's
+    q = np.array([v[0] for v in _logged(viewed, f"{ent}/payload", "Transform3D:quaternion")], dtype=float)
+    want = traj.x[:, [16, 17, 18, 15]] / np.linalg.norm(traj.x[:, 15:19], axis=1, keepdims=True)
+    np.testing.assert_allclose(q, want, atol=1e-7)
+    rows = _rows_per_entity(viewed)
+    assert rows[f"{ent}/body"] == rows[f"{ent}/payload"] == rows[f"{ent}/riser"] == len(traj.t)
+    assert f"{ent}/payload/box" in rows and f"{ent}/body/payload" not in rows  # not on the canopy
+
+
+def test_live_run_and_file_log_the_same_payload(two_body):
+    """One code path: simulate --rrd (from the Trajectory) and view FILE log the same values."""
+    _, _, live, viewed = two_body
+    ent = "/runs/mars-ringsail-9dof"
+    for entity, comp in ((f"{ent}/payload", "Transform3D:translation"), (f"{ent}/payload", "Transform3D:quaternion"),
+                         (f"{ent}/riser", "LineStrips3D:strips")):  # fmt: skip
+        a, b = _logged(live, entity, comp), _logged(viewed, entity, comp)
+        assert a and a == b, entity
+    # the suspension lines meet at the confluence in both (the file has no D_P: a generic canopy rim)
+    (a,), (b,) = (_logged(f, f"{ent}/body/lines", "LineStrips3D:strips") for f in (live, viewed))
+    assert len(a) == len(b) == 16 and {tuple(s[1]) for s in a} == {tuple(s[1]) for s in b}
+    np.testing.assert_allclose(a[0][1], [0.0, 0.0, 35.0], atol=1e-9)  # l_c of the preset
+
+
+def test_payload_pose_from_the_frame_is_the_kernels(two_body):
+    """The function the viewer draws with, in double precision: centre, confluence, lines' apex."""
+    from parachute.io import read_trajectory
+    from parachute.viewer import _payload_pose
+
+    traj, csv, _, _ = two_body
+    top, centre = _kernel_riser(traj)
+    for source in (traj, read_trajectory(csv)):
+        pose = _payload_pose(source)
+        np.testing.assert_allclose(pose["center"], centre, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(pose["top"], top, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(pose["apex"], [0.0, 0.0, traj.params.confluence], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(np.linalg.norm(pose["quaternion"], axis=1), 1.0, atol=1e-15)
+
+
+def test_rigid_file_has_no_payload_pose(tmp_path):
+    """A 6-DoF file is drawn as before: one body, the payload box on it, no riser."""
+    from parachute.cli import main
+    from parachute.io import read_trajectory
+    from parachute.viewer import _payload_pose
+
+    csv, out = tmp_path / "r6.csv", tmp_path / "r6.rrd"
+    assert main(["simulate", "--duration", "1", "--dt", "0.5", "--out", str(csv)]) == 0
+    assert _payload_pose(read_trajectory(csv)) is None
+    assert main(["view", str(csv), "--rrd", str(out)]) == 0
+    rows = _rows_per_entity(out)
+    assert "/runs/trajectory/body/payload" in rows
+    assert not any(e.startswith(("/runs/trajectory/payload", "/runs/trajectory/riser")) for e in rows)
+
+
+def test_frame_with_part_of_the_payload_is_refused(two_body):
+    from parachute.viewer import _payload_pose, log_frames
+
+    frame = two_body[0].to_frame().drop(columns=["e2"])
+    with pytest.raises(ValueError, match=r"all of the payload columns or none; this one lacks \['e2'\]"):
+        _payload_pose(frame)
+    with pytest.raises(ValueError, match="lacks"):
+        log_frames({"x": frame})
