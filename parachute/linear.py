@@ -6,7 +6,9 @@ Two independent routes that must agree to rounding:
     <parachute.dynamics.Model.rhs>` with respect to the nine dynamic states
     (u v w p q r φ θ ψ): exact to machine precision, no step-size trade-off;
 (b) :func:`appendix_a`, the paper's small-disturbance equations (32)-(40), coded as
-    printed except for the errata listed in its docstring.
+    printed except for the errata listed in :func:`appendix_a_long` and
+    :func:`appendix_a_lat`.  Those two write each entry once, on arrays that
+    broadcast: one parameter set here, thousands in :mod:`parachute.sweep`.
 
 The longitudinal and lateral blocks are ``A_long`` over (u', w', q', θ') (Eq. 21)
 and ``A_lat`` over (v', p', r', φ', ψ') (Eq. 24).
@@ -31,6 +33,8 @@ __all__ = [
     "jacobian",
     "linearize",
     "appendix_a",
+    "appendix_a_long",
+    "appendix_a_lat",
     "Mode",
     "modes",
 ]
@@ -40,6 +44,9 @@ LONG = ("u", "w", "q", "theta")
 #: Lateral state names, Eq. (24).
 LAT = ("v", "p", "r", "phi", "psi")
 _DYN = DYNAMIC_STATES
+#: Where A_long and A_lat sit in the 9x9 matrix over (u v w p q r φ θ ψ).
+_IL = np.ix_([_DYN.index(n) for n in LONG], [_DYN.index(n) for n in LONG])
+_IT = np.ix_([_DYN.index(n) for n in LAT], [_DYN.index(n) for n in LAT])
 
 
 @dataclass(frozen=True)
@@ -150,80 +157,158 @@ def appendix_a(eq: Equilibrium, aero: AeroModel | None = None) -> LinearModel:
 
     Notes
     -----
+    The entries are those of :func:`appendix_a_long` and :func:`appendix_a_lat`
+    (one set of scalars), with the errata listed there.
+    """
+    p = eq.params
+    aero = PolynomialAero.from_params(p) if aero is None else aero
+    cn0, ct0 = aero.coefficients(eq.alpha)
+    dcn, dct = aero.derivatives(eq.alpha)  # C_Na(2 a0/aT - 1), C_Ta a0/aT for Eqs. (9)-(10)
+    a_long = appendix_a_long(p, eq.u, eq.w, eq.theta, cn0, ct0, dcn, dct)
+    a_lat = appendix_a_lat(p, eq.u, eq.w, eq.theta, cn0)
+    a9 = np.zeros((9, 9))
+    a9[_IL] = a_long
+    a9[_IT] = a_lat
+    return LinearModel(a9, a_long, a_lat, 0.0, "appendix-a", eq)
+
+
+def _mass_terms(params):
+    """K = K_1 + A_15, m + A_11, m + A_33, I_yy + A_55, I_xx + A_55 and A_33 − A_11."""
+    t = apparent_terms(params)
+    m = params.mass
+    k = params.k1 + t.a15
+    return k, m + t.a11, m + t.a33, params.iyy + t.a55, params.ixx + t.a55, t.a33 - t.a11
+
+
+def _shape(*values) -> tuple:
+    """Broadcast shape of the arguments (``np.broadcast``: faster than ``broadcast_shapes``)."""
+    return np.broadcast(*values).shape
+
+
+def appendix_a_long(params, u0, w0, theta0, cn0, ct0, dcn, dct) -> np.ndarray:
+    """A_long over (u', w', q', θ'): Appendix A, Eqs. (32), (34), (36), (39), on arrays.
+
+    The one place the longitudinal entries are written; :func:`appendix_a` calls it
+    with scalars, :func:`parachute.sweep.long_matrices` with one array element per
+    parameter set.  Every argument broadcasts against the others.
+
+    Parameters
+    ----------
+    params : Parachute or ParameterBatch
+        Mass properties, density, gravity, z_CG and the K coefficients (floats, or
+        arrays of one length for a :class:`~parachute.sweep.ParameterBatch`).
+    u0, w0 : float or numpy.ndarray
+        Body-axis velocity at the equilibrium [m/s].
+    theta0 : float or numpy.ndarray
+        Pitch angle at the equilibrium [rad].
+    cn0, ct0 : float or numpy.ndarray
+        C_N(α0) and C_T(α0).
+    dcn, dct : float or numpy.ndarray
+        dC_N/dα and dC_T/dα at α0 [1/rad]; C_Nα (2α0/α_T − 1) and C_Tα α0/α_T for
+        Eqs. (9)-(10).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 4, 4)
+        The broadcast shape of the arguments, then rows (u̇', ẇ', q̇', θ̇').
+
+    Notes
+    -----
     Coded as printed, except:
 
-    * Eqs. (35)-(36) write C_N,t where Eqs. (32)-(33) write C_N,0.  At trim C_N,t = 0
-      by definition, but the equilibrium is at α0 ≠ α_t, so C_N,0 = C_N(α0) is meant.
+    * Eq. (36), which repeats u̇' inline, writes C_N,t where Eq. (32) writes C_N,0.
+      At trim C_N,t = 0 by definition, but the equilibrium is at α0 ≠ α_t, so
+      C_N,0 = C_N(α0) is meant.
     * Eq. (36) divides by I_yy + A_15 in its second line; I_yy + A_55 is meant.
     * The slopes C_Nα(2α0/α_T − 1) and C_Tα α0/α_T multiply (w0 u' − u0 w'), which
       is V0² δα in radians: the slopes must be per radian, although Tables 1 and 5
       print them per degree.
     * "A" in ½ρA is the reference area π D_P²/4, not an apparent-inertia term.
     """
-    p = eq.params
-    aero = PolynomialAero.from_params(p) if aero is None else aero
-    t = apparent_terms(p)
-    m, g, rho, s = p.mass, p.gravity, p.density, p.area
-    k = p.k1 + t.a15
-    mx = m + t.a11  # m + A11
-    mz = m + t.a33  # m + A33
-    iyy = p.iyy + t.a55
-    ixx = p.ixx + t.a55
-    da = t.a33 - t.a11
-    zc = p.z_cg
-    u0, w0, th0, a0 = eq.u, eq.w, eq.theta, eq.alpha
-    cn0, ct0 = aero.coefficients(a0)
-    dcn, dct = aero.derivatives(a0)  # C_Na(2 a0/aT - 1), C_Ta a0/aT for Eqs. (9)-(10)
-    half = 0.5 * rho * s
-    c0, s0 = np.cos(th0), np.sin(th0)
-
-    # --- longitudinal, Eqs. (32), (34), (36), (39); columns (u', w', q', theta')
-    # Eq. (32): u_dot' = inv_x * { ... }
+    k, mx, mz, iyy, _, da = _mass_terms(params)
+    m, g = params.mass, params.gravity
+    half = 0.5 * params.density * params.area
+    c0 = np.cos(theta0)
+    mgz = m * g * params.z_cg * c0
     inv_x = 1.0 / (mx - k * k / iyy)
-    bracket_m = np.array([-da * w0, -da * u0, k * w0, m * g * zc * c0])  # [K w0 q' - dA(...) + m g z th']
-    aero_x = -half * np.array(
-        [dcn * w0 + cn0 * 2 * u0, -dcn * u0 + cn0 * 2 * w0, 0.0, 0.0]
-    )
-    udot = inv_x * (
-        np.array([0.0, 0.0, -mz * w0, 0.0])
-        + (k / iyy) * bracket_m
-        + np.array([0.0, 0.0, 0.0, -m * g * c0])
-        + aero_x
-    )
+    kr = k / iyy
+    # Eq. (32): u_dot' = [K/Iyy' (K w0 q' - dA (w0 u' + u0 w') + m g z th' cos) - (m + A33) w0 q'
+    #                     - m g th' cos - 1/2 rho A (...)] / (m + A11 - K^2/Iyy')
+    uu = inv_x * (kr * (-da * w0) - half * (dcn * w0 + cn0 * 2 * u0))
+    uw = inv_x * (kr * (-da * u0) - half * (-dcn * u0 + cn0 * 2 * w0))
+    uq = inv_x * (-mz * w0 + kr * (k * w0))
+    ut = inv_x * (kr * mgz - m * g * c0)
+    a = np.zeros(_shape(uu, uw, ut, ct0, dct) + (4, 4))
+    a[..., 0, 0], a[..., 0, 1], a[..., 0, 2], a[..., 0, 3] = uu, uw, uq, ut
     # Eq. (34)
-    aero_z = -half * np.array(
-        [2 * u0 * ct0 + dct * w0, 2 * w0 * ct0 - dct * u0, 0.0, 0.0]
-    )
-    wdot = (np.array([0.0, 0.0, mx * u0, -m * g * s0]) + aero_z) / mz
+    a[..., 1, 0] = -half * (2 * u0 * ct0 + dct * w0) / mz
+    a[..., 1, 1] = -half * (2 * w0 * ct0 - dct * u0) / mz
+    a[..., 1, 2] = mx * u0 / mz
+    a[..., 1, 3] = -m * g * np.sin(theta0) / mz
     # Eq. (36): q_dot' = { -K [u_dot' + w0 q'] + dA (w0 u' + u0 w') - m g z th' cos } / Iyy'
-    qdot = (
-        -k * (udot + np.array([0.0, 0.0, w0, 0.0]))
-        + np.array([da * w0, da * u0, 0.0, -m * g * zc * c0])
-    ) / iyy
-    thdot = np.array([0.0, 0.0, 1.0, 0.0])  # Eq. (39)
-    a_long = np.vstack([udot, wdot, qdot, thdot])
+    a[..., 2, 0] = (-k * uu + da * w0) / iyy
+    a[..., 2, 1] = (-k * uw + da * u0) / iyy
+    a[..., 2, 2] = -k * (uq + w0) / iyy
+    a[..., 2, 3] = (-k * ut - mgz) / iyy
+    a[..., 3, 2] = 1.0  # Eq. (39)
+    return a
 
-    # --- lateral, Eqs. (33), (35), (37), (38), (40); columns (v', p', r', phi', psi')
+
+def appendix_a_lat(params, u0, w0, theta0, cn0) -> np.ndarray:
+    """A_lat over (v', p', r', φ', ψ'): Appendix A, Eqs. (33), (35), (37), (38), (40), on arrays.
+
+    The one place the lateral entries are written; :func:`appendix_a` calls it with
+    scalars, :func:`parachute.sweep.lat_matrices` with one array element per
+    parameter set.  Every argument broadcasts against the others.
+
+    Parameters
+    ----------
+    params : Parachute or ParameterBatch
+        As in :func:`appendix_a_long`.
+    u0, w0, theta0 : float or numpy.ndarray
+        Equilibrium velocity [m/s] and pitch [rad], as in :func:`appendix_a_long`.
+    cn0 : float or numpy.ndarray
+        C_N(α0).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 5, 5)
+        The broadcast shape of the arguments, then rows (v̇', ṗ', ṙ', φ̇', ψ̇').
+
+    Notes
+    -----
+    Coded as printed, except that Eq. (35) writes C_N,t where Eq. (33) writes
+    C_N,0: at trim C_N,t = 0 by definition, but the equilibrium is at α0 ≠ α_t, so
+    C_N,0 = C_N(α0) is meant.  "A" in ½ρA is the reference area π D_P²/4, not an
+    apparent-inertia term.
+    """
+    k, mx, mz, _, ixx, da = _mass_terms(params)
+    m, g = params.mass, params.gravity
+    half = 0.5 * params.density * params.area
+    c0 = np.cos(theta0)
+    mgz = m * g * params.z_cg * c0
     # Y = (m + A11)^-1 [ (m + A33) w0 p' + m g phi' cos - 1/2 rho A V0^2 C_N0 v'/u0 ]
-    v2 = u0 * u0 + w0 * w0
-    y = np.array([-half * v2 * cn0 / u0, mz * w0, 0.0, m * g * c0, 0.0]) / mx
+    y_v = -half * (u0 * u0 + w0 * w0) * cn0 / u0 / mx
+    y_p = mz * w0 / mx
+    y_phi = m * g * c0 / mx
     inv_p = 1.0 / (ixx - k * k / mx)
-    pdot = inv_p * (
-        k * (y - np.array([0.0, w0, 0.0, 0.0, 0.0]))
-        + np.array([-da * w0, 0.0, 0.0, -m * g * zc * c0, 0.0])
-    )  # Eq. (35)
-    vdot = np.array([0.0, 0.0, -u0, 0.0, 0.0]) + y + (k / mx) * pdot  # Eq. (33)
-    rdot = np.zeros(5)  # Eq. (37)
-    phidot = np.array([0.0, 1.0, np.tan(th0), 0.0, 0.0])  # Eq. (38)
-    psidot = np.array([0.0, 0.0, 1.0 / c0, 0.0, 0.0])  # Eq. (40)
-    a_lat = np.vstack([vdot, pdot, rdot, phidot, psidot])
-
-    a9 = np.zeros((9, 9))
-    il = [_DYN.index(n) for n in LONG]
-    it = [_DYN.index(n) for n in LAT]
-    a9[np.ix_(il, il)] = a_long
-    a9[np.ix_(it, it)] = a_lat
-    return LinearModel(a9, a_long, a_lat, 0.0, "appendix-a", eq)
+    kx = k / mx
+    # Eq. (35): p_dot' = [K (Y - w0 p') - dA w0 v' - m g z phi' cos] / (Ixx' - K^2/(m + A11))
+    pv = inv_p * (k * y_v - da * w0)
+    pp = inv_p * (k * (y_p - w0))
+    pphi = inv_p * (k * y_phi - mgz)
+    a = np.zeros(_shape(pv, pp, pphi) + (5, 5))
+    a[..., 1, 0], a[..., 1, 1], a[..., 1, 3] = pv, pp, pphi
+    # Eq. (33): v_dot' = -u0 r' + Y + K/(m + A11) p_dot'
+    a[..., 0, 0] = y_v + kx * pv
+    a[..., 0, 1] = y_p + kx * pp
+    a[..., 0, 2] = -u0
+    a[..., 0, 3] = y_phi + kx * pphi
+    # Eq. (37): r_dot' = 0
+    a[..., 3, 1] = 1.0  # Eq. (38)
+    a[..., 3, 2] = np.tan(theta0)
+    a[..., 4, 2] = 1.0 / c0  # Eq. (40)
+    return a
 
 
 @dataclass(frozen=True)

@@ -14,8 +14,10 @@ set-up, Sobol' samples) need thousands; here every step works on arrays of N set
   Newton iteration.  Any other set (negative z_CG or C_Nα, α_t ≥ 45°) goes through
   the same 1781-point scan as the one-at-a-time solver, vectorized, and the root
   nearest α_t is refined by bisection.
-* **Linearization**: Appendix A's Eqs. (32)-(40) written on arrays (the same
-  expressions as :func:`parachute.linear.appendix_a`).
+* **Linearization**: Appendix A's Eqs. (32)-(40) from
+  :func:`parachute.linear.appendix_a_long` and :func:`~parachute.linear.appendix_a_lat`,
+  which :func:`parachute.linear.appendix_a` calls for one set: the entries are
+  written once, on arrays.
 * **Eigenvalues**: ``numpy.linalg.eigvals`` on stacked 4x4 matrices for A_long; for
   A_lat the characteristic polynomial is λ³ (λ² − T λ + c₂) (three zero
   eigenvalues), so the live pair comes in closed form from T = tr A_lat and c₂.
@@ -38,6 +40,7 @@ import numpy as np
 
 from .aero import PolynomialAero
 from .inertia import apparent_terms
+from .linear import appendix_a_lat, appendix_a_long
 from .params import FIELD_RULES, Parachute
 
 __all__ = [
@@ -465,17 +468,12 @@ def equilibria(batch: ParameterBatch) -> EquilibriumBatch:
     return EquilibriumBatch(u=v * np.sin(alpha), w=v * np.cos(alpha), theta=theta, alpha=alpha, glide=glide)
 
 
-def _common(batch: ParameterBatch, eq: EquilibriumBatch):
-    cna, ctt, cta, at = batch.aero()
-    a11, a33, a55, a15 = batch.apparent()
-    m, g, rho, s = batch.mass, batch.gravity, batch.density, batch.area
-    k = batch.k1 + a15
-    u0, w0, th0, a0 = eq.u, eq.w, eq.theta, eq.alpha
-    cn0, ct0 = _cn_ct(a0, cna, ctt, cta, at)
-    dcn, dct = cna * (2.0 * a0 / at - 1.0), cta * a0 / at
-    return dict(m=m, g=g, half=0.5 * rho * s, k=k, mx=m + a11, mz=m + a33, iyy=batch.iyy + a55,
-                ixx=batch.ixx + a55, da=a33 - a11, zc=batch.z_cg, u0=u0, w0=w0, th0=th0,
-                cn0=cn0, ct0=ct0, dcn=dcn, dct=dct)  # fmt: skip
+def _coefficients(batch: ParameterBatch, eq: EquilibriumBatch):
+    """C_N, C_T and their slopes [1/rad] at each set's α0 (Eqs. 9-10)."""
+    aero = PolynomialAero.from_params(batch)  # arrays of slopes and trim angles
+    cn0, ct0 = aero.coefficients(eq.alpha)
+    dcn, dct = aero.derivatives(eq.alpha)
+    return cn0, ct0, dcn, dct
 
 
 def long_matrices(batch: ParameterBatch, eq: EquilibriumBatch | None = None) -> np.ndarray:
@@ -495,36 +493,12 @@ def long_matrices(batch: ParameterBatch, eq: EquilibriumBatch | None = None) -> 
 
     Notes
     -----
-    The same expressions, with the same errata, as :func:`parachute.linear.appendix_a`.
+    :func:`parachute.linear.appendix_a_long` on arrays, the entries (and errata)
+    that :func:`parachute.linear.appendix_a` uses for one set.
     """
     eq = equilibria(batch) if eq is None else eq
-    p = _common(batch, eq)
-    n = batch.n
-    k, iyy, da, u0, w0 = p["k"], p["iyy"], p["da"], p["u0"], p["w0"]
-    mgz = p["m"] * p["g"] * p["zc"] * np.cos(p["th0"])
-    mgc = p["m"] * p["g"] * np.cos(p["th0"])
-    inv_x = 1.0 / (p["mx"] - k * k / iyy)
-    kr = k / iyy
-    half, dcn, cn0, dct, ct0 = p["half"], p["dcn"], p["cn0"], p["dct"], p["ct0"]
-    a = np.zeros((n, 4, 4))
-    # Eq. (32)
-    a[:, 0, 0] = inv_x * (kr * (-da * w0) - half * (dcn * w0 + cn0 * 2 * u0))
-    a[:, 0, 1] = inv_x * (kr * (-da * u0) - half * (-dcn * u0 + cn0 * 2 * w0))
-    a[:, 0, 2] = inv_x * (-p["mz"] * w0 + kr * (k * w0))
-    a[:, 0, 3] = inv_x * (kr * mgz - mgc)
-    # Eq. (34)
-    a[:, 1, 0] = -half * (2 * u0 * ct0 + dct * w0) / p["mz"]
-    a[:, 1, 1] = -half * (2 * w0 * ct0 - dct * u0) / p["mz"]
-    a[:, 1, 2] = p["mx"] * u0 / p["mz"]
-    a[:, 1, 3] = -p["m"] * p["g"] * np.sin(p["th0"]) / p["mz"]
-    # Eq. (36)
-    a[:, 2, 0] = (-k * a[:, 0, 0] + da * w0) / iyy
-    a[:, 2, 1] = (-k * a[:, 0, 1] + da * u0) / iyy
-    a[:, 2, 2] = (-k * (a[:, 0, 2] + w0)) / iyy
-    a[:, 2, 3] = (-k * a[:, 0, 3] - mgz) / iyy
-    # Eq. (39)
-    a[:, 3, 2] = 1.0
-    return a
+    cn0, ct0, dcn, dct = _coefficients(batch, eq)
+    return appendix_a_long(batch, eq.u, eq.w, eq.theta, cn0, ct0, dcn, dct)
 
 
 def lat_matrices(batch: ParameterBatch, eq: EquilibriumBatch | None = None) -> np.ndarray:
@@ -541,32 +515,15 @@ def lat_matrices(batch: ParameterBatch, eq: EquilibriumBatch | None = None) -> n
     -------
     numpy.ndarray, shape (n, 5, 5)
         NaN where there is no glide.
+
+    Notes
+    -----
+    :func:`parachute.linear.appendix_a_lat` on arrays, the entries (and errata)
+    that :func:`parachute.linear.appendix_a` uses for one set.
     """
     eq = equilibria(batch) if eq is None else eq
-    p = _common(batch, eq)
-    n = batch.n
-    k, mx, da, u0, w0 = p["k"], p["mx"], p["da"], p["u0"], p["w0"]
-    c0 = np.cos(p["th0"])
-    mgc = p["m"] * p["g"] * c0
-    y = np.zeros((n, 5))
-    y[:, 0] = -p["half"] * (u0 * u0 + w0 * w0) * p["cn0"] / u0 / mx
-    y[:, 1] = p["mz"] * w0 / mx
-    y[:, 3] = mgc / mx
-    inv_p = 1.0 / (p["ixx"] - k * k / mx)
-    pdot = k[:, None] * y
-    pdot[:, 1] -= k * w0
-    pdot[:, 0] += -da * w0
-    pdot[:, 3] += -mgc * p["zc"]
-    pdot *= inv_p[:, None]
-    vdot = y + (k / mx)[:, None] * pdot
-    vdot[:, 2] -= u0
-    a = np.zeros((n, 5, 5))
-    a[:, 0] = vdot
-    a[:, 1] = pdot
-    a[:, 3, 1] = 1.0
-    a[:, 3, 2] = np.tan(p["th0"])
-    a[:, 4, 2] = 1.0 / c0
-    return a
+    cn0, _ = PolynomialAero.from_params(batch).coefficients(eq.alpha)
+    return appendix_a_lat(batch, eq.u, eq.w, eq.theta, cn0)
 
 
 def lateral_pair(batch: ParameterBatch, eq: EquilibriumBatch | None = None):

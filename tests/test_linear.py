@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 from parachute.aero import TabulatedAero
 from parachute.dynamics import Model
 from parachute.equilibrium import NoEquilibriumError, eaton_equilibrium
-from parachute.linear import appendix_a, jacobian, linearize, modes
+from parachute.linear import appendix_a, appendix_a_lat, appendix_a_long, jacobian, linearize, modes
 from parachute.presets import BASELINE, MARS_RINGSAIL
 from parachute.stability import (
     analyze,
@@ -32,6 +32,63 @@ def test_jacobian_equals_appendix_a(params):
     np.testing.assert_allclose(lj.a_long, la.a_long, rtol=0, atol=1e-12 * scale)
     np.testing.assert_allclose(lj.a_lat, la.a_lat, rtol=0, atol=1e-12 * scale)
     assert lj.coupling < 1e-12 * scale  # Section III.B: the two motions decouple
+
+
+#: Random valid parameter sets around the baseline: every term of Appendix A live
+#: (K_15 and a free K_1 couple u' and q'; I_xx and I_yy differ; both signs of z_CG,
+#: C_Na and C_Ta).  Sets without a glide are skipped.
+appendix_st = st.builds(
+    lambda c, fm: BASELINE.replace(**c, first_moment=fm),
+    st.fixed_dictionaries(
+        {
+            "k11": st.floats(0.0, 1.2), "k33": st.floats(0.0, 1.2), "k55": st.floats(0.0, 0.3),
+            "k15": st.floats(-0.1, 0.1), "ai_scale": st.floats(0.0, 2.0),
+            "cn_alpha": st.one_of(st.floats(-0.05, -1e-3), st.floats(1e-3, 0.6)),
+            "alpha_trim_deg": st.floats(2.0, 80.0), "ct_alpha": st.floats(-0.2, 0.2),
+            "z_cg": st.one_of(st.floats(-8.0, -0.5), st.floats(0.5, 8.0)),
+            # I_xx, I_yy > K_1^2/m (a positive definite mass matrix) for every K_1 drawn
+            "density": st.floats(0.01, 2.0), "ixx": st.floats(8000.0, 20000.0),
+            "iyy": st.floats(8000.0, 20000.0),
+        }
+    ),
+    st.one_of(st.none(), st.floats(-900.0, 900.0)),
+)  # fmt: skip
+
+
+@settings(max_examples=150, deadline=None)
+@given(appendix_st)
+def test_property_appendix_a_equals_complex_step(params):
+    """Eqs. (32)-(40) against the complex-step Jacobian of the nonlinear model, random sets."""
+    try:
+        eq = eaton_equilibrium(params)
+    except NoEquilibriumError:
+        return
+    lj, la = linearize(eq), appendix_a(eq)
+    scale = np.max(np.abs(lj.a))  # about 6e-15 seen over 400 random sets
+    np.testing.assert_allclose(la.a_long, lj.a_long, rtol=0, atol=1e-12 * scale)
+    np.testing.assert_allclose(la.a_lat, lj.a_lat, rtol=0, atol=1e-12 * scale)
+
+
+def test_appendix_a_blocks_broadcast_over_a_batch():
+    """One call on arrays of N sets gives the N one-set matrices (the sweeps' path)."""
+    from parachute.aero import PolynomialAero
+    from parachute.presets import PRESETS
+    from parachute.sweep import ParameterBatch
+
+    ps = [pr.params for pr in PRESETS.values()] + [BASELINE.replace(k15=0.05, first_moment=700.0)]
+    eqs = [eaton_equilibrium(p) for p in ps]
+    batch = ParameterBatch.from_params(ps)
+    u, w, th, al = (np.array([getattr(e, f) for e in eqs]) for f in ("u", "w", "theta", "alpha"))
+    aero = PolynomialAero.from_params(batch)
+    (cn, ct), (dcn, dct) = aero.coefficients(al), aero.derivatives(al)
+    a_long = appendix_a_long(batch, u, w, th, cn, ct, dcn, dct)
+    a_lat = appendix_a_lat(batch, u, w, th, cn)
+    assert a_long.shape == (len(ps), 4, 4) and a_lat.shape == (len(ps), 5, 5)
+    for i, e in enumerate(eqs):
+        one = appendix_a(e)
+        assert one.a_long.shape == (4, 4) and one.a_lat.shape == (5, 5)
+        for got, ref in ((a_long[i], one.a_long), (a_lat[i], one.a_lat)):
+            np.testing.assert_allclose(got, ref, rtol=0, atol=1e-15 * np.abs(ref).max())
 
 
 def test_complex_step_matches_central_differences(section4):

@@ -5,7 +5,7 @@ import pytest
 
 from parachute import stability, sweep
 from parachute.equilibrium import NoEquilibriumError, eaton_equilibrium
-from parachute.linear import appendix_a
+from parachute.linear import appendix_a, linearize
 from parachute.presets import BASELINE, MARS_RINGSAIL
 
 
@@ -47,12 +47,15 @@ def test_equilibria_match_one_at_a_time():
     assert 0 < n_glide < len(CASES)  # both kinds are exercised
 
 
-def test_matrices_match_appendix_a():
+def test_matrices_match_the_complex_step_jacobian():
+    """Batched A_long, A_lat against the nonlinear model's Jacobian at the one-at-a-time glide."""
     b = sweep.ParameterBatch.from_params(CASES)
     eq = sweep.equilibria(b)
     al, at = sweep.long_matrices(b, eq), sweep.lat_matrices(b, eq)
+    no = ~eq.glide
+    assert np.isnan(al[no][:, :3]).all() and np.isnan(at[no][:, :2, :2]).all()  # NaN without a glide
     for i in np.nonzero(eq.glide)[0]:
-        ref = appendix_a(eaton_equilibrium(CASES[i]))
+        ref = linearize(eaton_equilibrium(CASES[i]))  # the equilibria agree to ~1e-13
         np.testing.assert_allclose(al[i], ref.a_long, rtol=1e-10, atol=1e-12 * np.abs(ref.a_long).max())
         np.testing.assert_allclose(at[i], ref.a_lat, rtol=1e-10, atol=1e-12 * np.abs(ref.a_lat).max())
 
