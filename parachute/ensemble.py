@@ -815,9 +815,11 @@ def trajectories(draws, preset, runs=None, *, duration: float = 400.0, dt: float
     sel = draws if runs is None else draws.loc[list(runs)]
     y0s, ps, aps, eps, _ = pack_runs(sel, preset, preset.params, stability=False)
     out = {}
-    for i, run_id in enumerate(sel.index):
+    for i, (run_id, row) in enumerate(sel.iterrows()):
         t, x, _, reason, _ = fast.solve_one(y0s[i], ps[i], aps[i], eps[i], duration, dt, rtol, atol)
-        tr = Trajectory(t, x, "ground" if reason else "duration", f"run {run_id}", preset.params)
+        changes = {k: float(v) for k, v in row.items() if k in _PARAM_NAMES + _JOINT_NAMES}
+        params = preset.params.replace(**changes) if changes else preset.params  # the draw's own
+        tr = Trajectory(t, x, "ground" if reason else "duration", f"run {run_id}", params)
         out[int(run_id)] = tr.to_frame()
     return out
 

@@ -421,10 +421,12 @@ def joint_angle(x):
     Returns
     -------
     float
-        acos of (R12)_zz, the swing of the payload off the canopy axis.
+        The swing of the payload off the canopy axis: the angle whose cosine is
+        (R12)_zz, taken as atan2 of the sine and the cosine (acos loses half the
+        digits near a straight joint).
     """
     r1 = np.zeros((3, 3))
     r2 = np.zeros((3, 3))
     r12 = np.zeros((3, 3))
     relative_dcm(x, r1, r2, r12)
-    return np.arccos(min(1.0, max(-1.0, r12[2, 2])))
+    return np.arctan2(np.sqrt(r12[0, 2] * r12[0, 2] + r12[1, 2] * r12[1, 2]), r12[2, 2])

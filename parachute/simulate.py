@@ -106,8 +106,9 @@ class Trajectory:
     ----------
     t : numpy.ndarray, shape (n,)
         Time [s].
-    x : numpy.ndarray, shape (n, 12)
-        States (see :data:`parachute.dynamics.STATE`).
+    x : numpy.ndarray, shape (n, 12) or (n, 19)
+        States (see :data:`parachute.dynamics.STATE`; a two-body run adds the
+        payload's, :data:`parachute.kernel9.STATE9`).
     reason : str
         ``"ground"`` or ``"duration"``.
     label : str

@@ -269,8 +269,20 @@ def joint_angles(x: np.ndarray) -> np.ndarray:
     Returns
     -------
     numpy.ndarray, shape (n,)
+
+    Notes
+    -----
+    :func:`parachute.kernel9.joint_angle` on every row, vectorized with scipy's
+    rotations: the angle between the canopy's z axis (3-2-1 Euler angles) and the
+    payload's (its quaternion, normalized), as atan2 of their cross and dot products.
     """
-    return np.array([kernel9.joint_angle(row) for row in np.asarray(x, dtype=float)])
+    from scipy.spatial.transform import Rotation
+
+    x = np.atleast_2d(np.asarray(x, dtype=float))
+    r1 = Rotation.from_euler("ZYX", x[:, [kernel.I_PSI, kernel.I_THETA, kernel.I_PHI]])
+    r2 = Rotation.from_quat(x[:, kernel9.I_E0 : kernel9.I_E3 + 1], scalar_first=True)
+    z1, z2 = r1.apply([0.0, 0.0, 1.0]), r2.apply([0.0, 0.0, 1.0])
+    return np.arctan2(np.linalg.norm(np.cross(z1, z2), axis=1), np.einsum("ij,ij->i", z1, z2))
 
 
 class TwoBodyModel:

@@ -246,3 +246,16 @@ def test_an_ensemble_of_start_values_only(name):
     r = ensemble.run(d, name, duration=5.0, dt=0.5)
     assert len(r) == 4 and (r["failed"] == "").all()
     assert r["omega_deg_s_median"].nunique() == 4  # each run flew its own start
+
+
+def test_two_body_trajectories_use_each_draws_geometry():
+    """The payload columns of a drawn run follow its own confluence, not the preset's."""
+    vary = ensemble.parse_vary(["confluence=uniform(28,40)"])
+    d = ensemble.draw("mars-ringsail-9dof", 2, seed=5, vary=vary, defaults=False)
+    frames = ensemble.trajectories(d, "mars-ringsail-9dof", duration=1.0, dt=0.5)
+    for run_id, frame in frames.items():
+        first = frame.iloc[0]  # joint straight: the confluence lies l_c below O
+        drop = first["h"] - first["confluence_h"]
+        reach = np.hypot(np.hypot(first["confluence_north"] - first["north"],
+                                  first["confluence_east"] - first["east"]), drop)  # fmt: skip
+        assert reach == pytest.approx(d.loc[run_id, "confluence"], rel=1e-12)

@@ -28,6 +28,7 @@ from parachute.twobody import (
     TwoBodyModel,
     TwoBodyParachute,
     critical_damping,
+    euler_to_quaternion,
     free_joint_equilibrium,
     joint_angles,
     split,
@@ -349,3 +350,20 @@ def test_paired_ensemble_flies_each_draw_six_ways():
     assert row["t_end_damped_k0"] == pytest.approx(ref["t_end"], rel=1e-6)
     rigid = summarize(run_preset("mars-ringsail", params=MARS9.rigid(), disturb=disturb, dt=0.05))
     assert row["V_end_rigid_ai"] == pytest.approx(rigid["V_end"], rel=1e-6)
+
+
+@pytest.mark.parametrize("angle", [1e-9, 1e-4, 0.3, 2.5, np.pi - 1e-6])
+def test_joint_angle_of_a_known_swing(angle):
+    """A payload pitched by a known angle off a tilted canopy: both joint-angle paths give
+    it to ~1e-15 absolute, also near a straight joint (where acos would lose half the digits)."""
+    x6 = np.zeros(kernel.N_STATE)
+    x6[[kernel.I_PHI, kernel.I_THETA, kernel.I_PSI]] = 0.2, 0.4, -1.0
+    x = TwoBodyModel(MARS9).start(x6)
+    r1 = euler_to_quaternion(0.2, 0.4, -1.0)
+    swing = np.array([np.cos(angle / 2), 0.0, np.sin(angle / 2), 0.0])  # about the canopy's y axis
+    w0, w = r1[0], r1[1:]
+    s0, s = swing[0], swing[1:]
+    x[kernel9.I_E0] = w0 * s0 - w @ s
+    x[kernel9.I_E1 :] = w0 * s + s0 * w + np.cross(w, s)  # payload = canopy ⊗ swing
+    assert kernel9.joint_angle(x) == pytest.approx(angle, rel=1e-9, abs=1e-15)
+    assert joint_angles(x[None, :])[0] == pytest.approx(angle, rel=1e-9, abs=1e-15)
