@@ -25,7 +25,7 @@ $(STAMP): pyproject.toml requirements-lock.txt
 	$(PY) -m pip install -q --upgrade pip
 	$(PY) -m pip install -q -r requirements-lock.txt
 	$(PY) -m pip install -q --no-deps -e .
-	@echo "make venv: compiling the fast path once (numba; about 15 s on 2 cores)"
+	@echo "make venv: compiling the fast path once (numba; about 20 s on 2 cores)"
 	$(PY) -c "from parachute import fast; fast.warm()"
 	touch $(STAMP)
 

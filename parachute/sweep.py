@@ -39,6 +39,7 @@ from typing import Callable, Iterable, Mapping, Sequence
 import numpy as np
 
 from .aero import PolynomialAero
+from .kernel import polynomial_aero
 from .inertia import apparent_terms
 from .linear import appendix_a_lat, appendix_a_long
 from .params import FIELD_RULES, Parachute
@@ -323,12 +324,6 @@ class EquilibriumBatch:
         return np.hypot(self.u, self.w)
 
 
-def _cn_ct(alpha, cna, ctt, cta, at):
-    cn = cna * alpha * (alpha / at - 1.0)
-    ct = ctt + 0.5 * cta * at * (alpha * alpha / (at * at) - 1.0)
-    return cn, ct
-
-
 def _h(alpha):
     x = 2.0 * alpha
     return np.sin(x) / x
@@ -371,7 +366,7 @@ def _scan_roots(cna, ctt, cta, at, zc, c):
     for start in range(0, n, 256):
         sl = slice(start, min(n, start + 256))
         a = grid[None, :]
-        cn, _ = _cn_ct(a, cna[sl, None], ctt[sl, None], cta[sl, None], at[sl, None])
+        cn, _ = polynomial_aero(a, cna[sl, None], ctt[sl, None], cta[sl, None], at[sl, None])
         f = zc[sl, None] * cn + c[sl, None] * np.sin(a) * np.cos(a)
         g = f / a
         sg = np.sign(g)
@@ -388,7 +383,7 @@ def _scan_roots(cna, ctt, cta, at, zc, c):
         args = (cna[sl][rows], ctt[sl][rows], cta[sl][rows], at[sl][rows], zc[sl][rows], c[sl][rows])
 
         def fval(x, args=args):
-            cn_, _ = _cn_ct(x, *args[:4])
+            cn_, _ = polynomial_aero(x, *args[:4])
             return args[4] * cn_ + args[5] * np.sin(x) * np.cos(x)
 
         flo = np.where(glo == 0, 0.0, fval(lo))
@@ -457,7 +452,7 @@ def equilibria(batch: ParameterBatch) -> EquilibriumBatch:
     if slow.any():
         idx = np.nonzero(slow)[0]
         alpha[idx] = _scan_roots(cna[idx], ctt[idx], cta[idx], at[idx], zc[idx], c[idx])
-    cn, ct = _cn_ct(alpha, cna, ctt, cta, at)
+    cn, ct = polynomial_aero(alpha, cna, ctt, cta, at)
     with np.errstate(invalid="ignore"):
         glide = np.isfinite(alpha) & (ct > 0)
     alpha = np.where(glide, alpha, np.nan)
