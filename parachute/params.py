@@ -211,8 +211,10 @@ def with_updates(params: Parachute, updates: dict[str, object]) -> Parachute:
     parsed: dict[str, float | None] = {}
     for name, raw in updates.items():
         if name not in known:
+            hint = (" (a field of the two-body presets, mars-ringsail-9dof and baseline-9dof)"
+                    if name in TWO_BODY_FIELD_DOCS else "")  # fmt: skip
             raise ValueError(
-                f"unknown parameter {name!r}; known parameters: {', '.join(sorted(known))}"
+                f"unknown parameter {name!r}{hint}; known parameters: {', '.join(sorted(known))}"
             )
         if isinstance(raw, str):
             if name == "first_moment" and raw.strip().lower() in ("none", "auto", ""):

@@ -119,6 +119,25 @@ for cmd in (["equilibrium"], ["stability"], ["simulate", "--duration", "1"], ["m
 case(3, "the nominal case (before any draw)", "montecarlo", "--n", "3", "--seed", "1", "--set", "cn_alpha=0.0001")
 case(3, "no boundary: max Re(lambda) of A_long does not change sign", "boundary", "--vary", "ai_scale", "--values", "1000")
 
+# 6b. the two-body presets: the joint's fields, and the split they must allow
+NINE = ("--preset", "mars-ringsail-9dof")
+for name in ("confluence", "joint_stiffness", "joint_damping"):
+    for value, msg in (("nan", f"{name} must be finite"), ("1e400", f"{name} must be finite"),
+                       ("abc", f"'{name}': value 'abc' is not a number"), ("-1", f"{name} must be >")):  # fmt: skip
+        case(2, msg, "simulate", *NINE, "--duration", "1", "--set", f"{name}={value}")
+    case(2, f"unknown parameter '{name}' (a field of the two-body presets", "simulate", "--duration", "1",
+         "--set", f"{name}=1")  # fmt: skip
+    case(2, f"--vary {name}: {name} is a field of the two-body (9-DoF) presets only", "montecarlo", "--n", "2",
+         "--seed", "1", "--vary", f"{name}=uniform(1,2)")  # fmt: skip
+case(2, "confluence must be > 0", "simulate", *NINE, "--duration", "1", "--set", "confluence=0")
+case(2, "confluence must be < d = (iyy - izz)/K_1", "simulate", *NINE, "--duration", "1", "--set", "confluence=60")
+case(2, "--vary confluence: uniform(30,60): confluence must be < d", "montecarlo", *NINE, "--n", "2", "--seed", "1",
+     "--vary", "confluence=uniform(30,60)")  # fmt: skip
+case(2, "--vary joint_damping: uniform(-5,1): joint_damping must be >= 0", "montecarlo", *NINE, "--n", "2",
+     "--seed", "1", "--vary", "joint_damping=uniform(-5,1)")  # fmt: skip
+case(2, "ixx must equal iyy for the axisymmetric two-body split", "montecarlo", *NINE, "--n", "2", "--seed", "1",
+     "--set", "iyy=1e6")  # fmt: skip
+
 # 7. outputs that cannot be written (exit 2, before any work, naming the flag)
 for cmd in (["simulate", "--duration", "1"], ["montecarlo", "--n", "3000", "--seed", "1"]):
     suffix = ".csv" if cmd[0] == "simulate" else ".parquet"
