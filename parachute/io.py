@@ -20,7 +20,7 @@ __all__ = [
 #: File types of :func:`write_trajectory` and :func:`read_trajectory`.
 TRAJECTORY_SUFFIXES = (".csv", ".parquet")
 
-#: Largest accepted | |e| - 1 | of a payload quaternion read back (the integrated one
+#: Largest accepted distance of a payload quaternion's norm from 1 in a file read back (the integrated one
 #: drifts by about 1e-11 over a Mars descent).
 QUATERNION_TOLERANCE = 1e-6
 

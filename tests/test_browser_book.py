@@ -32,6 +32,7 @@ PAGES = {
     "notebooks/05_large_disturbances.html": "section4-web.rrd",
     "notebooks/08_mars_descent.html": "mars-web.rrd",
     "notebooks/09_ensembles.html": "ensemble-web.rrd",
+    "notebooks/12_two_body.html": "two-body-web.rrd",
 }
 CANOPY_RGB = (230, 90, 40)  # parachute.viewer's canopy colour
 
