@@ -59,11 +59,49 @@ EXIT = {
 # ------------------------------------------------------------------ commands
 def cmd_equilibrium(args) -> int:
     from .equilibrium import find_equilibrium
+    from .twobody import TwoBodyParachute, free_joint_equilibrium
 
     params, _ = resolve_params(args)
+    if isinstance(params, TwoBodyParachute):  # the free-joint glide, and the rigid one beside it
+        import pandas as pd
+
+        free = free_joint_equilibrium(params).to_dict()
+        rigid = find_equilibrium(params.rigid(), args.model).to_dict()
+        data = {"free_joint": free, "rigid": rigid}
+        check_results(args, data)
+        rows = list(rigid) + [k for k in free if k not in rigid]
+        table = pd.DataFrame({"free joint": free, "rigid": rigid}).reindex(rows)
+        emit(args, data, table.to_string(na_rep="-"))
+        return 0
     eq = find_equilibrium(params, args.model)
     check_results(args, eq.to_dict())
     emit(args, eq.to_dict(), eq.to_frame().T)
+    return 0
+
+
+def _two_body_stability(args, params) -> int:
+    import pandas as pd
+
+    from .rigidity import free_joint_report
+    from .stability import analyze
+
+    data = {"model": "two-body (9-DoF), free joint", **free_joint_report(params)}
+    rigid = analyze(params.rigid(), method=args.method).to_dict()
+    data["rigid"] = rigid
+    check_results(args, data)
+    if args.json:
+        emit(args, data)
+        return 0
+    lines = ["free-joint glide", pd.Series(data["equilibrium"]).to_string(), "",
+             f"two-body modes (16 dynamic states): {'stable' if data['stable'] else 'unstable'}",
+             pd.DataFrame(data["modes"]).to_string(index=False), ""]  # fmt: skip
+    for key in ("coning", "fast"):
+        if data[key] is not None:
+            lines.append(f"{key} pair: {data[key][0]:.6g} +- {data[key][1]:.6g}i /s")
+    lines.append(f"the same system as one rigid body: longitudinal "
+                 f"{'stable' if rigid['longitudinal']['stable'] else 'unstable'}, lateral verdict "
+                 f"{rigid['lateral']['verdict']} (parachute stability --json gives its modes under 'rigid')")  # fmt: skip
+    emit(args, data, "\n".join(lines))
     return 0
 
 
@@ -73,6 +111,10 @@ def cmd_stability(args) -> int:
     from .stability import analyze
 
     params, _ = resolve_params(args)
+    from .twobody import TwoBodyParachute
+
+    if isinstance(params, TwoBodyParachute):
+        return _two_body_stability(args, params)
     rep = analyze(params, method=args.method)
     data = rep.to_dict()
     check_results(args, data)
@@ -212,6 +254,9 @@ def _exit_status(exc: BaseException) -> tuple[int, str]:
         return code, line.replace("parachute: ", f"parachute: draw {exc.run}: ", 1)
     if eq is not None and isinstance(exc, eq.NoEquilibriumError):
         return EXIT["no_equilibrium"], f"parachute: no equilibrium: {exc.reason}"
+    two = sys.modules.get("parachute.twobody")
+    if two is not None and isinstance(exc, two.NoFreeJointEquilibriumError):
+        return EXIT["no_equilibrium"], f"parachute: no equilibrium: {exc}"
     if sim is not None and isinstance(exc, sim.IntegrationError):
         return EXIT["integration"], f"parachute: integration failed: {exc}"
     stab = sys.modules.get("parachute.stability")

@@ -23,7 +23,7 @@ from .twobody import TwoBodyModel, TwoBodyParachute, critical_damping, free_join
 
 __all__ = [
     "DAMPING_FRACTION", "CONFLUENCES", "descent_summary", "mars_runs", "compare", "glide_modes",
-    "confluence_sweep", "PAIRED_ENSEMBLE", "paired_ensemble",
+    "confluence_sweep", "PAIRED_ENSEMBLE", "paired_ensemble", "free_joint_report",
 ]  # fmt: skip
 
 #: The damped joint of the comparison: 5 % of the payload pendulum's critical damping.
@@ -140,12 +140,52 @@ def glide_modes(params: Parachute) -> dict:
         eq = eaton_equilibrium(params)
         model, x0 = Model(params), eq.state(h=0.0)
     ev = np.linalg.eigvals(jacobian(model, x0))
+    return {**_pairs(ev), "theta_deg": float(eq.theta / DEG), "eigenvalues": ev[np.abs(ev) > 1e-9]}
+
+
+def _pairs(ev: np.ndarray) -> dict:
+    """The coning and fast pairs among the eigenvalues ``ev`` (see :func:`glide_modes`)."""
     ev = ev[np.abs(ev) > 1e-9]
     slow = ev[np.abs(ev.imag) < _CONING_BAND]
     fast = ev[np.abs(ev.imag) >= _CONING_BAND]
     coning = complex(slow[np.argmax(slow.real + 1e-12 * slow.imag)]) if len(slow) else None
     quick = complex(fast[np.argmax(fast.real + 1e-12 * fast.imag)]) if len(fast) else None
-    return {"coning": coning, "fast": quick, "theta_deg": float(eq.theta / DEG), "eigenvalues": ev}
+    return {"coning": coning, "fast": quick}
+
+
+def free_joint_report(params: TwoBodyParachute) -> dict:
+    """The free-joint glide and the modes about it (``parachute stability`` of a two-body set).
+
+    Parameters
+    ----------
+    params : TwoBodyParachute
+        At its ``density`` and ``gravity``.
+
+    Returns
+    -------
+    dict
+        ``equilibrium`` (:meth:`~parachute.twobody.FreeJointEquilibrium.to_dict`),
+        ``modes`` (:meth:`~parachute.linear.Mode.to_dict` of every mode of the
+        complex-step Jacobian over the 16 dynamic states), ``stable`` (every non-zero
+        mode decays), and ``coning`` and ``fast`` as ``[re, im]`` (:func:`glide_modes`).
+
+    Raises
+    ------
+    NoFreeJointEquilibriumError
+        When the free-joint glide is not found.
+    """
+    from .linear import modes
+
+    eq = free_joint_equilibrium(params)
+    a = jacobian(TwoBodyModel(params), eq.state(h=0.0))
+    ms = modes(a)
+    pairs = _pairs(np.linalg.eigvals(a))
+    return {
+        "equilibrium": eq.to_dict(),
+        "modes": [m.to_dict() for m in ms],
+        "stable": all(m.stable for m in ms if m.kind != "zero"),
+        **{k: None if z is None else [z.real, abs(z.imag)] for k, z in pairs.items()},
+    }
 
 
 def confluence_sweep(confluences=CONFLUENCES, damping_fraction: float = DAMPING_FRACTION,

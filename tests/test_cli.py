@@ -143,3 +143,54 @@ def test_console_script_and_module():
     assert r.returncode == 0 and json.loads(r.stdout)["alpha_deg"] == pytest.approx(24.8356, abs=1e-4)
     r = subprocess.run([sys.executable, "-m", "parachute", "equilibrium", "--set", "mass=-1"], capture_output=True, text=True)
     assert r.returncode == 2 and r.stderr.strip().startswith("parachute: error: mass must be > 0")
+
+
+# --------------------------------------------------------------------------- two-body presets
+@pytest.mark.parametrize("preset", ["mars-ringsail-9dof", "baseline-9dof"])
+def test_equilibrium_of_a_two_body_preset_is_the_free_joint_glide(capsys, preset):
+    """Both glides are reported, each the one its own solver finds, and the free one is a
+    root of the 9-DoF right-hand side."""
+    import numpy as np
+
+    from parachute.equilibrium import eaton_equilibrium
+    from parachute.presets import get_preset
+    from parachute.twobody import TwoBodyModel, free_joint_equilibrium
+
+    p = get_preset(preset).params
+    rc, out, _ = run(capsys, "equilibrium", "--preset", preset, "--json")
+    d = json.loads(out)
+    assert rc == 0 and set(d) == {"free_joint", "rigid"}
+    free = free_joint_equilibrium(p)
+    assert d["free_joint"] == pytest.approx(free.to_dict(), rel=1e-12, abs=1e-12)
+    assert d["rigid"] == pytest.approx(eaton_equilibrium(p.rigid()).to_dict(), rel=1e-12)
+    x = free.state(h=0.0)
+    x[0], x[2], x[7] = d["free_joint"]["u"], d["free_joint"]["w"], np.radians(d["free_joint"]["theta_deg"])
+    model = TwoBodyModel(p)
+    dyn = [model.state_names.index(n) for n in model.dynamic_states]
+    assert np.max(np.abs(model.rhs(0.0, x)[dyn])) < 1e-9 * p.gravity
+
+
+def test_stability_of_a_two_body_preset_gives_the_two_body_modes(capsys):
+    from parachute import rigidity
+    from parachute.presets import get_preset
+    from parachute.stability import analyze
+
+    p = get_preset("mars-ringsail-9dof").params
+    rc, out, _ = run(capsys, "stability", "--preset", "mars-ringsail-9dof", "--json")
+    d = json.loads(out)
+    g = rigidity.glide_modes(p)
+    assert rc == 0 and d["model"].startswith("two-body")
+    assert d["coning"] == pytest.approx([g["coning"].real, abs(g["coning"].imag)], rel=1e-9)
+    assert d["stable"] is False and d["coning"][0] > 0  # coning with apparent inertia
+    assert len([m for m in d["modes"] if m["kind"] != "zero"]) >= 6
+    assert d["rigid"]["lateral"]["verdict"] == analyze(p.rigid()).to_dict()["lateral"]["verdict"]
+    rc, out, _ = run(capsys, "stability", "--preset", "mars-ringsail-9dof")
+    assert rc == 0 and "coning pair:" in out and "as one rigid body" in out
+
+
+def test_no_free_joint_glide_is_exit_3():
+    from parachute.cli import EXIT, _exit_status
+    from parachute.twobody import NoFreeJointEquilibriumError
+
+    code, line = _exit_status(NoFreeJointEquilibriumError("no free-joint glide found: test", 0.5))
+    assert code == EXIT["no_equilibrium"] == 3 and line.startswith("parachute: no equilibrium:")
