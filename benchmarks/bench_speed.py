@@ -133,6 +133,28 @@ def dask(n: int = 4000) -> None:
     _line(f"{n} runs, Dask LocalCluster of 2 workers", f"{n / t_dask:.0f} run/s", t_thr / t_dask, "")
 
 
+def two_body(n: int = 200) -> None:
+    """The 9-DoF ensemble (issue 16) against the 6-DoF one, and compiled against reference."""
+    from parachute import ensemble
+
+    rates = {}
+    for pr in ("mars-ringsail", "mars-ringsail-9dof"):
+        d = ensemble.draw(pr, n, seed=3)
+        ensemble.run(d.iloc[:2], pr)
+        t0 = time.perf_counter()
+        ensemble.run(d, pr)
+        rates[pr] = n / (time.perf_counter() - t0)
+    d = ensemble.draw("mars-ringsail-9dof", 4, seed=3)
+    t0 = time.perf_counter()
+    ensemble.run(d, "mars-ringsail-9dof", method="reference")
+    ref = 4 / (time.perf_counter() - t0)
+    r6, r9 = rates["mars-ringsail"], rates["mars-ringsail-9dof"]
+    _line(f"{n} Mars runs, 6-DoF, compiled", f"{r6:.0f} run/s", 1.0, "")
+    _line(f"{n} Mars runs, 9-DoF (two-body), compiled", f"{r9:.1f} run/s", r9 / r6, "")
+    _line("  9-DoF on the reference path (solve_ivp, 4 runs)", f"{ref:.2f} run/s", ref / r9, "")
+    _line("  so the compiled 9-DoF path is faster by", "", r9 / ref, "")
+
+
 def main() -> None:
     quick = "--quick" in sys.argv
     print(f"{'figure':<58} {'value':>12} {'ratio':>10}")
@@ -141,6 +163,7 @@ def main() -> None:
     if not quick:
         cold_compile()
     scale((1000, 10_000) if quick else (1000, 10_000, 100_000))
+    two_body(50 if quick else 200)
     if not quick:
         dask()
 
