@@ -143,6 +143,8 @@ def cmd_montecarlo(args) -> int:
         "n": n,
         "seed": seed,
         "model": "two-body (9-DoF)" if preset.model is not None else "rigid (6-DoF)",
+        # lateral and long_stable_fraction: the glide's small-disturbance analysis (Sec. III)
+        "stability_of": "the same system as one rigid body" if preset.model is not None else "the model flown",
         "method": method,
         "failed": summ.failed,
         "ground_fraction": summ.ground_fraction,

@@ -18,6 +18,9 @@ from .cli_common import (
 
 __all__ = ["register"]
 
+#: solve_ivp's implicit methods (a stiff run that fails on them gets no hint to use them).
+_IMPLICIT = ("LSODA", "Radau", "BDF")
+
 
 def _parse_disturb(items) -> dict[str, float]:
     from .simulate import DISTURBANCES
@@ -101,15 +104,31 @@ def cmd_simulate(args) -> int:
     if args.spawn:
         _check_spawn()
     _check_start(args, params)
+    from .simulate import IntegrationError
+
     try:
         with ProgressBar(args.preset, "s") as bar:
             traj = run_preset(args.preset, params=params, disturb=disturb, duration=duration, dt=dt,
-                              progress=bar)  # fmt: skip
+                              progress=bar, method=args.method)  # fmt: skip
     except ValueError as exc:
         if "h" in disturb and "ground" in str(exc):
             raise InputError(f"--disturb h={disturb['h']:g}: {exc}") from None
         raise
+    except IntegrationError as exc:
+        if args.method in _IMPLICIT:
+            raise
+        raise IntegrationError(exc.message, exc.t, exc.state, hint=(
+            "if the problem is stiff (a stiff joint spring or damper, say), an implicit "
+            "method may fly it: --method LSODA")) from None  # fmt: skip
     summary = traj.summary()
+    if traj.x.shape[1] > 12:  # a two-body run: the swing of the payload off the canopy axis
+        import numpy as np
+
+        from .aero import DEG
+        from .twobody import joint_angles
+
+        joint = joint_angles(traj.x) / DEG
+        summary.update(joint_deg_max=float(joint.max()), joint_deg_median=float(np.median(joint)))
     check_results(args, summary, {"--duration": args.duration, "--dt": args.dt})
     with atomic_paths([args.out, args.rrd]) as (tmp_out, tmp_rrd):  # all outputs or none
         if tmp_out is not None:
@@ -181,6 +200,9 @@ def register(sub, add_common) -> None:
     sp.add_argument("--duration", default=None,
                     help="longest run [s] (default: until the ground, at most 3600 s)")  # fmt: skip
     sp.add_argument("--dt", default="0.05", help="output interval [s] (default 0.05)")
+    sp.add_argument("--method", default="DOP853", choices=("DOP853", "RK45", "LSODA", "Radau", "BDF"),
+                    help="scipy solve_ivp method (default DOP853); LSODA, Radau or BDF for a stiff "
+                         "problem such as a very stiff or heavily damped joint")  # fmt: skip
     sp.add_argument("--out", default=None, metavar="FILE.csv|FILE.parquet")
     sp.add_argument("--rrd", default=None, metavar="FILE.rrd", help="write a rerun recording")
     sp.add_argument("--spawn", action="store_true", help="open the rerun viewer")

@@ -23,15 +23,14 @@ from .twobody import TwoBodyModel, TwoBodyParachute, critical_damping, free_join
 
 __all__ = [
     "DAMPING_FRACTION", "CONFLUENCES", "descent_summary", "mars_runs", "compare", "glide_modes",
-    "confluence_sweep", "PAIRED_ENSEMBLE", "paired_ensemble", "free_joint_report",
+    "confluence_sweep", "PAIRED_ENSEMBLE", "paired_ensemble", "free_joint_report", "DAMPINGS",
+    "STIFF_SPRING", "damping_sweep",
 ]  # fmt: skip
 
 #: The damped joint of the comparison: 5 % of the payload pendulum's critical damping.
 DAMPING_FRACTION = 0.05
 #: The confluence sweep of issue 16 [m].
 CONFLUENCES = (25.0, 29.0, 33.0, 35.0, 38.0, 42.0)
-#: Largest imaginary part of the coning pair [rad/s]; faster pairs are the joint's.
-_CONING_BAND = 1.0
 
 
 def descent_summary(traj: Trajectory) -> dict:
@@ -112,7 +111,7 @@ def compare(runs: dict[tuple[str, bool], Trajectory]) -> pd.DataFrame:
 
 
 def glide_modes(params: Parachute) -> dict:
-    """The coning pair and the fastest-growing fast pair at the glide of ``params``.
+    """The coning pair and the fastest-growing faster pair at the glide of ``params``.
 
     Parameters
     ----------
@@ -128,10 +127,14 @@ def glide_modes(params: Parachute) -> dict:
 
     Notes
     -----
-    The coning pair is the one with abs(Im λ) below 1 rad/s and the largest real part
-    (at a short confluence it turns into a real divergence); ``fast`` is the pair
-    with abs(Im λ) of 1 rad/s or more and the largest real part: the pitching pair of
-    the rigid body, and with a joint also the canopy rocking about the confluence.
+    The coning pair is the eigenvalue nearest the rigid system's live lateral pair
+    (:func:`parachute.stability.analyze` of the rigid counterpart, the eigenvalue of
+    A_lat of largest real part; without apparent inertia a neutral one): the same
+    mode, continued onto the joint.  (At a short confluence the
+    pair turns into two real roots; the nearest is taken.)  ``fast`` is the pair that
+    oscillates faster than the coning pair with the largest real part: the pitching
+    pair of the rigid body, and with a joint also the canopy rocking about the
+    confluence.
     """
     if isinstance(params, TwoBodyParachute):
         eq = free_joint_equilibrium(params)
@@ -140,16 +143,20 @@ def glide_modes(params: Parachute) -> dict:
         eq = eaton_equilibrium(params)
         model, x0 = Model(params), eq.state(h=0.0)
     ev = np.linalg.eigvals(jacobian(model, x0))
-    return {**_pairs(ev), "theta_deg": float(eq.theta / DEG), "eigenvalues": ev[np.abs(ev) > 1e-9]}
+    return {**_pairs(ev, params), "theta_deg": float(eq.theta / DEG), "eigenvalues": ev[np.abs(ev) > 1e-9]}
 
 
-def _pairs(ev: np.ndarray) -> dict:
+def _pairs(ev: np.ndarray, params: Parachute) -> dict:
     """The coning and fast pairs among the eigenvalues ``ev`` (see :func:`glide_modes`)."""
-    ev = ev[np.abs(ev) > 1e-9]
-    slow = ev[np.abs(ev.imag) < _CONING_BAND]
-    fast = ev[np.abs(ev.imag) >= _CONING_BAND]
-    coning = complex(slow[np.argmax(slow.real + 1e-12 * slow.imag)]) if len(slow) else None
-    quick = complex(fast[np.argmax(fast.real + 1e-12 * fast.imag)]) if len(fast) else None
+    from .stability import analyze
+
+    rigid = params.rigid() if isinstance(params, TwoBodyParachute) else params
+    live = max(analyze(rigid).lat_eigenvalues, key=lambda z: z.real)  # without k: a neutral one
+    live = complex(live.real, abs(live.imag))
+    ev = ev[(np.abs(ev) > 1e-9) & (ev.imag >= 0)]
+    coning = complex(ev[np.argmin(np.abs(ev - live))])
+    faster = ev[(np.abs(ev.imag) > abs(coning.imag)) & (ev != coning)]
+    quick = complex(faster[np.argmax(faster.real)]) if len(faster) else None
     return {"coning": coning, "fast": quick}
 
 
@@ -179,7 +186,7 @@ def free_joint_report(params: TwoBodyParachute) -> dict:
     eq = free_joint_equilibrium(params)
     a = jacobian(TwoBodyModel(params), eq.state(h=0.0))
     ms = modes(a)
-    pairs = _pairs(np.linalg.eigvals(a))
+    pairs = _pairs(np.linalg.eigvals(a), params)
     return {
         "equilibrium": eq.to_dict(),
         "modes": [m.to_dict() for m in ms],
@@ -287,4 +294,55 @@ def paired_ensemble(n: int | None = None, seed: int | None = None,
             out[f"omega_{case}_{ai}"] = r["omega_deg_s_median"]
             out[f"t_end_{case}_{ai}"] = r["t_end"]
             out[f"V_end_{case}_{ai}"] = r["V_end"]
+    return out
+
+
+#: The joint dampings of :func:`damping_sweep`, as fractions of the critical damping.
+DAMPINGS = (0.0, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 10.0, 100.0)
+#: A spring stiff enough to hold the joint straight [N m/rad] (:func:`damping_sweep`).
+STIFF_SPRING = 1e8
+
+
+def damping_sweep(fractions=DAMPINGS, params: TwoBodyParachute | None = None) -> pd.DataFrame:
+    """The glide's growth rates over the joint damping, against a stiff spring and the rigid body.
+
+    Parameters
+    ----------
+    fractions : sequence of float
+        Joint damping as fractions of :func:`~parachute.twobody.critical_damping`.
+    params : TwoBodyParachute, optional
+        Default the ``mars-ringsail-9dof`` preset's (undamped, no spring).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index ``fraction``; columns ``joint_damping`` [N m s/rad], ``growth`` (the
+        largest real part of any mode [1/s]), ``growth_im`` (abs(Im λ) of that mode
+        [rad/s]; 0 for a real divergence) and ``rocking_zeta`` (the smallest damping ratio of the joint's modes: those faster
+        than twice the rigid body's fastest).  ``attrs`` holds ``rigid`` and
+        ``stiff_spring`` (the growth of the rigid body and of the joint held by
+        :data:`STIFF_SPRING`, undamped) and ``bend_deg`` (canopy pitch minus payload
+        pitch at the free-joint glide).
+    """
+    p = get_preset("mars-ringsail-9dof").params if params is None else params
+    p = p.replace(joint_stiffness=0.0, joint_damping=0.0)
+    dc = critical_damping(p)
+    rigid = glide_modes(p.rigid())
+    fastest = float(np.max(np.abs(rigid["eigenvalues"])))
+    rows = {}
+    for f in fractions:
+        g = glide_modes(p.replace(joint_damping=float(f) * dc))
+        ev = g["eigenvalues"]
+        top = complex(ev[np.argmax(ev.real)])
+        joint = ev[np.abs(ev) > 2 * fastest]
+        osc = joint[np.abs(joint.imag) > 0]
+        zeta = float(np.min(-osc.real / np.abs(osc))) if len(osc) else 1.0
+        rows[float(f)] = {"joint_damping": float(f) * dc, "growth": top.real, "growth_im": abs(top.imag),
+                          "rocking_zeta": zeta}  # fmt: skip
+    out = pd.DataFrame.from_dict(rows, orient="index")
+    out.index.name = "fraction"
+    stiff = glide_modes(p.replace(joint_stiffness=STIFF_SPRING))["eigenvalues"]
+    eq = free_joint_equilibrium(p)
+    out.attrs.update(rigid=float(np.max(rigid["eigenvalues"].real)), stiff_spring=float(np.max(stiff.real)),
+                     bend_deg=float((eq.theta - eq.theta_payload) / DEG))  # fmt: skip
     return out

@@ -86,14 +86,21 @@ class IntegrationError(RuntimeError):
     t : float
         Time of the failure [s].
     state : numpy.ndarray
-        The state there.
+        The state there (12 or, for a two-body run, 19 values, named as such).
+    hint : str
+        What might help, appended to the message.
     """
 
-    def __init__(self, message: str, t: float, state: np.ndarray):
+    def __init__(self, message: str, t: float, state: np.ndarray, hint: str = ""):
+        from .kernel9 import STATE9
+
+        names = STATE9 if len(state) == len(STATE9) else STATE
         super().__init__(
             f"{message} at t = {t:.6g} s, state "
-            + ", ".join(f"{n}={x:.6g}" for n, x in zip(STATE, state))
+            + ", ".join(f"{n}={x:.6g}" for n, x in zip(names, state))
+            + (f"; {hint}" if hint else "")
         )
+        self.message = message
         self.t = t
         self.state = state
 

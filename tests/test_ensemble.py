@@ -234,7 +234,7 @@ def test_cli_montecarlo_two_body(capsys):
                "--set", "joint_damping=400", "--vary", "confluence=uniform(30,40)"])  # fmt: skip
     out = json.loads(capsys.readouterr().out)
     assert rc == 0 and out["failed"] == 0 and out["ground_fraction"] == 1.0
-    assert out["model"] == "two-body (9-DoF)"
+    assert out["model"] == "two-body (9-DoF)" and out["stability_of"] == "the same system as one rigid body"
 
 
 @pytest.mark.parametrize("name", ["mars-ringsail", "baseline", "eaton-comparison", "mars-ringsail-9dof"])

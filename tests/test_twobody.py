@@ -367,3 +367,46 @@ def test_joint_angle_of_a_known_swing(angle):
     x[kernel9.I_E1 :] = w0 * s + s0 * w + np.cross(w, s)  # payload = canopy ⊗ swing
     assert kernel9.joint_angle(x) == pytest.approx(angle, rel=1e-9, abs=1e-15)
     assert joint_angles(x[None, :])[0] == pytest.approx(angle, rel=1e-9, abs=1e-15)
+
+
+def test_coning_pair_is_the_rigid_live_pair_continued():
+    """glide_modes names as coning the mode nearest the rigid body's live lateral pair:
+    on the baseline (whose live pair oscillates faster than 1 rad/s) too."""
+    from parachute import rigidity
+    from parachute.stability import analyze
+
+    for p in (BASE9, MARS9):
+        live = max(analyze(p.rigid()).lat_eigenvalues, key=lambda z: z.real)
+        rigid = rigidity.glide_modes(p.rigid())["coning"]
+        assert rigid == pytest.approx(complex(live.real, abs(live.imag)), rel=1e-9)
+        free = rigidity.glide_modes(p)["coning"]
+        assert free.real > 0 and abs(free - rigid) < 0.2 * abs(rigid)  # the same mode, moved a little
+
+
+@pytest.mark.slow
+def test_damping_sweep_limits():
+    """No damper is the free joint; a stiff spring is the rigid body; the growth rate rises
+    with the damping (the damper holds the glide's bend: it is not a stiff spring)."""
+    from parachute import rigidity
+
+    d = rigidity.damping_sweep(fractions=(0.0, 0.05, 1.0))
+    free = rigidity.glide_modes(MARS9)["eigenvalues"]
+    assert d.loc[0.0, "growth"] == pytest.approx(free.real.max(), rel=1e-9)
+    assert d.attrs["stiff_spring"] == pytest.approx(d.attrs["rigid"], rel=1e-3)
+    assert d["growth"].is_monotonic_increasing and d.loc[1.0, "growth"] > 5 * d.attrs["rigid"]
+    eq = free_joint_equilibrium(MARS9)
+    assert d.attrs["bend_deg"] == pytest.approx(np.degrees(eq.theta - eq.theta_payload), rel=1e-12)
+    assert d.loc[0.0, "rocking_zeta"] < 0.01 < 0.5 < d.loc[0.05, "rocking_zeta"]
+
+
+def test_cli_simulate_stiff_joint(capsys):
+    """A heavily damped joint: the explicit default fails with a hint, LSODA flies it to the ground."""
+    from parachute.cli import main
+
+    argv = ["simulate", "--preset", "mars-ringsail-9dof", "--set", "joint_damping=1e8", "--json"]
+    assert main(argv) == 4
+    err = capsys.readouterr().err
+    assert "--method LSODA" in err and "e3=" in err and err.count("\n") == 1  # the 19 states, named
+    assert main(argv + ["--method", "LSODA"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["ground"] and out["joint_deg_max"] < 0.1  # the damper holds the joint where it starts
