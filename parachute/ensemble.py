@@ -746,6 +746,9 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     if bad.size and on_error == "raise":
         i = int(bad[0])
         msg = f"compiled integration failed: {fast.STATUS_MESSAGES.get(int(status[i]), int(status[i]))}"
+        if _two_body(preset):
+            msg += (" (the compiled path is explicit, RK45, and a very stiff or heavily damped joint is a "
+                    "stiff problem: fly it alone with simulate(method='LSODA'))")  # fmt: skip
         raise DrawError(int(good_ids[i]), IntegrationError(msg, float(summ[i, 0]), y0s[i]))
     cols = {c: np.full(len(draws), np.nan) for c in RUN_COLUMNS}
     for c in RUN_COLUMNS:
