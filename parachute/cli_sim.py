@@ -171,13 +171,20 @@ def cmd_view(args) -> int:
     check_outputs(rrd=out)
     if args.spawn:
         _check_spawn()
+    label = args.label or "trajectory"
+    params, shape = None, None
+    if args.preset is not None:  # draw the bodies at this preset's size (a file carries no D_P)
+        from .presets import get_preset
+
+        preset = get_preset(args.preset)
+        params, shape = {label: preset.params}, preset.canopy_shape
     try:
         df = read_trajectory(args.file)
     except FileNotFoundError:
         raise InputError(f"trajectory file {args.file!r} does not exist") from None
     from .viewer import log_frames
 
-    log_frames({args.label or "trajectory": df}, path=out, spawn=args.spawn)
+    log_frames({label: df}, path=out, spawn=args.spawn, params=params, shape=shape)
     print(out, file=sys.stdout)
     return 0
 
@@ -213,5 +220,8 @@ def register(sub, add_common) -> None:
     sp.add_argument("file", metavar="FILE.csv|FILE.parquet")
     sp.add_argument("--rrd", default=None, metavar="FILE.rrd", help="output (default FILE.rrd)")
     sp.add_argument("--label", default=None)
+    sp.add_argument("--preset", default=None,
+                    help="draw the canopy and payload at this preset's size and shape (a file carries "
+                         "no diameter; default a generic 3 m canopy)")  # fmt: skip
     sp.add_argument("--spawn", action="store_true")
     sp.set_defaults(func=cmd_view)

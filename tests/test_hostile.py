@@ -138,6 +138,8 @@ case(2, "--vary joint_damping: uniform(-5,1): joint_damping must be >= 0", "mont
 case(2, "ixx must equal iyy for the axisymmetric two-body split", "montecarlo", *NINE, "--n", "2", "--seed", "1",
      "--set", "iyy=1e6")  # fmt: skip
 
+case(2, "unknown preset 'nope'", "view", "missing.csv", "--preset", "nope")
+
 # 7. outputs that cannot be written (exit 2, before any work, naming the flag)
 for cmd in (["simulate", "--duration", "1"], ["montecarlo", "--n", "3000", "--seed", "1"]):
     suffix = ".csv" if cmd[0] == "simulate" else ".parquet"

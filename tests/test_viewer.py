@@ -221,3 +221,22 @@ def test_frame_with_part_of_the_payload_is_refused(two_body):
         _payload_pose(frame)
     with pytest.raises(ValueError, match="lacks"):
         log_frames({"x": frame})
+
+
+def test_view_with_a_preset_draws_its_canopy(two_body, tmp_path):
+    """view --preset: the file's canopy at the preset's D_P (the live recording's rim), not the
+    generic one."""
+    from parachute.cli import main
+
+    _, csv, live, viewed = two_body
+    sized = tmp_path / "sized.rrd"
+    assert main(["view", str(csv), "--rrd", str(sized), "--label", "mars-ringsail-9dof",
+                 "--preset", "mars-ringsail-9dof"]) == 0  # fmt: skip
+    ent = "/runs/mars-ringsail-9dof"
+    lines = {f: _logged(f, f"{ent}/body/lines", "LineStrips3D:strips")[0] for f in (live, viewed, sized)}
+    assert lines[sized] == lines[live] != lines[viewed]
+    rim = np.array([s[0] for s in lines[sized]], dtype=float)
+    from parachute.presets import get_preset
+
+    d = get_preset("mars-ringsail-9dof").params.diameter
+    assert np.max(np.hypot(rim[:, 0], rim[:, 1])) == pytest.approx(d / 2, rel=1e-6)
