@@ -130,11 +130,11 @@ def glide_modes(params: Parachute) -> dict:
     The coning pair is the eigenvalue nearest the rigid system's live lateral pair
     (:func:`parachute.stability.analyze` of the rigid counterpart, the eigenvalue of
     A_lat of largest real part; without apparent inertia a neutral one): the same
-    mode, continued onto the joint.  (At a short confluence the
-    pair turns into two real roots; the nearest is taken.)  ``fast`` is the pair that
-    oscillates faster than the coning pair with the largest real part: the pitching
-    pair of the rigid body, and with a joint also the canopy rocking about the
-    confluence.
+    mode, continued onto the joint.  Where the pair has split into two real roots (a
+    short confluence, a heavy damper) the largest real eigenvalue is taken: the
+    faster-growing of the two.  ``fast`` is the eigenvalue that oscillates faster than the coning pair with
+    the largest real part: the pitching pair of the rigid body, and with a joint also
+    the canopy rocking about the confluence (after a split: every oscillating mode).
     """
     if isinstance(params, TwoBodyParachute):
         eq = free_joint_equilibrium(params)
@@ -155,6 +155,8 @@ def _pairs(ev: np.ndarray, params: Parachute) -> dict:
     live = complex(live.real, abs(live.imag))
     ev = ev[(np.abs(ev) > 1e-9) & (ev.imag >= 0)]
     coning = complex(ev[np.argmin(np.abs(ev - live))])
+    if coning.imag == 0 and live.imag != 0:  # the pair has split into real roots: the fastest-growing
+        coning = complex(np.max(ev[ev.imag == 0].real))
     faster = ev[(np.abs(ev.imag) > abs(coning.imag)) & (ev != coning)]
     quick = complex(faster[np.argmax(faster.real)]) if len(faster) else None
     return {"coning": coning, "fast": quick}
@@ -214,8 +216,10 @@ def confluence_sweep(confluences=CONFLUENCES, damping_fraction: float = DAMPING_
     -------
     pandas.DataFrame
         One row per l_c: ``hang`` L2 [m], the coning and fast pairs' growth rates
-        [1/s] and frequencies [rad/s] (:func:`glide_modes`) at the 8 km glide, and (with ``fly``) the damped
-        descent's :func:`descent_summary`.
+        [1/s] and frequencies [rad/s] (:func:`glide_modes`) at the 8 km glide,
+        ``coning_re_free`` (the same without the damper), ``joint_damping`` [N m s/rad]
+        (``damping_fraction`` of each l_c's own critical damping), and (with ``fly``)
+        the damped descent's :func:`descent_summary`.
     """
     from .twobody import split
 
@@ -229,6 +233,8 @@ def confluence_sweep(confluences=CONFLUENCES, damping_fraction: float = DAMPING_
             "confluence": float(lc), "hang": split(p).hang,
             "coning_re": modes["coning"].real, "coning_im": abs(modes["coning"].imag),
             "fast_re": modes["fast"].real, "fast_im": abs(modes["fast"].imag),
+            "coning_re_free": glide_modes(p.replace(joint_damping=0.0))["coning"].real,
+            "joint_damping": p.joint_damping,
         }  # fmt: skip
         if fly:
             row.update(descent_summary(run_preset("mars-ringsail-9dof", params=p, dt=dt)))
@@ -298,7 +304,7 @@ def paired_ensemble(n: int | None = None, seed: int | None = None,
 
 
 #: The joint dampings of :func:`damping_sweep`, as fractions of the critical damping.
-DAMPINGS = (0.0, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0, 10.0, 100.0)
+DAMPINGS = (0.0, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 10.0, 100.0)
 #: A spring stiff enough to hold the joint straight [N m/rad] (:func:`damping_sweep`).
 STIFF_SPRING = 1e8
 
@@ -318,11 +324,13 @@ def damping_sweep(fractions=DAMPINGS, params: TwoBodyParachute | None = None) ->
     pandas.DataFrame
         Index ``fraction``; columns ``joint_damping`` [N m s/rad], ``growth`` (the
         largest real part of any mode [1/s]), ``growth_im`` (abs(Im λ) of that mode
-        [rad/s]; 0 for a real divergence) and ``rocking_zeta`` (the smallest damping ratio of the joint's modes: those faster
-        than twice the rigid body's fastest).  ``attrs`` holds ``rigid`` and
-        ``stiff_spring`` (the growth of the rigid body and of the joint held by
-        :data:`STIFF_SPRING`, undamped) and ``bend_deg`` (canopy pitch minus payload
-        pitch at the free-joint glide).
+        [rad/s]; 0 for a real divergence) and ``rocking_zeta`` (the smallest damping
+        ratio of the joint's modes, those faster than twice the rigid body's fastest; 1
+        once none of them oscillates).  ``attrs`` holds ``rigid`` and ``stiff_spring``
+        (the growth of the rigid body and of the joint held by :data:`STIFF_SPRING`,
+        undamped), ``bend_deg`` (canopy pitch minus payload pitch at the free-joint
+        glide) and ``locked_bent`` (the growth of the joint locked at that bend: one
+        rigid body, but bent).
     """
     p = get_preset("mars-ringsail-9dof").params if params is None else params
     p = p.replace(joint_stiffness=0.0, joint_damping=0.0)
@@ -343,6 +351,8 @@ def damping_sweep(fractions=DAMPINGS, params: TwoBodyParachute | None = None) ->
     out.index.name = "fraction"
     stiff = glide_modes(p.replace(joint_stiffness=STIFF_SPRING))["eigenvalues"]
     eq = free_joint_equilibrium(p)
+    bent = np.linalg.eigvals(jacobian(TwoBodyModel(p, locked=True), eq.state(h=0.0)))
     out.attrs.update(rigid=float(np.max(rigid["eigenvalues"].real)), stiff_spring=float(np.max(stiff.real)),
-                     bend_deg=float((eq.theta - eq.theta_payload) / DEG))  # fmt: skip
+                     bend_deg=float((eq.theta - eq.theta_payload) / DEG),
+                     locked_bent=float(np.max(bent.real)))  # fmt: skip
     return out
