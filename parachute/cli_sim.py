@@ -120,15 +120,7 @@ def cmd_simulate(args) -> int:
         raise IntegrationError(exc.message, exc.t, exc.state, hint=(
             "if the problem is stiff (a stiff joint spring or damper, say), an implicit "
             "method may fly it: --method LSODA")) from None  # fmt: skip
-    summary = traj.summary()
-    if traj.x.shape[1] > 12:  # a two-body run: the swing of the payload off the canopy axis
-        import numpy as np
-
-        from .aero import DEG
-        from .twobody import joint_angles
-
-        joint = joint_angles(traj.x) / DEG
-        summary.update(joint_deg_max=float(joint.max()), joint_deg_median=float(np.median(joint)))
+    summary = traj.summary()  # a two-body run's has the joint's swing
     check_results(args, summary, {"--duration": args.duration, "--dt": args.dt})
     with atomic_paths([args.out, args.rrd]) as (tmp_out, tmp_rrd):  # all outputs or none
         if tmp_out is not None:

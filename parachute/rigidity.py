@@ -19,7 +19,7 @@ from .linear import jacobian
 from .params import Parachute
 from .presets import get_preset
 from .simulate import Trajectory, run_preset
-from .twobody import TwoBodyModel, TwoBodyParachute, critical_damping, free_joint_equilibrium, joint_angles
+from .twobody import TwoBodyModel, TwoBodyParachute, critical_damping, free_joint_equilibrium
 
 __all__ = [
     "DAMPING_FRACTION", "CONFLUENCES", "descent_summary", "mars_runs", "compare", "glide_modes",
@@ -49,11 +49,10 @@ def descent_summary(traj: Trajectory) -> dict:
         ``joint_deg_max``, ``joint_deg_median`` [deg] (0 for the rigid body).
     """
     s = traj.summary()
-    joint = joint_angles(traj.x) / DEG if traj.x.shape[1] > 12 else np.zeros(1)
     return {
         "t_end": s["t_end"], "ground": s["ground"], "V_end": s["V_end"],
         "omega_deg_s_median": s["omega_deg_s_median"], "cone_deg_max": s["cone_deg_max"],
-        "joint_deg_max": float(joint.max()), "joint_deg_median": float(np.median(joint)),
+        "joint_deg_max": s.get("joint_deg_max", 0.0), "joint_deg_median": s.get("joint_deg_median", 0.0),
     }  # fmt: skip
 
 

@@ -26,7 +26,7 @@ from .dynamics import IDX, N_STATE, STATE, Model
 from .equilibrium import eaton_equilibrium
 from .params import Parachute
 from .presets import Preset, get_preset
-from .twobody import TwoBodyParachute, joint_angles, split
+from .twobody import TwoBodyParachute, body_axes, joint_angles, split
 
 __all__ = [
     "Trajectory",
@@ -202,17 +202,7 @@ def _payload_columns(x: np.ndarray, params) -> dict[str, np.ndarray]:
             f"got {type(params).__name__}"
         )
     lc, hang = params.confluence, split(params).hang
-    phi, theta, psi = x[:, IDX["phi"]], x[:, IDX["theta"]], x[:, IDX["psi"]]
-    # canopy z axis in NED: the third column of kernel9.euler_dcm
-    z1 = np.column_stack([
-        np.cos(phi) * np.sin(theta) * np.cos(psi) + np.sin(phi) * np.sin(psi),
-        np.cos(phi) * np.sin(theta) * np.sin(psi) - np.sin(phi) * np.cos(psi),
-        np.cos(phi) * np.cos(theta),
-    ])  # fmt: skip
-    # payload z axis in NED: the third column of kernel9.quaternion_dcm (normalized there too)
-    e = x[:, kernel9.I_E0 : kernel9.I_E3 + 1]
-    a, b, c, dd = (e / np.linalg.norm(e, axis=1, keepdims=True)).T
-    z2 = np.column_stack([2 * (b * dd + a * c), 2 * (c * dd - a * b), a * a - b * b - c * c + dd * dd])
+    z1, z2 = body_axes(x)  # canopy and payload z axes in NED
     o = np.column_stack([x[:, IDX["north"]], x[:, IDX["east"]], -x[:, IDX["h"]]])
     conf = o + lc * z1
     centre = conf + hang * z2
@@ -250,13 +240,18 @@ def summarize(traj: Trajectory) -> dict:
     dict
         :data:`SUMMARY_COLUMNS`: ``t_end`` [s], ``ground`` (bool), ``V_end`` [m/s],
         ``cone_deg_max`` [deg] and the minimum, 5th percentile, median, 95th
-        percentile and maximum of Ω = √(p²+q²+r²) [deg/s] over the samples.
+        percentile and maximum of Ω = √(p²+q²+r²) [deg/s] over the samples; a
+        two-body run adds ``joint_deg_max`` and ``joint_deg_median`` [deg], the
+        payload's swing off the canopy axis.
     """
     out = np.empty(len(kernel.SUMMARY_FIELDS))
     kernel.summarize(traj.x, len(traj.t), float(traj.t[-1]), float(traj.reason == "ground"), 0.0, out)
     row = dict(zip(kernel.SUMMARY_FIELDS, (float(v) for v in out)))
     row.pop("status")
     row["ground"] = bool(row["ground"])
+    if traj.x.shape[1] > N_STATE:  # a two-body run: the swing of the payload off the canopy axis
+        joint = joint_angles(traj.x) / DEG
+        row.update(joint_deg_max=float(joint.max()), joint_deg_median=float(np.median(joint)))
     return row
 
 

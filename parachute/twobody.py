@@ -40,7 +40,7 @@ from .params import TWO_BODY_FIELD_DOCS, Parachute
 __all__ = [
     "TwoBodyParachute", "Split", "split", "pack_params9", "TwoBodyModel", "critical_damping",
     "FreeJointEquilibrium", "NoFreeJointEquilibriumError", "free_joint_equilibrium",
-    "euler_to_quaternion", "joint_angles", "TWO_BODY_FIELD_DOCS",
+    "euler_to_quaternion", "joint_angles", "body_axes", "TWO_BODY_FIELD_DOCS",
 ]  # fmt: skip
 
 
@@ -258,6 +258,29 @@ def euler_to_quaternion(phi: float, theta: float, psi: float) -> np.ndarray:
     ])  # fmt: skip
 
 
+def body_axes(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The canopy's and the payload's z axes in NED at each sampled state.
+
+    Parameters
+    ----------
+    x : numpy.ndarray, shape (n, 19)
+        States (:data:`parachute.kernel9.STATE9`).
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray), each shape (n, 3)
+        The third columns of R1 (3-2-1 Euler angles, :func:`parachute.kernel9.euler_dcm`)
+        and R2 (the quaternion, normalized, :func:`parachute.kernel9.quaternion_dcm`),
+        by scipy's rotations.
+    """
+    from scipy.spatial.transform import Rotation
+
+    x = np.atleast_2d(np.asarray(x, dtype=float))
+    r1 = Rotation.from_euler("ZYX", x[:, [kernel.I_PSI, kernel.I_THETA, kernel.I_PHI]])
+    r2 = Rotation.from_quat(x[:, kernel9.I_E0 : kernel9.I_E3 + 1], scalar_first=True)
+    return r1.apply([0.0, 0.0, 1.0]), r2.apply([0.0, 0.0, 1.0])
+
+
 def joint_angles(x: np.ndarray) -> np.ndarray:
     """Swing of the payload off the canopy axis at each sampled state [rad].
 
@@ -272,16 +295,10 @@ def joint_angles(x: np.ndarray) -> np.ndarray:
 
     Notes
     -----
-    :func:`parachute.kernel9.joint_angle` on every row, vectorized with scipy's
-    rotations: the angle between the canopy's z axis (3-2-1 Euler angles) and the
-    payload's (its quaternion, normalized), as atan2 of their cross and dot products.
+    :func:`parachute.kernel9.joint_angle` on every row, vectorized: the angle between
+    the two :func:`body_axes`, as atan2 of their cross and dot products.
     """
-    from scipy.spatial.transform import Rotation
-
-    x = np.atleast_2d(np.asarray(x, dtype=float))
-    r1 = Rotation.from_euler("ZYX", x[:, [kernel.I_PSI, kernel.I_THETA, kernel.I_PHI]])
-    r2 = Rotation.from_quat(x[:, kernel9.I_E0 : kernel9.I_E3 + 1], scalar_first=True)
-    z1, z2 = r1.apply([0.0, 0.0, 1.0]), r2.apply([0.0, 0.0, 1.0])
+    z1, z2 = body_axes(x)
     return np.arctan2(np.linalg.norm(np.cross(z1, z2), axis=1), np.einsum("ij,ij->i", z1, z2))
 
 
