@@ -22,12 +22,13 @@ LAYERS = {
     # analyses: no printing, no files, no arguments, no bars
     **dict.fromkeys(
         ["equilibrium", "linear", "stability", "sweep", "simulate", "fast", "ensemble", "symbolic",
-         "atlas", "sensitivity", "response", "rigidity"], 2,
+         "atlas", "sensitivity", "response", "rigidity", "identify"], 2,
     ),  # fmt: skip
     # edges: command line, plots, viewers, files, the paper's runs and printed values
     **dict.fromkeys(
         ["cli", "cli_common", "cli_sim", "cli_ensemble", "cli_analysis", "plots", "plots_analysis",
-         "viewer", "webviewer", "io", "runs", "scorecard", "paper", "__main__", "_entry"], 3,
+         "viewer", "webviewer", "io", "runs", "scorecard", "paper", "__main__", "_entry", "checks",
+         "gaps", "cli_identify"], 3,
     ),  # fmt: skip
 }
 NAMES = {0: "kernel", 1: "model", 2: "analysis", 3: "edge"}

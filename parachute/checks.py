@@ -1,0 +1,74 @@
+"""The closing checks of a chapter: named claims, one line for the reader.
+
+A chapter's last cell records each claim it checks against the paper (or against its own
+computed evidence) and ends with :meth:`Checks.report`, which raises on any failed claim,
+so nbval and the book build fail, and otherwise returns one line for the page, such as
+"✓ 14 checks against the paper pass".  The cell itself is collapsed in the book
+(tag ``hide-input``), so the reader sees the line and can open the code.
+"""
+
+from __future__ import annotations
+
+__all__ = ["Checks", "ChecksFailed"]
+
+
+class ChecksFailed(AssertionError):
+    """One or more of a chapter's checks failed; the message lists each by its claim."""
+
+
+class Checks:
+    """Collect named checks and report them at once.
+
+    Parameters
+    ----------
+    against : str, optional
+        What the checks compare with, for the report line ("the paper", "its evidence").
+
+    Examples
+    --------
+    >>> c = Checks()
+    >>> c(1 + 1 == 2, "one and one make two")
+    >>> c.report()
+    '✓ 1 check against the paper passes'
+    """
+
+    def __init__(self, against: str = "the paper"):
+        if not isinstance(against, str) or not against:
+            raise TypeError(f"against must be a non-empty string, got {against!r}")
+        self.against = against
+        self.items: list[tuple[str, bool]] = []
+
+    def __call__(self, ok, claim: str) -> None:
+        """Record one check.
+
+        Parameters
+        ----------
+        ok : bool
+            Whether the claim holds (a numpy bool is accepted).
+        claim : str
+            The claim in words, with the tolerance and why it is the bound.
+        """
+        if not isinstance(claim, str) or not claim:
+            raise TypeError(f"claim must be a non-empty string, got {claim!r}")
+        self.items.append((claim, bool(ok)))
+
+    def report(self) -> str:
+        """Raise :class:`ChecksFailed` naming every failed claim, else the one-line summary.
+
+        Returns
+        -------
+        str
+            "✓ N checks against <against> pass".
+
+        Raises
+        ------
+        ChecksFailed
+            If any recorded claim is false, or none was recorded.
+        """
+        if not self.items:
+            raise ChecksFailed("no checks were recorded")
+        failed = [claim for claim, ok in self.items if not ok]
+        if failed:
+            raise ChecksFailed(f"{len(failed)} of {len(self.items)} checks fail: " + "; ".join(failed))
+        n = len(self.items)
+        return f"✓ {n} check{'s' if n != 1 else ''} against {self.against} pass{'es' if n == 1 else ''}"
