@@ -28,6 +28,7 @@ dependencies:
       - debugpy==1.8.22
       - distributed==2026.11.0
       - docutils==0.21.2
+      - emcee==3.1.6
       - execnet==2.1.2
       - executing==2.3.0
       - fastjsonschema==2.22.3
