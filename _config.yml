@@ -32,12 +32,16 @@ sphinx:
   local_extensions:
     # copies the recordings that pages embed next to the rerun web viewer
     rerun_web: book/_ext
+    # inline math in titles, rubrics and table headers as Unicode (sidebars, links)
+    plain_titles: book/_ext
   config:
     # MathJax 3 from the npm registry, copied into _build/.mathjax at build time (Makefile);
     # rerun's web viewer, extracted from the installed rerun-sdk into _build/.rerun-web
     # (tools/extract_webviewer.py), lands in _static/rerun/
     mathjax_path: mathjax/tex-chtml.js
-    html_static_path: ["_build/.mathjax", "_build/.rerun-web"]
+    # book/_static: the book's own CSS (wide math and tables scroll, check cells, viewer poster)
+    html_static_path: ["_build/.mathjax", "_build/.rerun-web", "book/_static"]
+    html_css_files: ["parachute.css"]
     rerun_web_recordings: notebooks/_recordings
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true

@@ -10,10 +10,18 @@ The viewer is WebAssembly, which browsers refuse to load from ``file://``: serve
 book over HTTP (``make serve``).  On ``file://`` the frame is replaced by a short note
 and the page's matplotlib still stands on its own.
 
-The recordings written here carry their own blueprint: for each chosen run, a 3D view
-whose origin moves with the run's body without rotating (``runs/<name>/follow``, logged
-beside :mod:`parachute.viewer`'s entities), so the canopy, lines and payload stay in
-view at a readable size while they cone; the world view of every path; the time series.
+The recordings written here carry their own blueprint, laid out for a reader
+(:func:`reader_blueprint`): one large 3D view per compared run (at most two), each
+titled with the run's name and following its body without rotating
+(``runs/<name>/follow``, logged beside :mod:`parachute.viewer`'s entities), so the
+canopy, lines and payload stay in view at a readable size while they cone; below them
+the paths of every run and the two or three time series that carry the page's point,
+each run in its own colour and under its own name.  Playback starts on load, looping,
+at a speed that shows the whole run in about 20 s, so the coning is visible at once.
+
+The page does not download the viewer (about 40 MB of WebAssembly) until the reader
+asks for it: :func:`iframe_html` writes a poster with a button "Load the interactive 3D
+viewer (N MB)" and a link to the full-page viewer; the ``<iframe>`` is created on click.
 """
 
 from __future__ import annotations
@@ -26,7 +34,8 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-__all__ = ["RECORDINGS_DIR", "VIEWER_PATH", "embed", "iframe_html", "write_recording"]
+__all__ = ["RECORDINGS_DIR", "VIEWER_PATH", "READER_PLOTS", "embed", "iframe_html", "reader_blueprint",
+           "write_recording"]
 
 from .viewer import FOLLOW, _default_distance, tracking_blueprint  # noqa: E402,F401 - re-exported for callers
 
@@ -34,6 +43,117 @@ from .viewer import FOLLOW, _default_distance, tracking_blueprint  # noqa: E402,
 RECORDINGS_DIR = "_recordings"
 #: The viewer inside the built book, relative to a page under ``notebooks/``.
 VIEWER_PATH = "../_static/rerun/index.html"
+#: The time series a reader's blueprint shows by default, with their panel titles.
+READER_PLOTS = {"cone_deg": "cone angle [deg]", "omega_deg_s": "total rotation rate Ω [deg/s]",
+                "theta_deg": "pitch θ [deg]", "alpha_deg": "angle of attack α [deg]",
+                "phi_deg": "roll φ [deg]", "psi_deg": "yaw ψ [deg]", "V": "speed V [m/s]",
+                "h": "altitude h [m]"}  # fmt: skip
+#: One colour per run (matplotlib's tab10 without its orange, the canopy's colour).
+RUN_COLORS = [(31, 119, 180), (44, 160, 44), (148, 103, 189), (214, 39, 40), (140, 86, 75),
+              (227, 119, 194), (127, 127, 127), (23, 190, 207)]  # fmt: skip
+#: Seconds that one loop of the playback lasts, about.
+LOOP_SECONDS = 20.0
+#: The built viewer's WebAssembly, for the size on the load button (absent before a build).
+_WASM = Path(__file__).resolve().parents[1] / "_build" / ".rerun-web" / "rerun" / "re_viewer_bg.wasm"
+
+
+def _speed(duration: float) -> float:
+    """A playback speed from 1, 2, 5, 10, 20, ... that plays ``duration`` s in about 20 s."""
+    want = max(float(duration), 0.0) / LOOP_SECONDS
+    for s in (1, 2, 5, 10, 20, 50, 100, 200, 500, 1000):
+        if s >= 0.8 * want:
+            return float(s)
+    return 1000.0
+
+
+def reader_blueprint(names: Sequence[str], follow: Sequence[str] | None = None, *, distance: float = 60.0,
+                     plots: Sequence[str] = ("cone_deg", "omega_deg_s"), duration: float | None = None):  # fmt: skip
+    """A blueprint for a page: large following 3D views, the paths and a few plots.
+
+    Parameters
+    ----------
+    names : sequence of str
+        Run names as given to :func:`write_recording` (readable; the entity paths are
+        derived from them as :mod:`parachute.viewer` does).
+    follow : sequence of str, optional
+        Runs that get a large 3D view tracking their body, at most two (default: the
+        first two runs).
+    distance : float
+        Initial eye distance from each tracked body [m].
+    plots : sequence of str
+        Columns of :data:`READER_PLOTS` shown as time series, every run in each.
+    duration : float, optional
+        Length of the runs [s]; sets the playback speed (about 20 s a loop).  Without
+        it playback runs at 1x.
+
+    Returns
+    -------
+    rerun.blueprint.Blueprint
+
+    Raises
+    ------
+    ValueError
+        For an unknown run or plot, more than two followed runs, or a distance that is
+        not positive.
+    """
+    import rerun.blueprint as rrb
+
+    from .viewer import _entity
+
+    names = list(names)
+    follow = names[:2] if follow is None else list(follow)
+    unknown = sorted(set(follow) - set(names))
+    if unknown:
+        raise ValueError(f"follow: {unknown} not among the runs {names}")
+    if not 1 <= len(follow) <= 2:
+        raise ValueError(f"follow: one or two runs (large views), got {len(follow)}")
+    bad = [c for c in plots if c not in READER_PLOTS]
+    if bad or not plots:
+        raise ValueError(f"plots: {bad or 'none'}; choose from {sorted(READER_PLOTS)}")
+    d = float(distance)
+    if not d > 0:
+        raise ValueError(f"distance must be > 0 m, got {distance}")
+    offset = (np.array([-0.8, -0.6, -0.45]) * d).tolist()  # behind, to the side and above (NED)
+    views = []
+    for n in follow:
+        e = _entity(n)
+        views.append(rrb.Spatial3DView(
+            origin=f"runs/{e}/{FOLLOW}", name=n,
+            contents=[f"runs/{e}/body/**", f"runs/{e}/payload/**", f"runs/{e}/riser", f"runs/{e}/velocity"],
+            eye_controls=rrb.EyeControls3D(kind=rrb.Eye3DKind.Orbital, position=offset, look_target=[0.0, 0.0, 0.0]),
+        ))  # fmt: skip
+    series = [
+        rrb.TimeSeriesView(origin="plots", name=READER_PLOTS[c], contents=[f"plots/{_entity(n)}/{c}" for n in names],
+                           plot_legend=rrb.PlotLegend(corner="LeftTop", visible=True))  # fmt: skip
+        for c in plots
+    ]
+    world = rrb.Spatial3DView(origin="runs", name="paths (north-east-down)",
+                              contents=["runs/*/trail", "runs/*/label"])  # fmt: skip
+    speed = 1.0 if duration is None else _speed(duration)
+    return rrb.Blueprint(
+        rrb.Vertical(rrb.Horizontal(*views), rrb.Horizontal(world, *series), row_shares=[3, 2]),
+        rrb.TimePanel(state="collapsed", play_state="Playing", loop_mode="All", playback_speed=speed),
+        collapse_panels=True,
+    )
+
+
+def _label_runs(rec, frames: Mapping[str, pd.DataFrame], plots: Sequence[str]) -> None:
+    """Give every run its colour and readable name: trail, start label, plot series."""
+    import rerun as rr
+
+    from .viewer import PLOT_COLUMNS, _entity
+
+    for i, (name, df) in enumerate(frames.items()):
+        e, color = _entity(name), RUN_COLORS[i % len(RUN_COLORS)]
+        # the same path parachute.viewer draws (NED, the start's altitude as zero), coloured
+        pos = np.column_stack([df["north"], df["east"], -(df["h"] - df["h"].iloc[0])]).astype(float)
+        rec.log(f"runs/{e}/trail", rr.LineStrips3D([pos], colors=[color], labels=[name]), static=True)
+        rec.log(f"runs/{e}/label", rr.Points3D([pos[-1]], colors=[color], radii=[0.5], labels=[name]),
+                static=True)  # fmt: skip
+        for col in PLOT_COLUMNS:
+            if col in df.columns:
+                rec.log(f"plots/{e}/{col}", rr.SeriesLines(colors=[color], names=[name], widths=[2.0]),
+                        static=True)  # fmt: skip
 
 
 def _frames(runs) -> tuple[dict[str, pd.DataFrame], dict[str, object]]:
@@ -53,8 +173,9 @@ def _frames(runs) -> tuple[dict[str, pd.DataFrame], dict[str, object]]:
 def write_recording(runs, name: str, *, shape: tuple[float, float] | None = None,
                     follow: Sequence[str] | None = None, distance: float | None = None,
                     params: Mapping[str, object] | None = None,
-                    directory: str | Path = RECORDINGS_DIR) -> Path:  # fmt: skip
-    """Write a recording for the embedded viewer, with :func:`parachute.viewer.tracking_blueprint`.
+                    directory: str | Path = RECORDINGS_DIR,
+                    plots: Sequence[str] = ("cone_deg", "omega_deg_s")) -> Path:  # fmt: skip
+    """Write a recording for the embedded viewer, laid out by :func:`reader_blueprint`.
 
     Parameters
     ----------
@@ -66,7 +187,7 @@ def write_recording(runs, name: str, *, shape: tuple[float, float] | None = None
     shape : (a, c), optional
         Canopy ellipsoid proportions (``Preset.canopy_shape``).
     follow : sequence of str, optional
-        Runs that get a tracking 3D view (default: the first).
+        Runs that get a large tracking 3D view, one or two (default: the first two).
     distance : float, optional
         Initial eye distance from each tracked body [m] (default: 2.5 body lengths,
         the larger of ``z_cg`` and ``diameter``).
@@ -74,6 +195,8 @@ def write_recording(runs, name: str, *, shape: tuple[float, float] | None = None
         ``{name: Parachute}`` for the body geometry when ``runs`` are DataFrames.
     directory : path
         Folder of the recording, relative to the working directory (the notebook's).
+    plots : sequence of str
+        Time series shown under the 3D views (keys of :data:`READER_PLOTS`).
 
     Returns
     -------
@@ -83,10 +206,11 @@ def write_recording(runs, name: str, *, shape: tuple[float, float] | None = None
     Raises
     ------
     ValueError
-        If ``name`` is not a plain file name or ``follow`` names an unknown run.
+        If ``name`` is not a plain file name, ``follow`` names an unknown run or more
+        than two, or ``plots`` an unknown column.
     """
     from .io import atomic_path
-    from .viewer import _default_distance, log_frames, tracking_blueprint
+    from .viewer import _default_distance, log_frames
 
     if not name or Path(name).name != name:
         raise ValueError(f"name must be a plain file name, got {name!r}")
@@ -97,9 +221,11 @@ def write_recording(runs, name: str, *, shape: tuple[float, float] | None = None
         raise ValueError("runs is empty")
     params = dict(params) if params is not None else traj_params
     if distance is None:
-        distance = _default_distance(params)
-    blueprint = tracking_blueprint(list(frames), follow, distance=distance)
+        distance = _default_distance(params, frames)
+    duration = max(float(df["t"].iloc[-1] - df["t"].iloc[0]) for df in frames.values())
+    blueprint = reader_blueprint(list(frames), follow, distance=distance, plots=plots, duration=duration)
     rec = log_frames(frames, None, params=params or None, shape=shape)  # logs the follow frames
+    _label_runs(rec, frames, plots)
     out = Path(directory) / name
     out.parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(out) as tmp:
@@ -111,8 +237,8 @@ def write_recording(runs, name: str, *, shape: tuple[float, float] | None = None
 
 
 def iframe_html(recording: str, *, height: int = 620, title: str = "rerun viewer",
-                caption: str = "") -> str:
-    """HTML of an ``<iframe>`` showing ``recording`` in the book's web viewer.
+                caption: str = "", size_mb: float | None = None) -> str:
+    """HTML of the book's web viewer on ``recording``, loaded when the reader asks.
 
     Parameters
     ----------
@@ -124,41 +250,73 @@ def iframe_html(recording: str, *, height: int = 620, title: str = "rerun viewer
         Accessible title of the frame.
     caption : str
         A sentence shown above the frame (plain text).
+    size_mb : float, optional
+        What loading the viewer downloads [MB], shown on the button.
 
     Returns
     -------
     str
-        The frame, a caption and a script that replaces the frame by a note on
-        ``file://`` (browsers refuse WebAssembly there).
+        A poster of the frame's size with a button that creates the ``<iframe>`` (so
+        nothing of the viewer is fetched before the click), a link to the full-page
+        viewer, and a script that replaces both by a note on ``file://`` (browsers
+        refuse WebAssembly there).
+
+    Raises
+    ------
+    ValueError
+        If ``recording`` is not a plain file name, ``height`` is not positive or
+        ``size_mb`` is negative.
     """
     if Path(recording).name != recording:
         raise ValueError(f"recording must be a plain file name, got {recording!r}")
     if not int(height) > 0:
         raise ValueError(f"height must be > 0 px, got {height}")
+    if size_mb is not None and not float(size_mb) >= 0:
+        raise ValueError(f"size_mb must be >= 0 MB, got {size_mb}")
     src = f"{VIEWER_PATH}?url=recordings/{recording}&persist=0&hide_welcome_screen"
     fid = "rerun-" + "".join(c if c.isalnum() else "-" for c in recording)
     src_a, title_a = html.escape(src, quote=True), html.escape(title, quote=True)
     lead = f"<p>{html.escape(caption)}</p>\n" if caption else ""
+    size = f" ({float(size_mb):.0f} MB)" if size_mb is not None else ""
     return f"""<div class="rerun-embed" id="{fid}-box">
-{lead}<iframe id="{fid}" class="rerun-viewer" src="{src_a}" title="{title_a}" width="100%"
- height="{int(height)}" style="border:1px solid #ccc; border-radius:4px" loading="eager"
- allow="fullscreen"></iframe>
-<p class="rerun-caption"><small>Interactive rerun viewer (drag to orbit, scroll to zoom, the
-timeline at the bottom plays the motion). It needs the book served over HTTP
+{lead}<div class="rerun-poster" id="{fid}-poster" data-src="{src_a}" data-title="{title_a}"
+ data-height="{int(height)}" style="height:{int(height)}px">
+<button type="button" class="rerun-load" id="{fid}-load">&#9654; Load the interactive 3D viewer{size}</button>
+<p class="rerun-poster-note">Nothing is downloaded until you click. Then drag to orbit, scroll to
+zoom; the motion plays on its own, and the timeline at the bottom pauses or scrubs it.</p>
+</div>
+<p class="rerun-caption"><small>Interactive rerun viewer. It needs the book served over HTTP
 (<code>make serve</code>); browsers refuse to load its WebAssembly from <code>file://</code>.
-<a href="{src_a}" target="_blank" rel="noopener">Open full page</a>.</small></p>
+<a href="{src_a}" target="_blank" rel="noopener">Open it full page</a>.</small></p>
 <script>
-if (window.location.protocol === "file:") {{
-  document.getElementById("{fid}-box").innerHTML =
-    "<p><em>The interactive 3D viewer needs the book served over HTTP " +
-    "(<code>make serve</code>); the figure above shows the same runs.</em></p>";
-}}
+(function () {{
+  var box = document.getElementById("{fid}-box");
+  if (window.location.protocol === "file:") {{
+    box.innerHTML = "<p><em>The interactive 3D viewer needs the book served over HTTP " +
+      "(<code>make serve</code>); the figure above shows the same runs.</em></p>";
+    return;
+  }}
+  document.getElementById("{fid}-load").addEventListener("click", function () {{
+    var poster = document.getElementById("{fid}-poster");
+    var frame = document.createElement("iframe");
+    frame.id = "{fid}";
+    frame.className = "rerun-viewer";
+    frame.src = poster.dataset.src;
+    frame.title = poster.dataset.title;
+    frame.width = "100%";
+    frame.height = poster.dataset.height;
+    frame.allow = "fullscreen";
+    frame.style.border = "1px solid #ccc";
+    frame.style.borderRadius = "4px";
+    poster.replaceWith(frame);
+  }});
+}})();
 </script>
 </div>"""
 
 
-def embed(recording: str | Path, *, height: int = 620, title: str = "rerun viewer",
-          caption: str = ""):
+def embed(recording: str | Path, *, height: int = 680, title: str = "rerun viewer",
+          caption: str = "", size_mb: float | None = None):
     """The web viewer showing ``recording``, for a notebook cell of the static book.
 
     Parameters
@@ -171,6 +329,9 @@ def embed(recording: str | Path, *, height: int = 620, title: str = "rerun viewe
         Accessible title of the frame.
     caption : str
         A sentence shown above the frame (plain text).
+    size_mb : float, optional
+        The download shown on the load button [MB] (default: the recording plus the
+        built viewer's WebAssembly, when the viewer has been extracted).
 
     Returns
     -------
@@ -192,4 +353,6 @@ def embed(recording: str | Path, *, height: int = 620, title: str = "rerun viewe
     if not os.environ.get("PARACHUTE_STATIC"):
         return Markdown(f"*The static book embeds the web viewer here; in a live session open "
                         f"`{path}` with `rerun`, or see the inline viewer above.*")  # fmt: skip
-    return HTML(iframe_html(path.name, height=height, title=title, caption=caption))
+    if size_mb is None and _WASM.is_file():
+        size_mb = (path.stat().st_size + _WASM.stat().st_size) / 1e6
+    return HTML(iframe_html(path.name, height=height, title=title, caption=caption, size_mb=size_mb))

@@ -60,13 +60,46 @@ def test_default_distance_scales_with_the_body(baseline):
 
 
 def test_iframe_points_at_the_static_viewer():
-    html = webviewer.iframe_html("mars-web.rrd", height=500, caption="Both <runs>")
-    assert 'src="../_static/rerun/index.html?url=recordings/mars-web.rrd&amp;persist=0' in html
-    assert 'height="500"' in html and "Both &lt;runs&gt;" in html
+    html = webviewer.iframe_html("mars-web.rrd", height=500, caption="Both <runs>", size_mb=43.2)
+    assert 'data-src="../_static/rerun/index.html?url=recordings/mars-web.rrd&amp;persist=0' in html
+    assert 'data-height="500"' in html and "height:500px" in html and "Both &lt;runs&gt;" in html
     assert "file:" in html and "make serve" in html  # the file:// note
-    assert set(rerun_web._FRAME.findall(html)) == {"mars-web.rrd"}  # frame and full-page link
+    assert set(rerun_web._FRAME.findall(html)) == {"mars-web.rrd"}  # poster and full-page link
     with pytest.raises(ValueError, match="plain file name"):
         webviewer.iframe_html("a/b.rrd")
+    with pytest.raises(ValueError, match="height"):
+        webviewer.iframe_html("a.rrd", height=0)
+    with pytest.raises(ValueError, match="size_mb"):
+        webviewer.iframe_html("a.rrd", size_mb=-1)
+
+
+def test_viewer_loads_on_demand():
+    """No <iframe> in the page: the button creates it, so nothing is fetched before a click."""
+    html = webviewer.iframe_html("mars-web.rrd", size_mb=43.2)
+    assert "<iframe" not in html and 'createElement("iframe")' in html
+    assert "Load the interactive 3D viewer (43 MB)" in html
+    assert "(43 MB)" not in webviewer.iframe_html("mars-web.rrd")  # no size, no number
+
+
+def test_reader_blueprint_rejects_bad_input():
+    with pytest.raises(ValueError, match="follow"):
+        webviewer.reader_blueprint(["a", "b"], follow=["c"])
+    with pytest.raises(ValueError, match="one or two"):
+        webviewer.reader_blueprint(["a", "b", "c"], follow=["a", "b", "c"])
+    with pytest.raises(ValueError, match="plots"):
+        webviewer.reader_blueprint(["a"], plots=["nope"])
+    with pytest.raises(ValueError, match="distance"):
+        webviewer.reader_blueprint(["a"], distance=-1.0)
+
+
+@pytest.mark.parametrize("duration, speed", [(0.0, 1.0), (20.0, 1.0), (60.0, 5.0), (100.0, 5.0),
+                                             (400.0, 20.0), (1e9, 1000.0)])  # fmt: skip
+def test_playback_speed_shows_the_run_in_about_20_s(duration, speed):
+    s = webviewer._speed(duration)
+    assert s == speed
+    # one of 1-2-5 per decade, and never slower than 1.25 x 20 s a loop (0.8 x the wanted speed)
+    assert s in (1, 2, 5, 10, 20, 50, 100, 200, 500, 1000)
+    assert s >= min(0.8 * duration / webviewer.LOOP_SECONDS, 1000.0)
 
 
 def test_embed_is_static_only(tmp_path, monkeypatch):
@@ -75,9 +108,10 @@ def test_embed_is_static_only(tmp_path, monkeypatch):
         webviewer.embed(rec)
     rec.write_bytes(b"RRF2")
     monkeypatch.setenv("PARACHUTE_STATIC", "1")
-    assert "<iframe" in webviewer.embed(rec).data
+    assert 'class="rerun-poster"' in webviewer.embed(rec).data
+    assert "(7 MB)" in webviewer.embed(rec, size_mb=7.0).data
     monkeypatch.delenv("PARACHUTE_STATIC")
-    assert "<iframe" not in webviewer.embed(rec).data
+    assert "rerun-poster" not in webviewer.embed(rec).data
 
 
 def test_patch_index():
