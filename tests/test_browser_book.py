@@ -1,23 +1,44 @@
-"""The built book's embedded rerun viewers in real headless Chromium (browser tier).
+"""The built book read as a reader would, in real headless Chromium (browser tier).
 
-Serves ``_build/html`` (or ``$PARACHUTE_BOOK_HTML``) on 127.0.0.1, loads each page that
-embeds the viewer and asserts: the page's recording was fetched; the viewer's canvas
-shows the scene (the canopy's orange in the 3D views, not only the viewer's chrome);
-no page error; no failed request of ours; not one request left 127.0.0.1.  Screenshots
-go to ``_build/browser/``.  ``make test-browser`` builds the book first and sets
-``PARACHUTE_BROWSER_REQUIRED=1``, which turns a missing book or Chromium into a failure;
-elsewhere the tier runs only with ``PARACHUTE_BROWSER=1``.
+Serves ``_build/html`` (or ``$PARACHUTE_BOOK_HTML``) on 127.0.0.1 and opens every page of
+the table of contents, and the search page, at 1400 x 900 and at 400 px wide.  Each
+defect class of issue 24 is its own test, parametrized over the pages, so a failure names
+the page and the class:
+
+* ``test_figures_once``: every figure image appears once on its page, inside a captioned
+  figure (no raw cell output beside the glued copy);
+* ``test_no_python_repr``, ``test_no_raw_tex``, ``test_no_nan_or_e_notation``: what a
+  reader sees (code cells and code literals aside, MathJax's rendering aside) holds no
+  ``<matplotlib.`` / ``Text(`` repr, no raw ``\\(``, ``$...$`` or ``_{`` TeX (the sidebar
+  included, on pages without MathJax), no NaN and no e-notation in outputs, tables or
+  glued numbers;
+* ``test_nothing_wider_than_the_column``: no element pokes out of the article's column,
+  left (under the sidebar) or right, unless a scroll container holds it;
+* ``test_scorecard_notes_visible``: every note of the scorecard lies inside the column,
+  unclipped;
+* ``test_viewer_waits_for_the_reader``: a page that embeds the viewer fetches no wasm and
+  no recording while it loads and while the reader scrolls past;
+* ``test_viewer_once_loaded_shows_the_parachute``: after the click the viewer draws the
+  canopy in its upper views at a readable size;
+* every page: no page error, no failed request, not one request off 127.0.0.1.
+
+Screenshots go to ``_build/browser/`` (a full page at each width, the viewer's canvas).
+``make test-browser`` builds the book first and sets ``PARACHUTE_BROWSER_REQUIRED=1``,
+which turns a missing book or Chromium into a failure; elsewhere the tier runs only with
+``PARACHUTE_BROWSER=1``.
 """
 
 from __future__ import annotations
 
 import io
 import os
+import re
 import sys
 import time
 from pathlib import Path
 
 import pytest
+import yaml
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
@@ -26,9 +47,19 @@ import browser  # noqa: E402
 HTML = Path(os.environ.get("PARACHUTE_BOOK_HTML", ROOT / "_build" / "html"))
 SHOTS = ROOT / "_build" / "browser"
 REQUIRED = bool(os.environ.get("PARACHUTE_BROWSER_REQUIRED"))
+WIDTHS = (1400, 400)
+HEIGHT = 900
 
-#: page -> the recording its viewer must fetch
-PAGES = {
+
+def _toc_pages() -> list[str]:
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
+    files = [toc["root"]] + [c["file"] for part in toc["parts"] for c in part["chapters"]]
+    return [f + ".html" for f in files] + ["search.html"]
+
+
+PAGES = _toc_pages()
+#: page -> the recording its viewer must fetch once the reader asks for it
+VIEWER_PAGES = {
     "notebooks/05_large_disturbances.html": "section4-web.rrd",
     "notebooks/08_mars_descent.html": "mars-web.rrd",
     "notebooks/09_ensembles.html": "ensemble-web.rrd",
@@ -36,11 +67,136 @@ PAGES = {
 }
 CANOPY_RGB = (230, 90, 40)  # parachute.viewer's canopy colour
 
+# What a reader must never see.  Each pattern is a defect class's evidence.
+REPR = re.compile(r"<matplotlib\.|\bText\(-?\d|<Figure size|\bat 0x[0-9a-f]{6,}>|<Axes: |\bLine2D\(|"
+                  r"\bnp\.float64\(|\barray\(\[|\bdict_(?:keys|values|items)\(|<IPython\.")  # fmt: skip
+RAW_TEX = re.compile(r"\\\(|\\\)|\\\[|\\\]|\$[^$\s][^$]*\$|\\(?:alpha|mathrm|frac|lambda|rho|theta|phi)\b|"
+                     r"[A-Za-z]_\{|\^\{|\b[A-Z] \{\d+\}")  # fmt: skip
+NAN = re.compile(r"(?<![\w.])(?:NaN|nan)(?![\w(])")
+E_NOTATION = re.compile(r"(?<![\w.])[-+−]?\d+(?:\.\d+)?[eE][-+−]?\d+\b")
+
+# In the page: the text a reader reads, by region.  Code (cell inputs, literal blocks and
+# inline code, API signatures) and MathJax's output are left out: they are not prose.
+_TEXT_JS = """
+() => {
+  const skip = "mjx-container, script, style, noscript, .cell_input, .sig, code, kbd, "
+             + "div.highlight:not(.cell_output div.highlight), .headerlink, .MathJax_Preview";
+  const text = (root) => {
+    if (!root) return "";
+    const c = root.cloneNode(true);
+    c.querySelectorAll(skip).forEach((e) => e.remove());
+    return c.innerText || c.textContent || "";
+  };
+  const all = (sel) => Array.from(document.querySelectorAll(sel)).map(text).join("\\n");
+  return {
+    article: text(document.querySelector("article.bd-article") || document.querySelector("main")),
+    sidebar: text(document.querySelector(".bd-sidebar-primary")) + "\\n" +
+             text(document.querySelector(".bd-sidebar-secondary")),
+    title: document.title,
+    outputs: all("article .cell_output") + "\\n" + all("article table") + "\\n" +
+             all("article .pasted-text, article .pasted-inline"),
+  };
+}
+"""
+
+# Elements that stick out of the article's column (or the page), not held by a scroll
+# container between them and the column: their tag, class, id, text and extent.
+_OVERFLOW_JS = """
+() => {
+  const col = document.querySelector("article.bd-article") || document.querySelector("main");
+  if (!col) return {col: null, offenders: [], page: 0};
+  const cr = col.getBoundingClientRect();
+  const vw = document.documentElement.clientWidth;
+  const right = Math.min(cr.right, vw), left = Math.max(cr.left, 0);
+  const clipped = (el) => {
+    for (let a = el.parentElement; a && a !== col; a = a.parentElement) {
+      const ox = getComputedStyle(a).overflowX;
+      if (ox !== "visible") return true;
+    }
+    return false;
+  };
+  const out = [];
+  const seen = new Set();
+  for (const el of col.querySelectorAll("*")) {
+    if (el.closest(".headerlink, .copybtn, .visually-hidden, .sr-only, mjx-assistive-mml")) continue;
+    const r = el.getBoundingClientRect();
+    if (r.width === 0 || r.height === 0) continue;
+    const st = getComputedStyle(el);
+    if (st.visibility === "hidden" || st.position === "fixed") continue;
+    if (r.right <= right + 2 && r.left >= left - 2) continue;
+    if (clipped(el)) continue;
+    let p = el.parentElement, inner = false;
+    while (p && p !== col) { if (seen.has(p)) { inner = true; break; } p = p.parentElement; }
+    seen.add(el);
+    if (inner) continue;
+    out.push({tag: el.tagName.toLowerCase(), cls: String(el.className).slice(0, 60), id: el.id,
+              text: (el.innerText || "").trim().slice(0, 60).replace(/\\s+/g, " "),
+              left: Math.round(r.left - left), right: Math.round(r.right - right),
+              width: Math.round(r.width)});
+  }
+  return {col: [Math.round(left), Math.round(right)], offenders: out,
+          page: document.documentElement.scrollWidth - vw};
+}
+"""
+
+# Each image in the article: its source, whether a captioned figure holds it, its size.
+_IMAGES_JS = """
+() => Array.from(document.querySelectorAll("article.bd-article img")).map((img) => ({
+  src: img.currentSrc || img.src,
+  captioned: !!(img.closest("figure") && img.closest("figure").querySelector("figcaption")),
+  in_output: !!img.closest(".cell_output"),
+  shown: img.getBoundingClientRect().width > 0,
+}))
+"""
+
+# The scorecard's notes: cells of a column headed "note", or elements of class *note*.
+_NOTES_JS = """
+() => {
+  const col = document.querySelector("article.bd-article");
+  const cr = col.getBoundingClientRect();
+  const vw = document.documentElement.clientWidth;
+  const notes = [];
+  for (const table of col.querySelectorAll("table")) {
+    const heads = Array.from(table.querySelectorAll("thead th"));
+    const k = heads.findIndex((th) => /note/i.test(th.innerText));
+    if (k < 0) continue;
+    for (const tr of table.querySelectorAll("tbody tr")) {
+      const td = tr.children[k];
+      if (td && td.innerText.trim()) notes.push(td);
+    }
+  }
+  for (const el of col.querySelectorAll("[class*='note']:not(.admonition)")) {
+    if (el.innerText.trim() && !notes.some((n) => n.contains(el) || el.contains(n))) notes.push(el);
+  }
+  const visible = (el) => {
+    const r = el.getBoundingClientRect();
+    if (r.width < 1 || r.height < 1) return false;
+    if (r.left < Math.max(cr.left, 0) - 2 || r.right > Math.min(cr.right, vw) + 2) return false;
+    for (let a = el.parentElement; a && a !== col; a = a.parentElement) {
+      const st = getComputedStyle(a);
+      if (st.display === "none") return false;
+      if (st.overflowX !== "visible") {
+        const ar = a.getBoundingClientRect();
+        if (r.left < ar.left - 2 || r.right > ar.right + 2) return false;
+      }
+    }
+    return true;
+  };
+  return {count: notes.length,
+          hidden: notes.filter((n) => !visible(n)).map((n) => n.innerText.trim().slice(0, 50))};
+}
+"""
+
 
 def _missing(reason: str):
     if REQUIRED:
         pytest.fail(reason)
     pytest.skip(reason)
+
+
+def _mathjax_ready(pg) -> None:
+    pg.evaluate("() => (window.MathJax && MathJax.startup && MathJax.startup.promise) "
+                "? MathJax.startup.promise.then(() => true) : true")  # fmt: skip
 
 
 @pytest.fixture(scope="module")
@@ -52,12 +208,93 @@ def site():
     if not (HTML / "_static" / "rerun" / "re_viewer_bg.wasm").is_file():
         _missing(f"no built book with the rerun viewer in {HTML}: run `make book`")
     SHOTS.mkdir(parents=True, exist_ok=True)
-    with browser.serve(HTML) as base:
-        yield base
+    with browser.serve(HTML) as base, browser.launch(viewport=(WIDTHS[0], HEIGHT)) as ctx:
+        yield base, ctx, {}
 
 
-def canopy_pixels(png: bytes, box: tuple[float, float, float, float]) -> int:
-    """Pixels near the canopy's shaded orange inside ``box`` (fractions x0, y0, x1, y1)."""
+def _shot_name(page: str, width: int, what: str = "") -> Path:
+    stem = page.replace("/", "_").removesuffix(".html")
+    return SHOTS / f"{stem}-{width}{'-' + what if what else ''}.png"
+
+
+def measure(site, page: str, width: int) -> dict:
+    """Load ``page`` at ``width`` once, scroll through it, and measure every defect class."""
+    base, ctx, cache = site
+    if (page, width) in cache:
+        return cache[(page, width)]
+    if not (HTML / page).is_file():
+        pytest.fail(f"{page} is not in the built book {HTML}")
+    requests, errors, failed = [], [], []
+    pg = ctx.new_page()
+    pg.set_viewport_size({"width": width, "height": HEIGHT})
+    pg.on("request", lambda r: requests.append(r.url))
+    pg.on("pageerror", lambda e: errors.append(str(e)))
+    pg.on("requestfailed", lambda r: failed.append(f"{r.url} {r.failure}"))
+    pg.on("response", lambda r: failed.append(f"{r.url} HTTP {r.status}")
+          if r.status >= 400 and not r.url.endswith("favicon.ico") else None)  # fmt: skip
+    try:
+        pg.goto(f"{base}/{page}", wait_until="load")
+        _mathjax_ready(pg)
+        # read the page as a reader does: scroll to the end, past any viewer, and back
+        total = pg.evaluate("() => document.documentElement.scrollHeight")
+        for y in range(0, total + HEIGHT, HEIGHT):
+            pg.evaluate(f"() => window.scrollTo(0, {y})")
+            pg.wait_for_timeout(30)
+        pg.wait_for_timeout(300)
+        pg.evaluate("() => window.scrollTo(0, 0)")
+        _mathjax_ready(pg)
+        result = {
+            "text": pg.evaluate(_TEXT_JS),
+            "overflow": pg.evaluate(_OVERFLOW_JS),
+            "images": pg.evaluate(_IMAGES_JS),
+            "notes": pg.evaluate(_NOTES_JS) if page == "book/scorecard.html" else None,
+            "posters": pg.locator(".rerun-poster").count(),
+            "buttons": pg.locator("button.rerun-load").all_inner_texts(),
+            "iframes": pg.locator("iframe.rerun-viewer").count(),
+        }
+        pg.screenshot(path=str(_shot_name(page, width)), full_page=True)
+    finally:
+        pg.close()
+    result.update(requests=list(requests), errors=errors, failed=failed)
+    cache[(page, width)] = result
+    return result
+
+
+def _image_key(src: str) -> str:
+    """An image's identity: its bytes' hash when the file is in the book, else its URL."""
+    import hashlib
+    from urllib.parse import urlsplit
+
+    path = HTML / urlsplit(src).path.lstrip("/")
+    return hashlib.sha1(path.read_bytes()).hexdigest() if path.is_file() else src
+
+
+# ---------------------------------------------------------------- the pattern helpers
+
+
+@pytest.mark.parametrize(("pattern", "good", "bad"), [
+    (REPR, "Fig. 3 shows θ(t).", "<matplotlib.legend.Legend at 0x7f3a2b1c>"),
+    (REPR, "Text of the figure", "Text(0.5, 0.98, 'title')"),
+    (RAW_TEX, "A₃₃ > A₁₁ and costs $5", "the \\(A_{33}\\) rule"),
+    (RAW_TEX, "the A₃₃/A₁₁ rule", "the A {33} / A {11} rule"),
+    (RAW_TEX, "min CNα", "min $C_{N\\alpha}$"),
+    (NAN, "nano and NaNo", "value NaN here"),
+    (E_NOTATION, "Eq. 3e and 2.5 m/s, 1e", "-6.0707e-16"),
+    (E_NOTATION, "table 1 entry", "0e+00"),
+])  # fmt: skip
+def test_patterns_catch_their_defect(pattern, good, bad):
+    assert not pattern.search(good), good
+    assert pattern.search(bad), bad
+
+
+def test_toc_pages_cover_the_book():
+    assert len(PAGES) == 20 and PAGES[0] == "book/intro.html" and "search.html" in PAGES
+    assert set(VIEWER_PAGES) <= set(PAGES)
+
+
+def canopy_pixels(png: bytes, box: tuple[float, float, float, float]) -> tuple[int, int]:
+    """Pixels near the canopy's shaded orange inside ``box`` (fractions x0, y0, x1, y1),
+    and the height [px] of the largest run of rows holding them (the canopy's size)."""
     import numpy as np
     from PIL import Image
 
@@ -68,7 +305,12 @@ def canopy_pixels(png: bytes, box: tuple[float, float, float, float]) -> int:
     r, g, b = sub[..., 0], sub[..., 1], sub[..., 2]
     # shaded versions of (230, 90, 40): red dominant, green about 0.2-0.6 of red, little blue
     orange = (r > 90) & (g > 0.2 * r) & (g < 0.6 * r) & (b < 0.35 * r)
-    return int(orange.sum())
+    rows = orange.sum(axis=1) >= 3
+    best = run = 0
+    for on in rows:
+        run = run + 1 if on else 0
+        best = max(best, run)
+    return int(orange.sum()), best
 
 
 def test_canopy_pixels_detects_orange_only():
@@ -78,67 +320,144 @@ def test_canopy_pixels_detects_orange_only():
     img = np.full((100, 100, 3), 245, np.uint8)
     buf = io.BytesIO()
     Image.fromarray(img).save(buf, "PNG")
-    assert canopy_pixels(buf.getvalue(), (0, 0, 1, 1)) == 0
-    img[40:60, 40:60] = (180, 70, 30)  # a shaded canopy patch
+    assert canopy_pixels(buf.getvalue(), (0, 0, 1, 1)) == (0, 0)
+    img[40:60, 40:60] = (180, 70, 30)  # a shaded canopy patch, 20 px high
     buf = io.BytesIO()
     Image.fromarray(img).save(buf, "PNG")
-    assert canopy_pixels(buf.getvalue(), (0, 0, 1, 1)) == 400
-    assert canopy_pixels(buf.getvalue(), (0.7, 0.7, 1, 1)) == 0
+    assert canopy_pixels(buf.getvalue(), (0, 0, 1, 1)) == (400, 20)
+    assert canopy_pixels(buf.getvalue(), (0.7, 0.7, 1, 1)) == (0, 0)
 
 
-@pytest.mark.parametrize("page", list(PAGES))
-def test_viewer_page(site, page):
-    recording = PAGES[page]
-    requests, errors, failed, fetched = [], [], [], []
-    with browser.launch() as ctx:
-        pg = ctx.new_page()
-        ctx.on("request", lambda r: requests.append(r.url))
-        pg.on("pageerror", lambda e: errors.append(str(e)))
-        pg.on("requestfailed", lambda r: failed.append(f"{r.url} {r.failure}"))
+# ---------------------------------------------------------------- every page, each class
 
-        def on_response(r):
-            if r.url.endswith("/recordings/" + recording) and r.ok:
-                fetched.append(r.url)
-            if r.status >= 400 and not r.url.endswith("favicon.ico"):
-                failed.append(f"{r.url} HTTP {r.status}")
 
-        ctx.on("response", on_response)
-        pg.goto(f"{site}/{page}", wait_until="load")
+@pytest.mark.parametrize("page", PAGES)
+def test_figures_once(site, page):
+    images = [i for i in measure(site, page, WIDTHS[0])["images"] if i["shown"]]
+    keys = [_image_key(i["src"]) for i in images]
+    twice = sorted({Path(i["src"]).name for i, k in zip(images, keys) if keys.count(k) > 1})
+    bare = sorted(Path(i["src"]).name for i in images if i["in_output"] and not i["captioned"])
+    assert not twice, f"{page}: images shown more than once: {twice}"
+    assert not bare, f"{page}: figures as raw cell output, without a caption: {bare}"
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_no_python_repr(site, page):
+    text = measure(site, page, WIDTHS[0])["text"]
+    found = sorted({m.group(0) for m in REPR.finditer(text["article"])})
+    assert not found, f"{page}: Python repr on the page: {found}"
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_no_raw_tex(site, page):
+    text = measure(site, page, WIDTHS[0])["text"]
+    where = {k: sorted({m.group(0) for m in RAW_TEX.finditer(text[k])}) for k in ("article", "sidebar", "title")}
+    where = {k: v for k, v in where.items() if v}
+    assert not where, f"{page}: raw TeX outside MathJax: {where}"
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_no_nan_or_e_notation(site, page):
+    text = measure(site, page, WIDTHS[0])["text"]["outputs"]
+    found = sorted({m.group(0) for m in NAN.finditer(text)} | {m.group(0) for m in E_NOTATION.finditer(text)})
+    assert not found, f"{page}: NaN or e-notation in outputs, tables or glued numbers: {found[:12]}"
+
+
+@pytest.mark.parametrize("width", WIDTHS)
+@pytest.mark.parametrize("page", PAGES)
+def test_nothing_wider_than_the_column(site, page, width):
+    ov = measure(site, page, width)["overflow"]
+    assert ov["col"] is not None, f"{page}: no article column"
+    offenders = [f"<{o['tag']} class={o['cls']!r}> {o['text']!r} ({o['left']:+d} px left, {o['right']:+d} px right)"
+                 for o in ov["offenders"]]  # fmt: skip
+    assert not offenders, f"{page} at {width} px: {len(offenders)} element(s) outside the column: {offenders[:6]}"
+    assert ov["page"] <= 1, f"{page} at {width} px: the page scrolls sideways by {ov['page']} px"
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_page_loads_cleanly(site, page):
+    m = measure(site, page, WIDTHS[0])
+    assert not m["errors"], f"{page}: page errors: {m['errors']}"
+    assert not m["failed"], f"{page}: failed requests: {m['failed']}"
+    away = sorted({u for u in m["requests"] if not browser.is_local(u)})
+    assert not away, f"{page}: requests left 127.0.0.1: {away}"
+
+
+@pytest.mark.parametrize("width", WIDTHS)
+def test_scorecard_notes_visible(site, width):
+    notes = measure(site, "book/scorecard.html", width)["notes"]
+    assert notes["count"] > 0, "the scorecard shows no notes (a column headed 'note' or a *note* element)"
+    assert not notes["hidden"], (f"scorecard at {width} px: {len(notes['hidden'])} of {notes['count']} "
+                                 f"notes cut off or hidden: {notes['hidden'][:5]}")  # fmt: skip
+
+
+# ---------------------------------------------------------------- the embedded viewer
+
+
+@pytest.mark.parametrize("page", list(VIEWER_PAGES))
+def test_viewer_waits_for_the_reader(site, page):
+    m = measure(site, page, WIDTHS[0])
+    early = [u for u in m["requests"] if u.endswith(".wasm") or "/recordings/" in u or "/_static/rerun/" in u]
+    assert m["posters"] >= 1, f"{page}: no viewer poster"
+    assert m["iframes"] == 0, f"{page}: a viewer frame exists before the reader asked for it"
+    assert not early, f"{page}: fetched the viewer before the reader asked: {early}"
+    assert any(re.search(r"Load the interactive 3D viewer \(\d+ MB\)", b) for b in m["buttons"]), m["buttons"]
+
+
+@pytest.mark.parametrize("page", list(VIEWER_PAGES))
+def test_viewer_once_loaded_shows_the_parachute(site, page):
+    base, ctx, _ = site
+    recording = VIEWER_PAGES[page]
+    fetched, errors = [], []
+    pg = ctx.new_page()
+    pg.set_viewport_size({"width": WIDTHS[0], "height": HEIGHT})
+    pg.on("pageerror", lambda e: errors.append(str(e)))
+    pg.on("response", lambda r: fetched.append(r.url) if r.url.endswith("/recordings/" + recording) and r.ok else None)
+    try:
+        pg.goto(f"{base}/{page}", wait_until="load")
+        button = pg.locator("button.rerun-load").first
+        button.scroll_into_view_if_needed()
+        button.click()
         frame_el = pg.wait_for_selector("iframe.rerun-viewer", timeout=30_000)
         frame_el.scroll_into_view_if_needed()
         frame = frame_el.content_frame()
         assert frame is not None, "the viewer's iframe has no document"
         frame.wait_for_selector("#the_canvas_id", state="visible", timeout=120_000)
-        # wait for the scene: the canopy drawn in the tracking views (upper left)
-        deadline, count, shot = time.monotonic() + 120, 0, b""
+        # wait for the scene: the canopy drawn in the large following views (upper 60 %)
+        deadline, count, size, shot = time.monotonic() + 120, 0, 0, b""
         while time.monotonic() < deadline:
             shot = frame.locator("#the_canvas_id").screenshot()
-            count = canopy_pixels(shot, (0.0, 0.06, 0.6, 0.6))
-            if fetched and count > 300:
+            count, size = canopy_pixels(shot, (0.0, 0.04, 1.0, 0.6))
+            if fetched and count > 600 and size >= 25:
                 break
             time.sleep(2)
-        name = Path(page).stem
-        (SHOTS / f"{name}-viewer.png").write_bytes(shot)
-        pg.screenshot(path=str(SHOTS / f"{name}.png"))
-    assert fetched, f"{recording} was never fetched"
-    assert count > 300, f"no canopy in the 3D view ({count} orange pixels); see {SHOTS}"
+        canvas = frame.locator("#the_canvas_id").bounding_box()
+        _shot_name(page, WIDTHS[0], "viewer").write_bytes(shot)
+        pg.screenshot(path=str(_shot_name(page, WIDTHS[0], "loaded")))
+    finally:
+        pg.close()
+    assert fetched, f"{recording} was never fetched after the click"
+    assert canvas and canvas["width"] >= 600 and canvas["height"] >= 500, f"viewer too small: {canvas}"
+    # readable: the canopy spans at least 25 px of height in a view, not a speck
+    assert count > 600 and size >= 25, f"canopy too small or absent: {count} px, {size} px high; see {SHOTS}"
     assert not errors, f"page errors: {errors}"
-    assert not failed, f"failed requests: {failed}"
-    away = sorted({u for u in requests if not browser.is_local(u)})
-    assert not away, f"requests left 127.0.0.1: {away}"
 
 
 def test_file_url_page_reads_well(site):
-    """Opened from disk, a viewer page shows a note instead of a frame that cannot load."""
+    """Opened from disk, a viewer page shows a note instead of a viewer that cannot load."""
+    _, ctx, _ = site
     page = HTML / "notebooks" / "08_mars_descent.html"
     requests = []
-    with browser.launch() as ctx:
-        ctx.on("request", lambda r: requests.append(r.url))
-        pg = ctx.new_page()
+    pg = ctx.new_page()
+    pg.on("request", lambda r: requests.append(r.url))
+    try:
         pg.goto(page.as_uri(), wait_until="load")
         assert pg.locator("iframe.rerun-viewer").count() == 0
+        assert pg.locator("button.rerun-load").count() == 0
         assert "needs the book served over HTTP" in pg.inner_text(".rerun-embed")
-        assert pg.locator("img").count() > 0  # the matplotlib stills are there
+        assert pg.locator("article img").count() > 0  # the matplotlib stills are there
         pg.screenshot(path=str(SHOTS / "08_mars_descent-file.png"))
+    finally:
+        pg.close()
     away = sorted({u for u in requests if not (u.startswith("file:") or browser.is_local(u))})
     assert not away, f"requests left the machine: {away}"
