@@ -24,7 +24,7 @@ __all__ = [
 ]
 
 
-def body_frame(params, equilibrium, canopy_mass: float, title: str = "Figure 1"):
+def body_frame(params, equilibrium, canopy_mass: float, title: str = "Fig. 1"):
     """The body-fixed frame drawn from the model's own geometry (Fig. 1).
 
     Drawn in the x-z plane of the body axes: the canopy as a hemispherical shell of
@@ -92,7 +92,7 @@ def body_frame(params, equilibrium, canopy_mass: float, title: str = "Figure 1")
     return fig
 
 
-def aero_curves(params, aero=None, alpha_max_deg: float = 40.0, title="Figure 2"):
+def aero_curves(params, aero=None, alpha_max_deg: float = 40.0, title="Fig. 2"):
     """C_N and C_T against α (Fig. 2).
 
     Parameters

@@ -11,7 +11,36 @@ from typing import Sequence
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["atlas_plot", "paper_cases", "indices_plot"]
+__all__ = ["atlas_plot", "paper_cases", "indices_plot", "AXIS_LABELS", "axis_label"]
+
+#: Axis labels, symbol and unit, of the parameters an atlas or a sweep can vary.
+AXIS_LABELS = {
+    "mass": "mass m [kg]", "diameter": "projected diameter $D_P$ [m]",
+    "density": r"density $\rho$ [kg/m³]", "gravity": "gravity g [m/s²]",
+    "k11": r"$K_{11}$ (apparent mass, axial)", "k33": r"$K_{33}$ (apparent mass, normal)",
+    "k55": r"$K_{55}$ (apparent moment of inertia)", "k15": r"$K_{15}$ (apparent first moment)",
+    "ai_scale": "apparent-inertia scale k (Eq. 23)",
+    "cn_alpha": r"$C_{N_\alpha}$ [1/deg]", "ct_trim": r"$C_{T_t}$", "ct_alpha": r"$C_{T_\alpha}$ [1/deg]",
+    "alpha_trim_deg": r"trim angle $\alpha_t$ [deg]", "z_cg": "centre of mass $z_{CG}$ [m]",
+    "ixx": r"$I_{xx}$ [kg m²]", "iyy": r"$I_{yy}$ [kg m²]", "izz": r"$I_{zz}$ [kg m²]",
+    "first_moment": "first moment $K_1$ [kg m]",
+}  # fmt: skip
+
+
+def axis_label(name: str) -> str:
+    """The axis label (symbol and unit) of a parameter field, or the name itself.
+
+    Parameters
+    ----------
+    name : str
+        A :class:`parachute.params.Parachute` field name, e.g. ``"density"``.
+
+    Returns
+    -------
+    str
+        e.g. ``"density $\\rho$ [kg/m³]"``; an unknown name is returned unchanged.
+    """
+    return AXIS_LABELS.get(name, name)
 
 
 def paper_cases() -> dict:
@@ -54,7 +83,7 @@ def atlas_plot(atlas, ax=None, cases: dict | None = None, levels: int = 14, titl
     matplotlib.figure.Figure
     """
     if ax is None:
-        fig, ax = plt.subplots(figsize=(6.4, 4.6), constrained_layout=True)
+        fig, ax = plt.subplots(figsize=(7.0, 4.8), constrained_layout=True)
     else:
         fig = ax.figure
     xv, yv = atlas.x.values, atlas.y.values
@@ -66,8 +95,8 @@ def atlas_plot(atlas, ax=None, cases: dict | None = None, levels: int = 14, titl
     divergent = (atlas.lateral == "divergent").astype(float)
     noglide = (atlas.lateral == "no-glide").astype(float)
     for mask, hatch, label in ((unstable, "//", "laterally unstable (coning)"),
-                               (divergent, "xx", "lateral divergence (c2 < 0)"),
-                               (noglide, "..", "no glide at this C_Na")):  # fmt: skip
+                               (divergent, "xx", r"lateral divergence ($c_2 < 0$)"),
+                               (noglide, "..", r"no glide at this $C_{N_\alpha}$")):  # fmt: skip
         if mask.any():
             ax.contourf(xv, yv, mask, levels=[0.5, 1.5], colors="none", hatches=[hatch])
             ax.contour(xv, yv, mask, levels=[0.5], colors="k", linewidths=0.6)
@@ -79,11 +108,12 @@ def atlas_plot(atlas, ax=None, cases: dict | None = None, levels: int = 14, titl
         px, py = getattr(p, atlas.x.name), getattr(p, atlas.y.name)
         if min(xv) <= px <= max(xv) and min(yv) <= py <= max(yv):
             ax.plot(px, py, mk, color="tab:red", ms=10, mec="w", label=label)
-    ax.set(xlabel=atlas.x.name, ylabel=atlas.y.name)
+    ax.tick_params(labelsize=9)
+    ax.set(xlabel=axis_label(atlas.x.name), ylabel=axis_label(atlas.y.name))
     if title:
         ax.set_title(title)
     if ax.get_legend_handles_labels()[0]:
-        ax.legend(loc="best", fontsize=8, framealpha=0.9)
+        ax.legend(loc="best", fontsize=9, framealpha=0.9)
     return fig
 
 
@@ -104,20 +134,31 @@ def indices_plot(results: Sequence, titles: Sequence[str] | None = None, mark: S
     matplotlib.figure.Figure
     """
     n = len(results)
-    fig, axes = plt.subplots(1, n, figsize=(3.6 * n + 0.6, 3.8), constrained_layout=True, squeeze=False)
-    for k, (ax, res) in enumerate(zip(axes[0], results)):
+    # legible at a ~700 px page: at most two panels side by side, labels >= 9 pt
+    ncols = 1 if n == 1 else 2
+    nrows = -(-n // ncols)
+    height = max(2.6, 0.36 * max(len(r.names) for r in results) + 1.2)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(7.2, height * nrows), constrained_layout=True,
+                             squeeze=False, sharex=True)  # fmt: skip
+    flat = list(axes.ravel())
+    for k, (ax, res) in enumerate(zip(flat, results)):
         names = list(res.names)
         pos = np.arange(len(names))
         ax.barh(pos - 0.2, res.S1, 0.4, xerr=res.S1_conf, label="first order $S_1$", color="tab:blue")
         ax.barh(pos + 0.2, res.ST, 0.4, xerr=res.ST_conf, label="total $S_T$", color="tab:orange")
-        ax.set_yticks(pos, [f"{n} *" if n in mark else n for n in names])
+        ax.set_yticks(pos, [f"{n} *" if n in mark else n for n in names], fontsize=9)
         for lab, name in zip(ax.get_yticklabels(), names):
             if name in mark:
                 lab.set_color("tab:red")
         ax.invert_yaxis()
         ax.axvline(0, color="0.5", lw=0.8)
         ax.set_xlim(-0.05, 1.05)
-        ax.set_title(titles[k] if titles else res.output)
+        ax.set_title(titles[k] if titles else res.output, fontsize=10)
+        ax.tick_params(axis="x", labelsize=9)
         ax.grid(axis="x", alpha=0.3)
-    axes[0][0].legend(loc="lower right", fontsize=8)
+    for ax in flat[n:]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel("Sobol' index (share of the output's variance)", fontsize=9)
+    flat[0].legend(loc="lower right", fontsize=9)
     return fig
