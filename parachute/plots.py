@@ -109,7 +109,7 @@ def aero_curves(params, aero=None, alpha_max_deg: float = 40.0, title="Fig. 2"):
     aero = PolynomialAero.from_params(params) if aero is None else aero
     a = np.linspace(0.0, alpha_max_deg, 401)
     cn, ct = aero.coefficients(a * DEG)
-    fig, ax = plt.subplots(1, 2, figsize=(9, 3.4), constrained_layout=True)
+    fig, ax = plt.subplots(1, 2, figsize=(7.2, 3.0), constrained_layout=True)
     ax[0].plot(a, cn)
     ax[0].set(xlabel=r"$\alpha$ [deg]", ylabel=r"$C_N$")
     ax[1].plot(a, ct)
@@ -135,15 +135,16 @@ def equilibrium_panels(df: pd.DataFrame, x: str, xlabel: str, title: str, ref: p
     ref : pandas.DataFrame, optional
         The White-Wolf sweep, drawn dashed.
     """
-    fig, ax = plt.subplots(1, 3, figsize=(11, 3.3), constrained_layout=True)
+    fig, ax = plt.subplots(1, 3, figsize=(7.6, 2.9), constrained_layout=True)
     for a, col, lab in zip(ax, ("V", "alpha_deg", "theta_deg"), ("V [m/s]", r"$\alpha$ [deg]", r"$\theta$ [deg]")):
         a.plot(df[x], df[col], label="Eaton")
         if ref is not None:
             a.plot(ref[x], ref[col], "--", label="White-Wolf")
         a.set(xlabel=xlabel, ylabel=lab)
+        a.tick_params(labelsize=9)
         a.grid(alpha=0.3)
     if ref is not None:
-        ax[0].legend()
+        ax[0].legend(fontsize=9)
     fig.suptitle(title)
     return fig
 
