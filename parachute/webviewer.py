@@ -127,8 +127,8 @@ def reader_blueprint(names: Sequence[str], follow: Sequence[str] | None = None, 
                            plot_legend=rrb.PlotLegend(corner="LeftTop", visible=True))  # fmt: skip
         for c in plots
     ]
-    world = rrb.Spatial3DView(origin="runs", name="paths (north-east-down)",
-                              contents=["runs/*/trail", "runs/*/label"])  # fmt: skip
+    paths = [f"runs/{_entity(n)}/{part}" for n in names for part in ("trail", "label")]
+    world = rrb.Spatial3DView(origin="runs", name="paths (north-east-down)", contents=paths)
     speed = 1.0 if duration is None else _speed(duration)
     return rrb.Blueprint(
         rrb.Vertical(rrb.Horizontal(*views), rrb.Horizontal(world, *series), row_shares=[3, 2]),
