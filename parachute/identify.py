@@ -1,0 +1,1248 @@
+"""Identify parameters (the apparent inertia K_ij, C_Nα, ...) from a measured descent.
+
+The inverse of :mod:`parachute.simulate`: given a measured descent, which values of
+the free parameters make the model fly it, and how sure can one be?
+
+* **Measurement.**  A table with ``t`` [s] and any subset of the trajectory-file
+  columns (:data:`CHANNELS`, the names and units of
+  :data:`parachute.simulate.OUTPUT_COLUMNS`), optionally accelerometer channels
+  ``ax ay az``: the specific force at O in canopy axes [m/s²],
+  f = v̇ + ω × v − Rᵀ (0, 0, g), which the model predicts from its own state
+  derivative.  Samples must be uniform in time; the model starts at the first one.
+* **Output-error maximum likelihood** (:func:`identify`).  The model is flown on the
+  compiled path (:mod:`parachute.fast`'s integrator, every run of an evaluation —
+  the nominal one and one per Jacobian column — flown as one batch on threads) and
+  ``scipy.optimize.least_squares`` minimizes the noise-weighted residuals over the
+  free parameters and the initial values of the measured states.  The noise of each
+  channel, unless given, is estimated from the residuals, σ_j² = mean r_j², relaxed
+  in turn with the parameters until it settles (the maximum-likelihood estimate for
+  white Gaussian noise of unknown variance).  The covariance is the Cramér-Rao bound
+  (J_σᵀ J_σ)⁻¹ of the weighted Jacobian at the optimum; seeded restarts check that
+  the optimum is the only one; the information matrix's eigen-analysis names the
+  combinations that the flight identifies (and raises
+  :class:`UnidentifiableError`, naming the combination, when one is not).
+* **Profile likelihood** (:func:`profile`) and a **Bayesian posterior**
+  (:func:`posterior`, emcee's affine-invariant ensemble over the same likelihood).
+
+References: Maine & Iliff (1985), *Identification of dynamic systems*, NASA RP-1138
+(output error, relaxation, Cramér-Rao bounds); Jategaonkar (2015), *Flight vehicle
+system identification*, AIAA (filter error, multiple shooting); Foreman-Mackey et al.
+(2013), PASP 125, 306 (emcee).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Mapping
+
+import numpy as np
+import pandas as pd
+
+from . import fast, kernel
+from .aero import DEG
+from .dynamics import IDX, Model
+from .params import FIELD_DOCS, FIELD_RULES, Parachute, with_updates
+from .presets import Preset, get_preset
+
+__all__ = [
+    "CHANNELS", "STATE_CHANNELS", "Measurement", "MeasurementError", "NotConvergedError",
+    "UnidentifiableError", "Identification", "Problem", "measurement", "problem", "identify",
+    "profile", "Posterior", "posterior", "twin", "information", "PRIOR_K", "IMU_NOISE",
+]  # fmt: skip
+
+#: Channels a measured descent may hold, with their units (the trajectory file's
+#: columns, :data:`parachute.simulate.OUTPUT_COLUMNS`, and the accelerometer).
+CHANNELS: dict[str, str] = {
+    "h": "m", "V": "m/s", "u": "m/s", "v": "m/s", "w": "m/s",
+    "p": "rad/s", "q": "rad/s", "r": "rad/s",
+    "phi_deg": "deg", "theta_deg": "deg", "psi_deg": "deg",
+    "alpha_deg": "deg", "cone_deg": "deg", "omega_deg_s": "deg/s",
+    "north": "m", "east": "m", "ax": "m/s^2", "ay": "m/s^2", "az": "m/s^2",
+}  # fmt: skip
+
+#: Channels that measure one state directly: (state name, factor from state to channel).
+#: The initial value of each such state is estimated with the parameters.
+STATE_CHANNELS: dict[str, tuple[str, float]] = {
+    **{n: (n, 1.0) for n in ("u", "v", "w", "p", "q", "r", "north", "east", "h")},
+    "phi_deg": ("phi", 1.0 / DEG), "theta_deg": ("theta", 1.0 / DEG), "psi_deg": ("psi", 1.0 / DEG),
+}  # fmt: skip
+
+#: The paper's range of the apparent-inertia coefficients ("appear to range between
+#: 0.2 and 1", Section I.A): the prior of :func:`posterior` for ``k11 k33 k55``.
+PRIOR_K = (0.2, 1.0)
+
+#: Typical magnitude of each state [SI]: the floor of the scale of a zero start value
+#: (finite-difference steps and relative units).
+_STATE_SCALE = {"u": 1.0, "v": 1.0, "w": 1.0, "p": 0.1, "q": 0.1, "r": 0.1,
+                "phi": 0.1, "theta": 0.1, "psi": 0.1, "north": 10.0, "east": 10.0, "h": 10.0}  # fmt: skip
+_ACCEL = ("ax", "ay", "az")
+#: RK45 tolerances of the fit's runs: the integration error (about 1e-9 relative)
+#: stays far below the finite-difference step of the Jacobian (1e-5 relative), so the
+#: Jacobian columns carry about four correct digits, plenty for a covariance.
+_RTOL = _ATOL = 1e-9
+_FD_STEP = 1e-5
+
+
+class MeasurementError(ValueError):
+    """A measured descent that cannot be fitted; ``column`` names the culprit.
+
+    Parameters
+    ----------
+    column : str
+        The column at fault (``t`` for the time base and the sample count).
+    message : str
+        What is wrong.
+    """
+
+    def __init__(self, column: str, message: str):
+        super().__init__(f"column {column!r}: {message}")
+        self.column = column
+
+
+class NotConvergedError(RuntimeError):
+    """The fit did not converge; carries the residual where it stopped.
+
+    Parameters
+    ----------
+    message : str
+        Why it stopped.
+    cost : float
+        Half the sum of squared weighted residuals there [-].
+    rms : dict
+        RMS residual of each channel, in the channel's units.
+    """
+
+    def __init__(self, message: str, cost: float, rms: dict):
+        text = ", ".join(f"{k} {v:.4g}" for k, v in rms.items())
+        super().__init__(f"{message}; residual: cost {cost:.6g}, RMS {text}")
+        self.cost = cost
+        self.rms = rms
+
+
+class UnidentifiableError(RuntimeError):
+    """The information matrix is singular: a combination of the unknowns is not identified.
+
+    Parameters
+    ----------
+    combination : str
+        The null direction, in relative units, e.g. ``"0.71 k11/k11 - 0.71 k33/k33"``.
+    names : list of str
+        The unknowns with a weight above 0.1 in it.
+    """
+
+    def __init__(self, combination: str, names: list[str]):
+        super().__init__(
+            f"the flight does not identify the combination {combination} "
+            f"(singular information matrix); fix one of {', '.join(names)} or measure more"
+        )
+        self.combination = combination
+        self.names = names
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """A measured descent, checked.
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Sample times [s], uniform, the first at the release.
+    data : dict of numpy.ndarray
+        Each channel (:data:`CHANNELS`) in its own units.
+    dt : float
+        Sample interval [s].
+    """
+
+    t: np.ndarray
+    data: dict
+    dt: float
+
+    @property
+    def channels(self) -> tuple[str, ...]:
+        """The channels, in :data:`CHANNELS` order."""
+        return tuple(self.data)
+
+    def to_frame(self) -> pd.DataFrame:
+        """The measurement as a table (``t`` then the channels).
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        return pd.DataFrame({"t": self.t, **self.data})
+
+
+def measurement(data, channels=None) -> Measurement:
+    """Check a measured descent and keep the channels to fit.
+
+    Parameters
+    ----------
+    data : pandas.DataFrame or mapping of array_like
+        ``t`` [s] and channels named as in :data:`CHANNELS`.
+    channels : sequence of str, optional
+        The channels to fit (default every channel in ``data``).
+
+    Returns
+    -------
+    Measurement
+
+    Raises
+    ------
+    MeasurementError
+        Naming the column: no ``t``, fewer than 3 samples, time not increasing or not
+        uniform, an unknown column, a non-numeric or non-finite value, or no channel.
+    """
+    cols = {str(k): v for k, v in (data.items() if isinstance(data, Mapping) else data.items())}
+    if "t" not in cols:
+        raise MeasurementError("t", "missing: a measured descent needs the sample times t [s]")
+    for name in cols:
+        if name != "t" and name not in CHANNELS:
+            raise MeasurementError(name, f"unknown channel; known: t, {', '.join(CHANNELS)}")
+    arrays = {}
+    for name, v in cols.items():
+        try:
+            a = np.asarray(v, dtype=float).ravel()
+        except (TypeError, ValueError):
+            raise MeasurementError(name, "holds values that are not numbers") from None
+        if not np.all(np.isfinite(a)):
+            k = int(np.flatnonzero(~np.isfinite(a))[0])
+            raise MeasurementError(name, f"value {a[k]!r} at row {k} is not finite (NaN or inf)")
+        arrays[name] = a
+    t = arrays.pop("t")
+    if t.size < 3:
+        raise MeasurementError("t", f"{t.size} samples; at least 3 are needed")
+    d = np.diff(t)
+    if np.any(d <= 0):
+        k = int(np.flatnonzero(d <= 0)[0])
+        raise MeasurementError("t", f"time goes backwards or repeats at row {k + 1} ({t[k]!r} then {t[k + 1]!r})")
+    dt = float(np.median(d))
+    if np.max(np.abs(d - dt)) > 1e-6 * dt + 1e-9:
+        raise MeasurementError("t", "samples are not uniform in time (within 1e-6 of the interval); resample first")
+    keep = [c for c in CHANNELS if c in arrays] if channels is None else list(channels)
+    for c in keep:
+        if c not in arrays:
+            raise MeasurementError(c, "not in the measurement")
+    if not keep:
+        raise MeasurementError("t", "no channel to fit besides t")
+    return Measurement(t=t - t[0], data={c: arrays[c] for c in keep}, dt=dt)
+
+
+# ------------------------------------------------------------------ the compiled runs
+if fast.nb is not None:
+    _jit = dict(getattr(fast, "_JIT", {"cache": True}), nogil=True)
+
+    @fast.nb.njit(**_jit)
+    def _sample_many(y0s, ps, aps, eps, t_bound, dt, rtol, atol, accel, out, acc, status, control):
+        # fast's RK45 (no ground stop), each row's samples at k dt and, when asked, the
+        # specific force at O in canopy axes: f = v' + w x v - R^T (0, 0, g)
+        n_t = out.shape[1]
+        samples = np.empty((int(t_bound / dt) + 3, y0s.shape[1]))
+        steps = np.empty(0)
+        f = np.empty(y0s.shape[1])
+        for r in range(y0s.shape[0]):
+            ns, _, _, _, st = fast._integrate(
+                y0s[r], ps[r], aps[r], eps[r], t_bound, dt, rtol, atol, False, samples, steps, control
+            )
+            status[r] = st if st != 0 else (0 if ns >= n_t else -9)
+            if status[r] != 0:
+                continue
+            out[r] = samples[:n_t]
+            if accel:
+                for k in range(n_t):
+                    y = samples[k]
+                    fast._fun(y, ps[r], aps[r], eps[r], f)
+                    g = fast._gravity_k(eps[r], y[11])
+                    u, v, w, p, q, rr = y[0], y[1], y[2], y[3], y[4], y[5]
+                    sf, cf, st_, ct_ = np.sin(y[6]), np.cos(y[6]), np.sin(y[7]), np.cos(y[7])
+                    acc[r, k, 0] = f[0] + q * w - rr * v + g * st_
+                    acc[r, k, 1] = f[1] + rr * u - p * w - g * sf * ct_
+                    acc[r, k, 2] = f[2] + p * v - q * u - g * cf * ct_
+
+
+def _fly(y0s, ps, aps, eps, n_t, dt, accel):
+    """States (m, n_t, 12), specific forces (m, n_t, 3) and status (m,) of m runs, on threads."""
+    if fast.nb is None:  # pragma: no cover - numba is a dependency of the fast extra
+        raise ImportError("identification flies on the compiled path: pip install '.[fast]'")
+    m = y0s.shape[0]
+    out = np.zeros((m, n_t, y0s.shape[1]))
+    acc = np.zeros((m, n_t, 3))
+    status = np.zeros(m, dtype=np.int64)
+    args = (float((n_t - 1) * dt), float(dt), _RTOL, _ATOL, bool(accel))
+    control = np.array([0.0, float(getattr(fast, "MAX_STEPS", 10_000_000))])  # [stop, step budget]
+    workers = max(1, min(fast.threads(), m))
+    if workers == 1:
+        _sample_many(y0s, ps, aps, eps, *args, out, acc, status, control)
+    else:
+        from concurrent.futures import ThreadPoolExecutor
+
+        bounds = np.linspace(0, m, workers + 1).astype(int)
+        with ThreadPoolExecutor(workers) as pool:  # _sample_many releases the GIL
+            jobs = [pool.submit(_sample_many, y0s[a:b], ps[a:b], aps[a:b], eps[a:b], *args,
+                                out[a:b], acc[a:b], status[a:b], control)
+                    for a, b in zip(bounds[:-1], bounds[1:]) if b > a]  # fmt: skip
+            for job in jobs:
+                job.result()
+    return out, acc, status
+
+
+def _outputs(x: np.ndarray, acc: np.ndarray, channels) -> np.ndarray:
+    """The channels (m, n_t, n_ch) of states ``x`` and specific forces ``acc``, in file units."""
+    cols = []
+    for c in channels:
+        if c in STATE_CHANNELS:
+            name, factor = STATE_CHANNELS[c]
+            cols.append(x[..., IDX[name]] * factor)
+        elif c in _ACCEL:
+            cols.append(acc[..., _ACCEL.index(c)])
+        elif c == "V":
+            cols.append(np.sqrt(np.sum(x[..., :3] ** 2, axis=-1)))
+        elif c == "alpha_deg":
+            cols.append(np.arctan2(np.hypot(x[..., 0], x[..., 1]), x[..., 2]) / DEG)
+        elif c == "cone_deg":
+            cols.append(np.arccos(np.clip(np.cos(x[..., 6]) * np.cos(x[..., 7]), -1, 1)) / DEG)
+        elif c == "omega_deg_s":
+            cols.append(np.sqrt(np.sum(x[..., 3:6] ** 2, axis=-1)) / DEG)
+    return np.stack(cols, axis=-1)
+
+
+# ------------------------------------------------------------------ the problem
+def _bounds(name: str, nominal: float) -> tuple[float, float]:
+    for names, _, rule in FIELD_RULES:
+        if name in names:
+            if rule == "> 0":
+                return max(1e-9 * abs(nominal), 1e-300), math.inf
+            if rule == ">= 0":
+                return 0.0, math.inf
+            return 1e-6, 90.0 - 1e-6  # alpha_trim_deg in (0, 90)
+    return -math.inf, math.inf
+
+
+@dataclass(frozen=True)
+class Problem:
+    """What a fit needs: the case, the unknowns and the measurement.
+
+    Built by :func:`problem`.  The unknowns are the free parameters followed by the
+    initial values of the measured states, in SI units and radians.
+
+    Attributes
+    ----------
+    preset : Preset
+    params : Parachute
+        The parameters the free ones are changed from (their values: the start).
+    free : tuple of str
+        Free parameter names (:data:`parachute.params.FIELD_DOCS`).
+    states : tuple of str
+        The states whose initial values are estimated.
+    x0 : numpy.ndarray, shape (12,)
+        The start: unmeasured states from the preset, the rest the first sample
+        unless fixed.
+    meas : Measurement
+    noise : dict
+        Channels whose noise standard deviation is given (not estimated), file units.
+    """
+
+    preset: Preset
+    params: Parachute
+    free: tuple
+    states: tuple
+    x0: np.ndarray
+    meas: Measurement
+    noise: dict
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Every unknown: the free parameters, then ``<state>0`` for the initial states."""
+        return self.free + tuple(f"{s}0" for s in self.states)
+
+    @property
+    def start(self) -> np.ndarray:
+        """The unknowns' starting values."""
+        return np.concatenate([[_value(self.params, n) for n in self.free], [self.x0[IDX[s]] for s in self.states]])
+
+    @property
+    def scale(self) -> np.ndarray:
+        """Typical magnitude of each unknown (relative units and difference steps)."""
+        vals = self.start
+        floor = [1e-3 * max(abs(v), 1e-12) for v in vals[: len(self.free)]] + [
+            _STATE_SCALE[s] for s in self.states
+        ]
+        return np.maximum(np.abs(vals), floor)
+
+    @property
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Lower and upper bounds of the unknowns (parameter rules; states unbounded)."""
+        lo = [_bounds(n, _value(self.params, n))[0] for n in self.free] + [-math.inf] * len(self.states)
+        hi = [_bounds(n, _value(self.params, n))[1] for n in self.free] + [math.inf] * len(self.states)
+        return np.array(lo), np.array(hi)
+
+    def pack(self, thetas: np.ndarray):
+        """Rows of the compiled path for each row of unknowns.
+
+        Parameters
+        ----------
+        thetas : numpy.ndarray, shape (m, n_unknowns)
+
+        Returns
+        -------
+        (y0s, ps, aps, eps, ok)
+            As :func:`parachute.fast.pack` gives them, stacked, and whether each row's
+            model could be built (a row that could not holds a neighbour's model).
+        """
+        nf = len(self.free)
+        y0s = np.tile(self.x0, (len(thetas), 1))
+        packed, ok = [], np.ones(len(thetas), bool)
+        for i, th in enumerate(thetas):
+            for s, v in zip(self.states, th[nf:]):
+                y0s[i, IDX[s]] = v
+            try:
+                params = with_updates(self.params, dict(zip(self.free, (float(v) for v in th[:nf])))) if nf else self.params
+                aero = self.preset.aero(params) if self.preset.aero is not None else None
+                packed.append(fast.pack(Model(params, aero, self.preset.environment(params))))
+            except ValueError:  # no model at these values (a table without trim...): a failed run
+                ok[i] = False
+                packed.append(packed[-1] if packed else None)
+        if not ok[0]:
+            good = next((p for p in packed if p is not None), None)
+            if good is None:  # the base parameters' model stands in (its run is discarded)
+                aero = self.preset.aero(self.params) if self.preset.aero is not None else None
+                good = fast.pack(Model(self.params, aero, self.preset.environment(self.params)))
+            packed = [good if p is None else p for p in packed]
+        ps = np.array([p for p, _, _ in packed])
+        aps = fast.pack_many([a for _, a, _ in packed])
+        eps = np.array([e for _, _, e in packed])
+        return y0s, ps, aps, eps, ok
+
+    def predict(self, thetas: np.ndarray):
+        """The model's channels for each row of unknowns, flown as one batch.
+
+        Parameters
+        ----------
+        thetas : numpy.ndarray, shape (m, n_unknowns)
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            Channels (m, n_t, n_channels) in file units, NaN for a failed run, and
+            the integrator status of each run (0 on success).
+        """
+        thetas = np.atleast_2d(np.asarray(thetas, float))
+        y0s, ps, aps, eps, ok = self.pack(thetas)
+        accel = any(c in _ACCEL for c in self.meas.channels)
+        x, acc, status = _fly(y0s, ps, aps, eps, len(self.meas.t), self.meas.dt, accel)
+        status[~ok] = -10
+        y = _outputs(x, acc, self.meas.channels)
+        y[status != 0] = np.nan
+        return y, status
+
+    @property
+    def observed(self) -> np.ndarray:
+        """The measured channels (n_t, n_channels)."""
+        return np.column_stack([self.meas.data[c] for c in self.meas.channels])
+
+
+def _value(params: Parachute, name: str) -> float:
+    v = getattr(params, name)
+    return float(params.k1 if (v is None and name == "first_moment") else v)
+
+
+def _start_value(meas: Measurement, channel: str) -> float:
+    """A channel's value at t = 0 from a line through its first 0.25 s (at least 3 samples):
+    short, since a release's rates change within a fraction of a second, yet it averages
+    the noise of several samples."""
+    k = min(len(meas.t), max(3, int(round(0.25 / meas.dt)) + 1))
+    t, y = meas.t[:k], meas.data[channel][:k]
+    return float(np.polyval(np.polyfit(t, y, 1), 0.0))
+
+
+def problem(data, preset="baseline", free=("k11", "k33", "cn_alpha"), *, params=None,
+            start=None, noise=None, channels=None) -> Problem:  # fmt: skip
+    """Set up a fit: which parameters are free, which start values are fixed.
+
+    Parameters
+    ----------
+    data : pandas.DataFrame, mapping or Measurement
+        The measured descent (see :func:`measurement`).
+    preset : str or Preset
+        The case: aerodynamics model, environment and the start of unmeasured states
+        (a 6-DoF preset).
+    free : sequence of str
+        Parameters to identify (names of :data:`parachute.params.FIELD_DOCS`).
+    params : Parachute, optional
+        Parameters the fit starts from and keeps for the rest (default the preset's).
+    start : dict, optional
+        Fixed initial values by name (:data:`parachute.simulate.DISTURBANCES`
+        units: ``phi_deg`` in degrees, rates in rad/s); these states are not
+        estimated.
+    noise : dict, optional
+        Known noise standard deviations by channel, in the channel's units; the
+        others are estimated.
+    channels : sequence of str, optional
+        Channels of ``data`` to fit (default all).
+
+    Returns
+    -------
+    Problem
+
+    Raises
+    ------
+    ValueError
+        For an unknown or repeated free parameter, a two-body preset, an unknown
+        start name, or a noise for a channel not measured or not > 0.
+    MeasurementError
+        For a bad measurement, or too few samples for the unknowns (names ``t``).
+    """
+    from .simulate import DISTURBANCES, initial_state
+
+    preset = get_preset(preset) if isinstance(preset, str) else preset
+    if preset.model is not None:
+        raise ValueError(f"identify flies 6-DoF presets; {preset.name!r} is a two-body model")
+    base = preset.params if params is None else params
+    free = tuple(free)
+    for n in free:
+        if n not in FIELD_DOCS:
+            raise ValueError(f"free parameter {n!r} is unknown; known: {', '.join(FIELD_DOCS)}")
+    if len(set(free)) != len(free):
+        raise ValueError(f"a free parameter is named twice in {', '.join(free)}")
+    meas = data if isinstance(data, Measurement) else measurement(data, channels)
+    start = dict(start or {})
+    for n in start:
+        if n not in DISTURBANCES:
+            raise ValueError(f"start value {n!r} is unknown; known: {', '.join(DISTURBANCES)}")
+    noise = dict(noise or {})
+    for c, s in noise.items():
+        if c not in meas.data:
+            raise ValueError(f"noise is given for {c!r}, which is not a fitted channel ({', '.join(meas.channels)})")
+        if not (math.isfinite(s) and s > 0):
+            raise ValueError(f"noise of {c!r} must be a finite number > 0, got {s!r}")
+    x0 = initial_state(preset, base)
+    fixed = set()
+    for n, v in start.items():
+        key = n[:-4] if n.endswith("_deg") else n
+        x0[IDX[key]] = v * DEG if n.endswith("_deg") else v
+        fixed.add(key)
+    states = []
+    for c in meas.channels:
+        if c in STATE_CHANNELS:
+            s, factor = STATE_CHANNELS[c]
+            if s not in fixed:
+                x0[IDX[s]] = _start_value(meas, c) / factor
+                states.append(s)
+    n_unknown = len(free) + len(states) + len(meas.channels) - len(noise)
+    n_meas = len(meas.t) * len(meas.channels)
+    if n_meas <= n_unknown:
+        raise MeasurementError(
+            "t", f"{len(meas.t)} samples x {len(meas.channels)} channels = {n_meas} measurements "
+            f"for {n_unknown} unknowns (parameters, initial states, noise levels); more samples are needed",
+        )
+    return Problem(preset, base, free, tuple(states), x0, meas, noise)
+
+
+# ------------------------------------------------------------------ the fit
+@dataclass(frozen=True)
+class Identification:
+    """The output-error maximum-likelihood fit of a measured descent.
+
+    Attributes
+    ----------
+    names : tuple of str
+        Every unknown: the free parameters, then the estimated initial states
+        (``theta0`` [rad] ...).
+    values : numpy.ndarray
+        Their estimates (SI, radians; parameters in their own units).
+    cov : numpy.ndarray
+        Their Cramér-Rao covariance (J_σᵀ J_σ)⁻¹ at the estimated noise.
+    noise : dict
+        Noise standard deviation of each channel [channel units]: estimated, or as given.
+    rms : dict
+        RMS residual of each channel [channel units].
+    whiteness : dict
+        Lag-one autocorrelation of each channel's residuals (near 0 for white noise;
+        near 1 when the model misses a motion).
+    cost : float
+        Negative log-likelihood at the optimum, less its constant [-].
+    converged : bool
+    restarts : tuple of float
+        Cost of each seeded restart (all close to ``cost`` when the optimum is unique).
+    evaluations : int
+        Compiled runs the fit flew (all rounds and restarts).
+    free : tuple of str
+        The free parameters (the first ``len(free)`` of ``names``).
+    problem : Problem
+        The set-up (for :func:`profile` and :func:`posterior`).
+    solution : object
+        The last ``scipy.optimize.OptimizeResult``.
+    """
+
+    names: tuple
+    values: np.ndarray
+    cov: np.ndarray
+    noise: dict
+    rms: dict
+    whiteness: dict
+    cost: float
+    converged: bool
+    restarts: tuple
+    evaluations: int
+    free: tuple
+    problem: Problem = field(repr=False)
+    solution: object = field(repr=False, default=None)
+
+    @property
+    def sd(self) -> np.ndarray:
+        """Standard deviations (Cramér-Rao) of :attr:`values`."""
+        return np.sqrt(np.diag(self.cov))
+
+    @property
+    def correlation(self) -> pd.DataFrame:
+        """Correlation matrix of the free parameters."""
+        k = len(self.free)
+        s = self.sd[:k]
+        return pd.DataFrame(self.cov[:k, :k] / np.outer(s, s), index=self.free, columns=self.free)
+
+    @property
+    def optimum_unique(self) -> bool:
+        """Whether every restart ended at the same cost (within 0.01, a likelihood ratio of 1 %)."""
+        return all(abs(c - self.cost) < 0.01 for c in self.restarts)
+
+    def most_correlated(self) -> tuple[str, str, float] | None:
+        """The pair of free parameters with the largest |correlation|, and its value.
+
+        Returns
+        -------
+        (str, str, float) or None
+            None with fewer than two free parameters.
+        """
+        k = len(self.free)
+        if k < 2:
+            return None
+        c = self.correlation.to_numpy()
+        i, j = max(((i, j) for i in range(k) for j in range(i + 1, k)), key=lambda ij: abs(c[ij]))
+        return self.free[i], self.free[j], float(c[i, j])
+
+    def eigen(self) -> pd.DataFrame:
+        """Identifiable combinations of the free parameters (eigen-analysis).
+
+        The information about the free parameters, the initial states accounted for
+        (the inverse of their covariance block), in relative units δθ_k/θ_k; its
+        eigenvectors are the combinations the flight determines, best first, and
+        ``sd_rel`` = 1/√λ is each one's relative standard deviation.
+
+        Returns
+        -------
+        pandas.DataFrame
+            One row per combination: ``sd_rel`` and the weight of each parameter.
+        """
+        k = len(self.free)
+        s = self.problem.scale[:k] if np.all(self.values[:k] == 0) else np.maximum(np.abs(self.values[:k]), self.problem.scale[:k] * 1e-3)
+        cov_rel = self.cov[:k, :k] / np.outer(s, s)
+        lam, vec = np.linalg.eigh(np.linalg.inv(cov_rel))
+        order = np.argsort(lam)[::-1]
+        vec = vec[:, order] * np.sign(vec[np.argmax(np.abs(vec[:, order]), axis=0), np.arange(k)])
+        df = pd.DataFrame(vec.T, columns=list(self.free))
+        df.insert(0, "sd_rel", 1.0 / np.sqrt(np.maximum(lam[order], 1e-300)))
+        return df
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per unknown: value, sd and the 95 % interval.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Indexed by name; columns ``value sd ci95_low ci95_high unit``.
+        """
+        sd = self.sd
+        units = [_unit(n) for n in self.names]
+        return pd.DataFrame({"value": self.values, "sd": sd, "ci95_low": self.values - 1.959964 * sd,
+                             "ci95_high": self.values + 1.959964 * sd, "unit": units}, index=list(self.names))  # fmt: skip
+
+    def to_dict(self) -> dict:
+        """Everything as plain Python (the CLI's ``--json``).
+
+        Returns
+        -------
+        dict
+            Under each free parameter's name ``value``, ``sd``, ``ci95``; then
+            ``initial_state``, ``correlation``, ``noise``, ``residuals``,
+            ``converged``, ``optimum_unique``, ``restarts``, ``identifiable``.
+        """
+        df = self.to_frame()
+        k = len(self.free)
+
+        def entry(n):
+            row = df.loc[n]
+            return {"value": float(row.value), "sd": float(row.sd), "unit": row.unit,
+                    "ci95": [float(row.ci95_low), float(row.ci95_high)]}  # fmt: skip
+
+        out = {n: entry(n) for n in self.free}
+        out["free"] = list(self.free)
+        out["initial_state"] = {n: entry(n) for n in self.names[k:]}
+        out["correlation"] = {a: {b: float(v) for b, v in row.items()} for a, row in self.correlation.iterrows()}
+        mc = self.most_correlated()
+        out["most_correlated"] = None if mc is None else {"pair": [mc[0], mc[1]], "correlation": mc[2]}
+        out["noise"] = {c: float(v) for c, v in self.noise.items()}
+        out["noise_estimated"] = [c for c in self.noise if c not in self.problem.noise]
+        out["residuals"] = {
+            "rms": {c: float(v) for c, v in self.rms.items()},
+            "lag1_autocorrelation": {c: float(v) for c, v in self.whiteness.items()},
+            "cost": float(self.cost), "samples": int(len(self.problem.meas.t)),
+        }  # fmt: skip
+        out["converged"] = bool(self.converged)
+        out["optimum_unique"] = bool(self.optimum_unique)
+        out["restarts"] = [float(c) for c in self.restarts]
+        out["evaluations"] = int(self.evaluations)
+        out["identifiable"] = [
+            {"sd_rel": float(r.sd_rel), "combination": {n: float(r[n]) for n in self.free}}
+            for _, r in self.eigen().iterrows()
+        ]
+        return out
+
+
+def _unit(name: str) -> str:
+    if name in FIELD_DOCS:
+        doc = FIELD_DOCS[name]
+        return doc[doc.rfind("[") + 1 : doc.rfind("]")] if "[" in doc else ""
+    s = name[:-1]
+    return {"u": "m/s", "v": "m/s", "w": "m/s", "p": "rad/s", "q": "rad/s", "r": "rad/s", "phi": "rad",
+            "theta": "rad", "psi": "rad", "north": "m", "east": "m", "h": "m"}[s]  # fmt: skip
+
+
+class _Objective:
+    """Weighted residuals and their Jacobian (one batch of runs per Jacobian), cached."""
+
+    def __init__(self, prob: Problem, sigma: np.ndarray, mask=None, fixed=None):
+        self.prob, self.sigma = prob, sigma
+        self.obs = prob.observed
+        self.scale = prob.scale
+        self.runs = 0
+        self.mask = np.ones(len(prob.names), bool) if mask is None else mask  # unknowns that vary
+        self.fixed = prob.start if fixed is None else fixed
+        self._cache: dict = {}
+
+    def full(self, z):
+        th = self.fixed.copy()
+        th[self.mask] = z
+        return th
+
+    def raw(self, thetas):
+        y, status = self.prob.predict(thetas)
+        self.runs += len(thetas)
+        return self.obs[None] - y, status
+
+    def __call__(self, z):
+        key = np.asarray(z, float).tobytes()
+        if key not in self._cache:
+            res, status = self.raw(self.full(z)[None])
+            r = (res[0] / self.sigma).ravel()
+            if status[0] != 0:
+                r = np.full(r.size, 1e6)  # a failed run: a step the solver rejects
+            self._cache = {key: r}
+        return self._cache[key]
+
+    def jac(self, z):
+        r0 = self(z)
+        th0 = self.full(z)
+        idx = np.flatnonzero(self.mask)
+        h = _FD_STEP * self.scale[idx]
+        lo, hi = self.prob.bounds
+        th = np.tile(th0, (len(idx), 1))
+        sign = np.where(th0[idx] + h > hi[idx], -1.0, 1.0)  # step inside the bounds
+        th[np.arange(len(idx)), idx] += sign * h
+        res, status = self.raw(th)
+        if np.any(status != 0):
+            bad = self.prob.names[idx[int(np.flatnonzero(status != 0)[0])]]
+            from .simulate import IntegrationError
+
+            raise IntegrationError(f"the run for the Jacobian column of {bad} failed", 0.0,
+                                   self.prob.x0)
+        r = (res / self.sigma).reshape(len(idx), -1)
+        return ((r - r0[None]) / (sign * h)[:, None]).T
+
+
+def _residual_stats(res: np.ndarray, channels) -> tuple[dict, dict]:
+    rms = {c: float(np.sqrt(np.mean(res[:, j] ** 2))) for j, c in enumerate(channels)}
+    white = {}
+    for j, c in enumerate(channels):
+        e = res[:, j] - res[:, j].mean()
+        den = float(np.dot(e, e))
+        white[c] = float(np.dot(e[1:], e[:-1]) / den) if den > 0 else 0.0
+    return rms, white
+
+
+def _initial_sigma(prob: Problem) -> np.ndarray:
+    # noise guess from the data alone: second differences of white noise have variance
+    # 6 sigma^2; a smooth signal adds little at these rates (a start, relaxed anyway)
+    out = []
+    for c in prob.meas.channels:
+        if c in prob.noise:
+            out.append(prob.noise[c])
+            continue
+        d2 = np.diff(prob.meas.data[c], 2)
+        s = float(np.sqrt(np.mean(d2**2) / 6.0))
+        span = float(np.ptp(prob.meas.data[c]))
+        out.append(max(s, 1e-6 * span, 1e-12))
+    return np.array(out)
+
+
+def information(prob: Problem, values, sigma) -> np.ndarray:
+    """The Fisher information J_σᵀ J_σ of the unknowns at ``values`` and noise ``sigma``.
+
+    Parameters
+    ----------
+    prob : Problem
+    values : array_like
+        The unknowns (:attr:`Problem.names`).
+    sigma : array_like or dict
+        Noise standard deviation of each channel (file units), in channel order or by name.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_unknowns, n_unknowns)
+    """
+    if isinstance(sigma, Mapping):
+        sigma = [sigma[c] for c in prob.meas.channels]
+    obj = _Objective(prob, np.asarray(sigma, float), fixed=np.asarray(values, float))
+    j = obj.jac(np.asarray(values, float))
+    return j.T @ j
+
+
+def _check_identifiable(info: np.ndarray, names, scale) -> np.ndarray:
+    """The covariance, or UnidentifiableError naming the null combination."""
+    d = np.sqrt(np.diag(info))
+    dd = np.where(d > 0, d, 1.0)
+    corr = info / np.outer(dd, dd)
+    lam, vec = np.linalg.eigh(corr)
+    # singular: a zero column, or a correlation so close to +-1 that the inverse has
+    # fewer than four significant digits left in double precision (1/cond < 1e-12)
+    if np.any(d == 0) or lam[0] < 1e-12 * max(lam[-1], 1e-300):
+        if np.any(d == 0):
+            v = (d == 0).astype(float)
+        else:
+            v = vec[:, 0] / dd * scale  # back to relative units
+        v = v / np.max(np.abs(v))
+        v = v / np.linalg.norm(v)
+        terms = [(w, n) for w, n in zip(v, names) if abs(w) > 0.1]
+        combo = " ".join(f"{'+' if w >= 0 else '-'} {abs(w):.2g} d{n}" for w, n in terms).lstrip("+ ")
+        raise UnidentifiableError(combo + " (relative changes)", [n for _, n in terms])
+    return np.linalg.inv(info)
+
+
+def identify(data, preset="baseline", free=("k11", "k33", "cn_alpha"), *, params=None, start=None,
+             noise=None, channels=None, restarts: int = 2, seed: int = 0, max_rounds: int = 12,
+             max_evaluations: int = 200, progress: Callable[[int, int], None] | None = None) -> Identification:  # fmt: skip
+    """Output-error maximum-likelihood estimates of the free parameters, with their bound.
+
+    Parameters
+    ----------
+    data : pandas.DataFrame, mapping, Measurement or Problem
+        The measured descent (:func:`measurement`), or a :func:`problem` already set up
+        (then ``preset``, ``free``, ``params``, ``start``, ``noise`` and ``channels``
+        are ignored).
+    preset : str or Preset
+        The case (aerodynamics, environment, unmeasured start).
+    free : sequence of str
+        Parameters to identify (names of :data:`parachute.params.FIELD_DOCS`).
+    params : Parachute, optional
+        Start values and the fixed parameters (default the preset's).
+    start : dict, optional
+        Fixed initial values (see :func:`problem`); the other measured states' initial
+        values are estimated.
+    noise : dict, optional
+        Known noise standard deviations by channel (file units); others are estimated.
+    channels : sequence of str, optional
+        Channels to fit (default every one in ``data``).
+    restarts : int
+        Seeded restarts from perturbed parameters (each ×exp(N(0, 0.3²))) that check the
+        optimum is unique; the best optimum is kept.
+    seed : int
+        Seed of the restarts' perturbations.
+    max_rounds : int
+        Most relaxation rounds (noise, then parameters) before giving up.
+    max_evaluations : int
+        Most residual evaluations of one least-squares round.
+    progress : callable, optional
+        Called as ``progress(done, total)`` after each round and restart.
+
+    Returns
+    -------
+    Identification
+
+    Raises
+    ------
+    MeasurementError
+        For a bad measurement (naming the column).
+    NotConvergedError
+        When a round stops without converging, or the noise does not settle (with the residual).
+    UnidentifiableError
+        When the information matrix is singular (naming the combination).
+    ValueError
+        For bad arguments (see :func:`problem`).
+    """
+    from scipy.optimize import least_squares
+
+    prob = data if isinstance(data, Problem) else problem(
+        data, preset, free, params=params, start=start, noise=noise, channels=channels
+    )
+    if restarts < 0 or max_rounds < 1 or max_evaluations < 1:
+        raise ValueError("restarts must be >= 0, max_rounds and max_evaluations >= 1")
+    channels = prob.meas.channels
+    est = np.array([c not in prob.noise for c in channels])
+    sigma = _initial_sigma(prob)
+    lo, hi = prob.bounds
+    z = np.clip(prob.start, lo, hi)
+    runs = 0
+    total = max_rounds + restarts
+
+    def fit(obj, z0, b):
+        sol = least_squares(obj, z0, jac=obj.jac, bounds=b, method="trf", x_scale=obj.scale[obj.mask],
+                            max_nfev=max_evaluations, xtol=1e-8, ftol=1e-9, gtol=1e-10)  # fmt: skip
+        return sol
+
+    def relax(z, sigma):
+        nonlocal runs
+        sol = None
+        for rnd in range(max_rounds):
+            obj = _Objective(prob, sigma)
+            sol = fit(obj, z, (lo, hi))
+            runs += obj.runs
+            res = (sol.fun * np.repeat(sigma[None], len(prob.meas.t), 0).ravel()).reshape(-1, len(channels))
+            if sol.status <= 0:
+                rms, _ = _residual_stats(res, channels)
+                raise NotConvergedError(f"the fit did not converge in {max_evaluations} evaluations "
+                                        f"(round {rnd + 1})", float(sol.cost), rms)  # fmt: skip
+            z = sol.x
+            new = sigma.copy()
+            new[est] = np.sqrt(np.mean(res**2, axis=0))[est]
+            new = np.maximum(new, 1e-12)
+            if progress is not None:
+                progress(rnd + 1, total)
+            settled = np.max(np.abs(new / sigma - 1.0)) < 1e-3
+            sigma = new
+            if settled:
+                return z, sigma, sol
+        rms, _ = _residual_stats(res, channels)
+        raise NotConvergedError(f"the noise estimates did not settle in {max_rounds} rounds", float(sol.cost), rms)
+
+    z, sigma, sol = relax(z, sigma)
+    obj = _Objective(prob, sigma)
+    best_cost = _nll(obj(z), sigma, len(prob.meas.t))
+    costs = []
+    rng = np.random.default_rng(seed)
+    nf = len(prob.free)
+    for k in range(restarts):
+        z1 = prob.start.copy()
+        z1[:nf] = np.clip(z1[:nf] * np.exp(rng.normal(0.0, 0.3, nf)), lo[:nf], hi[:nf])
+        o = _Objective(prob, sigma)
+        try:
+            s1 = fit(o, z1, (lo, hi))
+            c1 = _nll(s1.fun, sigma, len(prob.meas.t)) if s1.status > 0 else math.inf
+        except Exception:  # noqa: BLE001 - a restart that fails says nothing about the optimum
+            s1, c1 = None, math.inf
+        runs += o.runs
+        costs.append(c1)
+        if progress is not None:
+            progress(max_rounds + k + 1, total)
+        if c1 < best_cost - 0.01:  # a better optimum: relax the noise from it
+            z, sigma, sol = relax(s1.x, sigma)
+            obj = _Objective(prob, sigma)
+            best_cost = _nll(obj(z), sigma, len(prob.meas.t))
+    jac = obj.jac(z)
+    runs += obj.runs
+    cov = _check_identifiable(jac.T @ jac, prob.names, prob.scale)
+    res = (obj(z) * np.repeat(sigma[None], len(prob.meas.t), 0).ravel()).reshape(-1, len(channels))
+    rms, white = _residual_stats(res, channels)
+    return Identification(
+        names=prob.names, values=z, cov=cov, noise=dict(zip(channels, (float(s) for s in sigma))),
+        rms=rms, whiteness=white, cost=best_cost, converged=True, restarts=tuple(costs),
+        evaluations=runs, free=prob.free, problem=prob, solution=sol,
+    )  # fmt: skip
+
+
+def _nll(r: np.ndarray, sigma: np.ndarray, n_t: int) -> float:
+    """Negative log-likelihood less its constant: ½ Σ r² + n_t Σ log σ_j."""
+    return float(0.5 * np.dot(r, r) + n_t * np.sum(np.log(sigma)))
+
+
+# ------------------------------------------------------------------ profile and posterior
+def profile(fit: Identification, name: str, values, progress: Callable[[int, int], None] | None = None) -> pd.DataFrame:
+    """Profile likelihood of one free parameter: the others re-optimized at each value.
+
+    The noise stays at the fit's estimate.  Where the likelihood is close to
+    quadratic, Δ = cost − min cost equals ½ ((θ − θ̂)/sd)², and its 95 % interval
+    is where Δ < 1.92 (half the 95 % point of χ² with one degree of freedom).
+
+    Parameters
+    ----------
+    fit : Identification
+    name : str
+        One of ``fit.free``.
+    values : array_like
+        Values of ``name`` to profile at.
+    progress : callable, optional
+        Called as ``progress(done, total)`` after each value.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per value: ``name``, ``delta`` (the rise of the negative
+        log-likelihood) and the re-optimized values of every other unknown.
+
+    Raises
+    ------
+    ValueError
+        If ``name`` is not free.
+    """
+    from scipy.optimize import least_squares
+
+    if name not in fit.free:
+        raise ValueError(f"{name!r} is not a free parameter of this fit ({', '.join(fit.free)})")
+    prob = fit.problem
+    sigma = np.array([fit.noise[c] for c in prob.meas.channels])
+    i = fit.names.index(name)
+    mask = np.ones(len(fit.names), bool)
+    mask[i] = False
+    lo, hi = prob.bounds
+    rows = []
+    values = np.asarray(values, float)
+    z = fit.values[mask]
+    base = _nll(_Objective(prob, sigma, fixed=fit.values)(fit.values), sigma, len(prob.meas.t))
+    for k, v in enumerate(values):
+        fixed = fit.values.copy()
+        fixed[i] = v
+        obj = _Objective(prob, sigma, mask=mask, fixed=fixed)
+        sol = least_squares(obj, z, jac=obj.jac, bounds=(lo[mask], hi[mask]), method="trf",
+                            x_scale=obj.scale[mask], max_nfev=200)  # fmt: skip
+        z = sol.x if sol.status > 0 else z
+        rows.append({name: v, "delta": _nll(sol.fun, sigma, len(prob.meas.t)) - base,
+                     **dict(zip(np.array(fit.names)[mask], sol.x))})  # fmt: skip
+        if progress is not None:
+            progress(k + 1, len(values))
+    return pd.DataFrame(rows)
+
+
+@dataclass(frozen=True)
+class Posterior:
+    """Samples of the free parameters' posterior (emcee), beside the fit.
+
+    Attributes
+    ----------
+    samples : pandas.DataFrame
+        One row per sample after burn-in (every walker), one column per unknown.
+    acceptance : float
+        Mean acceptance fraction of the walkers.
+    autocorr : dict
+        Integrated autocorrelation time of each unknown [steps] (NaN when the chain
+        is too short for emcee to estimate it).
+    burn : int
+        Steps discarded per walker.
+    walkers : int
+    seed : int
+    """
+
+    samples: pd.DataFrame
+    acceptance: float
+    autocorr: dict
+    burn: int
+    walkers: int
+    seed: int
+
+    def to_frame(self) -> pd.DataFrame:
+        """Mean, sd and the 2.5/50/97.5 % quantiles of each unknown.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        q = self.samples.quantile([0.025, 0.5, 0.975]).T
+        q.columns = ["q2.5", "median", "q97.5"]
+        q.insert(0, "sd", self.samples.std())
+        q.insert(0, "mean", self.samples.mean())
+        return q
+
+    def to_dict(self) -> dict:
+        """The summary as plain Python.
+
+        Returns
+        -------
+        dict
+        """
+        return {"summary": {k: {c: float(v) for c, v in row.items()} for k, row in self.to_frame().iterrows()},
+                "acceptance": float(self.acceptance), "autocorr": {k: float(v) for k, v in self.autocorr.items()},
+                "samples": int(len(self.samples)), "burn": self.burn, "walkers": self.walkers, "seed": self.seed}  # fmt: skip
+
+
+def _log_prior_bounds(prob: Problem, priors: dict | None) -> tuple[np.ndarray, np.ndarray]:
+    """Uniform prior box: K_ij over :data:`PRIOR_K`, other parameters a factor 4 either way."""
+    lo, hi = [], []
+    for n in prob.free:
+        v = _value(prob.params, n)
+        if priors and n in priors:
+            a, b = priors[n]
+        elif n in ("k11", "k33", "k55"):
+            a, b = PRIOR_K
+        else:
+            a, b = sorted((v / 4.0, v * 4.0)) if v != 0 else (-1.0, 1.0)
+        lo.append(a)
+        hi.append(b)
+    return np.array(lo), np.array(hi)
+
+
+def posterior(fit: Identification, n_samples: int = 10_000, *, walkers: int | None = None, burn: int = 300,
+              seed: int = 0, priors: dict | None = None,
+              progress: Callable[[int, int], None] | None = None) -> Posterior:  # fmt: skip
+    """The Bayesian posterior over the fit's likelihood, sampled by emcee.
+
+    The likelihood is the fit's (white Gaussian noise at the fit's noise estimate);
+    the priors are uniform: K_11, K_33, K_55 over the paper's range :data:`PRIOR_K`,
+    other parameters from a quarter to four times their start value unless
+    ``priors`` says otherwise, the initial states flat.  Walkers start in a small
+    ball around the fit, drawn from its Cramér-Rao covariance.
+
+    Parameters
+    ----------
+    fit : Identification
+    n_samples : int
+        Samples kept after burn-in (over all walkers; rounded up to whole steps).
+    walkers : int, optional
+        Number of walkers (default max(32, 4 × unknowns), even).
+    burn : int
+        Steps per walker discarded first.
+    seed : int
+        Seed of the start ball and of emcee's moves.
+    priors : dict, optional
+        ``{name: (low, high)}`` uniform priors replacing the defaults.
+    progress : callable, optional
+        Called as ``progress(step, steps)`` every 10 steps.
+
+    Returns
+    -------
+    Posterior
+
+    Raises
+    ------
+    ValueError
+        For ``n_samples`` < 1 or ``burn`` < 0, or a fit outside its priors.
+    ImportError
+        Without emcee.
+    """
+    import emcee
+
+    if n_samples < 1 or burn < 0:
+        raise ValueError(f"n_samples must be >= 1 and burn >= 0, got {n_samples} and {burn}")
+    prob = fit.problem
+    nd = len(fit.names)
+    nf = len(fit.free)
+    walkers = walkers or max(32, 4 * nd)
+    walkers += walkers % 2
+    plo, phi = _log_prior_bounds(prob, priors)
+    if np.any(fit.values[:nf] < plo) or np.any(fit.values[:nf] > phi):
+        raise ValueError("the fit lies outside the priors: " + ", ".join(
+            f"{n} = {v:.4g} not in [{a:.3g}, {b:.3g}]" for n, v, a, b in zip(fit.free, fit.values, plo, phi)
+            if not a <= v <= b))  # fmt: skip
+    sigma = np.array([fit.noise[c] for c in prob.meas.channels])
+    obs = prob.observed
+
+    def log_prob(thetas):
+        thetas = np.atleast_2d(thetas)
+        out = np.full(len(thetas), -np.inf)
+        ok = np.all((thetas[:, :nf] >= plo) & (thetas[:, :nf] <= phi), axis=1)
+        if ok.any():
+            y, status = prob.predict(thetas[ok])
+            r = (obs[None] - y) / sigma
+            lp = -0.5 * np.sum(r * r, axis=(1, 2))
+            lp[status != 0] = -np.inf
+            out[ok] = lp
+        return out
+
+    rng = np.random.default_rng(seed)
+    p0 = rng.multivariate_normal(fit.values, fit.cov * 0.01, size=walkers, method="eigh")
+    p0[:, :nf] = np.clip(p0[:, :nf], plo + 1e-9, phi - 1e-9)
+    steps = -(-n_samples // walkers)
+    sampler = emcee.EnsembleSampler(walkers, nd, log_prob, vectorize=True, seed=int(seed))
+    sampler._random = np.random.mtrand.RandomState(seed)  # noqa: SLF001 - emcee 3 seeds this way
+    total = burn + steps
+    state = p0
+    for i, state in enumerate(sampler.sample(p0, iterations=total)):
+        if progress is not None and (i % 10 == 9 or i == total - 1):
+            progress(i + 1, total)
+    chain = sampler.get_chain(discard=burn, flat=True)
+    try:
+        tau = sampler.get_autocorr_time(discard=burn, quiet=True)
+    except Exception:  # noqa: BLE001 - emcee refuses a chain too short to tell
+        tau = np.full(nd, np.nan)
+    return Posterior(
+        samples=pd.DataFrame(chain, columns=list(fit.names)),
+        acceptance=float(np.mean(sampler.acceptance_fraction)),
+        autocorr=dict(zip(fit.names, (float(t) for t in tau))), burn=burn, walkers=walkers, seed=seed,
+    )  # fmt: skip
+
+
+# ------------------------------------------------------------------ synthetic twins
+def twin(preset="eaton-comparison", params: Parachute | None = None, *, duration: float = 20.0,
+         dt: float = 0.05, channels=("p", "q", "r", "phi_deg", "theta_deg", "psi_deg", "ax", "ay", "az"),
+         noise: dict | None = None, disturb: dict | None = None,
+         rng: np.random.Generator | int | None = None) -> pd.DataFrame:  # fmt: skip
+    """A synthetic measured descent: the model flown with known parameters, plus noise.
+
+    Parameters
+    ----------
+    preset : str or Preset
+        The case and its start (a 6-DoF preset).
+    params : Parachute, optional
+        The truth (default the preset's).
+    duration, dt : float
+        Length and sample interval [s].
+    channels : sequence of str
+        Channels to record (:data:`CHANNELS`).
+    noise : dict, optional
+        Noise standard deviation by channel (file units); default :data:`IMU_NOISE`
+        levels for each channel it names, 0 for the others.
+    disturb : dict, optional
+        Added to the preset's start (see :data:`parachute.simulate.DISTURBANCES`).
+    rng : numpy.random.Generator or int, optional
+        Source of the noise (a seed or a generator).
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``t`` and the channels.
+
+    Raises
+    ------
+    ValueError
+        For an unknown channel, a two-body preset, or a failed run.
+    """
+    from .simulate import initial_state
+
+    preset = get_preset(preset) if isinstance(preset, str) else preset
+    if preset.model is not None:
+        raise ValueError(f"twin flies 6-DoF presets; {preset.name!r} is a two-body model")
+    params = preset.params if params is None else params
+    for c in channels:
+        if c not in CHANNELS:
+            raise ValueError(f"unknown channel {c!r}; known: {', '.join(CHANNELS)}")
+    n_t = int(round(duration / dt)) + 1
+    aero = preset.aero(params) if preset.aero is not None else None
+    p, ap, ep = fast.pack(Model(params, aero, preset.environment(params)))
+    x0 = initial_state(preset, params, disturb)
+    x, acc, status = _fly(x0[None], p[None], ap[None], ep[None], n_t, dt, any(c in _ACCEL for c in channels))
+    if status[0] != 0:
+        raise ValueError(f"the twin's run failed ({fast.STATUS_MESSAGES.get(int(status[0]), status[0])})")
+    y = _outputs(x, acc, channels)[0]
+    rng = np.random.default_rng(rng)
+    levels = IMU_NOISE if noise is None else noise
+    out = {"t": np.arange(n_t) * dt}
+    for j, c in enumerate(channels):
+        out[c] = y[:, j] + rng.normal(0.0, levels.get(c, 0.0), n_t)
+    return pd.DataFrame(out)
+
+
+#: Noise standard deviations of a tactical-grade MEMS IMU and attitude reference at
+#: 20 Hz, used by :func:`twin` (file units): gyro 0.005 rad/s (about 0.3 deg/s),
+#: accelerometer 0.05 m/s², attitude 0.5 deg (an AHRS or camera reference), GNSS-class
+#: velocity 0.1 m/s and altitude 1 m.
+IMU_NOISE: dict[str, float] = {
+    "p": 0.005, "q": 0.005, "r": 0.005, "ax": 0.05, "ay": 0.05, "az": 0.05,
+    "phi_deg": 0.5, "theta_deg": 0.5, "psi_deg": 0.5, "alpha_deg": 0.5, "cone_deg": 0.5,
+    "u": 0.1, "v": 0.1, "w": 0.1, "V": 0.1, "h": 1.0, "north": 1.0, "east": 1.0, "omega_deg_s": 0.3,
+}  # fmt: skip
