@@ -41,7 +41,7 @@ sphinx:
     mathjax_path: mathjax/tex-chtml.js
     # book/_static: the book's own CSS (wide math and tables scroll, check cells, viewer poster)
     html_static_path: ["_build/.mathjax", "_build/.rerun-web", "book/_static"]
-    html_css_files: ["parachute.css"]
+    html_css_files: ["parachute.css", "scorecard.css"]
     rerun_web_recordings: notebooks/_recordings
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true

@@ -8,6 +8,10 @@ scorecard (:mod:`parachute.scorecard`) is generated from it.
   in the last printed digit, so an entry passes only when our value rounds to the
   printed one.
 * ``INPUTS``: every printed *input*, with the preset field that carries it.
+* ``NOTHING_PRINTED`` and ``NOT_CHECKABLE``: what kind of statement an item is, when it
+  offers nothing to reproduce: the paper prints no data to compare with (the reason), or
+  the statement is about the literature, a definition or a modelling choice (which our
+  model adopts, so comparing would compare the project with itself).
 * ``ITEMS``: everything else the paper states that a reader could check: each
   table and figure, the numbers and rules printed in the text, each equation group,
   with the claim in the paper's words.  The scorecard gives every item and every
@@ -16,7 +20,10 @@ scorecard (:mod:`parachute.scorecard`) is generated from it.
 This module records what the paper says; what we find is in :mod:`parachute.scorecard`.
 """
 
-__all__ = ["PAPER", "INPUTS", "INPUT_ERRATA", "ITEMS", "TABLES", "FIGURES", "tolerance", "matches"]
+__all__ = [
+    "PAPER", "INPUTS", "INPUT_ERRATA", "ITEMS", "TABLES", "FIGURES", "NOTHING_PRINTED", "NOT_CHECKABLE",
+    "tolerance", "matches",
+]  # fmt: skip
 
 PAPER = {
     # Table 2, equilibrium state for the baseline parameters (Table 1, rho = 1.225)
@@ -183,4 +190,39 @@ INPUTS = {
 #: Printed inputs the presets deliberately do not use as printed, and why.
 INPUT_ERRATA = {
     "table4.z_cg": "inconsistent with K_1/m = 46.96 m and with I_yy; preset uses K_1/m",
+}
+
+
+#: Items with nothing printed to compare with: ``id: reason``.
+NOTHING_PRINTED = {
+    "table5": "the fit cannot be redone: the MSL aerodynamic model (ref. 6) it was fitted to is not printed; "
+              "its four values are used as printed",
+    "fig13": "a photograph; only its result, a and c of Table 6, is used",
+    "fig17.msl": "the MSL reconstruction curve (ref. 11) is not printed as data",
+    "fig18": "Eaton's curves and tabulated aerodynamics (ref. 10) are not printed; the stand-in run checks "
+             "only self-consistency",
+    "fig19": "as Fig. 18: Eaton's curves are not printed as data",
+    "fig20": "as Fig. 18: Eaton's curves are not printed as data",
+}
+
+#: Statements about the literature, definitions and modelling choices: ``id: reason``.
+#: The model adopts them, so a comparison would compare the project with itself.
+NOT_CHECKABLE = {
+    "table1": "printed inputs, used as printed (the inputs table below); an input is not a result",
+    "table3": "printed initial conditions, used as printed; an input is not a result",
+    "table7": "printed initial conditions, used as printed; an input is not a result",
+    "fig02": "Eqs. (9)-(10) drawn with Table 1's inputs: our curves are the same formula, so they agree by "
+             "construction",
+    "text.k_later": "a statement about Eaton's later work (the literature); its consequences are measured in "
+                    "chapter 03",
+    "text.k_range": "a statement about the literature's K_ij values; the gap engine uses it as the range of "
+                    "K_55",
+    "text.k_ratio": "a statement about recent studies' choice K33/K11 = 2 (the literature)",
+    "text.sec4_density": "the paper's modelling choice (1 kg/m^3), which our Section IV runs adopt",
+    "text.mars_environment": "the paper's modelling choice (exponential density, 1/r^2 gravity), which the "
+                             "Mars preset adopts; its constants are gap inputs",
+    "eq9-10": "the definition of C_N and C_T; our aerodynamics is that definition (C_N(alpha_t) = 0 by "
+              "construction)",
+    "eq23": "the definition of the scale k; the model applies it as written",
+    "eq31": "the definition of Omega; the model computes it as written",
 }

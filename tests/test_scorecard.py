@@ -1,105 +1,182 @@
-"""The scorecard's statuses obey their rules, and every item of the paper has one."""
+"""The scorecard's statuses are computed by their rules, never typed, and every item has a range."""
 
-from dataclasses import replace
+import ast
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import pytest
 
 from parachute import scorecard as S
-from parachute.paper import FIGURES, ITEMS, PAPER, TABLES
+from parachute.paper import FIGURES, ITEMS, NOT_CHECKABLE, NOTHING_PRINTED, PAPER, TABLES
 
 ROOT = Path(__file__).resolve().parents[1]
+MATCH, GAP, DIFFERS, NR, NC = S.STATUSES
 
 
-def book_labels() -> set[str]:
-    return S.book_labels(ROOT)
+def test_no_status_is_typed_in_scorecard_py():
+    """Status strings appear only where STATUSES is defined: everything else refers to it."""
+    tree = ast.parse((ROOT / "parachute" / "scorecard.py").read_text(encoding="utf-8"))
+    allowed = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", "") == "STATUSES" for t in node.targets):
+            allowed |= {id(c) for c in ast.walk(node)}
+    typed = [(n.lineno, n.value) for n in ast.walk(tree)
+             if isinstance(n, ast.Constant) and n.value in S.STATUSES and id(n) not in allowed]  # fmt: skip
+    assert not typed, f"status strings typed outside STATUSES: {typed}"
 
 
-def test_every_table_figure_and_item_has_one_status():
+def test_every_table_figure_and_item_is_measured_or_classed_once():
     S.check_coverage()
     sources = {src for _, src, _ in ITEMS.values()}
     assert {f"Fig. {n}" for n in FIGURES} <= sources
     assert {f"Table {n}" for n in TABLES} <= sources
-    assert all(v.status in S.STATUSES for v in S.VERDICTS.values())
+    assert not (set(S.CLAIMS) & (set(NOTHING_PRINTED) | set(NOT_CHECKABLE)))
 
 
-def test_coverage_fails_for_an_item_without_status(monkeypatch):
-    verdicts = dict(S.VERDICTS)
-    del verdicts["fig13"]
-    monkeypatch.setattr(S, "VERDICTS", verdicts)
-    with pytest.raises(S.ScorecardError, match="fig13"):
+def test_coverage_fails_for_an_item_without_a_claim(monkeypatch):
+    claims = dict(S.CLAIMS)
+    del claims["fig08"]
+    monkeypatch.setattr(S, "CLAIMS", claims)
+    with pytest.raises(S.ScorecardError, match="fig08"):
         S.check_coverage()
 
 
 def test_every_evidence_label_exists_in_the_book():
-    labels = book_labels()
-    missing = {k: v.evidence for k, v in S.VERDICTS.items() if v.evidence and v.evidence not in labels}
+    labels = S.book_labels(ROOT)
+    missing = {k: c.evidence for k, c in S.CLAIMS.items() if c.evidence not in labels}
     assert not missing
 
 
-# ---- each rule, broken on purpose: the check must raise
-MEAS = {"x.ok": True, "x.bad": False}
+def test_every_claim_shows_a_range():
+    assert all(c.shows for c in S.CLAIMS.values())
+
+
+# ---- the rule of each status, on constructed cases
+CLAIM = S.Claim("baseline", "x.ok", ("x.v",), "x = {x.v}", "large")
+ALL = np.ones(4, dtype=bool)
+
+
+def test_judge_match_everywhere():
+    status, point, common = S.judge("x", CLAIM, ALL, ALL)
+    assert status == MATCH and point is None and common.all()
+
+
+def test_judge_match_under_gap_values_reports_a_shared_point():
+    holds = np.array([False, True, True, False])
+    common = np.array([True, False, True, True])
+    status, point, after = S.judge("x", CLAIM, holds, common)
+    assert status == GAP and point == 2 and after.tolist() == [False, False, True, False]
+
+
+def test_judge_incompatible_points_differ():
+    """Holding only where an earlier item does not: no single point, not a match."""
+    holds = np.array([True, False, False, False])
+    common = np.array([False, True, True, True])
+    status, point, after = S.judge("x", CLAIM, holds, common)
+    assert status == DIFFERS and point is None and (after == common).all()
+
+
+def test_judge_nowhere_differs():
+    status, _, _ = S.judge("x", CLAIM, ~ALL, ALL)
+    assert status == DIFFERS
+
+
+def test_a_gap_free_item_that_fails_differs():
+    free = S.Claim(None, "x.ok", ("x.v",))
+    assert S.judge("x", free, np.array([False]), np.ones(1, bool))[0] == DIFFERS
+    assert S.judge("x", free, np.array([True]), np.ones(1, bool))[0] == MATCH
+
+
+def _sweep(**cols):
+    return {"baseline": pd.DataFrame(cols)}
+
+
+def test_judge_all_on_a_constructed_sweep(monkeypatch):
+    """A printed number that rounds to its print only at some points, and a claim elsewhere."""
+    value, decimals, _ = PAPER["sec4.cn_alpha_min"]
+    half = 0.5 * 10**-decimals
+    from dataclasses import replace
+
+    claims = {k: replace(v, ours="measured {x.v:.1f}") for k, v in S.CLAIMS.items()}
+    claims["sec4.cn_alpha_min"] = S.Claim("baseline", "sec4.cn_alpha_min", ("sec4.cn_alpha_min",), evidence="e")
+    claims["fig06"] = S.Claim("baseline", "x.ok", ("x.v",), "{x.v:.1f}", "e", "why")
+    claims["fig07"] = S.Claim("baseline", "y.ok", ("x.v",), "{x.v:.1f}", "e", "why")
+    monkeypatch.setattr(S, "CLAIMS", claims)
+    base = {k: [1.0] * 4 for c in claims.values() if c.case == "baseline" for k in (c.holds, *c.shows)}
+    base.update({"sec4.cn_alpha_min": [value, value + 2 * half, value, value + 2 * half],
+                 "x.ok": [False, True, True, False], "x.v": [1.0, 2.0, 3.0, 4.0],
+                 "y.ok": [False, True, False, False]})  # fmt: skip
+    for k in PAPER:
+        if k.startswith("table2."):
+            base[k] = [PAPER[k][0]] * 4
+    sweep = _sweep(**base)
+    mars = {k: [1.0] * 3 for c in claims.values() if c.case == "mars" for k in (c.holds, *c.shows)}
+    sweep["mars"] = pd.DataFrame({**mars, "x.v": [1.0] * 3})
+    free = {k: 1.0 for c in claims.values() if c.case is None for k in (c.holds, *c.shows)}
+    free.update({"x.v": 1.0, "table4.ok": False, **{k: PAPER[k][0] for k in ("table6.K11", "table6.K33")}})
+    card = S.judge_all(sweep, free)
+    st = dict(zip(card.item, card.status))
+    point = dict(zip(card.item, card.point))
+    # the number and x.ok hold together only at point 2: both match under gap values there
+    assert st["sec4.cn_alpha_min"] == GAP and st["fig06"] == GAP and point["fig06"] == point["sec4.cn_alpha_min"] == 2
+    assert st["fig07"] == DIFFERS  # holds only at point 1, incompatible with point 2
+    assert st["table4"] == DIFFERS and st["fig13"] == NR and st["eq23"] == NC
+    for _, r in card.iterrows():
+        S.check(r, card, sweep)
+
+
+# ---- check(): a row that contradicts its rule raises
+ROW = {"item": "fig08", "case": "baseline", "status": MATCH, "point": None, "holds_at": 4, "n_points": 4,
+       "range": "x: 1 to 2", "ours": "rate 0.1", "note": "", "reason": "", "evidence": "decay-rates"}  # fmt: skip
 
 
 @pytest.mark.parametrize(
-    "key, verdict, why",
+    "change, why",
     [
-        ("fig08", S.Verdict("matched", "large", check="x.ok"), "unknown status"),
-        ("fig13", S.Verdict("not reproducible"), "reason"),
-        ("fig08", S.Verdict("match", "", check="x.ok"), "evidence"),
-        ("fig04", S.Verdict("differs, explained", "fig4-range"), "note"),
-        ("fig04", S.Verdict("differs, explained", "", note="why"), "evidence"),
-        ("fig08", S.Verdict("match", "large"), "needs a check"),
-        ("fig08", S.Verdict("match", "large", check="x.bad"), "not True"),
-        ("fig06", S.Verdict("match under gap values", "large", check="x.ok"), "gap inputs"),
+        ({"status": "matched"}, "unknown status"),
+        ({"holds_at": 3}, "not a match"),
+        ({"status": GAP, "point": None, "holds_at": 2}, "gap point"),
+        ({"status": GAP, "point": 1, "holds_at": 4}, "gap point"),
+        ({"status": DIFFERS, "holds_at": 0}, "explanation"),
+        ({"status": DIFFERS, "holds_at": 0, "note": "why", "ours": "a label"}, "computed evidence"),
+        ({"status": NR}, "reason"),
+        ({"status": NC}, "reason"),
+        ({"evidence": ""}, "evidence"),
+        ({"range": ""}, "range"),
     ],
 )
-def test_a_status_that_breaks_its_rule_raises(key, verdict, why):
+def test_a_row_that_breaks_its_rule_raises(change, why):
     with pytest.raises(S.ScorecardError, match=why):
-        S.check(key, verdict, MEAS)
+        S.check({**ROW, **change})
 
 
-def test_a_number_that_does_not_round_to_the_print_is_not_a_match():
-    value, decimals, _ = PAPER["table2.eaton.V"]
-    ok = {"table2.eaton.V": value + 0.4 * 10**-decimals}
-    S.check("table2.eaton.V", S.Verdict("match", "table2"), ok)
-    bad = {"table2.eaton.V": value + 0.6 * 10**-decimals}
-    with pytest.raises(S.ScorecardError, match="does not round"):
-        S.check("table2.eaton.V", S.Verdict("match", "table2"), bad)
+def test_a_shared_point_must_reproduce_every_item_of_its_case():
+    sweep = {"baseline": pd.DataFrame({"fig08.ok": [True, False], "fig09.ok": [False, True]})}
+    card = pd.DataFrame([{**ROW, "status": GAP, "point": 0, "holds_at": 1, "n_points": 2},
+                         {**ROW, "item": "fig09", "status": GAP, "point": 0, "holds_at": 1, "n_points": 2}])
+    with pytest.raises(S.ScorecardError, match="does not hold at its point"):
+        S.check(card.iloc[0], card, sweep)
 
 
-def test_gap_values_need_a_range_that_holds_the_print():
-    v = S.Verdict("match under gap values", "sensitivity-gaps", gap="I_yy")
-    with pytest.raises(S.ScorecardError, match="no range"):
-        S.check("sec4.cn_alpha_min", v, {"sec4.cn_alpha_min": 0.0122})
-    with pytest.raises(S.ScorecardError, match="outside the range"):
-        S.check("sec4.cn_alpha_min", v, {"sec4.cn_alpha_min": S._Range(0.0128, 0.0126, 0.0130)})
-    S.check("sec4.cn_alpha_min", v, {"sec4.cn_alpha_min": S._Range(0.0122, 0.0101, 0.0145)})
-    # a result that moves past its printed digits with the gaps cannot be a plain match
-    with pytest.raises(S.ScorecardError, match="moves with the gaps"):
-        S.check("sec4.cn_alpha_min", replace(v, status="match"), {"sec4.cn_alpha_min": S._Range(0.0122, 0.0101, 0.0145)})
+def test_rows_pass_their_own_rules():
+    S.check(ROW)
+    S.check({**ROW, "status": DIFFERS, "holds_at": 0, "note": "why"})
+    S.check({**ROW, "status": NR, "reason": "not printed"})
 
 
-def test_evidence_must_be_a_label_of_the_book():
-    with pytest.raises(S.ScorecardError, match="not a label"):
-        S.check("fig08", S.Verdict("match", "no-such-label", check="x.ok"), MEAS, labels={"large"})
-
-
-@pytest.mark.slow
-def test_the_scorecard_builds_and_counts_every_status():
-    card = S.scorecard(labels=book_labels())
+def test_the_scorecard_builds_from_the_cache_and_counts_every_status():
+    card = S.scorecard(labels=S.book_labels(ROOT))
     assert len(card) == len(PAPER) + len(ITEMS)
     counts = S.status_counts(card)
     assert counts.sum() == len(card) and list(counts.index) == list(S.STATUSES)
-    assert (counts > 0).all()
-    # every differs has its note, every not-reproducible its reason
-    assert card[card.status.isin(["differs, explained", "not reproducible"])].note.str.len().min() > 0
-
-
-@pytest.mark.slow
-def test_mars_ensemble_claim_is_robust():
-    """Fig. 17: Omega higher with apparent inertia in every paired run of the seeded ensemble."""
-    ens = S.mars_ensemble()
-    assert (ens["with"] > ens["without"]).all()
-    assert ens["with"].median() > 2 * ens["without"].median()
-    assert S.mars_ensemble().equals(ens)  # seeded: same numbers
+    measured = card[~card.status.isin([NR, NC])]
+    assert (measured.range.str.len() > 0).all()  # every measured item carries its range over the gaps
+    assert (card[card.status.isin([DIFFERS, NR, NC])].note.str.len() > 0).all()
+    # the verdicts the evidence gives (issue 22)
+    st = dict(zip(card.item, card.status))
+    assert st["fig11.theta_amplitude_deg"] == DIFFERS  # no one point gives 0.012 and 35.7 together
+    for k in ("text.k_range", "text.sec4_density", "text.mars_environment", "text.k_ratio", "eq9-10"):
+        assert st[k] == NC
+    md = S.to_markdown(card)
+    assert md.count("sc-item") == len(card) and "{ref}`" in md
