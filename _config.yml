@@ -43,6 +43,10 @@ sphinx:
     html_static_path: ["_build/.mathjax", "_build/.rerun-web", "book/_static"]
     html_css_files: ["parachute.css", "scorecard.css"]
     rerun_web_recordings: notebooks/_recordings
+    # figures carry their own numbers in their captions: "Fig. 11" where a figure
+    # reproduces the paper's, "Figure 10.2" (chapter.n) for the book's own; Sphinx's
+    # automatic "Fig. N" per page would collide with the paper's numbers
+    numfig: false
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true
     napoleon_numpy_docstring: true
