@@ -162,3 +162,89 @@ def indices_plot(results: Sequence, titles: Sequence[str] | None = None, mark: S
         ax.set_xlabel("Sobol' index (share of the output's variance)", fontsize=9)
     flat[0].legend(loc="lower right", fontsize=9)
     return fig
+
+
+def convergence_plot(pairs: Sequence, titles: Sequence[str]):
+    """Total Sobol' indices at N against 2N, with their intervals, one panel per output.
+
+    Parameters
+    ----------
+    pairs : sequence of (pandas.DataFrame, pandas.DataFrame)
+        ``(half, full)`` frames of :func:`parachute.sensitivity.study_frame` (the N and
+        2N samples), columns ``ST`` and ``ST_conf``.
+    titles : sequence of str
+        Panel titles (with N).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    n = len(pairs)
+    ncols = 1 if n == 1 else 2
+    nrows = -(-n // ncols)
+    height = max(2.6, 0.36 * max(len(p[0]) for p in pairs) + 1.2)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(7.2, height * nrows), constrained_layout=True,
+                             squeeze=False, sharex=True)  # fmt: skip
+    flat = list(axes.ravel())
+    for ax, (half, full), title in zip(flat, pairs, titles):
+        pos = np.arange(len(full))
+        ax.errorbar(half["ST"], pos - 0.15, xerr=half["ST_conf"], fmt="o", ms=4, color="tab:gray", label="N")
+        ax.errorbar(full["ST"], pos + 0.15, xerr=full["ST_conf"], fmt="s", ms=4, color="tab:orange", label="2N")
+        ax.set_yticks(pos, list(full.index), fontsize=9)
+        ax.invert_yaxis()
+        ax.axvline(0, color="0.5", lw=0.8)
+        ax.set_xlim(-0.05, 1.05)
+        ax.set_title(title, fontsize=10)
+        ax.tick_params(axis="x", labelsize=9)
+        ax.grid(axis="x", alpha=0.3)
+    for ax in flat[n:]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel("total index $S_T$ with its 95 % interval", fontsize=9)
+    flat[0].legend(loc="lower right", fontsize=9)
+    return fig
+
+
+def joint_map_plot(frame, rigid_growth: float, rigid_omega: float):
+    """Heat maps of the coning growth and the descent's median Ω over joint stiffness × damping.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        :func:`parachute.rigidity.joint_map` (columns ``stiffness_ratio``,
+        ``damping_fraction``, ``coning_re``, ``omega_deg_s_median``).
+    rigid_growth : float
+        The rigid body's coning growth rate [1/s] (the ratio's denominator).
+    rigid_omega : float
+        The rigid descent's median Ω [deg/s].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels, each cell annotated with its ratio to the rigid body; blank
+        where the descent was not flown.
+    """
+    ks = sorted(frame["stiffness_ratio"].unique())
+    fs = sorted(frame["damping_fraction"].unique())
+    fig, axes = plt.subplots(1, 2, figsize=(7.2, 3.4), constrained_layout=True, sharey=True)
+    panels = (("coning_re", rigid_growth, "coning growth / rigid"), ("omega_deg_s_median", rigid_omega,
+              "median Ω / rigid (descent)"))  # fmt: skip
+    for ax, (col, ref, title) in zip(axes, panels):
+        z = np.full((len(ks), len(fs)), np.nan)
+        for r in frame.itertuples():
+            z[ks.index(r.stiffness_ratio), fs.index(r.damping_fraction)] = getattr(r, col) / ref
+        im = ax.imshow(z, origin="lower", cmap="viridis", aspect="auto")
+        for i in range(len(ks)):
+            for j in range(len(fs)):
+                if np.isfinite(z[i, j]):
+                    ax.text(j, i, f"{z[i, j]:.2f}", ha="center", va="center", fontsize=8,
+                            color="w" if z[i, j] < np.nanmean(z) else "k")  # fmt: skip
+                else:
+                    ax.text(j, i, "not flown", ha="center", va="center", fontsize=7, color="0.4")
+        ax.set_xticks(range(len(fs)), [f"{f:g}" for f in fs], fontsize=9)
+        ax.set_xlabel("joint damping D_j / critical", fontsize=9)
+        ax.set_title(title, fontsize=10)
+        fig.colorbar(im, ax=ax, shrink=0.8).ax.tick_params(labelsize=8)
+    axes[0].set_yticks(range(len(ks)), ["riser bound" if 0 < k < 1e-3 else f"{k:g}" for k in ks], fontsize=9)
+    axes[0].set_ylabel("joint stiffness K_j / (m_p g L₂)", fontsize=9)
+    return fig

@@ -19,12 +19,13 @@ from .linear import jacobian
 from .params import Parachute
 from .presets import get_preset
 from .simulate import Trajectory, run_preset
-from .twobody import TwoBodyModel, TwoBodyParachute, critical_damping, free_joint_equilibrium
+from .twobody import TwoBodyModel, TwoBodyParachute, critical_damping, free_joint_equilibrium, split
 
 __all__ = [
     "DAMPING_FRACTION", "CONFLUENCES", "descent_summary", "mars_runs", "compare", "glide_modes",
     "confluence_sweep", "PAIRED_ENSEMBLE", "paired_ensemble", "free_joint_report", "DAMPINGS",
-    "STIFF_SPRING", "damping_sweep",
+    "STIFF_SPRING", "damping_sweep", "RISER", "riser_stiffness_bound", "gravity_stiffness",
+    "JOINT_MAP", "joint_map", "map_key",
 ]  # fmt: skip
 
 #: The damped joint of the comparison: 5 % of the payload pendulum's critical damping.
@@ -33,27 +34,57 @@ DAMPING_FRACTION = 0.05
 CONFLUENCES = (25.0, 29.0, 33.0, 35.0, 38.0, 42.0)
 
 
-def descent_summary(traj: Trajectory) -> dict:
+def descent_summary(traj: Trajectory, payload_distance: float | None = None) -> dict:
     """Time to ground, ground speed, the canopy's median Ω and the joint angle of a run.
 
     Parameters
     ----------
     traj : Trajectory
         A 6-DoF (12 states) or 9-DoF (19 states) run.
+    payload_distance : float, optional
+        For a 6-DoF run: the payload centre's distance d below O along the body z
+        axis [m] (the split's, :func:`~parachute.twobody.split`), to find when the
+        payload reaches the ground; without it the payload columns are NaN.
 
     Returns
     -------
     dict
-        ``t_end`` [s], ``ground`` (bool), ``V_end`` [m/s] (speed of O),
+        ``t_end`` [s], ``ground`` (bool), ``V_end`` [m/s] (O reaching h = 0, where
+        the run stops), ``t_ground_payload`` [s] and ``V_ground_payload`` [m/s] (the
+        payload's centre, the lowest point, reaching h = 0),
         ``omega_deg_s_median`` [deg/s] (canopy, Eq. 31), ``cone_deg_max`` [deg] and
         ``joint_deg_max``, ``joint_deg_median`` [deg] (0 for the rigid body).
     """
     s = traj.summary()
+    pay = {k: s.get(k, float("nan")) for k in ("t_ground_payload", "V_ground_payload")}
+    if traj.x.shape[1] == 12 and payload_distance is not None:
+        down = np.cos(traj["phi"]) * np.cos(traj["theta"])  # NED down component of the body z axis
+        ned = np.column_stack([traj["north"], traj["east"], traj["h"]])
+        ned[:, 2] -= payload_distance * down
+        ned[:, 0] += payload_distance * (np.cos(traj["phi"]) * np.sin(traj["theta"]) * np.cos(traj["psi"])
+                                         + np.sin(traj["phi"]) * np.sin(traj["psi"]))  # fmt: skip
+        ned[:, 1] += payload_distance * (np.cos(traj["phi"]) * np.sin(traj["theta"]) * np.sin(traj["psi"])
+                                         - np.sin(traj["phi"]) * np.cos(traj["psi"]))  # fmt: skip
+        pay = _first_ground(traj.t, ned)
     return {
-        "t_end": s["t_end"], "ground": s["ground"], "V_end": s["V_end"],
+        "t_end": s["t_end"], "ground": s["ground"], "V_end": s["V_end"], **pay,
         "omega_deg_s_median": s["omega_deg_s_median"], "cone_deg_max": s["cone_deg_max"],
         "joint_deg_max": s.get("joint_deg_max", 0.0), "joint_deg_median": s.get("joint_deg_median", 0.0),
     }  # fmt: skip
+
+
+def _first_ground(t: np.ndarray, pos: np.ndarray) -> dict:
+    """First crossing of h = 0 of sampled (north, east, h) positions, and the speed there."""
+    h = pos[:, 2]
+    below = np.nonzero(h <= 0.0)[0]
+    if len(t) < 2 or not len(below):
+        return {"t_ground_payload": float("nan"), "V_ground_payload": float("nan")}
+    speed = np.linalg.norm(np.gradient(pos, t, axis=0), axis=1)
+    i = int(below[0])
+    j = max(i - 1, 0)
+    f = 0.0 if i == 0 else h[j] / (h[j] - h[i])
+    return {"t_ground_payload": float(t[j] + f * (t[i] - t[j])),
+            "V_ground_payload": float(speed[j] + f * (speed[i] - speed[j]))}  # fmt: skip
 
 
 def mars_runs(damping_fraction: float = DAMPING_FRACTION, dt: float = 0.1,
@@ -90,20 +121,26 @@ def mars_runs(damping_fraction: float = DAMPING_FRACTION, dt: float = 0.1,
     return out
 
 
-def compare(runs: dict[tuple[str, bool], Trajectory]) -> pd.DataFrame:
+def compare(runs: dict[tuple[str, bool], Trajectory], payload_distance: float | None = None) -> pd.DataFrame:
     """One :func:`descent_summary` row per run of :func:`mars_runs`.
 
     Parameters
     ----------
     runs : dict
         ``{(case, apparent_inertia): Trajectory}``.
+    payload_distance : float, optional
+        d [m] for the rigid runs' payload (default the split of the first two-body
+        run's parameters).
 
     Returns
     -------
     pandas.DataFrame
         Indexed by (case, apparent_inertia).
     """
-    rows = {key: descent_summary(tr) for key, tr in runs.items()}
+    if payload_distance is None:
+        two = [tr.params for tr in runs.values() if isinstance(tr.params, TwoBodyParachute)]
+        payload_distance = split(two[0]).distance if two else None
+    rows = {key: descent_summary(tr, payload_distance) for key, tr in runs.items()}
     frame = pd.DataFrame.from_dict(rows, orient="index")
     frame.index = pd.MultiIndex.from_tuples(frame.index, names=["joint", "apparent_inertia"])
     return frame
@@ -218,10 +255,9 @@ def confluence_sweep(confluences=CONFLUENCES, damping_fraction: float = DAMPING_
         [1/s] and frequencies [rad/s] (:func:`glide_modes`) at the 8 km glide,
         ``coning_re_free`` (the same without the damper), ``joint_damping`` [N m s/rad]
         (``damping_fraction`` of each l_c's own critical damping), and (with ``fly``)
-        the damped descent's :func:`descent_summary`.
+        the damped descent's :func:`descent_summary` and the free joint's, its
+        columns suffixed ``_free``.
     """
-    from .twobody import split
-
     base = get_preset("mars-ringsail-9dof").params
     rows = []
     for lc in confluences:
@@ -237,12 +273,14 @@ def confluence_sweep(confluences=CONFLUENCES, damping_fraction: float = DAMPING_
         }  # fmt: skip
         if fly:
             row.update(descent_summary(run_preset("mars-ringsail-9dof", params=p, dt=dt)))
+            free = descent_summary(run_preset("mars-ringsail-9dof", params=p.replace(joint_damping=0.0), dt=dt))
+            row.update({f"{k}_free": v for k, v in free.items()})
         rows.append(row)
     return pd.DataFrame(rows).set_index("confluence")
 
 
 #: The seeded ensemble of :func:`paired_ensemble`.
-PAIRED_ENSEMBLE = {"n": 40, "seed": 16, "confluence": (30.0, 40.0)}
+PAIRED_ENSEMBLE = {"n": 40, "seed": 16, "confluence": (CONFLUENCES[0], CONFLUENCES[-1])}
 
 
 def paired_ensemble(n: int | None = None, seed: int | None = None,
@@ -329,7 +367,9 @@ def damping_sweep(fractions=DAMPINGS, params: TwoBodyParachute | None = None) ->
         (the growth of the rigid body and of the joint held by :data:`STIFF_SPRING`,
         undamped), ``bend_deg`` (canopy pitch minus payload pitch at the free-joint
         glide) and ``locked_bent`` (the growth of the joint locked at that bend: one
-        rigid body, but bent).
+        rigid body, but bent), and ``v_share``: the share of the side velocity v in
+        the canopy's velocity part (u, v, w, p, q, r, in the state's units) of the
+        fastest mode's eigenvector at the heaviest damping, |v|² / Σ|·|².
     """
     p = get_preset("mars-ringsail-9dof").params if params is None else params
     p = p.replace(joint_stiffness=0.0, joint_damping=0.0)
@@ -351,7 +391,157 @@ def damping_sweep(fractions=DAMPINGS, params: TwoBodyParachute | None = None) ->
     stiff = glide_modes(p.replace(joint_stiffness=STIFF_SPRING))["eigenvalues"]
     eq = free_joint_equilibrium(p)
     bent = np.linalg.eigvals(jacobian(TwoBodyModel(p, locked=True), eq.state(h=0.0)))
+    heavy = p.replace(joint_damping=float(max(fractions)) * dc)
+    lam, vec = np.linalg.eig(jacobian(TwoBodyModel(heavy), free_joint_equilibrium(heavy).state(h=0.0)))
+    top = vec[:, np.argmax(lam.real)]
+    out.attrs.update(v_share=float(abs(top[1]) ** 2 / np.sum(np.abs(top[:6]) ** 2)))
     out.attrs.update(rigid=float(np.max(rigid["eigenvalues"].real)), stiff_spring=float(np.max(stiff.real)),
                      bend_deg=float((eq.theta - eq.theta_payload) / DEG),
                      locked_bent=float(np.max(bent.real)))  # fmt: skip
+    return out
+
+
+#: An upper bound for the riser's own bending stiffness, as a solid strip (a woven
+#: textile bends far more easily): Kevlar's fibre modulus E [Pa] (about 70 GPa for
+#: Kevlar 29; DuPont's data sheet), a 50 mm wide, 3 mm thick webbing.
+RISER = {"modulus": 70e9, "width": 0.05, "thickness": 0.003}
+
+
+def riser_stiffness_bound(length: float, modulus: float = RISER["modulus"], width: float = RISER["width"],
+                          thickness: float = RISER["thickness"]) -> float:  # fmt: skip
+    """Upper bound of the joint stiffness a riser's bending gives [N m/rad].
+
+    Parameters
+    ----------
+    length : float
+        Riser length from the confluence to the payload [m].
+    modulus : float
+        Young's modulus of the material [Pa].
+    width, thickness : float
+        Cross-section of the webbing [m].
+
+    Returns
+    -------
+    float
+        E I / L with I = w t³ / 12, the end rotation stiffness of a beam of the
+        riser's length taken as a solid strip (a bound: the fibres of a textile
+        slip and its bending stiffness is far lower; a line or a rope has
+        practically none, and its torsion is as weak).
+
+    Raises
+    ------
+    ValueError
+        For a non-positive length, modulus or section.
+    """
+    for name, v in (("length", length), ("modulus", modulus), ("width", width), ("thickness", thickness)):
+        if not (np.isfinite(v) and v > 0):
+            raise ValueError(f"{name} must be a positive finite number, got {v!r}")
+    return modulus * width * thickness**3 / 12.0 / length
+
+
+def gravity_stiffness(params: TwoBodyParachute) -> float:
+    """The pendulum's own restoring stiffness m_p g L2 [N m/rad] (the canopy held still).
+
+    Parameters
+    ----------
+    params : TwoBodyParachute
+
+    Returns
+    -------
+    float
+        m_p g L2: the scale a joint spring is measured against (:func:`joint_map`).
+    """
+    s = split(params)
+    return s.payload_mass * params.gravity * s.hang
+
+
+#: The grid of :func:`joint_map`: joint stiffness as multiples of :func:`gravity_stiffness`
+#: (0, the riser bound of :func:`riser_stiffness_bound` as computed there, then 0.1 to 10), and
+#: damping as fractions of each stiffness's own :func:`~parachute.twobody.critical_damping`.
+JOINT_MAP = {"stiffness": (0.0, "riser", 0.1, 1.0, 10.0), "damping": (0.0, 0.05, 0.3, 1.0, 10.0)}
+
+
+def map_key(grid: dict | None = None, params: TwoBodyParachute | None = None) -> str:
+    """The key of a :func:`joint_map`: a hash of its grid and parameters.
+
+    Parameters
+    ----------
+    grid : dict, optional
+        Default :data:`JOINT_MAP`.
+    params : TwoBodyParachute, optional
+        Default the ``mars-ringsail-9dof`` preset's.
+
+    Returns
+    -------
+    str
+        16 hex digits of the SHA-256 of the grid, the riser data and ``repr(params)``.
+    """
+    import hashlib
+    import json
+
+    grid = JOINT_MAP if grid is None else grid
+    p = get_preset("mars-ringsail-9dof").params if params is None else params
+    text = json.dumps({"grid": {k: [str(v) for v in g] for k, g in grid.items()}, "riser": RISER,
+                       "params": repr(p)}, sort_keys=True)  # fmt: skip
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def joint_map(grid: dict | None = None, params: TwoBodyParachute | None = None, fly: bool = True,
+              progress=None) -> pd.DataFrame:  # fmt: skip
+    """The coning growth and the descent's median Ω over joint stiffness × damping.
+
+    Parameters
+    ----------
+    grid : dict, optional
+        ``{"stiffness": multiples of m_p g L2 (or "riser"), "damping": fractions of
+        critical}`` (default :data:`JOINT_MAP`).
+    params : TwoBodyParachute, optional
+        Default the ``mars-ringsail-9dof`` preset's.
+    fly : bool
+        Fly the Table 7 descent at every point (compiled path).
+    progress : callable, optional
+        ``progress(done, total)`` over the grid's points.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per (stiffness, damping) point: ``stiffness_ratio``,
+        ``damping_fraction``, ``joint_stiffness`` [N m/rad], ``joint_damping``
+        [N m s/rad], ``coning_re`` [1/s] and ``coning_im`` [rad/s] (:func:`glide_modes`
+        at the 8 km glide), ``growth`` (largest Re of any mode [1/s]), and with
+        ``fly`` the descent's ``t_end``, ``V_end``, ``omega_deg_s_median`` and
+        ``cone_deg_max`` (:func:`parachute.ensemble.run`; O's ground event) and
+        ``flown`` (False, and the descent's columns NaN, where the compiled explicit
+        RK45 path could not fly the stiff joint).  ``attrs``: ``rigid`` (the rigid
+        body's coning growth), ``gravity_stiffness``, ``riser_bound`` and ``key``
+        (:func:`map_key`).
+    """
+    from . import ensemble
+
+    grid = JOINT_MAP if grid is None else grid
+    pr9 = get_preset("mars-ringsail-9dof")
+    p = pr9.params if params is None else params
+    kg = gravity_stiffness(p)
+    riser = riser_stiffness_bound(split(p).hang)
+    rows = []
+    points = [(k, f) for k in grid["stiffness"] for f in grid["damping"]]
+    for j, (k, f) in enumerate(points):
+        kj = riser if k == "riser" else float(k) * kg
+        q = p.replace(joint_stiffness=kj, joint_damping=0.0)
+        q = q.replace(joint_damping=float(f) * critical_damping(q))
+        g = glide_modes(q)
+        rows.append({"stiffness_ratio": kj / kg, "damping_fraction": float(f), "joint_stiffness": kj,
+                     "joint_damping": q.joint_damping, "coning_re": g["coning"].real,
+                     "coning_im": abs(g["coning"].imag), "growth": float(g["eigenvalues"].real.max())})  # fmt: skip
+        if progress is not None:
+            progress(j + 1, len(points))
+    out = pd.DataFrame(rows)
+    if fly:
+        runs = ensemble.run(out[["joint_stiffness", "joint_damping"]], pr9, params=p, progress=False,
+                            on_error="record")  # a stiff joint is a stiff problem for explicit RK45
+        for col in ("t_end", "V_end", "omega_deg_s_median", "cone_deg_max"):
+            out[col] = runs[col].to_numpy(float)
+        out["flown"] = (runs["failed"] == "").to_numpy()
+    out.attrs.update(rigid=float(glide_modes(p.rigid())["coning"].real), gravity_stiffness=kg,
+                     riser_bound=riser, key=map_key(grid, p))  # fmt: skip
     return out

@@ -28,7 +28,9 @@ the Section IV 1 kg/m^3 for the first two outputs, the Mars atmosphere for the
 last two), initial-state names (Mars outputs only), and ``canopy_mass`` [kg]: the
 canopy-and-lines mass of :func:`parachute.presets.lumped_inertia` (baseline only).
 ``canopy_mass`` sets I_zz, and also I_xx and I_yy when those are not varied
-themselves; varied beside them, it acts through I_zz alone.  The default ranges are
+themselves; varied beside them, it acts through I_zz alone.  ``iyy`` varied
+without ``ixx`` sets both (the model is axisymmetric, I_xx = I_yy); ``ixx`` named
+on its own moves the roll inertia alone, a direction off that symmetry.  The default ranges are
 :func:`default_inputs`; the book's chapter states and justifies them.
 """
 
@@ -55,6 +57,12 @@ __all__ = [
     "sample",
     "evaluate",
     "sobol",
+    "K_RANGE",
+    "STUDY",
+    "study_key",
+    "study",
+    "study_frame",
+    "resolved",
 ]
 
 #: Output name: what it is (units).
@@ -79,6 +87,8 @@ FIG11_CN_ALPHA, FIG11_DISTURBANCE_DEG = 0.010, 10.0
 _STATE_NAMES = ("u", "v", "w", "p", "q", "r", "phi_deg", "theta_deg", "psi_deg", "h")
 _PARAM_NAMES = tuple(f for f in Parachute.__dataclass_fields__ if f != "first_moment")
 _LUMPED_PRESETS = ("baseline", "eaton-comparison")
+#: The range of the apparent-inertia coefficients K_ij "in relevant studies" (Section I.A).
+K_RANGE = (0.2, 1.0)
 #: Longest descent flown for the Mars outputs [s] (the nominal one lands in about 2 minutes).
 _MAX_DESCENT_S = 1500.0
 
@@ -138,18 +148,23 @@ def default_inputs(output: str, preset: Preset | str, params: Parachute | None =
 
     Notes
     -----
-    Unprinted inputs.  Baseline: ``iyy``, ``ixx`` from m z_CG² (all mass at the
-    centre of mass, a hard lower bound) to 1.4 m z_CG² (the lumped model gives
-    1.06-1.26 m z_CG² for a 5-20 kg canopy); ``canopy_mass`` 5-20 kg (preset 10 kg;
-    acts through I_zz); Mars: ``ixx`` from halfway between the rigid bound
-    K_1²/m and the printed I_yy (which is only 1 % above it) to 10 % above I_yy
-    (equal to I_yy by axisymmetry).  Both: ``k55`` 0-0.2 (zero to four times the preset's Lamb
-    estimate of 0.052); ``k15`` ±0.05 (Eaton and the paper take 0; 0.05 makes
-    A_15 about 6 % of K_1 for the baseline).  Printed but uncertain: baseline
-    ``k11`` 0.2-0.3 and ``k33`` 0.35-0.6 (Table 1's 0.25 and 0.4 and Eaton's later
-    0.3 and 0.6); Mars ``k11``, ``k33`` ±15 % about Table 6 (an ellipsoid estimate);
-    ``cn_alpha`` ±10 % about the nominal (Fig. 11's 0.010 /deg, Table 1's or Table
-    5's fit); ``density_scale`` 0.8-1.2 (as ``parachute montecarlo``).
+    Unprinted inputs.  Baseline: ``iyy`` from m z_CG² (all mass at the centre of
+    mass, a hard lower bound) to 1.4 m z_CG² (the lumped model gives 1.06-1.26
+    m z_CG² for a 5-20 kg canopy), with I_xx following it (the model is
+    axisymmetric, I_xx = I_yy; see :func:`evaluate`); ``canopy_mass`` 5-20 kg
+    (preset 10 kg; acts through I_zz; not an input of the planar limit cycle).  Mars
+    prints I_yy (Table 4) and so, by axisymmetry, I_xx: no inertia is varied.  Both:
+    ``k55`` over 0.2-1, the range the paper states for the K_ij (Section I.A, its
+    Refs. 2, 3, 5; the presets' Lamb estimate, 0.052, lies below it); ``k15`` ±0.05
+    (Eaton and the paper take 0; 0.05 makes A_15 about 6 % of K_1 for the
+    baseline).  Printed but uncertain: baseline ``k11`` 0.2-0.3 and ``k33`` 0.35-0.6
+    (Table 1's 0.25 and 0.4, measured, and Eaton's later 0.3 and 0.6, fitted to
+    flight data: a narrower range than 0.2-1, from the paper's own cited values);
+    Mars ``k11``, ``k33`` ±15 % about Table 6 (an ellipsoid estimate; the ranges
+    straddle K_33 = K_11, so their indices mostly measure on which side of that
+    switch a sample falls); ``cn_alpha`` ±10 % about the nominal (Fig. 11's 0.010
+    /deg, Table 1's or Table 5's fit); ``density_scale`` 0.8-1.2 (as ``parachute
+    montecarlo``).
     """
     _check_output(output)
     preset = get_preset(preset) if isinstance(preset, str) else preset
@@ -159,11 +174,12 @@ def default_inputs(output: str, preset: Preset | str, params: Parachute | None =
     out: dict[str, Distribution] = {}
     if preset.name in _LUMPED_PRESETS:
         lo = p.mass * p.z_cg**2
-        out.update(iyy=u(lo, 1.4 * lo), ixx=u(lo, 1.4 * lo), k55=u(0.0, 0.2), canopy_mass=u(5.0, 20.0),
+        out.update(iyy=u(lo, 1.4 * lo), k55=u(*K_RANGE), canopy_mass=u(5.0, 20.0),
                    k15=u(-0.05, 0.05), k11=u(0.2, 0.3), k33=u(0.35, 0.6))  # fmt: skip
+        if output == "limit_cycle_deg":  # planar: I_zz, the canopy mass's only path here, is not in it
+            del out["canopy_mass"]
     else:
-        rigid = p.k1**2 / p.mass  # I_xx >= m z_CG^2 = K_1^2 / m about O
-        out.update(ixx=u(0.5 * (rigid + p.iyy), 1.1 * p.iyy), k55=u(0.0, 0.2), k15=u(-0.05, 0.05),
+        out.update(k55=u(*K_RANGE), k15=u(-0.05, 0.05),
                    k11=u(0.85 * p.k11, 1.15 * p.k11), k33=u(0.85 * p.k33, 1.15 * p.k33))  # fmt: skip
     out.update(cn_alpha=u(min(0.9 * cna, 1.1 * cna), max(0.9 * cna, 1.1 * cna)), density_scale=u(0.8, 1.2))
     return out
@@ -265,6 +281,8 @@ def _columns(samples: pd.DataFrame, base: Parachute, preset: Preset) -> pd.DataF
             if name not in samples:
                 cols[name] = it
         cols = cols.drop(columns="canopy_mass")
+    if "iyy" in samples and "ixx" not in samples:  # axisymmetric: the transverse inertia moves as one
+        cols["ixx"] = cols["iyy"]
     return cols
 
 
@@ -278,8 +296,21 @@ def _params_batch(cols: pd.DataFrame, base: Parachute):
     return batch
 
 
-def _limit_cycles(cols: pd.DataFrame, base: Parachute, preset: Preset, progress) -> np.ndarray:
+def _limit_cycle_chunk(y0s, ps, aps, eps) -> tuple[np.ndarray, np.ndarray]:
+    """Fly a chunk of Fig. 11 runs (compiled path): half the peak-to-peak θ after 80 s [deg], status."""
     from . import fast
+
+    out, status = np.empty(len(y0s)), np.zeros(len(y0s), dtype=int)
+    for i in range(len(y0s)):
+        t, x, _, _, st = fast.solve_one(y0s[i], ps[i], aps[i], eps[i], 120.0, 0.05, 1e-9, 1e-9, ground=False)
+        status[i] = st
+        th = np.degrees(x[t > 80.0, 7]) if st == 0 else np.array([np.nan])
+        out[i] = 0.5 * (th.max() - th.min())
+    return out, status
+
+
+def _limit_cycles(cols: pd.DataFrame, base: Parachute, preset: Preset, progress, scheduler=None,
+                  chunk: int = 64) -> np.ndarray:  # fmt: skip
     from .ensemble import pack_runs
     from .sweep import equilibria
 
@@ -295,15 +326,26 @@ def _limit_cycles(cols: pd.DataFrame, base: Parachute, preset: Preset, progress)
     runs["theta_deg"] = np.degrees(eq.theta) + FIG11_DISTURBANCE_DEG
     runs["u"], runs["w"], runs["h"] = eq.u, eq.w, 10_000.0
     y0s, ps, aps, eps, _ = pack_runs(runs, preset, base, stability=False)
-    out = np.empty(len(runs))
-    for i in range(len(runs)):
-        t, x, _, _, status = fast.solve_one(y0s[i], ps[i], aps[i], eps[i], 120.0, 0.05, 1e-9, 1e-9, ground=False)
-        if status != 0:
-            raise ValueError(f"limit_cycle_deg: the run of input set {i} failed (status {status})")
-        th = np.degrees(x[t > 80.0, 7])
-        out[i] = 0.5 * (th.max() - th.min())
-        if progress is not None and (i % 64 == 63 or i == len(runs) - 1):
-            progress(i + 1, len(runs))
+    starts = range(0, len(runs), chunk)
+    parts = [(y0s[i:i + chunk], ps[i:i + chunk], aps[i:i + chunk], eps[i:i + chunk]) for i in starts]
+    if scheduler is not None:  # one task per chunk on the Dask cluster
+        from dask.distributed import Client
+
+        client = scheduler if isinstance(scheduler, Client) else Client(scheduler, timeout="10s")
+        results = client.gather(client.map(_limit_cycle_chunk, *zip(*parts), pure=False))
+        if progress is not None:
+            progress(len(runs), len(runs))
+    else:
+        results = []
+        for j, part in enumerate(parts):
+            results.append(_limit_cycle_chunk(*part))
+            if progress is not None:
+                progress(min(len(runs), (j + 1) * chunk), len(runs))
+    out = np.concatenate([r[0] for r in results])
+    status = np.concatenate([r[1] for r in results])
+    if (status != 0).any():
+        i = int(np.nonzero(status)[0][0])
+        raise ValueError(f"limit_cycle_deg: the run of input set {i} failed (status {status[i]})")
     return out
 
 
@@ -313,6 +355,7 @@ def evaluate(
     preset: Preset | str | None = None,
     params: Parachute | None = None,
     progress: Callable[[int, int], None] | None = None,
+    scheduler=None,
 ) -> np.ndarray:
     """The output at every row of ``samples``.
 
@@ -329,6 +372,9 @@ def evaluate(
         :func:`nominal` is taken from them.
     progress : callable, optional
         ``progress(done, total)`` in evaluations.
+    scheduler : str or dask.distributed.Client, optional
+        Send the flown runs (``limit_cycle_deg`` and the Mars outputs) to this
+        Dask scheduler; the boundary search stays here (it is batched).
 
     Returns
     -------
@@ -355,16 +401,20 @@ def evaluate(
             raise ValueError(f"cn_alpha_min: no stability boundary for input set {i} ({dict(samples.iloc[i])})")
         return y
     if output == "limit_cycle_deg":
-        return _limit_cycles(cols, base, preset, progress)
+        return _limit_cycles(cols, base, preset, progress, scheduler)
+    return _descents(cols, base, preset, progress, scheduler, (output,))[output]
+
+
+def _descents(cols, base, preset, progress, scheduler, outputs) -> dict[str, np.ndarray]:
+    """The Mars outputs from one set of descents (compiled ensemble path)."""
     from .ensemble import run
 
-    df = run(cols, preset, params=base, duration=_MAX_DESCENT_S, progress=progress)
-    if output == "omega_median":
-        return df["omega_deg_s_median"].to_numpy(float)
-    if not df["ground"].all():
+    df = run(cols, preset, params=base, duration=_MAX_DESCENT_S, progress=progress, scheduler=scheduler)
+    if "t_ground" in outputs and not df["ground"].all():
         i = int(np.nonzero(~df["ground"].to_numpy(bool))[0][0])
         raise ValueError(f"t_ground: input set {i} did not reach the ground within {_MAX_DESCENT_S:g} s")
-    return df["t_ground" if "t_ground" in df else "t_end"].to_numpy(float)
+    return {"omega_median": df["omega_deg_s_median"].to_numpy(float),
+            "t_ground": df["t_ground" if "t_ground" in df else "t_end"].to_numpy(float)}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -519,3 +569,190 @@ def sobol(
         ST=np.asarray(res["ST"], float), ST_conf=np.asarray(res["ST_conf"], float),
         conf_level=float(conf_level), inputs=inputs, samples=x, values=y,
     )  # fmt: skip
+
+
+#: The book's study (chapter 11): output -> base sample size N of the *half* sample.
+#: :func:`study` evaluates 2N (the Saltelli rows of N are the first rows of those of 2N,
+#: the Sobol' sequence's prefix) and analyses both, for the N-against-2N check.
+STUDY = {"cn_alpha_min": 4096, "limit_cycle_deg": 256, "omega_median": 512, "t_ground": 512}
+#: Seed of the book's study.
+STUDY_SEED = 1
+
+
+def _spec(sizes: dict, seed: int, num_resamples: int, conf_level: float) -> dict:
+    spec = {"seed": int(seed), "num_resamples": int(num_resamples), "conf_level": float(conf_level), "outputs": {}}
+    for out, n in sizes.items():
+        _check_output(out)
+        preset = get_preset(OUTPUT_PRESETS[out])
+        inputs = default_inputs(out, preset)
+        spec["outputs"][out] = {
+            "preset": preset.name, "n": int(n),
+            "inputs": {k: [d.kind, float(d.a), float(d.b)] for k, d in inputs.items()},
+            "params": repr(nominal(out, preset.params, preset)),
+        }  # fmt: skip
+    return spec
+
+
+def study_key(sizes: dict | None = None, seed: int = STUDY_SEED, num_resamples: int = 200,
+              conf_level: float = 0.95) -> str:  # fmt: skip
+    """The key of a :func:`study`: a hash of everything its numbers depend on.
+
+    Parameters
+    ----------
+    sizes : dict, optional
+        ``{output: N}`` (default :data:`STUDY`).
+    seed : int
+        Seed of the samples and the bootstrap.
+    num_resamples : int
+        Bootstrap resamples.
+    conf_level : float
+        Confidence level of the intervals.
+
+    Returns
+    -------
+    str
+        16 hex digits of the SHA-256 of the outputs, their presets' nominal
+        parameters, the input ranges (:func:`default_inputs`), N, the seed and the
+        bootstrap settings: a cached study is current while its key is.
+    """
+    import hashlib
+    import json
+
+    spec = _spec(STUDY if sizes is None else sizes, seed, num_resamples, conf_level)
+    return hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:16]
+
+
+def _indices(prob, y, num_resamples, conf_level, seed) -> dict:
+    from SALib.analyze import sobol as sobol_analyze
+
+    res = sobol_analyze.analyze(prob, y, calc_second_order=False, num_resamples=int(num_resamples),
+                                conf_level=float(conf_level), print_to_console=False, seed=int(seed))  # fmt: skip
+    return {k: [float(v) for v in res[k]] for k in ("S1", "S1_conf", "ST", "ST_conf")}
+
+
+def _summary(x: pd.DataFrame, y: np.ndarray, output: str) -> dict:
+    out = {"min": float(y.min()), "median": float(np.median(y)), "max": float(y.max())}
+    if output == "limit_cycle_deg":
+        cycle = y >= 1.0
+        out.update(no_cycle_pct=float(100 * np.mean(~cycle)), cycle_median=float(np.median(y[cycle])))
+    if "k11" in x and "k33" in x:  # the A33 = A11 switch
+        below = (x["k33"] < x["k11"]).to_numpy()
+        out.update(k33_below_k11_pct=float(100 * below.mean()))
+        if below.any() and (~below).any():
+            out.update(median_k33_below=float(np.median(y[below])), median_k33_above=float(np.median(y[~below])))
+    return out
+
+
+def study(sizes: dict | None = None, seed: int = STUDY_SEED, num_resamples: int = 200, conf_level: float = 0.95,
+          scheduler=None, progress: Callable[[str, int, int], None] | None = None) -> dict:  # fmt: skip
+    """The book's sensitivity study: every output's indices at N and 2N, as one record.
+
+    Parameters
+    ----------
+    sizes : dict, optional
+        ``{output: N}`` (default :data:`STUDY`); each output is evaluated at 2N.
+    seed : int
+        Seed of the samples and the bootstrap.
+    num_resamples : int
+        Bootstrap resamples.
+    conf_level : float
+        Confidence level of the intervals.
+    scheduler : str or dask.distributed.Client, optional
+        Dask scheduler for the flown runs (:func:`evaluate`).
+    progress : callable, optional
+        ``progress(output, done, total)``.
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``key`` (:func:`study_key`), ``spec`` and ``outputs``:
+        ``{output: {"names", "n" (2N), "n_half" (N), "full", "half", "summary"}}``,
+        ``full`` and ``half`` each ``{"S1", "S1_conf", "ST", "ST_conf"}`` (lists in
+        the order of ``names``); ``summary`` the output's range and, where K_11 and
+        K_33 are inputs, the share of samples with K_33 < K_11 and the median output
+        on each side.
+
+    Notes
+    -----
+    The Mars outputs share their descents when they share N.  Caching is the
+    caller's (an edge writes the record; ``key`` says when it is stale).
+    """
+    sizes = STUDY if sizes is None else sizes
+    spec = _spec(sizes, seed, num_resamples, conf_level)
+    outputs, flown = {}, {}
+    for out, n in sizes.items():
+        preset = get_preset(OUTPUT_PRESETS[out])
+        inputs = default_inputs(out, preset)
+        prob = problem(inputs)
+        x = sample(inputs, 2 * int(n), seed)
+        cb = None if progress is None else (lambda d, t, out=out: progress(out, d, t))
+        if out in ("omega_median", "t_ground"):
+            tag = (preset.name, int(n))
+            if tag not in flown:
+                cols = _columns(x, nominal(out, preset.params, preset), preset)
+                flown[tag] = _descents(cols, preset.params, preset, cb, scheduler, ("omega_median", "t_ground"))
+            y = flown[tag][out]
+        else:
+            y = evaluate(out, x, preset, progress=cb, scheduler=scheduler)
+        if not np.all(np.isfinite(y)):
+            raise ValueError(f"{out}: {int(np.sum(~np.isfinite(y)))} evaluations are not finite")
+        half = int(n) * (prob["num_vars"] + 2)
+        outputs[out] = {
+            "names": list(inputs), "n": 2 * int(n), "n_half": int(n),
+            "full": _indices(prob, y, num_resamples, conf_level, seed),
+            "half": _indices(prob, y[:half], num_resamples, conf_level, seed),
+            "summary": _summary(x, y, out),
+        }  # fmt: skip
+    return {"key": study_key(sizes, seed, num_resamples, conf_level), "spec": spec, "outputs": outputs}
+
+
+def resolved(value, conf):
+    """Whether an index is resolved: its interval, value ± conf, narrower than half the value.
+
+    Parameters
+    ----------
+    value : float or array_like
+        The index.
+    conf : float or array_like
+        Half-width of its confidence interval.
+
+    Returns
+    -------
+    bool or numpy.ndarray
+        ``2 conf < value / 2`` (and so value > 0).
+    """
+    return 2.0 * np.asarray(conf) < 0.5 * np.asarray(value)
+
+
+def study_frame(record: dict, output: str, which: str = "full") -> pd.DataFrame:
+    """One output's indices from a :func:`study` record.
+
+    Parameters
+    ----------
+    record : dict
+        From :func:`study` (or its cached JSON).
+    output : str
+        One of the record's outputs.
+    which : {"full", "half"}
+        The 2N sample or its first half (N).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Index input name; columns ``S1, S1_conf, ST, ST_conf`` and ``S1_resolved``,
+        ``ST_resolved`` (:func:`resolved`).
+
+    Raises
+    ------
+    ValueError
+        For an output the record does not hold or a bad ``which``.
+    """
+    if output not in record["outputs"]:
+        raise ValueError(f"the study holds no output {output!r}; it holds {', '.join(record['outputs'])}")
+    if which not in ("full", "half"):
+        raise ValueError(f"which must be 'full' or 'half', got {which!r}")
+    r = record["outputs"][output]
+    f = pd.DataFrame(r[which], index=pd.Index(r["names"], name="input"))
+    f["S1_resolved"] = resolved(f.S1, f.S1_conf)
+    f["ST_resolved"] = resolved(f.ST, f.ST_conf)
+    return f

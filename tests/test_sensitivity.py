@@ -30,7 +30,7 @@ def _zero(res, name):
 def test_inputs_that_do_not_enter_the_boundary_get_zero(cn_min):
     # the boundary replaces C_Na by its search variable; I_xx is lateral only; canopy_mass,
     # varied beside I_xx and I_yy, acts through I_zz, which no linear equation holds
-    for name in ("cn_alpha", "ixx", "canopy_mass"):
+    for name in ("cn_alpha", "canopy_mass"):
         assert _zero(cn_min, name), name
         assert cn_min.ST[cn_min.names.index(name)] == pytest.approx(0.0, abs=1e-12)
     # and the couple's strength does enter, clearly (the Fig. 7 mechanism)
@@ -98,6 +98,68 @@ def test_time_to_ground_is_density_dominated():
     res = se.sobol("t_ground", "mars-ringsail", n=32, seed=1)
     i = res.names.index("density_scale")
     assert res.ST[i] == max(res.ST) and res.ST[i] > 0.5
+
+
+def test_default_ranges_follow_the_paper_and_keep_the_body_axisymmetric():
+    """K55 over the paper's 0.2-1 (Section I.A) for every output; no I_xx of its own."""
+    for out, preset in se.OUTPUT_PRESETS.items():
+        d = se.default_inputs(out, preset)
+        assert (d["k55"].a, d["k55"].b) == se.K_RANGE == (0.2, 1.0), out
+        assert "ixx" not in d, out  # I_xx follows I_yy (baseline) or is printed with it (Mars)
+        assert ("iyy" in d) == (preset == "baseline"), out
+    assert "canopy_mass" not in se.default_inputs("limit_cycle_deg", "baseline")  # acts through I_zz only
+
+
+def test_iyy_varied_alone_moves_ixx_with_it():
+    x = pd.DataFrame({"iyy": [6100.0, 8500.0]})
+    cols = se._columns(x, BASELINE, se.get_preset("baseline"))
+    np.testing.assert_array_equal(cols["ixx"].to_numpy(), x["iyy"].to_numpy())
+    # named on its own, ixx stays the roll inertia alone (off the symmetry, on request)
+    both = se._columns(pd.DataFrame({"iyy": [6100.0], "ixx": [7000.0]}), BASELINE, se.get_preset("baseline"))
+    assert both["ixx"].iloc[0] == 7000.0 and both["iyy"].iloc[0] == 6100.0
+
+
+def test_study_halves_are_the_sobol_runs_of_n_and_2n():
+    """study() evaluates 2N once; its first N(d+2) rows are Saltelli's sample of N (Sobol' prefix),
+    so its two analyses are sobol(n=N) and sobol(n=2N) exactly (same seed, same bootstrap)."""
+    rec = se.study({"cn_alpha_min": 8}, seed=5, num_resamples=50)
+    r = rec["outputs"]["cn_alpha_min"]
+    assert r["n"] == 16 and r["n_half"] == 8 and rec["key"] == se.study_key({"cn_alpha_min": 8}, 5, 50)
+    for which, n in (("half", 8), ("full", 16)):
+        ref = se.sobol("cn_alpha_min", n=n, seed=5, num_resamples=50)
+        f = se.study_frame(rec, "cn_alpha_min", which)
+        assert list(f.index) == list(ref.names)
+        for k in ("S1", "S1_conf", "ST", "ST_conf"):
+            np.testing.assert_array_equal(f[k].to_numpy(), getattr(ref, k), err_msg=f"{which} {k}")
+    s = r["summary"]
+    assert s["min"] <= s["median"] <= s["max"] and s["k33_below_k11_pct"] == 0.0  # 0.2-0.3 < 0.35-0.6
+
+
+def test_study_key_follows_its_inputs():
+    key = se.study_key()
+    assert key == se.study_key() and len(key) == 16
+    assert se.study_key(seed=2) != key
+    assert se.study_key(dict(se.STUDY, cn_alpha_min=8)) != key
+    assert se.study_key(conf_level=0.9) != key
+
+
+def test_resolved_means_an_interval_narrower_than_half_the_value():
+    np.testing.assert_array_equal(se.resolved([0.4, 0.4, 0.01, -0.1], [0.09, 0.11, 0.0, 0.01]),
+                                  [True, False, True, False])  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda rec: se.study_frame(rec, "omega_median"), "holds no output 'omega_median'"),
+        (lambda rec: se.study_frame(rec, "cn_alpha_min", "third"), "which must be 'full' or 'half'"),
+        (lambda rec: se.study({"cn_alpha_max": 8}), "unknown output 'cn_alpha_max'"),
+    ],
+)
+def test_study_bad_input(call, match):
+    rec = {"outputs": {"cn_alpha_min": {"names": ["k33"], "full": {}, "half": {}}}}
+    with pytest.raises(ValueError, match=match):
+        call(rec)
 
 
 @pytest.mark.parametrize(
