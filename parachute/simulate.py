@@ -242,7 +242,11 @@ def summarize(traj: Trajectory) -> dict:
         ``cone_deg_max`` [deg] and the minimum, 5th percentile, median, 95th
         percentile and maximum of Ω = √(p²+q²+r²) [deg/s] over the samples; a
         two-body run adds ``joint_deg_max`` and ``joint_deg_median`` [deg], the
-        payload's swing off the canopy axis.
+        payload's swing off the canopy axis, and ``t_ground_payload`` [s] and
+        ``V_ground_payload`` [m/s]: when the payload's centre, the system's lowest
+        point, reaches h = 0 (linear between samples; NaN if it does not within the
+        run) and its speed then (from the sampled positions).  ``t_end`` and
+        ``ground`` stay those of O, where the run stops.
     """
     out = np.empty(len(kernel.SUMMARY_FIELDS))
     kernel.summarize(traj.x, len(traj.t), float(traj.t[-1]), float(traj.reason == "ground"), 0.0, out)
@@ -252,6 +256,19 @@ def summarize(traj: Trajectory) -> dict:
     if traj.x.shape[1] > N_STATE:  # a two-body run: the swing of the payload off the canopy axis
         joint = joint_angles(traj.x) / DEG
         row.update(joint_deg_max=float(joint.max()), joint_deg_median=float(np.median(joint)))
+        # the payload's centre, the system's lowest point, reaching h = 0 (linear between samples)
+        pay = _payload_columns(traj.x, traj.params)
+        h, t = pay["payload_h"], traj.t
+        below = np.nonzero(h <= 0.0)[0]
+        row.update(t_ground_payload=float("nan"), V_ground_payload=float("nan"))
+        if len(t) >= 2 and len(below):
+            pos = np.column_stack([pay["payload_north"], pay["payload_east"], h])
+            speed = np.linalg.norm(np.gradient(pos, t, axis=0), axis=1)
+            i = int(below[0])
+            f = 0.0 if i == 0 else h[i - 1] / (h[i - 1] - h[i])
+            j = max(i - 1, 0)
+            row.update(t_ground_payload=float(t[j] + f * (t[i] - t[j])),
+                       V_ground_payload=float(speed[j] + f * (speed[i] - speed[j])))  # fmt: skip
     return row
 
 
