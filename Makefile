@@ -13,12 +13,13 @@ MATHJAX_DIR := _build/.mathjax
 WEBVIEWER_DIR := _build/.rerun-web/rerun
 JOBS   ?= 2
 PORT   ?= 8000
+UNIT_IGNORE := --ignore=tests/test_browser_book.py --ignore=tests/test_browser_lab.py
 LAB_PORT ?= 8888
 REPRODUCE_DIR ?= _build/reproduce
 # static runs (book, nbval): notebooks write recordings but do not open a live viewer
 export PARACHUTE_STATIC := 1
 
-.PHONY: venv test test-fast test-browser book book-full book-clean webviewer serve lab reproduce bench clean
+.PHONY: venv test test-fast test-portability test-browser book book-full book-clean webviewer serve lab reproduce bench clean
 
 $(STAMP): pyproject.toml requirements-lock.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -32,9 +33,11 @@ $(STAMP): pyproject.toml requirements-lock.txt
 venv: $(STAMP)
 
 ## unit, property, CLI and acceptance tests, every notebook under nbval, then the browser tier
+## (unit tests run in a random order, pytest-randomly, which prints its seed at the top;
+## --randomly-seed=N replays one order; a notebook's cells run in order)
 test: venv
-	$(PY) -m pytest -n $(JOBS) tests --ignore=tests/test_browser_book.py --ignore=tests/test_browser_lab.py
-	$(PY) -m pytest -n $(JOBS) --nbval-lax --dist loadfile notebooks
+	$(PY) -m pytest -n $(JOBS) tests $(UNIT_IGNORE)
+	$(PY) -m pytest -n $(JOBS) -p no:randomly --nbval-lax --dist loadfile notebooks
 	$(MAKE) --no-print-directory test-browser
 
 ## real headless Chromium (Debian's chromium, driven by Playwright): the built book's
@@ -50,7 +53,17 @@ test-browser: venv
 
 ## the fast tier only (no slow simulations, no notebooks)
 test-fast: venv
-	$(PY) -m pytest -m "not slow" tests --ignore=tests/test_browser_book.py --ignore=tests/test_browser_lab.py
+	$(PY) -m pytest -m "not slow" tests $(UNIT_IGNORE)
+
+## the fast tier under settings that change floating-point rounding, as another CPU,
+## libm or numba would: unoptimized numba, numba's fastmath (FMA contraction,
+## reassociation; tests/_bounds.py says why the tolerances hold), and numba switched off
+## (pure Python; the tests marked `compiled_speed` need compiled speed and are left out
+## there).  Each setting compiles into its own cache (numba's cache ignores the flags).
+test-portability: venv
+	NUMBA_OPT=0 NUMBA_CACHE_DIR=_build/.numba-opt0 $(PY) -m pytest -n $(JOBS) -m "not slow" -q tests $(UNIT_IGNORE)
+	PARACHUTE_NUMBA_FASTMATH=1 NUMBA_CACHE_DIR=_build/.numba-fastmath $(PY) -m pytest -n $(JOBS) -m "not slow" -q tests $(UNIT_IGNORE)
+	NUMBA_DISABLE_JIT=1 $(PY) -m pytest -n $(JOBS) -m "not slow and not compiled_speed" -q tests $(UNIT_IGNORE)
 
 $(MATHJAX_DIR)/mathjax/tex-chtml.js:
 	mkdir -p $(MATHJAX_DIR)

@@ -29,6 +29,8 @@ density; constant or inverse-square gravity); a model without one raises a clear
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 
 from . import kernel, kernel9
@@ -37,7 +39,8 @@ from .dynamics import pack_params
 __all__ = [
     "available", "pack", "pack_many", "solve_one", "solve_many", "SUMMARY_FIELDS",
     "STATUS_OK", "STATUS_STEP_COLLAPSE", "STATUS_NONFINITE", "STATUS_BUFFER_FULL",
-    "REASON_DURATION", "REASON_GROUND", "STATUS_MESSAGES", "threads",
+    "REASON_DURATION", "REASON_GROUND", "STATUS_MESSAGES", "threads", "STATUS_STEP_BUDGET", "STATUS_STOPPED",
+    "MAX_STEPS",
     "cache_ready", "warm",
 ]  # fmt: skip
 
@@ -45,6 +48,16 @@ try:
     import numba as nb
 except ImportError:  # pragma: no cover - optional extra
     nb = None
+
+#: numba options of every compiled function.  ``PARACHUTE_NUMBA_FASTMATH=1`` (used only by
+#: ``make test-portability``, with its own ``NUMBA_CACHE_DIR``, since numba's cache index
+#: does not key on these flags) turns on the LLVM flags that change rounding: contraction
+#: into fused multiply-adds, reassociation, reciprocal and approximate functions, and
+#: signed zeros.  ``nnan``/``ninf`` stay off: they change meaning, not rounding (the
+#: integrator must still see a non-finite derivative).  Tests that compare two numerical
+#: paths must pass under either setting.
+_FASTMATH = {"contract", "reassoc", "arcp", "afn", "nsz"} if os.environ.get("PARACHUTE_NUMBA_FASTMATH") == "1" else False
+_JIT = {"cache": True, "fastmath": _FASTMATH}
 
 #: Columns of the per-run summary array returned by :func:`solve_many`.
 SUMMARY_FIELDS = kernel.SUMMARY_FIELDS
@@ -54,11 +67,19 @@ STATUS_OK = 0
 STATUS_STEP_COLLAPSE = -1
 STATUS_NONFINITE = -2
 STATUS_BUFFER_FULL = -3
+STATUS_STEP_BUDGET = -4
+STATUS_STOPPED = -5
+#: Accepted steps one compiled run may take (the longest preset descent, the baseline from
+#: 1 km on the two-body model, takes about 2,700): past it the run is a runaway or a stiff
+#: problem for an explicit scheme and ends with :data:`STATUS_STEP_BUDGET`.
+MAX_STEPS = 200_000
 STATUS_MESSAGES = {
     STATUS_OK: "ok",
     STATUS_STEP_COLLAPSE: "the step size fell below the spacing of floating-point numbers",
     STATUS_NONFINITE: "the state derivative stopped being finite",
     STATUS_BUFFER_FULL: "the output buffer is full",
+    STATUS_STEP_BUDGET: f"more than {MAX_STEPS:,} steps (a stiff or runaway run for the explicit RK45 scheme)",
+    STATUS_STOPPED: "stopped before its end (interrupted)",
 }
 #: Why a run ended (the ``ground`` summary column).
 REASON_DURATION = 0
@@ -183,7 +204,7 @@ def _compiled(module, functions):
     mod.__package__ = "parachute"  # kernel9's ``from . import kernel`` (its constants)
     sys.modules[name] = mod  # numba's cache finds the globals by module name
     exec(code, mod.__dict__)  # noqa: S102 - our own module's source, compiled from its file
-    jit = nb.njit(cache=True)
+    jit = nb.njit(**_JIT)
     for fn in functions:
         mod.__dict__[fn] = jit(mod.__dict__[fn])
     return mod.__dict__
@@ -210,7 +231,7 @@ if nb is not None:
     _density_k, _gravity_k, _summarize = _K["density"], _K["gravity"], _K["summarize"]
     _rhs9_k = _compiled_kernel9()["rhs"]
 
-    @nb.njit(cache=True)
+    @nb.njit(**_JIT)
     def _fun(y, p, ap, ep, out):
         # the model is told by the state's length: 12 (kernel, 6-DoF) or 19 (kernel9,
         # canopy and payload); both share the first 12 states, so the altitude, the
@@ -222,11 +243,11 @@ if nb is not None:
         else:
             _rhs_k(y, p, _density_k(ep, h), _gravity_k(ep, h), cn, ct, out)
 
-    @nb.njit(cache=True)
+    @nb.njit(**_JIT)
     def _rms(x):
         return np.sqrt(np.sum(x * x) / x.size)
 
-    @nb.njit(cache=True)
+    @nb.njit(**_JIT)
     def _dense(y_old, q, h, x, out):
         # y(t_old + x h) = y_old + h Q [x, x^2, x^3, x^4]   (scipy RkDenseOutput)
         p1 = x
@@ -236,12 +257,14 @@ if nb is not None:
         for i in range(y_old.size):
             out[i] = y_old[i] + h * (q[i, 0] * p1 + q[i, 1] * p2 + q[i, 2] * p3 + q[i, 3] * p4)
 
-    @nb.njit(cache=True)
-    def _integrate(y0, p, ap, ep, t_bound, dt, rtol, atol, ground, samples, steps):
+    @nb.njit(**_JIT)
+    def _integrate(y0, p, ap, ep, t_bound, dt, rtol, atol, ground, samples, steps, control):
         """RK45 as in scipy.  Fills ``samples`` (rows t_k = k dt, then the end state)
         and ``steps`` (accepted step end times).  Returns (n_samples, n_steps, t_end,
         reason, status): see REASON_* and STATUS_*.  The ground event watches the
-        altitude ``y[_I_H]``."""
+        altitude ``y[_I_H]``.  ``control`` is [stop, step budget]: the run ends with
+        STATUS_STOPPED as soon as another thread sets stop, and STATUS_STEP_BUDGET
+        past the budget."""
         n = y0.size
         k = np.empty((7, n))  # the six stages and f(t + h, y_new)
         y = y0.copy()
@@ -277,6 +300,10 @@ if nb is not None:
         reason = REASON_DURATION
         status = STATUS_OK
         while t < t_bound:
+            if control[0] != 0.0:
+                return n_samp, n_steps, t, reason, STATUS_STOPPED
+            if n_steps >= control[1]:
+                return n_samp, n_steps, t, reason, STATUS_STEP_BUDGET
             min_step = 10.0 * np.abs(np.nextafter(t, np.inf) - t)
             if h_abs < min_step:
                 h_abs = min_step
@@ -383,8 +410,8 @@ if nb is not None:
             samples[n_samp - 1, :] = y_new if reason == REASON_GROUND else y
         return n_samp, n_steps, t, reason, status
 
-    @nb.njit(cache=True, nogil=True)
-    def _many(y0s, ps, aps, eps, t_bound, dt, rtol, atol, ground, out):
+    @nb.njit(**_JIT, nogil=True)
+    def _many(y0s, ps, aps, eps, t_bound, dt, rtol, atol, ground, out, control):
         # serial and without the GIL: solve_many runs blocks of rows on threads (a
         # parallel=True prange compiled 40 % slower for the same speed)
         max_samp = int(t_bound / dt) + 3
@@ -392,12 +419,15 @@ if nb is not None:
         steps = np.empty(0)
         for r in range(y0s.shape[0]):
             ns, _, t_end, reason, status = _integrate(
-                y0s[r], ps[r], aps[r], eps[r], t_bound, dt, rtol, atol, ground, samples, steps
+                y0s[r], ps[r], aps[r], eps[r], t_bound, dt, rtol, atol, ground, samples, steps, control
             )
             _summarize(samples, ns, t_end, reason, status, out[r])
+            if status == STATUS_STOPPED:
+                break
 
 
-def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, max_steps=100_000):
+def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, max_steps=100_000,
+              step_budget=MAX_STEPS):  # fmt: skip
     """One compiled run.
 
     Parameters
@@ -415,6 +445,9 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
         Stop at h = 0.
     max_steps : int
         How many accepted step times to keep.
+    step_budget : int
+        Most accepted steps the run may take (:data:`MAX_STEPS`); past it the run ends
+        with :data:`STATUS_STEP_BUDGET`.
 
     Returns
     -------
@@ -424,10 +457,10 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
     """
     if nb is None:  # pragma: no cover
         raise ImportError("the fast path needs numba: pip install '.[fast]'")
-    return _solve_with(_integrate, y0, p, ap, ep, duration, dt, rtol, atol, ground, max_steps)
+    return _solve_with(_integrate, y0, p, ap, ep, duration, dt, rtol, atol, ground, max_steps, step_budget)
 
 
-def _solve_with(integrate, y0, p, ap, ep, duration, dt, rtol, atol, ground, max_steps):
+def _solve_with(integrate, y0, p, ap, ep, duration, dt, rtol, atol, ground, max_steps, step_budget=MAX_STEPS):
     """One run of a compiled ``integrate`` (6- or 9-DoF), sampled like ``Trajectory``."""
     max_samp = int(duration / dt) + 3
     y0 = np.asarray(y0, float)
@@ -436,7 +469,7 @@ def _solve_with(integrate, y0, p, ap, ep, duration, dt, rtol, atol, ground, max_
     ns, nst, t_end, reason, status = integrate(
         y0, np.ascontiguousarray(p, float), np.ascontiguousarray(ap, float),
         np.ascontiguousarray(ep, float), float(duration), float(dt), float(rtol), float(atol),
-        bool(ground), samples, steps,
+        bool(ground), samples, steps, np.array([0.0, float(step_budget)]),
     )  # fmt: skip
     from .simulate import sample_times
 
@@ -444,7 +477,8 @@ def _solve_with(integrate, y0, p, ap, ep, duration, dt, rtol, atol, ground, max_
     return t[:ns], samples[:ns].copy(), steps[: min(nst, max_steps)].copy(), int(reason), int(status)
 
 
-def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=True) -> np.ndarray:
+def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=True,
+               step_budget=MAX_STEPS) -> np.ndarray:  # fmt: skip
     """Summaries of many compiled runs, in parallel threads (blocks of rows, GIL released).
 
     Parameters
@@ -459,10 +493,19 @@ def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=Tru
         RK45 tolerances.
     ground : bool
         Stop at h = 0.
+    step_budget : int
+        Most accepted steps each run may take (:data:`MAX_STEPS`); a run past it ends
+        with status :data:`STATUS_STEP_BUDGET`.
 
     Returns
     -------
     numpy.ndarray, shape (n, len(SUMMARY_FIELDS))
+
+    Notes
+    -----
+    The runs fly on worker threads while the calling thread waits in Python: a
+    signal's handler (Ctrl-C, SIGTERM) runs at once, and the exception it raises stops
+    every run within one integration step before it propagates.
     """
     if nb is None:  # pragma: no cover
         raise ImportError("the fast path needs numba: pip install '.[fast]'")
@@ -473,14 +516,24 @@ def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=Tru
     n = y0s.shape[0]
     workers = max(1, min(threads(), n))
     bounds = np.linspace(0, n, workers + 1).astype(int)
-    if workers == 1:
-        _many(y0s, ps, aps, eps, *args, out)
-        return out
-    from concurrent.futures import ThreadPoolExecutor
+    control = np.array([0.0, float(step_budget)])  # [stop, step budget], read by every run at each step
+    from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
 
+    # The compiled work runs on threads even for one block, so that the main thread stays
+    # in Python and runs a signal's handler at once (SIGINT, SIGTERM, SIGHUP); whatever it
+    # raises sets the stop flag, and the runs return within one step.
     with ThreadPoolExecutor(workers) as pool:  # _many releases the GIL
-        jobs = [pool.submit(_many, y0s[a:b], ps[a:b], aps[a:b], eps[a:b], *args, out[a:b])
+        jobs = [pool.submit(_many, y0s[a:b], ps[a:b], aps[a:b], eps[a:b], *args, out[a:b], control)
                 for a, b in zip(bounds[:-1], bounds[1:]) if b > a]  # fmt: skip
+        pending = set(jobs)
+        try:
+            while pending:
+                _, pending = wait(pending, timeout=0.1, return_when=FIRST_EXCEPTION)
+                if any(j.done() and j.exception() is not None for j in jobs):
+                    break
+        finally:
+            if pending:  # a signal's exception, or a failed block: stop every other run now
+                control[0] = 1.0
         for job in jobs:
             job.result()
     return out

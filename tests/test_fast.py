@@ -13,6 +13,8 @@ from parachute.dynamics import Model  # noqa: E402
 from parachute.presets import get_preset  # noqa: E402
 from parachute.simulate import initial_state, simulate  # noqa: E402
 
+from _bounds import assert_within_global_error, eval_tol  # noqa: E402
+
 
 def _vectors(name="mars-ringsail"):
     pr = get_preset(name)
@@ -22,30 +24,90 @@ def _vectors(name="mars-ringsail"):
     return (pr, m, initial_state(pr), *fast.pack(m))
 
 
-@pytest.mark.parametrize("name,duration", [("mars-ringsail", 400.0), ("baseline", 30.0)])
-def test_step_for_step_against_solve_ivp_rk45(name, duration):
+@pytest.mark.parametrize("name", ["mars-ringsail", "baseline"])
+def test_step_for_step_against_solve_ivp_rk45(name):
+    """The compiled integrator is scipy's RK45: the same accepted steps, one for one.
+
+    At ``rtol = 1e-4`` the error norm is a difference of stages ~1e-4 times their size, so
+    rounding (FMA, reassociation) perturbs it by at most ~1e3 eps / rtol ~ 2e-9 relative,
+    the next step by a fifth of that (the controller's exponent -1/5), and 100 steps by at
+    most ~5e-8 (400 steps: 2e-7).  An accept/reject decision flips only if the norm lies within that margin of
+    1, which the assertion on the count would show.  So the step times agree within 1e-6
+    relative, 20x the bound, and the count is equal.  (At rtol 1e-8 the same argument allows
+    1e-6 per step: step-for-step identity is no longer a property of the method there.)
+    """
     pr, m, x0, p, ap, ep = _vectors(name)
     if name == "baseline":
         x0[7] += 0.1
-    t, x, steps, reason, status = fast.solve_one(x0, p, ap, ep, duration, 0.05, 1e-8, 1e-8, ground=name != "baseline")
-    ref = simulate(m, x0, duration, 0.05, rtol=1e-8, atol=1e-8, method="RK45", ground=name != "baseline")
+    # the first 20-400 accepted steps of each preset's start
+    duration = {"mars-ringsail": 40.0, "baseline": 5.0}[name]
+    t, x, steps, reason, status = fast.solve_one(x0, p, ap, ep, duration, 0.05, 1e-4, 1e-4, ground=False)
+    ref = simulate(m, x0, duration, 0.05, rtol=1e-4, atol=1e-4, method="RK45", ground=False)
     assert status == 0
+    assert 20 <= len(steps) <= 400
     assert len(steps) == len(ref.solution.t) - 1
-    # same number of steps at the same times: the error estimate is a difference of
-    # stages ~rtol times smaller than them, so rounding (numba may fuse multiply-adds)
-    # reaches the step size at ~1e-16/rtol relative and accumulates to ~1e-6 (baseline)
-    np.testing.assert_allclose(steps[:5], ref.solution.t[1:6], rtol=1e-8)
-    np.testing.assert_allclose(steps, ref.solution.t[1:], rtol=1e-5)
-    np.testing.assert_allclose(t, ref.t, rtol=1e-12, atol=1e-12)
-    np.testing.assert_allclose(x, ref.x, rtol=1e-7, atol=1e-7)
+    np.testing.assert_allclose(steps, ref.solution.t[1:], rtol=1e-6)
+    np.testing.assert_array_equal(t, ref.t)  # the output grid is arithmetic, no rounding path
+
+
+@pytest.mark.parametrize("name,duration", [("mars-ringsail", 400.0), ("baseline", 30.0)])
+def test_long_run_against_solve_ivp_rk45(name, duration):
+    """What a user sees: states at the output times agree within the global error.
+
+    Bound: ``_bounds.assert_within_global_error`` (10x the reference path's own global
+    error at rtol 1e-8, measured against rtol 1e-12).  The accepted step times are not
+    compared (rounding moves them); their count is the integral of dt/h, which a
+    rounding-level perturbation of h changes by far less than 1 % (asserted).
+    """
+    pr, m, x0, p, ap, ep = _vectors(name)
+    if name == "baseline":
+        x0[7] += 0.1
+    ground = name != "baseline"
+    t, x, steps, reason, status = fast.solve_one(x0, p, ap, ep, duration, 0.05, 1e-8, 1e-8, ground=ground)
+    ref = simulate(m, x0, duration, 0.05, rtol=1e-8, atol=1e-8, method="RK45", ground=ground)
+    t12, x12, *_ = fast.solve_one(x0, p, ap, ep, duration, 0.05, 1e-12, 1e-12, ground=ground)
+    assert status == 0
+    assert abs(len(steps) - (len(ref.solution.t) - 1)) <= 0.01 * len(steps)
+    n = min(len(t), len(ref.t), len(t12))  # a ground event may end one output sample apart
+    assert max(len(t), len(ref.t), len(t12)) - n <= 1
+    np.testing.assert_array_equal(t[: n - 1], ref.t[: n - 1])
+    assert_within_global_error(x[: n - 1], ref.x[: n - 1], x12[: n - 1], what=name)
+
+
+def test_one_step_is_scipys_step():
+    """One Dormand-Prince step from the same state and step size gives the same state.
+
+    One step is a fixed sum of 7 stages: no controller, so the bound is that of one
+    evaluation chain, ``_bounds.eval_tol`` with the mass matrix's condition number.
+    """
+    from scipy.integrate import RK45
+
+    from parachute.inertia import mass_matrix
+
+    pr, m, x0, p, ap, ep = _vectors()
+    solver = RK45(m.rhs, 0.0, x0, 1.0, rtol=1e-6, atol=1e-6)
+    solver.step()
+    t1, y1 = solver.t, solver.y.copy()
+    t, x, steps, reason, status = fast.solve_one(x0, p, ap, ep, t1, t1, 1e-6, 1e-6, ground=False)
+    # the first step comes from scipy's initial-step rule (norms of one evaluation):
+    # rounding moves it by ~1e3 eps relative; 1e-9 leaves a factor 1e3
+    assert status == 0 and len(steps) == 1 and steps[0] == pytest.approx(t1, rel=1e-9)
+    cond = np.linalg.cond(mass_matrix(pr.params))
+    np.testing.assert_allclose(x[-1], y1, rtol=0, atol=eval_tol(y1, cond))
 
 
 def test_compiled_rhs_is_the_kernel():
-    """Same numbers from the compiled kernel and the Python kernel (one source)."""
+    """Same numbers from the compiled kernel and the Python kernel (one source).
+
+    Bound: one evaluation including the 6x6 mass-matrix solve (``_bounds.eval_tol``).
+    """
+    from parachute.inertia import mass_matrix
+
     pr, m, x0, p, ap, ep = _vectors()
     out = np.empty(12)
     fast._fun(x0, p, ap, ep, out)
-    np.testing.assert_allclose(out, m.rhs(0.0, x0), rtol=1e-13, atol=1e-12)
+    ref = m.rhs(0.0, x0)
+    np.testing.assert_allclose(out, ref, rtol=0, atol=eval_tol(ref, np.linalg.cond(mass_matrix(pr.params))))
 
 
 def test_ensemble_agrees_with_reference_path():
@@ -53,8 +115,11 @@ def test_ensemble_agrees_with_reference_path():
     d = ensemble.draw(pr, 6, seed=3)
     a = ensemble.run(d, pr, method="fast")
     b = ensemble.run(d, pr, method="reference")
+    # bound: 10x the reference path's global error at rtol 1e-8 (tests/_bounds.py); the
+    # summaries are functions of the states at the output times and of the ground event
+    truth = ensemble.run(d, pr, method="fast", rtol=1e-12, atol=1e-12)
     for col in ensemble.SUMMARY_COLUMNS[:9]:
-        np.testing.assert_allclose(a[col].astype(float), b[col].astype(float), rtol=1e-6, atol=1e-9, err_msg=col)
+        assert_within_global_error(a[col].astype(float), b[col].astype(float), truth[col].astype(float), what=col)
     assert (a.lat_verdict == b.lat_verdict).all()
 
 
@@ -138,8 +203,9 @@ def test_compiled_table_is_the_pchip_table():
     ref = np.array([aero.coefficients(a) for a in alphas])
     py = np.array([table_aero(a, ap) for a in alphas])
     jit = np.array([fast._aero_k(a, ap) for a in alphas])
-    np.testing.assert_allclose(py, ref, rtol=1e-13, atol=1e-14)
-    np.testing.assert_allclose(jit, ref, rtol=1e-13, atol=1e-14)
+    # bound: one evaluation of the same cubic on each path (tests/_bounds.py eval_tol)
+    np.testing.assert_allclose(py, ref, rtol=0, atol=eval_tol(ref))
+    np.testing.assert_allclose(jit, ref, rtol=0, atol=eval_tol(ref))
 
 
 def test_eaton_comparison_compiled_matches_reference():
@@ -150,8 +216,11 @@ def test_eaton_comparison_compiled_matches_reference():
     p, ap, ep = fast.pack(m)
     t, x, steps, reason, status = fast.solve_one(x0, p, ap, ep, 20.0, 0.05, 1e-8, 1e-8, ground=False)
     ref = simulate(m, x0, 20.0, 0.05, rtol=1e-8, atol=1e-8, method="RK45", ground=False)
-    assert status == fast.STATUS_OK and len(steps) == len(ref.solution.t) - 1
-    np.testing.assert_allclose(x, ref.x, rtol=1e-7, atol=1e-7)
+    _, x12, *_ = fast.solve_one(x0, p, ap, ep, 20.0, 0.05, 1e-12, 1e-12, ground=False)
+    assert status == fast.STATUS_OK
+    # the step count may differ by rounding (see test_long_run_against_solve_ivp_rk45)
+    assert abs(len(steps) - (len(ref.solution.t) - 1)) <= 0.01 * len(steps)
+    assert_within_global_error(x, ref.x, x12, what="eaton-comparison")
 
 
 def test_tableau_is_scipys():
@@ -171,6 +240,8 @@ def test_dense_trajectories_match_summaries():
     frames = ensemble.trajectories(d, pr, runs=[0, 2])
     assert set(frames) == {0, 2}
     for i, f in frames.items():
+        # one compiled run, summarized in numba and from its dense samples in pandas: the
+        # same samples, so only the reduction's rounding differs (a few eps; 1e-12 is 4500 eps)
         assert f["t"].iloc[-1] == pytest.approx(s.t_end[i], rel=1e-12)
         assert f["cone_deg"].max() == pytest.approx(s.cone_deg_max[i], rel=1e-12)
         assert f["omega_deg_s"].median() == pytest.approx(s.omega_deg_s_median[i], rel=1e-12)

@@ -1,0 +1,94 @@
+"""Tolerances for comparing two numerical paths, each derived from a bound.
+
+Two paths that implement the same mathematics (compiled against reference, batched against
+one at a time, sympy against the kernel) agree only up to rounding, and rounding differs by
+CPU, libm and compiler (fused multiply-adds, vectorized math, reassociation).  A tolerance
+must therefore follow from what rounding *can* do, never from what one machine showed:
+
+* :func:`eval_tol`: one evaluation of the same expression.  Each result is a sum of terms
+  evaluated with a few dozen roundings each, possibly after a linear solve; its error is at
+  most ``n_ops * eps * (sum of |terms|) * cond``.  We do not trace every term, so the scale
+  is the largest magnitude in the vector and the budget is 1e3 roundings times the
+  condition number of any linear solve on the way.
+* :func:`global_error`: two integrations of one ODE by the same adaptive method at the same
+  tolerance take step sequences that rounding may move; each then differs from the exact
+  solution by its global error ``E``, and from each other by at most about ``2 E``.  ``E`` is
+  measured against a run at ``rtol = 1e-12`` (its own error is 1e-4 of ``E`` or less), per
+  column as the largest error along the run (an error crosses zero pointwise, so pointwise
+  values are no bound), and the paths must agree within ``10 E``: the factor 2 of the
+  triangle inequality times 5 for a step sequence whose error constant differs from the
+  measured one.  The floor ``1e-9`` of a column's scale covers columns whose error is
+  exactly zero in the measured run (a planar run's lateral states).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+EPS = np.finfo(float).eps
+#: Roundings allowed per evaluated component (a kernel evaluation is a few hundred flops).
+N_ROUNDINGS = 1e3
+#: Triangle inequality (2) times a step-sequence allowance (5): see the module docstring.
+GLOBAL_FACTOR = 10.0
+#: Below this fraction of a column's scale a measured global error is not a bound.
+GLOBAL_FLOOR = 1e-9
+
+
+def eval_tol(values, cond: float = 1.0) -> float:
+    """Absolute tolerance for one evaluation of the same expression on two paths.
+
+    Parameters
+    ----------
+    values : array_like
+        The reference values (their largest magnitude sets the scale).
+    cond : float, optional
+        Condition number of a linear solve inside the evaluation (1 if none).
+
+    Returns
+    -------
+    float
+        ``N_ROUNDINGS * eps * cond * max|values|``.
+    """
+    scale = float(np.max(np.abs(values))) if np.size(values) else 0.0
+    return N_ROUNDINGS * EPS * max(cond, 1.0) * max(scale, np.finfo(float).tiny)
+
+
+def global_error(at_rtol, truth) -> np.ndarray:
+    """Per-column global error of an adaptive integration, measured against a tight run.
+
+    Parameters
+    ----------
+    at_rtol, truth : array_like, shape (n,) or (n, k)
+        The run at the tolerance under test and one at ``rtol = 1e-12``, at the same
+        output times.
+
+    Returns
+    -------
+    numpy.ndarray, shape (k,) or ()
+        The largest absolute difference of each column along the run.
+    """
+    d = np.abs(np.asarray(at_rtol, float) - np.asarray(truth, float))
+    return d.max(axis=0) if d.ndim > 1 else d.max()
+
+
+def assert_within_global_error(a, b, truth, what: str = "") -> None:
+    """Assert that two paths agree within the bound of :func:`global_error`.
+
+    Parameters
+    ----------
+    a, b : array_like
+        The two paths' results at the same tolerance and the same output times.
+    truth : array_like
+        ``b``'s problem at ``rtol = 1e-12``.
+    what : str, optional
+        A label for the failure message.
+    """
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    scale = np.abs(b).max(axis=0) if b.ndim > 1 else np.abs(b).max()
+    tol = GLOBAL_FACTOR * global_error(b, truth) + GLOBAL_FLOOR * np.maximum(scale, 1.0)
+    err = np.abs(a - b).max(axis=0) if a.ndim > 1 else np.abs(a - b).max()
+    bad = np.atleast_1d(err > tol)
+    assert not bad.any(), (
+        f"{what}: paths differ beyond 10x the global error in columns {np.flatnonzero(bad).tolist()}: "
+        f"difference {np.atleast_1d(err)[bad]} against bound {np.atleast_1d(tol)[bad]}"
+    )
