@@ -44,6 +44,7 @@ from .cli_common import (
     emit,
     floats,
     number,
+    one_line,
     resolve_params,
 )
 
@@ -59,7 +60,7 @@ EXIT = {
 # ------------------------------------------------------------------ commands
 def cmd_equilibrium(args) -> int:
     from .equilibrium import find_equilibrium
-    from .twobody import TwoBodyParachute, free_joint_equilibrium
+    from .twobody import TwoBodyParachute, check_glide, free_joint_equilibrium
 
     params, _ = resolve_params(args)
     if isinstance(params, TwoBodyParachute):  # the free-joint glide, and the rigid one beside it
@@ -67,6 +68,7 @@ def cmd_equilibrium(args) -> int:
 
         free = free_joint_equilibrium(params).to_dict()
         rigid = find_equilibrium(params.rigid(), args.model).to_dict()
+        check_glide(free, rigid["V"])  # a "glide" head down at 0.7 m/s is no glide: exit 3
         data = {"free_joint": free, "rigid": rigid}
         check_results(args, data)
         rows = list(rigid) + [k for k in free if k not in rigid]
@@ -82,8 +84,12 @@ def cmd_equilibrium(args) -> int:
 def _two_body_stability(args, params) -> int:
     import pandas as pd
 
+    from .equilibrium import find_equilibrium
     from .rigidity import free_joint_report
     from .stability import analyze
+    from .twobody import check_glide, free_joint_equilibrium
+
+    check_glide(free_joint_equilibrium(params).to_dict(), find_equilibrium(params.rigid()).V)
 
     data = {"model": "two-body (9-DoF), free joint", **free_joint_report(params)}
     rigid = analyze(params.rigid(), method=args.method).to_dict()
@@ -349,7 +355,18 @@ def _main(argv: list[str], debug: bool) -> int:
                 what = "a computation fails"
             else:
                 what = "the arithmetic divides by zero"
-            raise ResultError(f"{what} for these inputs ({exc}){cause}") from exc
+            raise ResultError(f"{what} for these inputs ({one_line(exc)}){cause}") from exc
+        except Exception as exc:  # noqa: BLE001 - re-raised unless it quotes an overflowed value as its reason
+            code, line = _exit_status(exc)
+            if code not in (EXIT["no_equilibrium"], EXIT["integration"]) or not _NONFINITE.search(line):
+                raise
+            from .cli_common import ResultError, given_inputs
+
+            inputs = given_inputs(args)
+            cause = f"; check {', '.join(inputs)}" if inputs else ""
+            raise ResultError(f"the arithmetic overflows for these inputs (a value of the model is not finite), "
+                              f"so there is no {'equilibrium' if code == 3 else 'trajectory'} to report"
+                              f"{cause}") from exc  # fmt: skip
     except SystemExit:
         raise
     except BaseException as exc:  # noqa: BLE001 - every failure gets its status and one line
@@ -360,8 +377,12 @@ def _main(argv: list[str], debug: bool) -> int:
         code, line = _exit_status(exc)
         if isinstance(exc, BrokenPipeError):
             _silence_stdout()
-        print(line, file=sys.stderr)
+        print(one_line(line), file=sys.stderr)  # a library's message may hold a newline
         return code
+
+
+#: A non-finite number quoted in a message (``= -inf m``, ``nan``): an overflow, never a reason.
+_NONFINITE = __import__("re").compile(r"(?<![\w.])[-+]?(?:nan|inf)(?![\w])", __import__("re").IGNORECASE)
 
 
 def _foreign(exc: BaseException) -> bool:

@@ -7,9 +7,16 @@ Bad names or ranges exit with status 2 and a message naming the parameter.
 
 from __future__ import annotations
 
-from .cli_common import InputError, ProgressBar, check_outputs, check_results, emit, resolve_params
+from .cli_common import InputError, ProgressBar, check_outputs, check_results, check_size, emit, resolve_params
 
-__all__ = ["register", "cmd_atlas", "cmd_sensitivity"]
+__all__ = ["register", "cmd_atlas", "cmd_sensitivity", "ATLAS_BYTES_PER_CELL", "SOBOL_RESAMPLES"]
+
+#: Memory one atlas cell takes from the analysis to the printed JSON [bytes]: about 2.8 kB
+#: measured (peak RSS of an 80 x 80 grid less a 10 x 10 one), rounded up.
+ATLAS_BYTES_PER_CELL = 4096
+
+#: Bootstrap resamples of :func:`parachute.sensitivity.sobol` (its default), for the size estimate.
+SOBOL_RESAMPLES = 200
 
 
 def _axis(text: str, flag: str):
@@ -44,6 +51,8 @@ def cmd_atlas(args) -> int:
         if opt is not None and not opt.lower().endswith(allowed):
             raise InputError(f"output file {opt!r}: suffix must be one of {', '.join(allowed)}")
     check_outputs(out=args.out, plot=args.plot)  # both, before any work
+    cells = x.n * y.n
+    check_size("--x, --y", f"a grid of {x.n:,} x {y.n:,} = {cells:,} cells", cells * ATLAS_BYTES_PER_CELL)
     try:
         with ProgressBar("atlas", "cell") as bar:
             result = atlas(params, x, y, progress=bar)
@@ -141,6 +150,24 @@ def cmd_sensitivity(args) -> int:
     if seed < 0:
         raise InputError(f"--seed must be a non-negative integer, got {seed}")
     vary = _parse_vary(args.vary)
+    from .sensitivity import default_inputs
+    from .twobody import TwoBodyParachute
+
+    try:
+        inputs = {} if args.no_defaults else dict(default_inputs(args.output, args.preset, params))
+    except ValueError:
+        inputs = {}  # sobol names the problem below
+    inputs.update(vary)
+    d = max(len(inputs), 1)
+    # Saltelli's sample (n (2d + 2) rows of d values), the outputs, and the bootstrap's resample indices
+    estimate = 8.0 * n * ((2 * d + 2) * (d + 1) + 2 * SOBOL_RESAMPLES)
+    check_size("--n", f"a Sobol' sample of n = {n:,} ({n * (d + 2):,} evaluations of {d} inputs)", estimate)
+    if isinstance(params, TwoBodyParachute) and ("ixx" in inputs) != ("iyy" in inputs):
+        alone = "ixx" if "ixx" in inputs else "iyy"
+        given = "--vary gives it" if alone in vary else "it is among the default inputs"
+        raise InputError(f"sensitivity --preset {args.preset}: the input {alone} cannot vary alone on a two-body "
+                         f"model, whose split needs ixx = iyy ({given}); vary the other inputs with --no-defaults "
+                         "and --vary")  # fmt: skip
     try:
         with ProgressBar(f"sensitivity {args.output}", "eval") as bar:
             res = sobol(args.output, args.preset, vary=vary, defaults=not args.no_defaults, n=n, seed=seed,

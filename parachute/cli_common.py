@@ -31,6 +31,9 @@ __all__ = [
     "check_outputs",
     "given_inputs",
     "RESULT_LIMIT",
+    "one_line",
+    "memory_bytes",
+    "check_size",
 ]
 
 
@@ -300,14 +303,22 @@ def resolve_params(args):
         For an unknown preset, a bad file or a bad value (also a subnormal ``--set``
         value: nonzero, below 2.2e-308, a few digits of precision).
     """
+    from . import twobody  # registers the two-body parameters: a file's own keys pick its model
     from .params import load_toml, with_updates
-    from .presets import get_preset
+    from .presets import PRESETS, get_preset
 
     preset = get_preset(args.preset) if args.params is None else None
     if args.params is not None:
         base = get_preset(args.preset).params if args.preset_given else None
         params = load_toml(args.params, base=base)
         name = args.preset if args.preset_given else "custom"
+        if isinstance(params, twobody.TwoBodyParachute) and get_preset(args.preset).model is None:
+            # a two-body file without --preset flies the two-body counterpart of the default case
+            counterpart = f"{args.preset}-9dof"
+            if counterpart not in PRESETS:
+                raise InputError(f"--params {args.params}: a two-body parameter file needs a two-body preset "
+                                 "(--preset baseline-9dof or mars-ringsail-9dof)")  # fmt: skip
+            args.preset = counterpart
     else:
         params = preset.params
         name = preset.name
@@ -322,7 +333,69 @@ def resolve_params(args):
                 f"--set {key}={text}: {key} = {value!r} is subnormal (nonzero but below "
                 f"{sys.float_info.min:.3g}), where floats keep only a few digits; use 0 or a larger value"
             )
-    return with_updates(params, sets), name
+    params = with_updates(params, sets)
+    if isinstance(params, twobody.TwoBodyParachute):
+        twobody.check_physical(params)  # before any work: a joint no integrator resolves, no room for the payload
+    return params, name
+
+
+def one_line(text: str) -> str:
+    """``text`` on one line: a library's message may hold newlines and runs of spaces.
+
+    Parameters
+    ----------
+    text : str
+
+    Returns
+    -------
+    str
+    """
+    return " ".join(str(text).split())
+
+
+def memory_bytes() -> int:
+    """The machine's physical memory [bytes] (8 GiB where it cannot be read).
+
+    Returns
+    -------
+    int
+    """
+    import os
+
+    try:
+        return int(os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES"))
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
+        return 8 * 2**30
+
+
+def check_size(flag: str, what: str, estimate: float) -> None:
+    """Refuse a run whose estimated memory passes half the machine's, before any allocation.
+
+    Parameters
+    ----------
+    flag : str
+        The flag that sets the size (for the message).
+    what : str
+        What is counted, with its count (``"1,000,000 x 1,000,000 cells"``).
+    estimate : float
+        Estimated memory [bytes].
+
+    Raises
+    ------
+    InputError
+        Naming the flag, the estimate and the machine's memory.
+    """
+    limit = memory_bytes() / 2
+    if estimate > limit:
+        raise InputError(f"{flag}: {what} would need about {_bytes(estimate)} of memory, more than half of "
+                         f"this machine's {_bytes(memory_bytes())}; ask for a smaller run")  # fmt: skip
+
+
+def _bytes(n: float) -> str:
+    for unit, size in (("PB", 2**50), ("TB", 2**40), ("GB", 2**30), ("MB", 2**20)):
+        if n >= size:
+            return f"{n / size:,.3g} {unit}"
+    return f"{n / 2**10:.3g} kB"
 
 
 def add_common(sp: argparse.ArgumentParser) -> None:

@@ -39,6 +39,21 @@ def _check_scheduler(address: str) -> None:
         ) from None
 
 
+def _check_joint_ranges(params, vary) -> None:
+    """Both ends of a varied two-body field must pass :func:`parachute.twobody.check_physical` (exit 2)."""
+    from .twobody import TwoBodyParachute, check_physical
+
+    if not isinstance(params, TwoBodyParachute):
+        return
+    for name in ("confluence", "joint_stiffness", "joint_damping"):
+        if name in vary:
+            for end in vary[name].bounds():
+                try:
+                    check_physical(params.replace(**{name: max(end, 0.0)}))
+                except ValueError as exc:
+                    raise InputError(f"--vary {name}: {vary[name]}: at {end:g}, {exc}") from None
+
+
 def cmd_montecarlo(args) -> int:
     """``parachute montecarlo``: draw, fly, and print percentiles, streaming in batches.
 
@@ -89,6 +104,7 @@ def cmd_montecarlo(args) -> int:
         draw(preset, 1, seed, vary, params=params, defaults=not args.no_defaults)  # fail fast on bad ranges
     except VaryError as exc:
         raise InputError(f"--vary {exc}") from None
+    _check_joint_ranges(params, vary)
     try:  # the nominal case must glide, as for `parachute equilibrium` (exit 3), and in range
         nominal = find_equilibrium(params)
     except NoEquilibriumError as exc:
@@ -105,9 +121,16 @@ def cmd_montecarlo(args) -> int:
             print("parachute: compiling the fast path with numba (once per install, about 15-30 s; "
                   "make venv does it ahead)", file=sys.stderr)  # fmt: skip
     writer = None
+    first_failure: list = []  # (run, reason) of the first draw that failed, for an all-failed ensemble
 
     def append(batch):
         nonlocal writer
+        if not first_failure:
+            bad = batch.index[batch["failed"] != ""]
+            if len(bad):
+                first_failure.append((int(bad[0]), str(batch.loc[bad[0], "failed"])))
+        if not args.out:
+            return
         import pyarrow as pa
         import pyarrow.parquet as pq
 
@@ -126,11 +149,21 @@ def cmd_montecarlo(args) -> int:
                 scheduler = stack.enter_context(Client(args.scheduler, timeout="10s"))
             bar = stack.enter_context(ProgressBar("montecarlo", "run"))
             summ = montecarlo(preset, n, seed, vary, params=params, defaults=not args.no_defaults,
-                              on_batch=append if args.out else None, progress=bar, method=method,
+                              on_batch=append, progress=bar, method=method,
                               scheduler=scheduler, duration=duration, on_error=on_error)  # fmt: skip
-            if summ.failed == n:  # nothing to summarize: fly the first alone to raise its own error
-                first = draw(preset, 1, seed, vary, params=params, defaults=not args.no_defaults)
-                run(first, preset, params=params, method=method, duration=duration)
+            if summ.failed == n:  # nothing to summarize: the first failure's own status and reason
+                run_id, why = first_failure[0] if first_failure else (0, "")
+                from .ensemble import DrawError
+                from .simulate import IntegrationError
+
+                if why.startswith("no equilibrium: "):
+                    raise DrawError(run_id, NoEquilibriumError(why[len("no equilibrium: "):]))
+                if why:
+                    import numpy as np
+
+                    err = IntegrationError(why, 0.0, np.zeros(0))
+                    err.args = (why.removeprefix("compiled integration failed: "),)  # the reason alone
+                    raise DrawError(run_id, err) from None
                 raise InputError(f"every one of the {n} draws failed")
             if writer is not None:
                 writer.close()

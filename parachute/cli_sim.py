@@ -174,11 +174,43 @@ def cmd_view(args) -> int:
         df = read_trajectory(args.file)
     except FileNotFoundError:
         raise InputError(f"trajectory file {args.file!r} does not exist") from None
+    if args.preset is not None:
+        _check_view_preset(args.file, df, args.preset, preset.params)
     from .viewer import log_frames
 
     log_frames({label: df}, path=out, spawn=args.spawn, params=params, shape=shape)
     print(out, file=sys.stdout)
     return 0
+
+
+#: How far a two-body file's riser length (O to the confluence) may be from the preset's
+#: confluence before ``view --preset`` refuses it: the riser is rigid, so only rounding differs.
+_CONFLUENCE_TOLERANCE = 0.01
+
+
+def _check_view_preset(path, df, name: str, params) -> None:
+    """Refuse a preset that does not fit the file: a two-body file and a rigid preset (or the
+    reverse), or a riser length (O to the confluence) other than the preset's (exit 2)."""
+    import numpy as np
+
+    from .simulate import PAYLOAD_COLUMNS
+    from .twobody import TwoBodyParachute
+
+    two_body_file = all(c in df.columns for c in PAYLOAD_COLUMNS)
+    two_body_preset = isinstance(params, TwoBodyParachute)
+    if two_body_file != two_body_preset:
+        kinds = ("a two-body trajectory (canopy and payload)", "a rigid-body trajectory")
+        raise InputError(f"view --preset {name}: {str(path)!r} is {kinds[0] if two_body_file else kinds[1]}, "
+                         f"but {name} is a {'two-body' if two_body_preset else 'rigid'} preset; give a preset "
+                         f"of the same model")  # fmt: skip
+    if two_body_file:
+        o = df[["north", "east", "h"]].to_numpy(float)
+        c = df[["confluence_north", "confluence_east", "confluence_h"]].to_numpy(float)
+        riser = float(np.median(np.linalg.norm(c - o, axis=1)))
+        if abs(riser - params.confluence) > _CONFLUENCE_TOLERANCE * params.confluence:
+            raise InputError(f"view --preset {name}: the riser confluence in {str(path)!r} is {riser:.3g} m below "
+                             f"the canopy, {name}'s is {params.confluence:.3g} m: the file was not flown at this "
+                             "preset's size")  # fmt: skip
 
 
 def register(sub, add_common) -> None:

@@ -745,7 +745,7 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     good_ids = draws.index[keep]
     if bad.size and on_error == "raise":
         i = int(bad[0])
-        msg = f"compiled integration failed: {fast.STATUS_MESSAGES.get(int(status[i]), int(status[i]))}"
+        msg = _fast_failure(int(status[i]), ps[i], _two_body(preset))
         if _two_body(preset):
             msg += (" (the compiled path is explicit, RK45, and a very stiff or heavily damped joint is a "
                     "stiff problem: fly it alone with simulate(method='LSODA'))")  # fmt: skip
@@ -765,10 +765,20 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     why[~keep] = [f"no equilibrium: {w}" for w in pk["no_start_why"][~keep]]
     sub = why[keep]
     for i in bad:
-        sub[i] = f"compiled integration failed: {fast.STATUS_MESSAGES.get(int(status[i]), int(status[i]))}"
+        sub[i] = _fast_failure(int(status[i]), ps[i], _two_body(preset))
     why[keep] = sub
     cols.update(long_stable=long_stable, lat_verdict=verdict, failed=why)
     return cols
+
+
+def _fast_failure(status: int, p_row: np.ndarray, two_body: bool) -> str:
+    """Why a compiled run failed, in words; a two-body run past its step budget names its joint."""
+    from . import fast
+
+    msg = f"compiled integration failed: {fast.STATUS_MESSAGES.get(status, status)}"
+    if status == fast.STATUS_STEP_BUDGET and two_body:  # pack_params9: K_j and D_j at 7 and 8
+        msg += (f"; stiff: joint_stiffness {p_row[7]:.3g} N m/rad, joint_damping {p_row[8]:.3g} N m s/rad")
+    return msg
 
 
 def percentiles(df: pd.DataFrame, q=(5, 50, 95)) -> pd.DataFrame:
@@ -810,12 +820,29 @@ def trajectories(draws, preset, runs=None, *, duration: float = 400.0, dt: float
     -------
     dict
         ``{run: DataFrame}``.
+
+    Raises
+    ------
+    ValueError
+        If ``runs`` names a label that ``draws`` does not have.
+    TypeError
+        If ``runs`` is not a sequence.
     """
     from . import fast
     from .simulate import Trajectory
 
     preset = get_preset(preset) if isinstance(preset, str) else preset
-    sel = draws if runs is None else draws.loc[list(runs)]
+    if runs is None:
+        sel = draws
+    else:
+        if isinstance(runs, (str, bytes)) or not hasattr(runs, "__iter__"):
+            raise TypeError(f"runs must be a sequence of run labels, got {runs!r}")
+        runs = list(runs)
+        missing = [r for r in runs if r not in draws.index]
+        if missing:
+            raise ValueError(f"runs: {missing[0]!r} is not a run label of draws "
+                             f"(labels {draws.index.min()}..{draws.index.max()}, {len(draws)} runs)")  # fmt: skip
+        sel = draws.loc[runs]
     y0s, ps, aps, eps, _ = pack_runs(sel, preset, preset.params, stability=False)
     out = {}
     for i, (run_id, row) in enumerate(sel.iterrows()):

@@ -84,11 +84,31 @@ def atomic_paths(paths):
             seen[key] = t
     with contextlib.ExitStack() as stack:
         tmps = [None if t is None else stack.enter_context(_temporary(t)) for t in targets]
-        yield tmps
+        try:
+            yield tmps
+        except OSError as exc:  # a full disk, say: name the output, not the temporary (or nothing)
+            raise _named(exc, tmps, targets) from exc
+        for t in targets:  # a FIFO or device made at a target while the block ran is not replaced either
+            if t is not None:
+                _regular_or_absent(t)
         with _signals_held():  # same-folder renames: all or (barring a crash) none
             for tmp, t in zip(tmps, targets):
                 if tmp is not None:
                     os.replace(tmp, t)
+
+
+def _named(exc: OSError, tmps, targets) -> OSError:
+    """``exc`` with the output file it concerns as its filename (a temporary's name means nothing)."""
+    if exc.errno is None:
+        return exc
+    pairs = [(str(tmp), str(t)) for tmp, t in zip(tmps, targets) if tmp is not None]
+    name = getattr(exc, "filename", None)
+    for tmp, t in pairs:
+        if name is not None and str(name) == tmp:
+            return type(exc)(exc.errno, exc.strerror or str(exc), t)
+    if name is None and pairs:
+        return type(exc)(exc.errno, exc.strerror or str(exc), " or ".join(t for _, t in pairs))
+    return exc
 
 
 @contextlib.contextmanager
@@ -145,7 +165,8 @@ def check_writable(path: str | os.PathLike) -> Path:
     ------
     ValueError
         If the folder does not exist or is not writable, the target is a directory,
-        or the target exists and is read-only.
+        a device, a FIFO or a socket (only regular files are replaced), or the
+        target exists and is read-only.
     """
     target = Path(path)
     folder = target.parent if str(target.parent) else Path(".")
@@ -153,11 +174,30 @@ def check_writable(path: str | os.PathLike) -> Path:
         raise ValueError(f"output file {str(target)!r} is a directory")
     if not folder.is_dir():
         raise ValueError(f"output folder {str(folder)!r} does not exist")
+    _regular_or_absent(target)
     if not os.access(folder, os.W_OK | os.X_OK):
         raise ValueError(f"output folder {str(folder)!r} is not writable")
     if target.exists() and not os.access(target, os.W_OK):
         raise ValueError(f"output file {str(target)!r} exists and is read-only; not replacing it")
     return target
+
+
+def _regular_or_absent(target: Path) -> None:
+    """Refuse a target that exists and is not a regular file (a device, FIFO or socket)."""
+    import stat
+
+    try:
+        mode = os.stat(target).st_mode
+    except (FileNotFoundError, NotADirectoryError):
+        return  # the folder's own check names it
+    except OSError as exc:
+        raise ValueError(f"output file {str(target)!r} cannot be examined: {exc.strerror}") from None
+    if stat.S_ISDIR(mode):
+        raise ValueError(f"output file {str(target)!r} is a directory")
+    if not stat.S_ISREG(mode):
+        kind = ("a character device" if stat.S_ISCHR(mode) else "a block device" if stat.S_ISBLK(mode)
+                else "a FIFO" if stat.S_ISFIFO(mode) else "a socket" if stat.S_ISSOCK(mode) else "not a file")
+        raise ValueError(f"output file {str(target)!r} is {kind}, not a regular file; not replacing it")
 
 
 def _suffix(path: Path, what: str) -> str:

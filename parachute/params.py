@@ -21,7 +21,7 @@ from pathlib import Path
 
 __all__ = [
     "Parachute", "load_toml", "to_toml", "FIELD_DOCS", "TWO_BODY_FIELD_DOCS", "FIELD_RULES", "with_updates",
-    "MAX_TOML_BYTES",
+    "MAX_TOML_BYTES", "register_model",
 ]  # fmt: skip
 
 
@@ -299,7 +299,7 @@ def load_toml(path: str | Path, base: Parachute | None = None) -> Parachute:
             raise ValueError(f"parameter file {str(path)!r}: {exc}") from None
     if base is not None:
         return with_updates(base, data)
-    cls = _class_for(data)  # Parachute, or a subclass whose extra fields the file names
+    cls = _class_for(data, path)  # Parachute, or the registered model whose extra fields the file names
     known = {f.name for f in fields(cls)}
     unknown = set(data) - known
     if unknown:
@@ -316,16 +316,54 @@ def load_toml(path: str | Path, base: Parachute | None = None) -> Parachute:
         raise ValueError(str(exc)) from None
 
 
-def _class_for(data: dict) -> type:
-    """Parachute, or the first loaded subclass of it whose fields hold every key of ``data``."""
-    pending, seen = [Parachute], []
-    while pending:
-        cls = pending.pop(0)
-        seen.append(cls)
-        pending.extend(cls.__subclasses__())
-    for cls in seen:
-        if set(data) <= {f.name for f in fields(cls)}:
+#: Parameter classes a file may become, by the fields that only they have: the two-body class
+#: registers itself (:func:`register_model`) when :mod:`parachute.twobody` is imported.
+_MODELS: dict[str, type] = {}
+
+#: What each registered model is called in messages, and the module that registers it.
+_MODEL_MODULES = {"two-body": "parachute.twobody"}
+
+
+def register_model(name: str, cls: type) -> None:
+    """Let parameter files with ``cls``'s extra fields load as ``cls``.
+
+    Parameters
+    ----------
+    name : str
+        The model's name in messages (``"two-body"``).
+    cls : type
+        A frozen dataclass subclass of :class:`Parachute`.
+
+    Raises
+    ------
+    TypeError
+        If ``cls`` is not a subclass of :class:`Parachute`.
+    """
+    if not (isinstance(cls, type) and issubclass(cls, Parachute)):
+        raise TypeError(f"cls must be a subclass of Parachute, got {cls!r}")
+    _MODELS[name] = cls
+
+
+def _class_for(data: dict, path: Path) -> type:
+    """The class the file's own keys call for: Parachute, or the registered model holding them all.
+
+    The keys decide, not what happens to be imported: a key that only a model's class
+    has (``confluence``) selects that class, and a file whose extra keys belong to a
+    model that is not registered is refused with the module to import.
+    """
+    base = {f.name for f in fields(Parachute)}
+    extra = set(data) - base
+    if not extra:
+        return Parachute
+    for name, cls in _MODELS.items():
+        if extra <= {f.name for f in fields(cls)}:
             return cls
+    two_body = sorted(extra & set(TWO_BODY_FIELD_DOCS))
+    if two_body and "two-body" not in _MODELS:
+        raise ValueError(
+            f"parameter file {str(path)!r} names the two-body field {two_body[0]!r}: import "
+            f"{_MODEL_MODULES['two-body']} first (it registers the two-body parameters)"
+        )
     return Parachute
 
 

@@ -35,12 +35,13 @@ from . import kernel, kernel9
 from .aero import DEG, AeroModel, PolynomialAero
 from .environment import ConstantDensity, ConstantGravity, Environment
 from .inertia import apparent_terms
-from .params import TWO_BODY_FIELD_DOCS, Parachute
+from .params import TWO_BODY_FIELD_DOCS, Parachute, register_model
 
 __all__ = [
     "TwoBodyParachute", "Split", "split", "pack_params9", "TwoBodyModel", "critical_damping",
     "FreeJointEquilibrium", "NoFreeJointEquilibriumError", "free_joint_equilibrium",
     "euler_to_quaternion", "joint_angles", "body_axes", "TWO_BODY_FIELD_DOCS",
+    "joint_time_scales", "check_physical", "check_glide", "MIN_JOINT_TIME_SCALE", "GLIDE_SPEED_RATIO",
 ]  # fmt: skip
 
 
@@ -175,6 +176,9 @@ class TwoBodyParachute(Parachute):
         return Parachute(**{f.name: getattr(self, f.name) for f in dataclasses.fields(Parachute)})
 
 
+register_model("two-body", TwoBodyParachute)  # a parameter file with the joint's fields loads as this class
+
+
 def split(params: TwoBodyParachute) -> Split:
     """Canopy shell and payload sphere of ``params`` (module docstring).
 
@@ -185,7 +189,17 @@ def split(params: TwoBodyParachute) -> Split:
     Returns
     -------
     Split
+
+    Raises
+    ------
+    TypeError
+        If ``params`` is not a :class:`TwoBodyParachute` (a rigid set has no confluence:
+        :meth:`TwoBodyParachute.from_rigid` makes one).
     """
+    if not isinstance(params, TwoBodyParachute):
+        raise TypeError(f"split(params): params must be a TwoBodyParachute, got {type(params).__name__}"
+                        + (" (a rigid set: make one with TwoBodyParachute.from_rigid(params, confluence=...))"
+                           if isinstance(params, Parachute) else ""))  # fmt: skip
     out, why = _split_values(params.mass, params.k1, params.iyy, params.izz, params.diameter / 2,
                              params.confluence)  # fmt: skip
     if out is None:  # pragma: no cover - refused at construction
@@ -212,6 +226,109 @@ def pack_params9(params: TwoBodyParachute) -> np.ndarray:
         params.confluence, s.hang, params.joint_stiffness, params.joint_damping,
         t.a11, t.a33, t.a55, t.a15, params.area,
     ], dtype=float)  # fmt: skip
+
+
+#: Shortest joint time scale [s] a two-body run may have: a joint that settles in less than a
+#: microsecond is a lock (fly the rigid preset); below it explicit steps number in the tens of
+#: millions per minute flown, and a value such as 1e308 overflows the joint's torque.
+MIN_JOINT_TIME_SCALE = 1e-6
+
+#: Largest ratio between the free-joint glide speed and the rigid glide's (either way): the joint
+#: changes the attitude of the glide, not its drag balance by an order of magnitude.
+GLIDE_SPEED_RATIO = 3.0
+
+
+def joint_time_scales(params: TwoBodyParachute) -> dict[str, float]:
+    """The joint's time scales [s]: its spring's 1/ω and its damper's I/D (infinite when zero).
+
+    Estimated with the payload's inertia about the confluence, I_C = I_p + m_p L2²
+    (the canopy held still, as :func:`critical_damping`); the gravity pendulum stiffens
+    the spring by m_p g L2.
+
+    Parameters
+    ----------
+    params : TwoBodyParachute
+
+    Returns
+    -------
+    dict
+        ``{"joint_stiffness": sqrt(I_C / (K_j + m_p g L2)), "joint_damping": I_C / D_j}``.
+    """
+    s = split(params)
+    ic = s.payload_inertia + s.payload_mass * s.hang**2
+    spring = params.joint_stiffness + s.payload_mass * params.gravity * s.hang
+    with np.errstate(all="ignore"):
+        tk = math.sqrt(ic / spring) if spring > 0 else math.inf
+        td = ic / params.joint_damping if params.joint_damping > 0 else math.inf
+    return {"joint_stiffness": tk, "joint_damping": td}
+
+
+def check_physical(params: TwoBodyParachute) -> None:
+    """Refuse two-body inputs that no physical system or integrator can fly, before any work.
+
+    * the riser confluence inside the canopy (``confluence`` < D_P/2, the split's shell
+      radius), or so low that the payload sphere reaches above it (L2 < r_p);
+    * a joint time scale (:func:`joint_time_scales`) below :data:`MIN_JOINT_TIME_SCALE`.
+
+    Parameters
+    ----------
+    params : TwoBodyParachute
+
+    Raises
+    ------
+    TypeError
+        If ``params`` is not a :class:`TwoBodyParachute`.
+    ValueError
+        Naming the field, its value and the bound.
+    """
+    s = split(params)
+    radius = params.diameter / 2
+    if params.confluence < radius:
+        raise ValueError(f"confluence = {params.confluence:.4g} m puts the riser confluence inside the canopy; "
+                         f"it must be at least D_P/2 = {radius:.4g} m below O")  # fmt: skip
+    if s.hang < s.payload_radius:
+        raise ValueError(f"confluence = {params.confluence:.4g} m leaves no room for the payload: its centre hangs "
+                         f"{s.hang:.3g} m below the confluence, less than its radius {s.payload_radius:.3g} m; "
+                         f"lower confluence below {s.distance - s.payload_radius:.4g} m")  # fmt: skip
+    units = {"joint_stiffness": "N m/rad", "joint_damping": "N m s/rad"}
+    for name, tau in joint_time_scales(params).items():
+        if not tau >= MIN_JOINT_TIME_SCALE:
+            raise ValueError(f"{name} = {getattr(params, name):.3g} {units[name]} gives the joint a time scale of "
+                             f"{tau:.2g} s, below the {MIN_JOINT_TIME_SCALE:g} s an integration can resolve "
+                             "(a locked joint: fly the rigid preset)")  # fmt: skip
+
+
+def check_glide(free: dict, rigid_speed: float) -> None:
+    """Refuse a free-joint "glide" that is not one (exit 3 at the command line).
+
+    Parameters
+    ----------
+    free : dict
+        :meth:`FreeJointEquilibrium.to_dict` (``V``, ``alpha_deg``, ``theta_deg``,
+        ``theta_payload_deg``).
+    rigid_speed : float
+        The rigid glide's speed V [m/s].
+
+    Raises
+    ------
+    NoFreeJointEquilibriumError
+        If an angle is outside a physical range (|α| < 90°, |θ| <= 180°) or V is more than
+        :data:`GLIDE_SPEED_RATIO` times off the rigid glide's.
+    """
+    why = []
+    if not abs(free["alpha_deg"]) < 90.0:
+        why.append(f"alpha {free['alpha_deg']:.1f} deg")
+    for key, label in (("theta_deg", "theta"), ("theta_payload_deg", "the payload's theta")):
+        if key in free and not abs(free[key]) <= 180.0:
+            why.append(f"{label} {free[key]:.1f} deg")
+    ratio = free["V"] / rigid_speed if rigid_speed > 0 else math.inf
+    if not 1.0 / GLIDE_SPEED_RATIO <= ratio <= GLIDE_SPEED_RATIO:
+        why.append(f"V {free['V']:.3g} m/s against the rigid glide's {rigid_speed:.3g} m/s")
+    if why:
+        raise NoFreeJointEquilibriumError(
+            f"the free-joint solution is not a glide ({', '.join(why)}); check confluence and the joint's values",
+            float(free.get("residual", 0.0)),
+        )
 
 
 def critical_damping(params: TwoBodyParachute, gravity: float | None = None) -> float:

@@ -108,7 +108,8 @@ def check_spawn(environ: Mapping[str, str] | None = None, platform: str | None =
     ------
     ViewerUnavailable
         If no viewer is installed, or (on Linux) neither ``DISPLAY`` nor
-        ``WAYLAND_DISPLAY`` is set, so that a viewer could not show a window.
+        ``WAYLAND_DISPLAY`` is set, or no X server answers at ``DISPLAY``, so that a
+        viewer could not show a window.
     """
     import sys
 
@@ -116,7 +117,39 @@ def check_spawn(environ: Mapping[str, str] | None = None, platform: str | None =
     platform = sys.platform if platform is None else platform
     if platform.startswith("linux") and not (environ.get("DISPLAY") or environ.get("WAYLAND_DISPLAY")):
         raise ViewerUnavailable("no display: neither DISPLAY nor WAYLAND_DISPLAY is set, so no viewer window can open")
-    return _viewer_executable()
+    exe = _viewer_executable()
+    if platform.startswith("linux") and environ.get("DISPLAY") and not environ.get("WAYLAND_DISPLAY"):
+        why = _x_server_missing(environ["DISPLAY"])
+        if why:
+            raise ViewerUnavailable(f"no display: DISPLAY={environ['DISPLAY']!r} {why}, so no viewer window can open")
+    return exe
+
+
+def _x_server_missing(display: str) -> str:
+    """Why no X server answers at ``display`` (``""`` when one does): a socket connect, 1 s at most."""
+    import re
+    import socket
+
+    m = re.fullmatch(r"(?:(?P<host>[^:/]*)/?)?(?:unix)?:(?P<num>\d+)(?:\.\d+)?", display.strip())
+    if m is None:
+        return "is not of the form [HOST]:N[.S]"
+    host, num = m.group("host") or "", int(m.group("num"))
+    if host in ("", "unix"):
+        path = f"/tmp/.X11-unix/X{num}"
+        for address in (path, "\0" + path):  # the file, then Linux's abstract socket of the same name
+            with socket.socket(socket.AF_UNIX, socket.SOCK_STREAM) as sock:
+                sock.settimeout(1.0)
+                try:
+                    sock.connect(address)
+                    return ""
+                except OSError:
+                    continue
+        return f"has no X server listening (no socket {path})"
+    try:
+        with socket.create_connection((host, 6000 + num), timeout=1.0):
+            return ""
+    except OSError as exc:
+        return f"has no X server answering on {host}:{6000 + num} ({exc.strerror or exc})"
 
 
 def _geometry(params, shape: tuple[float, float] | None):
