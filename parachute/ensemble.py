@@ -244,10 +244,17 @@ def default_vary(preset: Preset, params: Parachute | None = None) -> dict[str, D
 
     Notes
     -----
-    ``ai_scale`` uniform(0.2, 1.0) (the paper: coefficients range 0.2-1 across
-    studies, here as a common scale); ``k11``, ``k33``, ``cn_alpha`` normal with 10 %
-    sigma; ``density_scale`` uniform(0.8, 1.2); ``phi_deg``, ``theta_deg`` normal
-    about the start with 1° and 2°; ``p``, ``q``, ``r`` normal(0, 0.02 rad/s).
+    The ranges of the scorecard's gap engine (:data:`parachute.gaps.GAPS`,
+    :data:`parachute.gaps.START_SPREAD`; ``tests/test_gaps.py`` checks they agree):
+    ``k55`` uniform(0, 1) (0, neglected, to the top of the paper's K_ij range 0.2-1);
+    ``k15`` uniform(-0.05, 0.05); ``density_scale`` uniform(0.75, 1.25) (the Mars ρ0 gap,
+    0.015-0.025 about 0.020 kg/m^3); ``phi_deg``, ``theta_deg`` normal about the start
+    with half their last printed digit (0.025° and 0.25°, Table 7); ``p``, ``q``, ``r``
+    normal(0, 0.002 rad/s) (not printed).  ``ai_scale`` uniform(0.2, 1.0) is the common
+    scale k of Eq. (23) (not the K_ij values); ``k11``, ``k33``, ``cn_alpha`` normal
+    with 10 % sigma about their printed values.  No inertia and no z_CG is drawn: each
+    moves only with its identities (I_xx = I_yy, K_1 = m z_CG), which the gap engine
+    keeps and a field-by-field draw could not.
     """
     p = preset.params if params is None else params
     start = preset.initial
@@ -255,13 +262,15 @@ def default_vary(preset: Preset, params: Parachute | None = None) -> dict[str, D
         "ai_scale": Distribution("uniform", 0.2, 1.0),
         "k11": Distribution("normal", p.k11, 0.1 * p.k11),
         "k33": Distribution("normal", p.k33, 0.1 * p.k33),
+        "k55": Distribution("uniform", 0.0, 1.0),
+        "k15": Distribution("uniform", -0.05, 0.05),
         "cn_alpha": Distribution("normal", p.cn_alpha, 0.1 * abs(p.cn_alpha)),
-        "density_scale": Distribution("uniform", 0.8, 1.2),
-        "phi_deg": Distribution("normal", start.get("phi_deg", 0.0), 1.0),
-        "theta_deg": Distribution("normal", start.get("theta_deg", 0.0), 2.0),
-        "p": Distribution("normal", 0.0, 0.02),
-        "q": Distribution("normal", 0.0, 0.02),
-        "r": Distribution("normal", 0.0, 0.02),
+        "density_scale": Distribution("uniform", 0.75, 1.25),
+        "phi_deg": Distribution("normal", start.get("phi_deg", 0.0), 0.025),
+        "theta_deg": Distribution("normal", start.get("theta_deg", 0.0), 0.25),
+        "p": Distribution("normal", 0.0, 0.002),
+        "q": Distribution("normal", 0.0, 0.002),
+        "r": Distribution("normal", 0.0, 0.002),
     }
 
 

@@ -58,32 +58,38 @@ def test_section4_runs_straddle_the_boundary():
 
 
 @pytest.mark.slow
-def test_fig11_limit_cycle_amplitude_within_the_gap_range():
+def test_fig11_limit_cycle_amplitude_is_not_reproduced_with_the_minimum():
     """Printed +-35.7 deg (Section IV.B, 1 decimal); ours +-38.0 deg with the preset.
 
-    The amplitude is a nonlinear outcome of the unprinted I_yy and K_55: over the
-    gap values of :func:`parachute.scorecard.gap_cases` it runs 32.6-42.5 deg, and the
-    printed value lies inside; we did not tune I_yy to hit it (book/assumptions.md).
+    The amplitude is a nonlinear outcome of the unprinted inertia, K_55 and K_15; over
+    the gap points of :mod:`parachute.gaps` it never rounds to 35.7 where the minimum
+    C_N_alpha rounds to the printed 0.012 (issue 22): no single choice of the gaps
+    reproduces both.
     """
-    from parachute.scorecard import gap_cases
+    from parachute import gaps
     from parachute.simulate import pitching_amplitude
 
     amp = pitching_amplitude()
     assert not matches("fig11.theta_amplitude_deg", amp)  # the preset differs; documented
     assert amp == pytest.approx(38.01, abs=0.01)
-    amps = [pitching_amplitude(p) for p in gap_cases().values()]
-    assert min(amps) < PAPER["fig11.theta_amplitude_deg"][0] < max(amps)
-    assert min(amps) == pytest.approx(32.63, abs=0.01) and max(amps) == pytest.approx(42.46, abs=0.01)
+    df = gaps.load(recompute=False)["cases"]["baseline"]
+    both = [matches("sec4.cn_alpha_min", c) and matches("fig11.theta_amplitude_deg", a)
+            for c, a in zip(df["sec4.cn_alpha_min"], df["sec4.theta_amplitude_deg"])]
+    assert not any(both)
+    # the compiled sweep's preset point agrees with the reference path to the printed digit's tenth
+    assert abs(df["sec4.theta_amplitude_deg"].iloc[0] - amp) < 0.1 * 0.05
 
 
 def test_section4_minimum_cn_alpha_over_the_gaps():
-    """0.012 /deg (3 decimals) lies inside the range over the gap values, 0.0101-0.0145 /deg."""
-    from parachute.scorecard import gap_cases
+    """0.012 /deg (3 decimals) lies inside the range over the gap points, and the preset reproduces it."""
+    from parachute import gaps
     from parachute.stability import min_cn_alpha
 
-    vals = [min_cn_alpha(p) for p in gap_cases().values()]
-    assert min(vals) < PAPER["sec4.cn_alpha_min"][0] < max(vals)
-    assert min(vals) == pytest.approx(0.01012, abs=1e-5) and max(vals) == pytest.approx(0.01453, abs=1e-5)
+    df = gaps.load(recompute=False)["cases"]["baseline"]
+    vals = df["sec4.cn_alpha_min"]
+    assert vals.min() < PAPER["sec4.cn_alpha_min"][0] < vals.max()
+    assert matches("sec4.cn_alpha_min", min_cn_alpha(BASELINE.replace(density=1.0)))
+    assert not all(matches("sec4.cn_alpha_min", v) for v in vals)  # it moves past its digit with the gaps
 
 
 def test_printed_table4_zcg_diverges():

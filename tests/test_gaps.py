@@ -1,0 +1,137 @@
+"""The gap engine: every unprinted input once, its points, its identities, and its cache."""
+
+import numpy as np
+import pytest
+
+from parachute import gaps as G
+from parachute import scorecard as S
+from parachute.paper import PAPER, tolerance
+
+
+def test_every_gap_is_named_once_with_a_range_that_holds_its_preset_and_a_source():
+    names = [g.name for g in G.GAPS]
+    assert len(names) == len(set(names))
+    for g in G.GAPS:
+        assert g.case in G.CASES
+        assert g.lo < g.hi and g.lo <= g.preset <= g.hi, g
+        assert len(g.source) > 20 and g.sets and g.unit
+
+
+def test_the_issue_s_gaps_are_all_there():
+    names = {g.name for g in G.GAPS}
+    assert {"baseline.canopy_mass", "baseline.k55", "baseline.k15", "mars.rho0", "mars.scale_height",
+            "mars.ixx_ratio", "mars.k55", "mars.z_cg"} <= names  # fmt: skip
+    # K_55 spans the top of the paper's K_ij range (Section I.A, 0.2-1)
+    assert all(g.hi == 1.0 for g in G.GAPS if g.name.endswith(".k55"))
+
+
+@pytest.mark.parametrize("case", G.CASES)
+def test_points_are_preset_corners_and_a_seeded_sobol_sample(case):
+    pts = G.gap_points(case)
+    gs = G.gaps_of(case)
+    d = len(gs)
+    assert list(pts.kind).count("preset") == 1 and pts.kind.iloc[0] == "preset"
+    assert list(pts.kind).count("corner") == 2**d
+    assert list(pts.kind).count("sample") == 2 ** G.SAMPLE["sobol_m"]
+    for g in gs:
+        col = pts[g.name.split(".", 1)[1]]
+        assert col.min() >= g.lo and col.max() <= g.hi
+        assert col.iloc[0] == g.preset
+    assert G.gap_points(case).equals(pts)  # seeded: the same points every time
+
+
+def test_unknown_case_raises():
+    with pytest.raises(ValueError, match="case must be one of"):
+        G.gaps_of("venus")
+    with pytest.raises(ValueError, match="case must be one of"):
+        G.params_at("venus", {})
+
+
+@pytest.mark.parametrize("case", G.CASES)
+def test_every_point_keeps_the_rigid_body_identities(case):
+    """K_1 = m z_CG wherever z_CG moves, and I_xx = I_yy (axisymmetric) at every point."""
+    for _, row in G.gap_points(case).iterrows():
+        p, env = G.params_at(case, row)
+        assert p.k1 == pytest.approx(p.mass * p.z_cg, rel=1e-15)
+        assert p.ixx == p.iyy
+        assert p.iyy >= p.mass * p.z_cg**2 * (1 - 1e-12)  # never below the all-mass-at-CG bound
+        if case == "mars":
+            assert env.atmosphere.rho0 == row["rho0"] and env.atmosphere.scale_height == row["scale_height"]
+
+
+def test_the_cache_key_follows_the_gap_definitions(monkeypatch):
+    key = G.cache_key()
+    assert key == G.cache_key()
+    gaps = G._gaps()
+    monkeypatch.setattr(G, "_gaps", lambda: gaps[:-1])
+    assert G.cache_key() != key
+
+
+def test_the_cache_key_ignores_docstrings():
+    src = 'def f(x):\n    """Doc."""\n    return x\n'
+    assert G._code_only(src) == G._code_only(src.replace("Doc.", "Another doc."))
+    assert G._code_only(src) != G._code_only(src.replace("return x", "return -x"))
+
+
+def test_a_stale_cache_is_not_used(tmp_path):
+    path = tmp_path / "sweep.json"
+    path.write_text('{"key": "stale", "cost_s": 0, "cases": {}}')
+    with pytest.raises(FileNotFoundError, match="no gap sweep"):
+        G.load(path, recompute=False)
+
+
+def test_the_committed_cache_is_current():
+    """The book reads the cache; a stale one would be recomputed at every build."""
+    res = G.load(recompute=False)
+    assert set(res["cases"]) == set(G.CASES)
+    for case, df in res["cases"].items():
+        assert len(df) == len(G.gap_points(case))
+
+
+def _compare(case, points):
+    """Recompute some points and compare with the cache, at bounds from the printed digits."""
+    cached = G.load(recompute=False)["cases"][case].loc[points]
+    fresh = G.sweep([case], {case: G.gap_points(case).loc[points]})[case]
+    for key, claim in S.CLAIMS.items():
+        if claim.case != case:
+            continue
+        # the statement holds at the same points (the status depends on nothing else)
+        a = S._holds(key, claim, cached[claim.holds])
+        b = S._holds(key, claim, fresh[claim.holds])
+        assert (a == b).all(), key
+    for key in PAPER:
+        if key in fresh:
+            # a tenth of half a unit in the last printed digit: the rounding is decided the same way
+            # (integrator and CPU rounding differ by far less: rtol 1e-9 runs)
+            np.testing.assert_allclose(fresh[key], cached[key], atol=0.1 * tolerance(key), rtol=0, err_msg=key)
+    for key in ("sec4.theta_amplitude_deg", "fig12.theta_1deg_at", "mars.lat_re", "ens.with_p50", "ens.without_p50"):
+        if key in fresh:
+            # shown to 3-4 significant digits on the scorecard page: 1e-3 relative
+            np.testing.assert_allclose(fresh[key].astype(float), cached[key].astype(float), rtol=1e-3, err_msg=key)
+
+
+def test_recomputed_baseline_points_match_the_cache():
+    _compare("baseline", [0, 1])
+
+
+@pytest.mark.slow
+def test_recomputed_mars_points_match_the_cache():
+    _compare("mars", [0, 32])
+
+
+def test_the_ensemble_s_default_draws_use_the_gap_ranges():
+    """Chapter 09's draws (ensemble.default_vary) span the gap engine's ranges (issue 23)."""
+    from parachute.ensemble import default_vary
+    from parachute.presets import get_preset
+
+    pr = get_preset("mars-ringsail")
+    v = default_vary(pr)
+    g = {x.name: x for x in G.GAPS}
+    assert v["k55"].bounds() == (g["mars.k55"].lo, g["mars.k55"].hi)
+    assert v["k15"].bounds() == (g["baseline.k15"].lo, g["baseline.k15"].hi)
+    rho = g["mars.rho0"]
+    assert v["density_scale"].bounds() == pytest.approx((rho.lo / rho.preset, rho.hi / rho.preset), rel=1e-12)
+    for name, (kind, mu, sigma) in G.START_SPREAD.items():
+        assert (v[name].kind, v[name].a, v[name].b) == (kind, pr.initial.get(name, 0.0), sigma), name
+    # nothing that moves an inertia or z_CG without its identity
+    assert not {"ixx", "iyy", "izz", "z_cg", "first_moment"} & set(v)
