@@ -225,10 +225,11 @@ def build_parser() -> Parser:
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=cmd_presets)
 
-    from . import cli_ensemble, cli_sim
+    from . import cli_ensemble, cli_identify, cli_sim
 
     cli_sim.register(sub, add_common)
     cli_ensemble.register(sub, add_common)
+    cli_identify.register(sub, add_common)
     try:
         from . import cli_analysis
     except ImportError:  # the atlas and sensitivity commands, while they are being added

@@ -77,11 +77,15 @@ PRIOR_K = (0.2, 1.0)
 _STATE_SCALE = {"u": 1.0, "v": 1.0, "w": 1.0, "p": 0.1, "q": 0.1, "r": 0.1,
                 "phi": 0.1, "theta": 0.1, "psi": 0.1, "north": 10.0, "east": 10.0, "h": 10.0}  # fmt: skip
 _ACCEL = ("ax", "ay", "az")
-#: RK45 tolerances of the fit's runs: the integration error (about 1e-9 relative)
-#: stays far below the finite-difference step of the Jacobian (1e-5 relative), so the
-#: Jacobian columns carry about four correct digits, plenty for a covariance.
+#: RK45 tolerances of the fit's runs, and the finite-difference step of the Jacobian
+#: (relative to each unknown's scale).  The integration error, about 1e-9 relative,
+#: over a step of 1e-6 leaves the columns about three correct digits.  A longer step
+#: is not safe: along an unstable descent (the Mars coning) the outputs bend within
+#: 1e-5 of a parameter's value, and forward differences there overstate the
+#: information tenfold (measured).  The covariance takes central differences, whose
+#: truncation error is second order.
 _RTOL = _ATOL = 1e-9
-_FD_STEP = 1e-5
+_FD_STEP = 1e-6
 
 
 class MeasurementError(ValueError):
@@ -565,7 +569,8 @@ class Identification:
     restarts : tuple of float
         Cost of each seeded restart (all close to ``cost`` when the optimum is unique).
     evaluations : int
-        Compiled runs the fit flew (all rounds and restarts).
+        Compiled runs the fit flew (all rounds and restarts), counted in runs of the whole
+        record (a run over a quarter of it counts a quarter).
     free : tuple of str
         The free parameters (the first ``len(free)`` of ``names``).
     problem : Problem
@@ -739,15 +744,20 @@ class _Objective:
             self._cache = {key: r}
         return self._cache[key]
 
-    def jac(self, z):
+    def jac(self, z, central: bool = False):
         r0 = self(z)
         th0 = self.full(z)
         idx = np.flatnonzero(self.mask)
         h = _FD_STEP * self.scale[idx]
         lo, hi = self.prob.bounds
-        th = np.tile(th0, (len(idx), 1))
+        n = len(idx)
         sign = np.where(th0[idx] + h > hi[idx], -1.0, 1.0)  # step inside the bounds
-        th[np.arange(len(idx)), idx] += sign * h
+        if central:
+            central = bool(np.all(th0[idx] - h >= lo[idx]) and np.all(th0[idx] + h <= hi[idx]))
+        th = np.tile(th0, (2 * n if central else n, 1))
+        th[np.arange(n), idx] += sign * h
+        if central:
+            th[n + np.arange(n), idx] -= h
         res, status = self.raw(th)
         if np.any(status != 0):
             bad = self.prob.names[idx[int(np.flatnonzero(status != 0)[0])]]
@@ -755,7 +765,9 @@ class _Objective:
 
             raise IntegrationError(f"the run for the Jacobian column of {bad} failed", 0.0,
                                    self.prob.x0)
-        r = (res / self.sigma).reshape(len(idx), -1)
+        r = (res / self.sigma).reshape(len(th), -1)
+        if central:
+            return ((r[:n] - r[n:]) / (2.0 * h)[:, None]).T
         return ((r - r0[None]) / (sign * h)[:, None]).T
 
 
@@ -802,7 +814,7 @@ def information(prob: Problem, values, sigma) -> np.ndarray:
     if isinstance(sigma, Mapping):
         sigma = [sigma[c] for c in prob.meas.channels]
     obj = _Objective(prob, np.asarray(sigma, float), fixed=np.asarray(values, float))
-    j = obj.jac(np.asarray(values, float))
+    j = obj.jac(np.asarray(values, float), central=True)
     return j.T @ j
 
 
@@ -916,14 +928,34 @@ def identify(data, preset="baseline", free=("k11", "k33", "cn_alpha"), *, params
             new = np.maximum(new, 1e-12)
             if progress is not None:
                 progress(rnd + 1, total)
-            settled = np.max(np.abs(new / sigma - 1.0)) < 1e-3
+            settled = np.max(np.abs(new / sigma - 1.0)) < 1e-2  # 1 %: moves θ by far less than its sd
             sigma = new
             if settled:
                 return z, sigma, sol
         rms, _ = _residual_stats(res, channels)
         raise NotConvergedError(f"the noise estimates did not settle in {max_rounds} rounds", float(sol.cost), rms)
 
-    z, sigma, sol = relax(z, sigma)
+    # grow the horizon (2.5 s, 5 s, ... then the whole record), the noise at its first
+    # guess: the initial states settle on short, cheap runs before the long ones, whose
+    # response to them (an unstable lateral mode) is too nonlinear to start from afar
+    def grow(z, sigma):
+        nonlocal runs
+        span = float(prob.meas.t[-1])
+        horizon = 2.5
+        while horizon < 0.75 * span:
+            k = int(round(horizon / prob.meas.dt)) + 1
+            short = Problem(prob.preset, prob.params, prob.free, prob.states, prob.x0,
+                            Measurement(prob.meas.t[:k], {c: v[:k] for c, v in prob.meas.data.items()}, prob.meas.dt),
+                            prob.noise)  # fmt: skip
+            obj = _Objective(short, sigma)
+            s0 = fit(obj, z, (lo, hi))
+            runs += obj.runs * k / len(prob.meas.t)  # counted in runs of the whole record
+            if s0.status > 0:
+                z = s0.x
+            horizon *= 2.0
+        return z
+
+    z, sigma, sol = relax(grow(z, sigma), sigma)
     obj = _Objective(prob, sigma)
     best_cost = _nll(obj(z), sigma, len(prob.meas.t))
     costs = []
@@ -934,6 +966,7 @@ def identify(data, preset="baseline", free=("k11", "k33", "cn_alpha"), *, params
         z1[:nf] = np.clip(z1[:nf] * np.exp(rng.normal(0.0, 0.3, nf)), lo[:nf], hi[:nf])
         o = _Objective(prob, sigma)
         try:
+            z1 = grow(z1, sigma)
             s1 = fit(o, z1, (lo, hi))
             c1 = _nll(s1.fun, sigma, len(prob.meas.t)) if s1.status > 0 else math.inf
         except Exception:  # noqa: BLE001 - a restart that fails says nothing about the optimum
@@ -946,7 +979,7 @@ def identify(data, preset="baseline", free=("k11", "k33", "cn_alpha"), *, params
             z, sigma, sol = relax(s1.x, sigma)
             obj = _Objective(prob, sigma)
             best_cost = _nll(obj(z), sigma, len(prob.meas.t))
-    jac = obj.jac(z)
+    jac = obj.jac(z, central=True)
     runs += obj.runs
     cov = _check_identifiable(jac.T @ jac, prob.names, prob.scale)
     res = (obj(z) * np.repeat(sigma[None], len(prob.meas.t), 0).ravel()).reshape(-1, len(channels))
@@ -954,7 +987,7 @@ def identify(data, preset="baseline", free=("k11", "k33", "cn_alpha"), *, params
     return Identification(
         names=prob.names, values=z, cov=cov, noise=dict(zip(channels, (float(s) for s in sigma))),
         rms=rms, whiteness=white, cost=best_cost, converged=True, restarts=tuple(costs),
-        evaluations=runs, free=prob.free, problem=prob, solution=sol,
+        evaluations=int(math.ceil(runs)), free=prob.free, problem=prob, solution=sol,
     )  # fmt: skip
 
 
