@@ -160,8 +160,8 @@ CLAIMS = {
                    "alpha std {mars.with.alpha_std:.2f} deg with, {mars.without.alpha_std:.2f} deg without; means "
                    "{mars.with.alpha_mean:.1f} and {mars.without.alpha_mean:.1f} deg", "mars-claims"),
     "fig17": Claim(_M, "ens.ok", ("ens.with_p50", "ens.without_p50", "ens.ratio"),
-                   "median Omega {ens.with_p50:.2f} deg/s with ({ens.with_lo:.2f}-{ens.with_hi:.2f}), "
-                   "{ens.without_p50:.2f} without ({ens.without_lo:.2f}-{ens.without_hi:.2f}) over the start values; "
+                   "median Omega {ens.with_p50:.1f} deg/s with ({ens.with_lo:.1f}-{ens.with_hi:.1f}), "
+                   "{ens.without_p50:.1f} without ({ens.without_lo:.1f}-{ens.without_hi:.1f}) over the start values; "
                    "higher in {ens.paired_pct:.0f} % of paired runs", "mars-ensemble"),
     "text.a33_gt_a11_moment": Claim(
         _B, "couple.w_reduced", ("couple.qdot",),
