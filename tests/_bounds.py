@@ -92,3 +92,41 @@ def assert_within_global_error(a, b, truth, what: str = "") -> None:
         f"{what}: paths differ beyond 10x the global error in columns {np.flatnonzero(bad).tolist()}: "
         f"difference {np.atleast_1d(err)[bad]} against bound {np.atleast_1d(tol)[bad]}"
     )
+
+
+def eig_tol(a, da, which=None) -> float:
+    """Bound on how far the eigenvalues of ``a`` move when ``a`` moves by ``da``.
+
+    First-order perturbation theory: ``|dλ_i| <= κ_i ||dA||_2`` with ``κ_i = 1 / |y_i^H x_i|``
+    for unit left and right eigenvectors (Wilkinson).  A factor 10 covers the second order
+    and the eigen-solver's own backward error (``eval_tol`` of the matrix, added to ``dA``).
+
+    Parameters
+    ----------
+    a : array_like, shape (n, n)
+        The reference matrix.
+    da : array_like, shape (n, n)
+        The other path's matrix minus ``a``.
+    which : array_like of int, optional
+        Indices of the eigenvalues (in ``scipy.linalg.eig`` order) that are compared; a
+        (nearly) defective one (κ > 1e8) gets the square-root bound of a 2x2 Jordan block
+        (larger blocks must be left out).  Default: all.
+
+    Returns
+    -------
+    float
+    """
+    from scipy.linalg import eig
+
+    a = np.asarray(a, float)
+    lam, yl, xr = eig(a, left=True, right=True)
+    yl = yl / np.linalg.norm(yl, axis=0)
+    xr = xr / np.linalg.norm(xr, axis=0)
+    overlap = np.abs(np.sum(yl.conj() * xr, axis=0))
+    idx = np.arange(lam.size) if which is None else np.asarray(which)
+    size = np.linalg.norm(np.asarray(da, float), 2) + eval_tol(a)
+    if (overlap[idx] < 1e-8).any():
+        # κ > 1e8: a (nearly) defective eigenvalue, a 2x2 Jordan block here (a planar glide's
+        # double zero); it moves as the square root of the perturbation (Lidskii)
+        return float(10.0 * np.sqrt(size * np.linalg.norm(a, 2)))
+    return float(10.0 * (1.0 / overlap[idx]).max() * size)

@@ -8,6 +8,8 @@ from parachute.equilibrium import NoEquilibriumError, eaton_equilibrium
 from parachute.linear import appendix_a, linearize
 from parachute.presets import BASELINE, MARS_RINGSAIL
 
+from _bounds import eig_tol
+
 
 def _cases():
     """Glides, no-glides, both lateral signs, and the branches of the batched solver."""
@@ -27,6 +29,14 @@ def _cases():
 CASES = _cases()
 
 
+def _rightmost(a):
+    """Indices (in scipy.linalg.eig order) of the eigenvalues with the largest real part."""
+    from scipy.linalg import eig
+
+    lam = eig(a, right=False)
+    return np.flatnonzero(lam.real == lam.real.max())
+
+
 def test_equilibria_match_one_at_a_time():
     b = sweep.ParameterBatch.from_params(CASES)
     eq = sweep.equilibria(b)
@@ -40,6 +50,10 @@ def test_equilibria_match_one_at_a_time():
             continue
         n_glide += 1
         assert eq.glide[i], f"case {i}: batched solver missed a glide"
+        # both solvers polish the root of Eq. (14)-(17)'s one-variable residual to machine
+        # precision (brentq: xtol 1e-15, rtol 4 eps; batched Newton: 60 iterations), so each
+        # lies within eps |residual terms| / |f'| of it: 1e-13 rad allows a condition of ~400
+        # (the cases' largest, alpha_t = 40 deg, is ~20); theta, u, w are smooth in alpha
         assert eq.alpha[i] == pytest.approx(ref.alpha, abs=1e-13)
         assert eq.theta[i] == pytest.approx(ref.theta, abs=1e-13)
         assert eq.u[i] == pytest.approx(ref.u, rel=1e-12)
@@ -55,7 +69,10 @@ def test_matrices_match_the_complex_step_jacobian():
     no = ~eq.glide
     assert np.isnan(al[no][:, :3]).all() and np.isnan(at[no][:, :2, :2]).all()  # NaN without a glide
     for i in np.nonzero(eq.glide)[0]:
-        ref = linearize(eaton_equilibrium(CASES[i]))  # the equilibria agree to ~1e-13
+        ref = linearize(eaton_equilibrium(CASES[i]))
+        # the equilibria agree to 1e-13 (above) and the entries are smooth in them with
+        # relative sensitivities below ~1e2; the complex-step Jacobian has no truncation
+        # error, so 1e-10 relative (1e-12 of the largest entry for near-zero ones) is the bound
         np.testing.assert_allclose(al[i], ref.a_long, rtol=1e-10, atol=1e-12 * np.abs(ref.a_long).max())
         np.testing.assert_allclose(at[i], ref.a_lat, rtol=1e-10, atol=1e-12 * np.abs(ref.a_lat).max())
 
@@ -68,14 +85,31 @@ def test_analyze_many_matches_verdicts_and_eigenvalues():
             continue
         eq = eaton_equilibrium(p)
         assert res.lat_verdict[i] == stability.lateral_verdict(eq)
+        # c2 is a closed form of the equilibrium (a product of a few factors): rel 1e-10 is
+        # the equilibrium's 1e-13 times a relative sensitivity of up to 1e3
         assert res.lat_c2[i] == pytest.approx(stability.lateral_margin(eq), rel=1e-10)
-        assert res.long_growth[i] == pytest.approx(stability.max_real_long(p), rel=1e-9, abs=1e-12)
+        # eigenvalues: first-order perturbation bound from the two paths' matrices
+        a_ref = appendix_a(eq).a_long
+        a_bat = sweep.long_matrices(sweep.ParameterBatch.from_params([p]), sweep.equilibria(sweep.ParameterBatch.from_params([p])))[0]
+        bound = eig_tol(a_ref, a_bat - a_ref, which=_rightmost(a_ref))
+        assert abs(res.long_growth[i] - stability.max_real_long(p)) <= bound
         assert bool(res.long_stable[i]) == (stability.max_real_long(p) < 0)
         lam = np.linalg.eigvals(appendix_a(eq).a_lat)
         live = lam[np.argsort(-np.abs(lam))][:2]  # three eigenvalues are zero
-        assert np.sort(np.abs(lam))[:3] == pytest.approx(0.0, abs=1e-6 * np.abs(lam).max())
-        assert res.lat_growth[i] == pytest.approx(live.real.max(), rel=1e-7, abs=1e-9)
-        assert res.lat_freq[i] == pytest.approx(np.abs(live.imag).max(), rel=1e-7, abs=1e-7)
+        # the zero eigenvalue is defective (a Jordan block): its computed values spread as
+        # (eps ||A||)^(1/3) ~ 6e-6 ||A||, hence the cube-root bound 1e-4 ||A||, not eps
+        assert np.sort(np.abs(lam))[:3] == pytest.approx(0.0, abs=1e-4 * np.abs(lam).max())
+        # the live pair is simple: first-order bound from the two paths' lateral matrices
+        # (the Jordan block's zeros are left out: their κ is infinite)
+        b1 = sweep.ParameterBatch.from_params([p])
+        a_lat = appendix_a(eq).a_lat
+        da = sweep.lat_matrices(b1, sweep.equilibria(b1))[0] - a_lat
+        from scipy.linalg import eig
+
+        order = np.argsort(-np.abs(eig(a_lat, right=False)))[:2]
+        bound = eig_tol(a_lat, da, which=order)
+        assert abs(res.lat_growth[i] - live.real.max()) <= bound
+        assert abs(res.lat_freq[i] - np.abs(live.imag).max()) <= bound
     assert {"unstable", "stable", "no-glide"} <= set(res.lat_verdict)
 
 
@@ -92,6 +126,9 @@ def test_min_cn_alpha_many_matches_brentq(vary, values):
     base = BASELINE if vary == "density" else BASELINE.replace(density=1.0)
     got = sweep.min_cn_alpha_many(sweep.ParameterBatch.from_base(base, **{vary: values}))
     ref = np.array([stability.min_cn_alpha(base.replace(**{vary: float(v)})) for v in values])
+    # brentq and the batched Illinois search both stop with the root inside a bracket of
+    # width <= 2 xtol (xtol = 1e-10 /deg): they differ by at most 4e-10; 1e-9 adds the
+    # rounding of the bracket's end points
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9)
 
 
@@ -115,6 +152,7 @@ def test_boundary_keeps_its_results():
     df = stability.boundary(BASELINE, "density", vals)
     assert list(df.columns) == ["density", "cn_alpha_min"]
     ref = [stability.min_cn_alpha(BASELINE.replace(density=v)) for v in vals]
+    # two brackets of width <= 2 xtol (1e-10 /deg) around one root (see above)
     np.testing.assert_allclose(df["cn_alpha_min"], ref, rtol=0, atol=1e-9)
 
 
@@ -176,8 +214,13 @@ def test_property_batched_equals_one_at_a_time(changes):
             assert not res.equilibrium.glide[i]
             continue
         assert res.equilibrium.glide[i]
+        # random cases reach glides conditioned up to ~1e5 (alpha_t near 80 deg, tiny C_Na):
+        # 1e-9 rad is eps times that, with a factor 50
         assert res.equilibrium.alpha[i] == pytest.approx(eq.alpha, abs=1e-9)
         assert res.equilibrium.theta[i] == pytest.approx(eq.theta, abs=1e-9)
         assert res.lat_verdict[i] == stability.lateral_verdict(eq)
         ref = stability.max_real_long(p)
-        assert res.long_growth[i] == pytest.approx(ref, rel=1e-6, abs=1e-9)
+        b1 = sweep.ParameterBatch.from_params([p])
+        a_ref = appendix_a(eq).a_long
+        bound = eig_tol(a_ref, sweep.long_matrices(b1, sweep.equilibria(b1))[0] - a_ref, which=_rightmost(a_ref))
+        assert abs(res.long_growth[i] - ref) <= bound
