@@ -1,0 +1,333 @@
+"""Identification of the apparent inertia from a measured descent (issue 25).
+
+Synthetic twins: descents flown with known coefficients by the package itself, noise
+added at the levels of :data:`parachute.identify.IMU_NOISE`, identified again.  The
+truth must lie inside the reported intervals and the 95 % intervals must cover it in
+about 95 % of seeds.  Every bad input is refused with the column or flag named.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import replace
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from parachute import identify as ident
+from parachute.cli import main
+from parachute.presets import get_preset
+
+#: A short planar drop (Table 1 baseline, Table 3 release: u = -3, w = 5 m/s, θ = 30°),
+#: longitudinal channels only, its start fixed: three unknowns, fitted in about 2 s.
+SHORT = dict(duration=8.0, dt=0.1, channels=("q", "theta_deg", "ax", "az"))
+SHORT_START = {"q": 0.0, "theta_deg": 30.0}
+FREE = ("k11", "k33", "cn_alpha")
+
+
+def _truth(preset: str) -> np.ndarray:
+    p = get_preset(preset).params
+    return np.array([getattr(p, n) for n in FREE])
+
+
+# ------------------------------------------------------------------ bad input (fast)
+def _frame(n=50, dt=0.1, **cols):
+    t = np.arange(n) * dt
+    base = {"t": t, "q": np.zeros(n), "theta_deg": 30.0 + np.zeros(n)}
+    base.update(cols)
+    return pd.DataFrame(base)
+
+
+@pytest.mark.parametrize(
+    ("change", "column", "match"),
+    [
+        (lambda d: d.drop(columns=["t"]), "t", "missing"),
+        (lambda d: d.assign(t=d.t[::-1].to_numpy()), "t", "backwards"),
+        (lambda d: d.assign(t=np.r_[d.t.to_numpy()[:-1], d.t.iloc[-2]]), "t", "backwards or repeats"),
+        (lambda d: d.assign(t=d.t ** 1.1), "t", "not uniform"),
+        (lambda d: d.assign(q=np.r_[np.nan, d.q.to_numpy()[1:]]), "q", "not finite"),
+        (lambda d: d.assign(theta_deg=np.r_[d.theta_deg.to_numpy()[:-1], np.inf]), "theta_deg", "not finite"),
+        (lambda d: d.assign(pitch=1.0), "pitch", "unknown channel"),
+        (lambda d: d.assign(q="x"), "q", "not numbers"),
+        (lambda d: d.iloc[:2], "t", "at least 3"),
+        (lambda d: d[["t"]], "t", "no channel"),
+    ],
+)
+def test_bad_measurement_names_the_column(change, column, match):
+    with pytest.raises(ident.MeasurementError, match=match) as err:
+        ident.measurement(change(_frame()))
+    assert err.value.column == column
+
+
+def test_too_few_samples_for_the_unknowns_names_t():
+    # 3 samples x 2 channels = 6 measurements for 3 parameters + 2 initial states + 2 noises
+    with pytest.raises(ident.MeasurementError, match="measurements for 7 unknowns") as err:
+        ident.problem(_frame(n=3), "eaton-comparison", FREE)
+    assert err.value.column == "t"
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        (dict(free=("k11", "k12")), "free parameter 'k12' is unknown"),
+        (dict(free=("k11", "k11")), "named twice"),
+        (dict(preset="baseline-9dof"), "6-DoF presets"),
+        (dict(start={"theta": 0.5}), "start value 'theta' is unknown"),
+        (dict(noise={"p": 0.01}), "not a fitted channel"),
+        (dict(noise={"q": -1.0}), "must be a finite number > 0"),
+    ],
+)
+def test_bad_problem(kwargs, match):
+    args = dict(preset="eaton-comparison", free=FREE) | kwargs
+    with pytest.raises(ValueError, match=match):
+        ident.problem(_frame(), args.pop("preset"), args.pop("free"), **args)
+
+
+def test_problem_estimates_the_measured_start_and_keeps_the_rest():
+    prob = ident.problem(_frame(q=np.full(50, 0.02)), "eaton-comparison", FREE, start={"theta_deg": 31.0})
+    assert prob.states == ("q",)  # theta is fixed by --start, u, w come from the preset
+    assert prob.names == FREE + ("q0",)
+    assert prob.x0[7] == pytest.approx(np.radians(31.0), rel=1e-15)
+    assert prob.x0[4] == pytest.approx(0.02, rel=1e-12)  # a line through a constant channel
+    assert prob.x0[0] == -3.0 and prob.x0[2] == 5.0  # Table 3's release
+
+
+# ------------------------------------------------------------------ the model's channels (fast)
+def test_accelerometer_reads_gravity_on_the_glide():
+    # on the steady glide (v' = 0, ω = 0) the specific force is -Rᵀ(0, 0, g): |f| = g,
+    # the aerodynamic force holding the weight; the equilibrium is solved to ~1e-10 and
+    # the run stays on it to the integrator's 1e-9, so 1e-6 g is a wide bound
+    df = ident.twin("baseline", duration=2.0, dt=0.5, channels=("ax", "ay", "az", "theta_deg"), noise={})
+    g = get_preset("baseline").params.gravity
+    f = df[["ax", "ay", "az"]].to_numpy()
+    np.testing.assert_allclose(np.linalg.norm(f, axis=1), g, rtol=1e-6)
+    th = np.radians(df.theta_deg.to_numpy())
+    np.testing.assert_allclose(f[:, 0], g * np.sin(th), atol=1e-6 * g)  # ax = g sin θ
+
+
+def test_accelerometer_matches_differenced_velocity():
+    # f = v' + ω×v - Rᵀ(0,0,g); v' by central differences of the sampled velocity at
+    # 0.01 s: truncation error dt²/6 |v'''|.  After the release's first 0.5 s (where the
+    # canopy snaps from rest and |v'''| is thousands of m/s⁴) |v'''| < 100 m/s⁴: < 2e-3
+    chans = ("u", "v", "w", "p", "q", "r", "phi_deg", "theta_deg", "ax", "ay", "az")
+    d = ident.twin("eaton-comparison", duration=3.0, dt=0.01, channels=chans, noise={})
+    g = get_preset("eaton-comparison").params.gravity
+    vel = d[["u", "v", "w"]].to_numpy()
+    om = d[["p", "q", "r"]].to_numpy()
+    phi, th = np.radians(d.phi_deg.to_numpy()), np.radians(d.theta_deg.to_numpy())
+    vdot = (vel[2:] - vel[:-2]) / 0.02
+    grav = g * np.column_stack([-np.sin(th), np.sin(phi) * np.cos(th), np.cos(phi) * np.cos(th)])
+    f = vdot + np.cross(om[1:-1], vel[1:-1]) - grav[1:-1]
+    late = d.t.to_numpy()[1:-1] >= 0.5
+    np.testing.assert_allclose(f[late], d[["ax", "ay", "az"]].to_numpy()[1:-1][late], atol=2e-3)
+
+
+# ------------------------------------------------------------------ fits
+@pytest.fixture(scope="module")
+def short_fit():
+    df = ident.twin("eaton-comparison", rng=11, **SHORT)
+    return df, ident.identify(df, "eaton-comparison", FREE, start=SHORT_START, restarts=1)
+
+
+def test_short_drop_recovers_the_truth(short_fit):
+    _, fit = short_fit
+    assert fit.converged and fit.optimum_unique
+    # 3.29 sd: the 99.9 % interval, so that this one seed fails with probability < 0.3 %
+    # for the three parameters together (coverage itself is tested over many seeds)
+    z = (fit.values[:3] - _truth("eaton-comparison")) / fit.sd[:3]
+    assert np.all(np.abs(z) < 3.29), z
+    # the noise estimates are those of the twin (each from 81 samples: relative sd
+    # 1/sqrt(2 x 81) = 0.08, so within 30 % is 3.8 sd)
+    for c in SHORT["channels"]:
+        assert fit.noise[c] == pytest.approx(ident.IMU_NOISE[c], rel=0.3)
+
+
+def test_result_tables(short_fit):
+    _, fit = short_fit
+    df = fit.to_frame()
+    assert list(df.index) == list(FREE)
+    assert np.all(df.ci95_low < df.value) and np.all(df.value < df.ci95_high)
+    np.testing.assert_allclose(df.ci95_high - df.ci95_low, 2 * 1.959964 * df.sd, rtol=1e-12)
+    d = fit.to_dict()
+    for n in FREE:
+        assert set(d[n]) >= {"value", "sd", "ci95"}
+    c = fit.correlation.to_numpy()
+    np.testing.assert_allclose(c, c.T, atol=1e-12)
+    np.testing.assert_allclose(np.diag(c), 1.0, atol=1e-12)
+    eig = fit.eigen()
+    assert np.all(np.diff(eig.sd_rel) >= 0)  # best determined first
+    np.testing.assert_allclose(np.linalg.norm(eig[list(FREE)].to_numpy(), axis=1), 1.0, atol=1e-12)
+    a, b, r = fit.most_correlated()
+    assert abs(r) == pytest.approx(np.max(np.abs(c - np.eye(3))), rel=1e-12)
+
+
+def test_profile_agrees_with_the_bound(short_fit):
+    # with a near-quadratic likelihood the profile's rise at ±1 sd is ½ (1 sd)²; the
+    # likelihood is not exactly quadratic, so within 30 % (the profile also re-fits
+    # the other parameters, which is what the marginal sd accounts for)
+    _, fit = short_fit
+    v, s = fit.values[1], fit.sd[1]
+    prof = ident.profile(fit, "k33", [v - s, v, v + s])
+    assert prof.delta.iloc[1] == pytest.approx(0.0, abs=1e-3)
+    np.testing.assert_allclose(prof.delta.iloc[[0, 2]], 0.5, rtol=0.3)
+    with pytest.raises(ValueError, match="not a free parameter"):
+        ident.profile(fit, "k55", [0.1])
+
+
+def test_not_converged_carries_the_residual():
+    df = ident.twin("eaton-comparison", rng=1, **SHORT)
+    with pytest.raises(ident.NotConvergedError, match="residual: cost") as err:
+        ident.identify(df, "eaton-comparison", FREE, start=SHORT_START, max_evaluations=1, restarts=0,
+                       params=replace(get_preset("eaton-comparison").params, k11=0.6))  # fmt: skip
+    assert set(err.value.rms) == set(SHORT["channels"])
+
+
+def test_unidentifiable_names_the_combination():
+    # a planar release never rolls: I_xx has no effect on any channel (a zero column)
+    df = ident.twin("eaton-comparison", rng=2, **SHORT)
+    with pytest.raises(ident.UnidentifiableError, match="ixx") as err:
+        ident.identify(df, "eaton-comparison", ("k11", "ixx"), start=SHORT_START, restarts=0)
+    assert err.value.names == ["ixx"]
+
+
+# ------------------------------------------------------------------ coverage (slow)
+#: Seeds of the coverage study.  Each parameter's 95 % interval covers the truth in
+#: X ~ Binomial(40, 0.95) of them if the bound is right; P(X <= 33) = 0.0048
+#: (scipy.stats.binom.cdf(33, 40, 0.95)), so 34 is the threshold: an honest bound fails
+#: the test for a given parameter with probability 0.5 %, and an interval too narrow by
+#: a factor 1.5 (true coverage 81 %) passes with probability 0.03.
+COVERAGE_SEEDS = 40
+COVERAGE_MIN = 34
+
+
+@pytest.mark.slow
+def test_coverage_of_the_95_percent_intervals():
+    from scipy.stats import binom
+
+    assert binom.cdf(COVERAGE_MIN - 1, COVERAGE_SEEDS, 0.95) < 0.01  # the comment's arithmetic
+    truth = _truth("eaton-comparison")
+    hits = np.zeros(3, int)
+    z = []
+    for seed in range(COVERAGE_SEEDS):
+        df = ident.twin("eaton-comparison", rng=1000 + seed, **SHORT)
+        fit = ident.identify(df, "eaton-comparison", FREE, start=SHORT_START, restarts=0)
+        lo, hi = fit.to_frame()[["ci95_low", "ci95_high"]].to_numpy()[:3].T
+        hits += (lo <= truth) & (truth <= hi)
+        z.append((fit.values[:3] - truth) / fit.sd[:3])
+    assert np.all(hits >= COVERAGE_MIN), hits
+    # the bias: the mean z of 40 seeds has sd 1/sqrt(40) = 0.16; |mean| < 0.55 is 3.5 sd
+    assert np.all(np.abs(np.mean(z, axis=0)) < 0.55), np.mean(z, axis=0)
+
+
+@pytest.mark.slow
+def test_earth_drop_full_imu():
+    # the 20 s drop at 20 Hz with the whole IMU and attitude reference, start estimated
+    df = ident.twin("eaton-comparison", rng=4)
+    fit = ident.identify(df, "eaton-comparison", FREE)
+    assert fit.converged and fit.optimum_unique
+    z = (fit.values[:3] - _truth("eaton-comparison")) / fit.sd[:3]
+    assert np.all(np.abs(z) < 3.29), z  # the 99.9 % interval (see test_short_drop_recovers_the_truth)
+
+
+@pytest.mark.slow
+def test_mars_descent():
+    df = ident.twin("mars-ringsail", duration=20.0, dt=0.1, rng=2)
+    fit = ident.identify(df, "mars-ringsail", FREE, restarts=1)
+    truth = _truth("mars-ringsail")
+    z = (fit.values[:3] - truth) / fit.sd[:3]
+    assert np.all(np.abs(z) < 3.29), z
+    # on Mars K11 and K33 are known almost only together: their correlation passes 0.99
+    assert fit.correlation.loc["k11", "k33"] > 0.99
+
+
+@pytest.mark.slow
+def test_mars_density_is_not_a_parameter_of_the_flight():
+    # the Mars preset takes its density from the altitude: the parameter `density` has
+    # no effect on the run, and the fit says so by name
+    df = ident.twin("mars-ringsail", duration=6.0, dt=0.2, channels=("q", "theta_deg"), rng=3)
+    with pytest.raises(ident.UnidentifiableError, match="density"):
+        ident.identify(df, "mars-ringsail", ("k11", "density"), restarts=0)
+
+
+# ------------------------------------------------------------------ the command line
+@pytest.fixture(scope="module")
+def measured(tmp_path_factory):
+    path = tmp_path_factory.mktemp("identify") / "drop.csv"
+    ident.twin("eaton-comparison", rng=5, **SHORT).to_csv(path, index=False)
+    return path
+
+
+def test_cli_json(measured, capsys):
+    rc = main(["identify", str(measured), "--preset", "eaton-comparison", "--free", "k11,k33,cn_alpha",
+               "--start", "q=0,theta_deg=30", "--noise", "q=0.005", "--restarts", "1", "--json"])  # fmt: skip
+    out = capsys.readouterr()
+    assert rc == 0, out.err
+    data = json.loads(out.out)
+    for n in FREE:
+        v = data[n]
+        assert v["ci95"][0] < v["value"] < v["ci95"][1] and v["sd"] > 0
+    assert set(data["correlation"]) == set(FREE)
+    assert data["noise"]["q"] == 0.005 and "q" not in data["noise_estimated"]
+    assert set(data["residuals"]["rms"]) == set(SHORT["channels"])
+    assert data["converged"] is True
+
+
+def test_cli_table(measured, capsys):
+    rc = main(["identify", str(measured), "--preset", "eaton-comparison", "--free", "k11",
+               "--start", "q=0,theta_deg=30", "--restarts", "0"])  # fmt: skip
+    out = capsys.readouterr().out
+    assert rc == 0
+    assert "k11" in out and "95 % interval" in out and "[m/s^2]" in out
+
+
+@pytest.mark.parametrize(
+    ("edit", "column"),
+    [
+        (lambda d: d.drop(columns=["t"]), "t"),
+        (lambda d: d.assign(t=d.t[::-1].to_numpy()), "t"),
+        (lambda d: d.assign(az=np.r_[d.az.to_numpy()[:5], np.nan, d.az.to_numpy()[6:]]), "az"),
+        (lambda d: d.assign(wind=0.0), "wind"),
+        (lambda d: d.iloc[:2], "t"),
+    ],
+)
+def test_cli_bad_file_exit_2_names_the_column(measured, tmp_path, capsys, edit, column):
+    path = tmp_path / "bad.csv"
+    edit(pd.read_csv(measured)).to_csv(path, index=False)
+    before = set(tmp_path.iterdir())
+    rc = main(["identify", str(path), "--preset", "eaton-comparison", "--free", "k11,k33,cn_alpha"])
+    err = capsys.readouterr().err
+    assert rc == 2 and f"column {column!r}" in err, err
+    assert err.count("\n") == 1
+    assert set(tmp_path.iterdir()) == before  # nothing written
+
+
+@pytest.mark.parametrize(
+    ("args", "match"),
+    [
+        (["--free", "k12"], "--free"),
+        (["--free", ""], "--free"),
+        (["--free", "k11", "--noise", "q=-1"], "--noise"),
+        (["--free", "k11", "--start", "theta=1"], "--start"),
+        (["--free", "k11", "--restarts", "x"], "--restarts"),
+    ],
+)
+def test_cli_bad_flags_exit_2(measured, capsys, args, match):
+    rc = main(["identify", str(measured), "--preset", "eaton-comparison", *args])
+    assert rc == 2 and match in capsys.readouterr().err
+
+
+def test_cli_missing_file_exit_5(tmp_path, capsys):
+    rc = main(["identify", str(tmp_path / "none.csv"), "--free", "k11"])
+    assert rc == 5
+
+
+def test_cli_no_convergence_and_singular_exit_3(measured, capsys):
+    rc = main(["identify", str(measured), "--preset", "eaton-comparison", "--free", "k11,k33,cn_alpha",
+               "--set", "k11=0.6", "--start", "q=0,theta_deg=30", "--max-evaluations", "1"])  # fmt: skip
+    err = capsys.readouterr().err
+    assert rc == 3 and "residual" in err
+    rc = main(["identify", str(measured), "--preset", "eaton-comparison", "--free", "k11,ixx",
+               "--start", "q=0,theta_deg=30", "--restarts", "0"])  # fmt: skip
+    err = capsys.readouterr().err
+    assert rc == 3 and "ixx" in err and "combination" in err
