@@ -77,6 +77,9 @@ def test_model_satisfies_corrected_eq7_8(nu, phi, theta):
     xdot = model.rhs(0.0, x)
     force, moment = model.loads(x, params.density, params.gravity)
     lhs = _numeric_eq7_8(params, x, xdot[:6])
+    # Eqs. (7)-(8) evaluated term by term against the kernel's mass-matrix solve: the solve
+    # loses cond(M) eps (about 1e5 eps for these inertias), the terms are up to ~1e4 N:
+    # 1e-9 relative and 1e-8 N absolute bound both
     np.testing.assert_allclose(lhs, np.r_[force, moment[:2]], rtol=1e-9, atol=1e-8)
     # and the yaw equation the paper omits: I_zz r_dot = 0 for an axisymmetric system
     assert xdot[IDX["r"]] == pytest.approx(0.0, abs=1e-12)
@@ -98,6 +101,7 @@ def test_printed_eq7_8_are_wrong_in_the_ur_terms():
 @given(angles, angles, st.floats(-3.1, 3.1))
 def test_dcm_matches_scipy_zyx(phi, theta, psi):
     r = Rotation.from_euler("ZYX", [psi, theta, phi]).as_matrix()
+    # unit-sized entries, products of three sines/cosines each: ~10 eps; 1e-14 is 45 eps
     np.testing.assert_allclose(euler_to_dcm(phi, theta, psi), r, atol=1e-14)
 
 
@@ -112,6 +116,7 @@ def test_euler_rates_match_rotation_derivative(phi, theta, psi, w):
     r_m = euler_to_dcm(phi - h * rates[0], theta - h * rates[1], psi - h * rates[2])
     rdot = (r1 - r_m) / (2 * h)
     wx = np.array([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+    # central difference: truncation h^2 |R'''| / 6 and rounding eps / h, for unit-sized R
     np.testing.assert_allclose(rdot, r0 @ wx, atol=1e-7)
 
 

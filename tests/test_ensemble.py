@@ -6,6 +6,7 @@ import pytest
 
 pytest.importorskip("numba")
 
+from _bounds import assert_within_global_error  # noqa: E402
 from parachute import ensemble, fast  # noqa: E402
 from parachute.dynamics import IDX, Model  # noqa: E402
 from parachute.presets import get_preset  # noqa: E402
@@ -29,9 +30,13 @@ def test_vectorized_pack_equals_one_at_a_time(name):
         for s in ("u", "v", "w", "p", "q", "r", "phi_deg", "theta_deg", "psi_deg", "h"):
             if s in row:
                 x0[IDX[s.removesuffix("_deg")]] = float(row[s]) * (np.pi / 180 if s.endswith("_deg") else 1)
+        # packing copies or forms each entry with a few operations (K1 = m z_CG, A_ij from
+        # K_ij rho D^n): a few eps, so 1e-14 (45 eps) bounds it
         np.testing.assert_allclose(ps[i], p, rtol=1e-14)
         np.testing.assert_allclose(aps[i, : len(ap)], ap, rtol=1e-14)
         np.testing.assert_allclose(eps[i], ep, rtol=1e-14)
+        # a glide start comes from each path's equilibrium root (brentq to xtol 1e-15 against
+        # the batched Newton), conditioned up to ~1e5 on these draws: 1e-9 relative
         np.testing.assert_allclose(y0s[i], x0, rtol=1e-9, atol=1e-12)
         ps_ = params.replace(density=params.density * scale)
         eq = eaton_equilibrium(ps_)
@@ -160,12 +165,17 @@ def test_two_body_fast_equals_reference_and_carries_the_joint():
     fast_runs = ensemble.run(d, "mars-ringsail-9dof", duration=120.0, dt=0.1)
     ref_runs = ensemble.run(d, "mars-ringsail-9dof", duration=120.0, dt=0.1, method="reference")
     cols = ["t_end", "V_end", "cone_deg_max", "omega_deg_s_median", "omega_deg_s_max"]
-    np.testing.assert_allclose(fast_runs[cols].to_numpy(float), ref_runs[cols].to_numpy(float), rtol=1e-6)
+    # bound: 10x the reference path's global error at rtol 1e-8 (tests/_bounds.py)
+    truth = ensemble.run(d, "mars-ringsail-9dof", duration=120.0, dt=0.1, rtol=1e-12, atol=1e-12)
+    assert_within_global_error(fast_runs[cols].to_numpy(float), ref_runs[cols].to_numpy(float),
+                               truth[cols].to_numpy(float), what="9-DoF summaries")  # fmt: skip
     assert fast_runs["ground"].all()
     base = get_preset("mars-ringsail-9dof").params
     for run_id, dj in d["joint_damping"].items():
         want = summarize(run_preset("mars-ringsail-9dof", params=base.replace(joint_damping=float(dj)), dt=0.1))
-        assert fast_runs.loc[run_id, "t_end"] == pytest.approx(want["t_end"], rel=1e-6)
+        # the same bound, for the one-run API against the ensemble's row
+        assert_within_global_error(fast_runs.loc[run_id, "t_end"], want["t_end"], truth.loc[run_id, "t_end"],
+                                   what="t_end")  # fmt: skip
     # different dampings give different descents: the column is not ignored
     assert fast_runs["omega_deg_s_median"].nunique() == len(d)
 

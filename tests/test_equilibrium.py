@@ -37,6 +37,8 @@ def test_eqs_14_to_17_hold(baseline):
     qs = 0.5 * p.density * eq.V**2 * p.area
     mg = p.mass * p.gravity
     t = apparent_terms(p)
+    # residuals of forces of ~1e3 N, each a sum of two terms rounded to eps: 1e-9 N and 1e-8
+    # N m are ~1e4 eps of the terms' size (the root itself is polished to xtol 1e-15 rad)
     assert cn * qs + mg * math.sin(eq.theta) == pytest.approx(0, abs=1e-9)  # Eq. (14)
     assert -ct * qs + mg * math.cos(eq.theta) == pytest.approx(0, abs=1e-9)  # Eq. (15)
     assert -p.z_cg * mg * math.sin(eq.theta) + (t.a33 - t.a11) * eq.u * eq.w == pytest.approx(0, abs=1e-8)  # (16)
@@ -47,6 +49,7 @@ def test_k33_to_k11_recovers_white_wolf(baseline):
     """Section II: as K33 -> K11 the couple drops out and Eqs. (11)-(13) return."""
     e = eaton_equilibrium(baseline.replace(k33=baseline.k11))
     w = white_wolf_equilibrium(baseline)
+    # Eqs. (11)-(13) in closed form against the root finder at xtol 1e-15: 1e-12 is 1e3 times it
     assert e.theta == pytest.approx(0.0, abs=1e-12)
     assert e.alpha == pytest.approx(w.alpha, rel=1e-12)
     assert e.V == pytest.approx(w.V, rel=1e-12)
@@ -58,6 +61,9 @@ def test_alpha_theta_independent_of_density_and_v_scales(rho):
     """Fig. 5: alpha, theta do not change with rho; V goes as rho^-1/2."""
     e0 = eaton_equilibrium(BASELINE)
     e1 = eaton_equilibrium(BASELINE.replace(density=rho))
+    # an exact invariance (Section II): only the root finder's xtol (1e-15 rad) and the
+    # rounding of the scaled inputs separate the two roots; theta is small (0.09 rad), so
+    # its relative bound is 10x looser
     assert e1.alpha == pytest.approx(e0.alpha, rel=1e-10)
     assert e1.theta == pytest.approx(e0.theta, rel=1e-9)
     assert e1.V == pytest.approx(e0.V * math.sqrt(BASELINE.density / rho), rel=1e-10)
@@ -80,6 +86,8 @@ def test_dimensionless_results_survive_rescaling(s):
 
     l0 = analyze(p).long_eigenvalues
     l1 = analyze(q).long_eigenvalues
+    # eigenvalues of two matrices equal to ~1e-10 after scaling; κ of these simple
+    # eigenvalues is below 1e2, so 1e-7 leaves a factor 10
     np.testing.assert_allclose(np.sort_complex(l1 * math.sqrt(s)), np.sort_complex(l0), rtol=1e-7)
 
 

@@ -5,6 +5,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from _bounds import eval_tol
 from parachute.aero import TabulatedAero
 from parachute.dynamics import Model
 from parachute.equilibrium import NoEquilibriumError, eaton_equilibrium
@@ -29,6 +30,8 @@ def test_jacobian_equals_appendix_a(params):
     eq = eaton_equilibrium(params)
     lj, la = linearize(eq), appendix_a(eq)
     scale = np.max(np.abs(lj.a))
+    # complex step (no truncation error) against Appendix A's closed forms: each entry is a
+    # few dozen operations on the equilibrium, ~1e2 eps of the largest entry; 1e-12 is 4500 eps
     np.testing.assert_allclose(lj.a_long, la.a_long, rtol=0, atol=1e-12 * scale)
     np.testing.assert_allclose(lj.a_lat, la.a_lat, rtol=0, atol=1e-12 * scale)
     assert lj.coupling < 1e-12 * scale  # Section III.B: the two motions decouple
@@ -64,7 +67,7 @@ def test_property_appendix_a_equals_complex_step(params):
     except NoEquilibriumError:
         return
     lj, la = linearize(eq), appendix_a(eq)
-    scale = np.max(np.abs(lj.a))  # about 6e-15 seen over 400 random sets
+    scale = np.max(np.abs(lj.a))  # the bound of the test above: 4500 eps of the largest entry
     np.testing.assert_allclose(la.a_long, lj.a_long, rtol=0, atol=1e-12 * scale)
     np.testing.assert_allclose(la.a_lat, lj.a_lat, rtol=0, atol=1e-12 * scale)
 
@@ -88,7 +91,10 @@ def test_appendix_a_blocks_broadcast_over_a_batch():
         one = appendix_a(e)
         assert one.a_long.shape == (4, 4) and one.a_lat.shape == (5, 5)
         for got, ref in ((a_long[i], one.a_long), (a_lat[i], one.a_lat)):
-            np.testing.assert_allclose(got, ref, rtol=0, atol=1e-15 * np.abs(ref).max())
+            # the same expressions on arrays and on n = 1: numpy's vectorized sin/cos may
+            # differ from its scalar loop by a few ulp, over a few dozen operations per
+            # entry: 1e-13 (450 eps) of the largest entry
+            np.testing.assert_allclose(got, ref, rtol=0, atol=1e-13 * np.abs(ref).max())
 
 
 def test_complex_step_matches_central_differences(section4):
@@ -103,6 +109,8 @@ def test_complex_step_matches_central_differences(section4):
         xp[j] += h
         xm[j] -= h
         jf[:, j] = (model.rhs(0, xp)[:9] - model.rhs(0, xm)[:9]) / (2 * h)
+    # central differences with h = 1e-6 |x|: truncation h^2 |f'''| / 6 ~ 1e-12 |x|^2 and
+    # rounding eps |f| / h ~ 2e-10 |f|; with |f| and the entries below ~1e3 that is < 1e-6
     np.testing.assert_allclose(jc, jf, rtol=1e-5, atol=1e-6)
 
 
@@ -116,6 +124,8 @@ def test_tabulated_aero_linearizes_like_polynomial(section4):
     tab = TabulatedAero(a, cn, ct)
     eq = eaton_equilibrium(section4, tab)
     e0 = eaton_equilibrium(section4)
+    # not rounding: the table samples Eqs. (9)-(10) and PCHIP interpolates them, with an
+    # error set by the table's spacing (the 1e-6 / 1e-4 are the interpolation's size here)
     assert eq.alpha == pytest.approx(e0.alpha, rel=1e-6)
     np.testing.assert_allclose(linearize(eq, tab).a_long, linearize(e0).a_long, rtol=1e-4, atol=1e-6)
 
@@ -124,14 +134,16 @@ def test_lateral_zero_modes(section4):
     """A_lat: zero r' row (Eq. 37), zero psi' column, and the axial-turn null vector."""
     eq = eaton_equilibrium(section4)
     a = linearize(eq).a_lat
-    np.testing.assert_allclose(a[2], 0, atol=1e-14)  # r' row (rounding only)
+    np.testing.assert_allclose(a[2], 0, atol=eval_tol(a))  # r' row: terms that cancel exactly
     assert not np.any(a[:, 4])  # psi' column
     null = np.array([-eq.u, 0, 0, np.tan(eq.theta), 1 / np.cos(eq.theta)])
-    np.testing.assert_allclose(a @ null, 0, atol=1e-12)
+    np.testing.assert_allclose(a @ null, 0, atol=eval_tol(np.abs(a) @ np.abs(null)))
     ms = modes(a)
     assert sum(m.kind == "zero" for m in ms) == 3
     (pair,) = [m for m in ms if m.kind == "oscillatory"]
-    assert pair.eigenvalue.real == pytest.approx(np.trace(a) / 2, rel=1e-9)
+    # the three zeros sum to the trace of the solver's backward error (their ε^(1/3) spread
+    # cancels over the cube roots of unity), so Re λ of the pair is trace/2 to eval_tol
+    assert pair.eigenvalue.real == pytest.approx(np.trace(a) / 2, rel=1e-9, abs=eval_tol(a))
 
 
 lat_st = st.builds(
@@ -156,6 +168,8 @@ def test_lateral_criterion_a33_vs_a11(params):
     re = max(m.eigenvalue.real for m in live)
     lam = np.linalg.eigvals(rep.linear.a_lat)
     lam = lam[np.argsort(-np.abs(lam))][:2]  # the live pair
+    # the live pair is simple and far from the zeros: its product is exact to κ eps ||A||
+    # relative, with κ of order 1 here; 1e-6 leaves room for κ up to 1e9
     assert np.real(np.prod(lam)) == pytest.approx(lateral_margin(rep.equilibrium), rel=1e-6, abs=1e-9)
     if verdict == "unstable":
         assert lateral_criterion(params) == "unstable" and re > 0
