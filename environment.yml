@@ -93,6 +93,7 @@ dependencies:
       - pyparsing==3.3.3
       - pytest==9.2.0
       - pytest-randomly==5.1.0
+      - pytest-timeout==2.4.0
       - pytest-xdist==3.9.0
       - python-dateutil==4.0.0
       - PyYAML==6.0.4
