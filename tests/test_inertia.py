@@ -88,9 +88,12 @@ def _quad(a, b, c, which):
 @given(axes, axes, axes)
 def test_carlson_matches_quadrature(a, b, c):
     ia, ib, ic = ellipsoid_integrals(a, b, c)
+    # quad's own error target is epsrel 1.49e-8; Carlson's forms are exact to ~eps
     assert ia == pytest.approx(_quad(a, b, c, "a"), rel=1e-8)
     assert ib == pytest.approx(_quad(a, b, c, "b"), rel=1e-8)
     assert ic == pytest.approx(_quad(a, b, c, "c"), rel=1e-8)
+    # an identity of the exact integrals; scipy's elliprd is accurate to a few eps and each
+    # term is a product of a few factors: 1e-12 is 4500 eps
     assert ia + ib + ic == pytest.approx(2.0, rel=1e-12)
 
 
@@ -98,6 +101,8 @@ def test_carlson_matches_quadrature(a, b, c):
 @given(axes, axes, st.floats(0.01, 100.0))
 def test_estimate_is_scale_free(a, c, s):
     e1, e2 = ellipsoid_estimate(a, c), ellipsoid_estimate(s * a, s * c)
+    # exact scale invariance: only the rounding of the scaled inputs through elliprd (a few
+    # eps) separates them; 1e-10 allows a condition of 1e5 for flat ellipsoids
     assert e2.k11 == pytest.approx(e1.k11, rel=1e-10)
     assert e2.k33 == pytest.approx(e1.k33, rel=1e-10)
 
@@ -108,6 +113,8 @@ def test_prolate_closed_form(ratio):
     a, c = 1.0, ratio
     e = math.sqrt(1 - (a / c) ** 2)
     gamma0 = 2 * (1 - e * e) / e**3 * (math.atanh(e) - e)
+    # closed form (atanh) against Carlson: both a few eps; the closed form loses e^-3 digits
+    # near the sphere (cancellation in atanh(e) - e), bounded here by c/a <= 10
     assert ellipsoid_integrals(a, a, c)[2] == pytest.approx(gamma0, rel=1e-12)
     lc = lamb_coefficients(a, c)
     assert lc.axial == pytest.approx(gamma0 / (2 - gamma0), rel=1e-12)

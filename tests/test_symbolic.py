@@ -50,7 +50,12 @@ def test_lateral_block_determinant_vanishes():
 # --------------------------------------------------------------------------- two bodies
 # The derivation of the 9-DoF equations against parachute.kernel9 (issue 16).
 
-#: Largest accepted relative gap; the derivation and the kernel agree to ~1e-15.
+#: Largest accepted relative gap between sympy's lambdified expressions and the kernel.
+#: Both evaluate the same quantities in float by different operation orders; each entry is
+#: a sum of up to a few hundred products of O(1) factors (the Hessian of T, Hamel's
+#: forcing), so their difference is at most ~1e3 eps of the largest term, and the largest
+#: term exceeds the entry by at most ~1e2 (cancellation in the 9 x 9 blocks): 1e3 * 1e2 *
+#: eps = 2e-11, hence 1e-11 relative to the entry's scale is the bound.
 TWO_BODY_RTOL = 1e-11
 
 
