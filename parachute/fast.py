@@ -522,17 +522,21 @@ def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=Tru
     # The compiled work runs on threads even for one block, so that the main thread stays
     # in Python and runs a signal's handler at once (SIGINT, SIGTERM, SIGHUP); whatever it
     # raises sets the stop flag, and the runs return within one step.
+    jobs: list = []
     with ThreadPoolExecutor(workers) as pool:  # _many releases the GIL
-        jobs = [pool.submit(_many, y0s[a:b], ps[a:b], aps[a:b], eps[a:b], *args, out[a:b], control)
-                for a, b in zip(bounds[:-1], bounds[1:]) if b > a]  # fmt: skip
-        pending = set(jobs)
-        try:
+        finished = False
+        try:  # from the first submit on: a signal at any point must stop the runs begun
+            for a, b in zip(bounds[:-1], bounds[1:]):
+                if b > a:
+                    jobs.append(pool.submit(_many, y0s[a:b], ps[a:b], aps[a:b], eps[a:b], *args, out[a:b], control))
+            pending = set(jobs)
             while pending:
                 _, pending = wait(pending, timeout=0.1, return_when=FIRST_EXCEPTION)
                 if any(j.done() and j.exception() is not None for j in jobs):
                     break
+            finished = not pending
         finally:
-            if pending:  # a signal's exception, or a failed block: stop every other run now
+            if not finished:  # a signal's exception, or a failed block: stop every other run now
                 control[0] = 1.0
         for job in jobs:
             job.result()

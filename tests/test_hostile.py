@@ -10,6 +10,7 @@ parameter times every kind of bad value, every numeric flag times every bad numb
 from __future__ import annotations
 
 import math
+import textwrap
 import os
 import sys
 from fractions import Fraction
@@ -140,6 +141,37 @@ case(2, "ixx must equal iyy for the axisymmetric two-body split", "montecarlo", 
 
 case(2, "unknown preset 'nope'", "view", "missing.csv", "--preset", "nope")
 
+# 6c. two-body inputs no physical system or integrator can fly (issue 26): refused before any work
+BASE9 = ("--preset", "baseline-9dof")
+for cmd in (["equilibrium"], ["stability"], ["simulate", "--duration", "1"]):
+    case(2, "confluence = 1e-06 m puts the riser confluence inside the canopy", *cmd, *BASE9, "--set", "confluence=1e-6")
+    # baseline-9dof: d = 8.379 m, r_p = 0.300 m, so a confluence at 8.2 m leaves 0.18 m for a 0.3 m sphere
+    case(2, "confluence = 8.2 m leaves no room for the payload", *cmd, *BASE9, "--set", "confluence=8.2")
+for name, unit in (("joint_damping", "N m s/rad"), ("joint_stiffness", "N m/rad")):
+    for method in ("DOP853", "Radau", "LSODA"):
+        case(2, f"{name} = 1e+308 {unit} gives the joint a time scale of", "simulate", *NINE, "--method", method,
+             "--set", f"{name}=1e308")  # fmt: skip
+    case(2, f"{name} = 1e+308 {unit} gives the joint a time scale", "stability", *BASE9, "--set", f"{name}=1e308")
+case(2, "--vary joint_damping: uniform(1e+12,1e+13): at 1e+12, joint_damping = 1e+12 N m s/rad gives the joint",
+     "montecarlo", *NINE, "--n", "4", "--seed", "1", "--vary", "joint_damping=uniform(1e12,1e13)")  # fmt: skip
+# ... an overflow is named as one, not quoted as the reason for "no equilibrium" (exit 2, not 3)
+case(2, "the arithmetic overflows for these inputs (a value of the model is not finite), so there is no equilibrium",
+     "stability", "--set", "k11=1e308")  # fmt: skip
+
+# 6d. sizes checked before any allocation (exit 2, naming the estimate)
+case(2, "--n: a Sobol' sample of n = 1,099,511,627,776 (", "sensitivity", "--output", "cn_alpha_min",
+     "--n", "1099511627776")  # fmt: skip
+case(2, "--x, --y: a grid of 1,000,000,000 x 1,000,000,000 = 1,000,000,000,000,000,000 cells would need about",
+     "atlas", "--x", "density=0.2:1.5:1000000000", "--y", "ai_scale=0:1.5:1000000000")  # fmt: skip
+
+# 6e. view --preset that does not fit the file (exit 2)
+case(2, "'good9.csv' is a two-body trajectory (canopy and payload), but mars-ringsail is a rigid preset", "view",
+     "good9.csv", "--preset", "mars-ringsail", "--rrd", "out.rrd")  # fmt: skip
+case(2, "'full.csv' is a rigid-body trajectory, but mars-ringsail-9dof is a two-body preset", "view", "full.csv",
+     "--preset", "mars-ringsail-9dof", "--rrd", "out.rrd")  # fmt: skip
+case(2, "the riser confluence in 'good9.csv' is 0 m below the canopy, mars-ringsail-9dof's is 35 m", "view",
+     "good9.csv", "--preset", "mars-ringsail-9dof", "--rrd", "out.rrd")  # fmt: skip
+
 # 7. outputs that cannot be written (exit 2, before any work, naming the flag)
 for cmd in (["simulate", "--duration", "1"], ["montecarlo", "--n", "3000", "--seed", "1"]):
     suffix = ".csv" if cmd[0] == "simulate" else ".parquet"
@@ -150,6 +182,15 @@ case(2, "--rrd: output folder 'nodir' does not exist", "simulate", "--duration",
 case(2, "--rrd: output file 'adir.rrd' is a directory", "simulate", "--duration", "1", "--out", "a.csv", "--rrd", "adir.rrd")
 case(2, "suffix must be one of .rrd", "simulate", "--duration", "1", "--out", "a.csv", "--rrd", "a.csv")
 case(2, "--rrd: output folder 'nodir' does not exist", "view", "full.csv", "--rrd", "nodir/x.rrd")
+# ... and outputs that are not regular files: a FIFO (a device is tested below, where mknod works), a directory
+for argv in (["simulate", "--duration", "1", "--out", "fifo.csv"], ["simulate", "--duration", "1", "--rrd", "fifo.rrd"],
+             ["montecarlo", "--n", "3", "--seed", "1", "--out", "fifo.parquet"], ["view", "full.csv", "--rrd", "fifo.rrd"],
+             ["atlas", "--x", "density=0.5:1:2", "--y", "ai_scale=0:1:2", "--out", "fifo.csv"],
+             ["atlas", "--x", "density=0.5:1:2", "--y", "ai_scale=0:1:2", "--plot", "fifo.png"]):  # fmt: skip
+    flag, target = argv[-2], argv[-1]
+    case(2, f"{flag}: output file '{target}' is a FIFO, not a regular file; not replacing it", *argv)
+case(2, "--plot: output file 'adir.png' is a directory", "atlas", "--x", "density=0.5:1:2", "--y", "ai_scale=0:1:2",
+     "--plot", "adir.png")  # fmt: skip
 
 # 8. files that cannot be read (exit 2, naming the file)
 for name, msg in (("adir.csv", "'adir.csv' is a directory"), ("empty.csv", "'empty.csv' is empty"),
@@ -199,8 +240,10 @@ def _files(tmp):
 
     header = ",".join(OUTPUT_COLUMNS) + "\n"
     row = ",".join("1" for _ in OUTPUT_COLUMNS) + "\n"
-    for d in ("adir.csv", "adir.parquet", "adir.rrd", "adir.toml"):
+    for d in ("adir.csv", "adir.parquet", "adir.rrd", "adir.toml", "adir.png"):
         (tmp / d).mkdir()
+    for fifo in ("fifo.csv", "fifo.rrd", "fifo.parquet", "fifo.png"):  # opened for writing, these would block
+        os.mkfifo(tmp / fifo)
     files = {
         "empty.csv": "", "header.csv": header, "full.csv": header + row + row, "full.txt": header + row,
         "few.csv": "t,u\n0,1\n", "nan.csv": header + row + "nan" + row[1:], "back.csv": header + row + "0" + row[1:], "bad.toml": "mass = [\n", "stray.toml": "mass = 1.0\n[parachute]\ndiameter = 2.0\n",
@@ -228,6 +271,7 @@ def _files(tmp):
         "partial9.csv": table([row(), row()], drop=("e3",)), "nan9.csv": table([row(), row(e1="nan")]),
         "text9.csv": table([row(), row(joint_deg="abc")]), "quat9.csv": table([row(e1="1", e2="1", e3="1")]),
         "zero9.csv": table([row(), row(e0="0")]),
+        "good9.csv": table([row(), row(t="2")]),  # every position 1: the confluence sits on O
     }  # fmt: skip
     for name, text in two_body.items():
         (tmp / name).write_text(text)
@@ -238,6 +282,7 @@ def _id(c):
     return " ".join(c[0])[:90] or "empty"
 
 
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="FIFOs")
 @pytest.mark.parametrize("argv,code,msg", CASES, ids=[_id(c) for c in CASES])
 def test_hostile_cli(argv, code, msg, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
@@ -540,3 +585,192 @@ def test_ctrl_c_while_loading_exits_130(monkeypatch, capsys):
         _entry.run()
     assert info.value.code == 130
     assert capsys.readouterr().err == "parachute: interrupted\n"
+
+
+# --------------------------------------------------------------------------- issue 26: the newer surfaces
+def test_character_device_output_is_not_replaced(tmp_path, monkeypatch, capsys):
+    """``mknod full.csv c 1 7; parachute simulate --out full.csv`` must not turn the node into a file."""
+    import stat
+
+    node = tmp_path / "full.csv"
+    try:
+        os.mknod(node, stat.S_IFCHR | 0o666, os.makedev(1, 7))  # /dev/full's numbers
+    except (OSError, AttributeError):
+        pytest.skip("mknod needs root (or is not available here)")
+    monkeypatch.chdir(tmp_path)
+    rc = main(["simulate", "--duration", "1", "--out", "full.csv"])
+    _, err = capsys.readouterr()
+    assert rc == 2 and err == ("parachute: error: --out: output file 'full.csv' is a character device, "
+                               "not a regular file; not replacing it\n")  # fmt: skip
+    assert stat.S_ISCHR(os.stat(node).st_mode) and sorted(p.name for p in tmp_path.iterdir()) == ["full.csv"]
+
+
+def test_disk_full_names_the_file(tmp_path, monkeypatch, capsys):
+    """A full disk while writing (an OSError without a file name): the line names the output, exit 5."""
+    from parachute import io
+
+    def full(*a, **k):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(io, "write_frame", full)
+    rc = main(["simulate", "--duration", "1", "--out", "a.csv"])
+    _, err = capsys.readouterr()
+    assert rc == EXIT["io"] == 5 and err == "parachute: I/O error 'a.csv': No space left on device\n"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_library_newline_is_flattened(monkeypatch, capsys):
+    """A library's message with a newline (scipy's "...measured by the \\n improvement") stays one line."""
+    from parachute import twobody
+
+    def stuck(*a, **k):
+        raise twobody.NoFreeJointEquilibriumError(
+            "no free-joint glide found: The iteration is not making good progress, as measured by the \n"
+            "  improvement from the last ten iterations.", 16.7)  # fmt: skip
+
+    monkeypatch.setattr(twobody, "free_joint_equilibrium", stuck)
+    rc = main(["equilibrium", "--preset", "baseline-9dof"])
+    _, err = capsys.readouterr()
+    assert rc == 3 and err.count("\n") == 1
+    assert "as measured by the improvement from the last ten iterations. (residual 16.7)" in err
+
+
+@pytest.mark.parametrize("argv", [["stability", "--set", "k11=1e308"], ["equilibrium", "--set", "k11=1e308"],
+                                  ["stability", "--set", "k33=1e308"]])  # fmt: skip
+def test_no_nan_or_inf_quoted_as_a_reason(argv, capsys):
+    import re
+
+    rc = main(argv)
+    _, err = capsys.readouterr()
+    assert rc == 2 and err.count("\n") == 1, err
+    assert not re.search(r"(?<![\w.])[-+]?(nan|inf)(?!\w)", err, re.IGNORECASE), err
+
+
+def test_free_joint_solution_that_is_not_a_glide_exit_3(monkeypatch, capsys):
+    """A solver root head down at 0.73 m/s (the issue's confluence=1e-6 case, now refused earlier) is exit 3."""
+    from parachute import twobody
+
+    real = twobody.free_joint_equilibrium
+
+    class Fake:
+        def __init__(self, d):
+            self.d = d
+
+        def to_dict(self):
+            return self.d
+
+    bogus = {"u": -0.734, "w": -4.8e-5, "V": 0.734, "alpha_deg": -90.004, "theta_deg": 1538.66,
+             "theta_payload_deg": 1080.0, "residual": 8.6e-16}  # fmt: skip
+    monkeypatch.setattr(twobody, "free_joint_equilibrium", lambda p, *a, **k: Fake(bogus))
+    for cmd in ("equilibrium", "stability"):
+        rc = main([cmd, "--preset", "baseline-9dof", "--json"])
+        out, err = capsys.readouterr()
+        assert rc == 3 and out == "" and err.count("\n") == 1
+        assert "the free-joint solution is not a glide (alpha -90.0 deg, theta 1538.7 deg, the payload's theta " \
+               "1080.0 deg, V 0.734 m/s against the rigid glide's 8.43 m/s)" in err  # fmt: skip
+    monkeypatch.setattr(twobody, "free_joint_equilibrium", real)
+    assert main(["equilibrium", "--preset", "baseline-9dof"]) == 0  # the real glide passes the same check
+
+
+def test_spawn_without_an_x_server(monkeypatch):
+    """DISPLAY names a display where no X server listens: exit 6 before any work (it exited 0 after 18 s)."""
+    from parachute import viewer
+
+    monkeypatch.setattr(viewer, "_viewer_executable", lambda: "/usr/bin/rerun")
+    free = next(n for n in range(900, 1000) if not os.path.exists(f"/tmp/.X11-unix/X{n}"))
+    with pytest.raises(viewer.ViewerUnavailable, match=f"DISPLAY=':{free}' has no X server listening"):
+        viewer.check_spawn({"DISPLAY": f":{free}"}, "linux")
+    with pytest.raises(viewer.ViewerUnavailable, match="is not of the form"):
+        viewer.check_spawn({"DISPLAY": "nonsense"}, "linux")
+    with pytest.raises(viewer.ViewerUnavailable, match="no X server answering on 127.0.0.1:6"):
+        viewer.check_spawn({"DISPLAY": f"127.0.0.1:{free}"}, "linux")
+
+
+def test_api_types_named():
+    """``split`` of a rigid set and ``trajectories(runs=[5])`` name the argument (issue 26, class 6)."""
+    from parachute import ensemble
+    from parachute.twobody import split
+
+    with pytest.raises(TypeError, match=r"split\(params\): params must be a TwoBodyParachute, got Parachute"):
+        split(BASELINE)
+    draws = ensemble.draw("baseline", 3, 1)
+    with pytest.raises(ValueError, match=r"runs: 5 is not a run label of draws \(labels 0..2, 3 runs\)"):
+        ensemble.trajectories(draws, "baseline", runs=[5], duration=1.0)
+    with pytest.raises(TypeError, match="runs must be a sequence of run labels"):
+        ensemble.trajectories(draws, "baseline", runs=5, duration=1.0)
+
+
+# Signals while compiled runs fly: the child prints STARTED on stderr when the compiled work begins
+# (deterministic: the signal goes after that line, never after a sleep).
+_SIGNALLED = textwrap.dedent(
+    """
+    import sys
+    from parachute import fast
+    from parachute.cli import main
+
+    fast.warm()  # compiled (or loaded from the cache) before the clock starts: a compile is not a run
+    real = fast.solve_many
+
+    def announced(*a, **k):
+        print("STARTED", file=sys.stderr, flush=True)
+        return real(*a, **k)
+
+    fast.solve_many = announced
+    sys.exit(main(sys.argv[1:]))
+    """
+)
+
+#: Seconds from the signal to the exit: the requirement is one second; the rest is the margin for a
+#: loaded 2-core machine (threads joining, the interpreter's teardown).  Before the stop flag a
+#: SIGTERM waited for the run itself: 908 s for the issue's example.
+_STOP_BOUND_S = 5.0
+
+
+@pytest.mark.skipif(os.name != "posix", reason="signals")
+@pytest.mark.parametrize(
+    "sig,code,line",
+    [("SIGTERM", 143, "parachute: terminated"), ("SIGINT", 130, "parachute: interrupted"),
+     ("SIGHUP", 129, "parachute: hung up (SIGHUP)")],
+)  # fmt: skip
+def test_signal_stops_compiled_ensemble(tmp_path, sig, code, line):
+    """The issue's example: 4 stiff two-body runs, each of which would take its whole step budget."""
+    import signal
+    import subprocess
+    import time
+
+    argv = ["montecarlo", "--preset", "mars-ringsail-9dof", "--n", "4", "--seed", "1", "--vary",
+            "joint_damping=uniform(1e9,1e10)", "--keep-going", "--out", "mc.parquet"]  # fmt: skip
+    proc = subprocess.Popen([sys.executable, "-c", _SIGNALLED, *argv], cwd=tmp_path, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)  # fmt: skip
+    try:
+        lines = []
+        while True:  # the compile notice may come first
+            got = proc.stderr.readline()
+            assert got, "".join(lines)
+            if got.strip() == "STARTED":
+                break
+            lines.append(got)
+        sent = time.monotonic()
+        proc.send_signal(getattr(signal, sig))
+        out, err = proc.communicate(timeout=120)
+        took = time.monotonic() - sent
+    finally:
+        if proc.poll() is None:  # pragma: no cover
+            proc.kill()
+    assert proc.returncode == code and err.strip().splitlines() == [line] and out == ""
+    assert took < _STOP_BOUND_S, f"{sig} took {took:.1f} s to stop the compiled runs"
+    assert list(tmp_path.iterdir()) == []  # no partial --out, no temporary
+
+
+@pytest.mark.slow
+def test_stiff_compiled_run_ends_on_its_step_budget(capsys):
+    """A joint that passes the time-scale floor but is stiff for RK45: exit 4, naming the joint's values."""
+    from parachute.fast import MAX_STEPS
+
+    rc = main(["montecarlo", "--preset", "mars-ringsail-9dof", "--n", "2", "--seed", "1", "--no-defaults",
+               "--vary", "joint_damping=uniform(1e9,1e10)"])  # fmt: skip
+    out, err = capsys.readouterr()
+    assert rc == EXIT["integration"] == 4 and out == "" and err.count("\n") == 1
+    assert err.startswith("parachute: draw 0: integration failed: compiled integration failed: ")
+    assert f"more than {MAX_STEPS:,} steps" in err and "stiff: joint_stiffness 0 N m/rad, joint_damping " in err
