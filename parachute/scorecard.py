@@ -651,7 +651,7 @@ MARS_ENSEMBLE = {"n": 40, "seed": 7}
 
 
 def mars_ensemble(n: int | None = None, seed: int | None = None, params=None) -> pd.DataFrame:
-    """Median Ω [deg/s] of each run of a seeded ensemble of start values, with and without apparent inertia.
+    """Median Ω [deg/s] per run of a seeded start-value ensemble, with and without apparent inertia.
 
     The two ensembles share their draws (paired runs) of the start values of
     :data:`parachute.gaps.START_SPREAD` (φ0, θ0 within their printed digits, the
