@@ -136,10 +136,8 @@ START_SPREAD = {
 SAMPLE = {"sobol_m": 4, "seed": 22, "ensemble_n": 24, "ensemble_seed": 7}
 
 
-def __getattr__(name: str):
-    if name == "GAPS":
-        return _gaps()
-    raise AttributeError(name)
+#: Every unprinted input, once (:class:`Gap`: range, preset value, source of the range).
+GAPS = _gaps()
 
 
 def gaps_of(case: str) -> tuple[Gap, ...]:
