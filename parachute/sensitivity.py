@@ -574,7 +574,7 @@ def sobol(
 #: The book's study (chapter 11): output -> base sample size N of the *half* sample.
 #: :func:`study` evaluates 2N (the Saltelli rows of N are the first rows of those of 2N,
 #: the Sobol' sequence's prefix) and analyses both, for the N-against-2N check.
-STUDY = {"cn_alpha_min": 4096, "limit_cycle_deg": 256, "omega_median": 512, "t_ground": 512}
+STUDY = {"cn_alpha_min": 4096, "limit_cycle_deg": 512, "omega_median": 512, "t_ground": 512}
 #: Seed of the book's study.
 STUDY_SEED = 1
 
