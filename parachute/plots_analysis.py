@@ -212,9 +212,9 @@ def joint_map_plot(frame, rigid_growth: float, rigid_omega: float):
     ----------
     frame : pandas.DataFrame
         :func:`parachute.rigidity.joint_map` (columns ``stiffness_ratio``,
-        ``damping_fraction``, ``coning_re``, ``omega_deg_s_median``).
+        ``damping_fraction``, ``growth``, ``omega_deg_s_median``).
     rigid_growth : float
-        The rigid body's coning growth rate [1/s] (the ratio's denominator).
+        The rigid body's growth rate [1/s] (its coning pair; the ratio's denominator).
     rigid_omega : float
         The rigid descent's median Ω [deg/s].
 
@@ -227,7 +227,7 @@ def joint_map_plot(frame, rigid_growth: float, rigid_omega: float):
     ks = sorted(frame["stiffness_ratio"].unique())
     fs = sorted(frame["damping_fraction"].unique())
     fig, axes = plt.subplots(1, 2, figsize=(7.2, 3.4), constrained_layout=True, sharey=True)
-    panels = (("coning_re", rigid_growth, "coning growth / rigid"), ("omega_deg_s_median", rigid_omega,
+    panels = (("growth", rigid_growth, "fastest growth / rigid (8 km glide)"), ("omega_deg_s_median", rigid_omega,
               "median Ω / rigid (descent)"))  # fmt: skip
     for ax, (col, ref, title) in zip(axes, panels):
         z = np.full((len(ks), len(fs)), np.nan)
