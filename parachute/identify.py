@@ -77,6 +77,8 @@ PRIOR_K = (0.2, 1.0)
 _STATE_SCALE = {"u": 1.0, "v": 1.0, "w": 1.0, "p": 0.1, "q": 0.1, "r": 0.1,
                 "phi": 0.1, "theta": 0.1, "psi": 0.1, "north": 10.0, "east": 10.0, "h": 10.0}  # fmt: skip
 _ACCEL = ("ax", "ay", "az")
+#: The fields a preset's aerodynamics is built from (Eqs. 9-10).
+_AERO_FIELDS = ("cn_alpha", "ct_trim", "ct_alpha", "alpha_trim_deg")
 #: RK45 tolerances of the fit's runs, and the finite-difference step of the Jacobian
 #: (relative to each unknown's scale).  The integration error, about 1e-9 relative,
 #: over a step of 1e-6 leaves the columns about three correct digits.  A longer step
@@ -353,6 +355,7 @@ class Problem:
     x0: np.ndarray
     meas: Measurement
     noise: dict
+    _aero: dict = field(default_factory=dict, repr=False, compare=False)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -394,11 +397,16 @@ class Problem:
             model could be built (a row that could not holds a neighbour's model).
         """
         nf = len(self.free)
+        thetas = np.atleast_2d(thetas)
         y0s = np.tile(self.x0, (len(thetas), 1))
+        for k, s in enumerate(self.states):
+            y0s[:, IDX[s]] = thetas[:, nf + k]
+        try:  # every row at once (ParameterBatch validates them together)
+            return (y0s, *self._pack_batch(thetas[:, :nf]), np.ones(len(thetas), bool))
+        except ValueError:  # some row has no model: one by one
+            pass
         packed, ok = [], np.ones(len(thetas), bool)
         for i, th in enumerate(thetas):
-            for s, v in zip(self.states, th[nf:]):
-                y0s[i, IDX[s]] = v
             try:
                 params = with_updates(self.params, dict(zip(self.free, (float(v) for v in th[:nf])))) if nf else self.params
                 aero = self.preset.aero(params) if self.preset.aero is not None else None
@@ -416,6 +424,41 @@ class Problem:
         aps = fast.pack_many([a for _, a, _ in packed])
         eps = np.array([e for _, _, e in packed])
         return y0s, ps, aps, eps, ok
+
+    def _pack_batch(self, values: np.ndarray):
+        """Parameter, aerodynamics and environment rows of many parameter sets, vectorized.
+
+        A preset's own aerodynamics (a table) is built from Eqs. (9)-(10)'s four fields
+        (``cn_alpha ct_trim ct_alpha alpha_trim_deg``, as :func:`parachute.presets.eaton_standin_aero`
+        does), so it is built once per distinct set of them and kept.
+        """
+        from .aero import PolynomialAero
+        from .dynamics import pack_params
+        from .sweep import ParameterBatch
+
+        n = len(values)
+        cols = {name: values[:, k] for k, name in enumerate(self.free)} or {"mass": np.full(n, self.params.mass)}
+        batch = ParameterBatch.from_base(self.params, **cols)
+        ps = np.atleast_2d(pack_params(batch))
+        if self.preset.aero is None:
+            pa = PolynomialAero.from_params(batch)
+            aps = np.column_stack(np.broadcast_arrays(
+                kernel.AERO_POLYNOMIAL, pa.cn_alpha, pa.ct_trim, pa.ct_alpha, pa.alpha_trim))  # fmt: skip
+        else:
+            rows = []
+            for i in range(n):
+                key = tuple(float(np.broadcast_to(getattr(batch, f), (n,))[i]) for f in _AERO_FIELDS)
+                if key not in self._aero:
+                    if len(self._aero) > 4096:
+                        self._aero.clear()
+                    self._aero[key] = np.asarray(self.preset.aero(batch.params(i)).packed(), float)
+                rows.append(self._aero[key])
+            aps = fast.pack_many(rows)
+        if {"density", "gravity"} & set(self.free):
+            eps = np.array([self.preset.environment(batch.params(i)).packed() for i in range(n)])
+        else:
+            eps = np.tile(self.preset.environment(self.params).packed(), (n, 1))
+        return ps, aps, eps
 
     def predict(self, thetas: np.ndarray):
         """The model's channels for each row of unknowns, flown as one batch.
@@ -946,7 +989,7 @@ def identify(data, preset="baseline", free=("k11", "k33", "cn_alpha"), *, params
             k = int(round(horizon / prob.meas.dt)) + 1
             short = Problem(prob.preset, prob.params, prob.free, prob.states, prob.x0,
                             Measurement(prob.meas.t[:k], {c: v[:k] for c, v in prob.meas.data.items()}, prob.meas.dt),
-                            prob.noise)  # fmt: skip
+                            prob.noise, prob._aero)  # fmt: skip
             obj = _Objective(short, sigma)
             s0 = fit(obj, z, (lo, hi))
             runs += obj.runs * k / len(prob.meas.t)  # counted in runs of the whole record
@@ -1191,8 +1234,8 @@ def posterior(fit: Identification, n_samples: int = 10_000, *, walkers: int | No
     p0 = rng.multivariate_normal(fit.values, fit.cov * 0.01, size=walkers, method="eigh")
     p0[:, :nf] = np.clip(p0[:, :nf], plo + 1e-9, phi - 1e-9)
     steps = -(-n_samples // walkers)
-    sampler = emcee.EnsembleSampler(walkers, nd, log_prob, vectorize=True, seed=int(seed))
-    sampler._random = np.random.mtrand.RandomState(seed)  # noqa: SLF001 - emcee 3 seeds this way
+    sampler = emcee.EnsembleSampler(walkers, nd, log_prob, vectorize=True)
+    sampler.random_state = np.random.RandomState(seed).get_state()  # emcee 3's way to seed its moves
     total = burn + steps
     state = p0
     for i, state in enumerate(sampler.sample(p0, iterations=total)):

@@ -331,3 +331,24 @@ def test_cli_no_convergence_and_singular_exit_3(measured, capsys):
                "--start", "q=0,theta_deg=30", "--restarts", "0"])  # fmt: skip
     err = capsys.readouterr().err
     assert rc == 3 and "ixx" in err and "combination" in err
+
+
+@pytest.mark.parametrize("preset", ["eaton-comparison", "mars-ringsail", "baseline"])
+def test_batch_pack_is_the_single_pack(preset):
+    # the vectorized set-up of many parameter rows is the same arithmetic as
+    # parachute.fast.pack of each model: bit for bit
+    from parachute import fast
+    from parachute.dynamics import Model
+    from parachute.params import with_updates
+
+    df = ident.twin(preset, duration=1.0, dt=0.5, channels=("q", "theta_deg"), noise={})
+    prob = ident.problem(df, preset, FREE)
+    th = np.tile(prob.start, (4, 1))
+    th[:, :3] *= 1.0 + 0.01 * np.arange(4)[:, None]
+    y0s, ps, aps, eps, ok = prob.pack(th)
+    assert ok.all()
+    pr = get_preset(preset)
+    for i in range(4):
+        params = with_updates(prob.params, dict(zip(FREE, th[i, :3])))
+        p, a, e = fast.pack(Model(params, pr.aero(params) if pr.aero else None, pr.environment(params)))
+        assert np.array_equal(p, ps[i]) and np.array_equal(a, aps[i, : len(a)]) and np.array_equal(e, eps[i])

@@ -1,0 +1,70 @@
+"""Benchmark (not a test): the cost of an identification, in single compiled runs.
+
+Run with ``.venv/bin/python benchmarks/bench_identify.py [POSTERIOR_SAMPLES]``.
+
+Issue 25 asks that one 3-parameter output-error fit of a 20 s drop test at 20 Hz
+cost at most 300 single compiled runs of that descent.  Both are timed here in one
+process, so the ratio carries over between machines: the run is the same descent
+(Table 1 baseline, Table 3 release, the fit's RK45 tolerances) flown once by
+:func:`parachute.fast.solve_one`; the fit is :func:`parachute.identify.identify` of
+its twin (gyros, attitude, accelerometers: 9 channels, 401 samples; 3 parameters and
+6 initial states free).  Then the posterior (emcee, default 10,000 samples after
+burn-in) of the chapter's case, as a ratio to one of its runs.  Nothing here asserts.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+import numpy as np
+
+
+def _one_run_time(prob, reps: int = 20) -> float:
+    from parachute import fast, identify
+
+    y0s, ps, aps, eps, _ = prob.pack(prob.start[None])
+    t_end = float(prob.meas.t[-1])
+    args = (y0s[0], ps[0], aps[0], eps[0], t_end, prob.meas.dt, identify._RTOL, identify._ATOL)
+    fast.solve_one(*args, ground=False)  # compiled or loaded
+    t0 = time.perf_counter()
+    for _ in range(reps):
+        fast.solve_one(*args, ground=False)
+    return (time.perf_counter() - t0) / reps
+
+
+def main(n_posterior: int = 10_000) -> None:
+    from parachute import identify
+
+    df = identify.twin("eaton-comparison", duration=20.0, dt=0.05, rng=1)
+    free = ("k11", "k33", "cn_alpha")
+    prob = identify.problem(df, "eaton-comparison", free)
+    prob.predict(prob.start[None])  # compile or load the compiled path once
+    t_run = _one_run_time(prob)
+    rows = []
+    for restarts in (0, 2):
+        t0 = time.perf_counter()
+        fit = identify.identify(prob, restarts=restarts)
+        t_fit = time.perf_counter() - t0
+        rows.append((restarts, t_fit, fit.evaluations))
+    print(f"one compiled run of the 20 s drop at 20 Hz: {1e3 * t_run:.1f} ms")
+    for restarts, t_fit, n_eval in rows:
+        print(f"3-parameter fit, {restarts} restarts: {t_fit:.2f} s = {t_fit / t_run:.0f} single runs "
+              f"({n_eval} runs flown, in batches on {identify.fast.threads()} threads; the issue's limit: 300)")
+
+    # the posterior of the chapter's case (see parachute.identify_cache)
+    short = identify.twin("eaton-comparison", duration=8.0, dt=0.1, channels=("q", "theta_deg", "ax", "az"), rng=11)
+    fit = identify.identify(short, "eaton-comparison", free, start={"q": 0.0, "theta_deg": 30.0}, restarts=0)
+    t_short = _one_run_time(fit.problem)
+    t0 = time.perf_counter()
+    post = identify.posterior(fit, n_samples=n_posterior, seed=1)
+    t_post = time.perf_counter() - t0
+    runs = (post.burn + len(post.samples) // post.walkers) * post.walkers
+    print(f"posterior, {len(post.samples)} samples after burn-in ({post.walkers} walkers, {post.burn} burn-in steps, "
+          f"{runs} runs): {t_post:.1f} s = {t_post / t_short:.0f} single runs of its 8 s descent "
+          f"({1e3 * t_short:.1f} ms each); acceptance {post.acceptance:.2f}, "
+          f"autocorrelation times {np.round(list(post.autocorr.values()), 1)} steps")
+
+
+if __name__ == "__main__":
+    main(int(sys.argv[1]) if len(sys.argv) > 1 else 10_000)
