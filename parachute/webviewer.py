@@ -44,7 +44,7 @@ RECORDINGS_DIR = "_recordings"
 #: The viewer inside the built book, relative to a page under ``notebooks/``.
 VIEWER_PATH = "../_static/rerun/index.html"
 #: The time series a reader's blueprint shows by default, with their panel titles.
-READER_PLOTS = {"cone_deg": "cone angle [deg]", "omega_deg_s": "total rotation rate Ω [deg/s]",
+READER_PLOTS = {"cone_deg": "cone angle [deg]", "omega_deg_s": "rotation Ω [deg/s]",
                 "theta_deg": "pitch θ [deg]", "alpha_deg": "angle of attack α [deg]",
                 "phi_deg": "roll φ [deg]", "psi_deg": "yaw ψ [deg]", "V": "speed V [m/s]",
                 "h": "altitude h [m]"}  # fmt: skip
