@@ -341,7 +341,7 @@ def test_batch_pack_is_the_single_pack(preset):
     from parachute.dynamics import Model
     from parachute.params import with_updates
 
-    df = ident.twin(preset, duration=1.0, dt=0.5, channels=("q", "theta_deg"), noise={})
+    df = ident.twin(preset, duration=2.0, dt=0.1, channels=("q", "theta_deg"), noise={})
     prob = ident.problem(df, preset, FREE)
     th = np.tile(prob.start, (4, 1))
     th[:, :3] *= 1.0 + 0.01 * np.arange(4)[:, None]
