@@ -43,9 +43,13 @@ from .cli_common import (
     check_results,
     emit,
     floats,
+    QUANTITIES,
+    fmt,
     number,
     one_line,
+    quantity_lines,
     resolve_params,
+    what_was_run,
 )
 
 __all__ = ["main", "build_parser", "InputError", "EXIT"]
@@ -71,13 +75,25 @@ def cmd_equilibrium(args) -> int:
         check_glide(free, rigid["V"])  # a "glide" head down at 0.7 m/s is no glide: exit 3
         data = {"free_joint": free, "rigid": rigid}
         check_results(args, data)
-        rows = list(rigid) + [k for k in free if k not in rigid]
-        table = pd.DataFrame({"free joint": free, "rigid": rigid}).reindex(rows)
-        emit(args, data, table.to_string(na_rep="-"))
+        names = ["V", "u", "w", "alpha_deg", "theta_deg", "theta_payload_deg"]
+        width = max(len(QUANTITIES[n][0]) for n in names)
+        lines = [what_was_run(args, "gliding equilibrium", "two-body model (free joint) beside the rigid body"),
+                 f"  {'':<{width}}  {'free joint':>10}  {'rigid':>9}"]  # fmt: skip
+        for n in names:
+            label, unit = QUANTITIES[n]
+            lines.append(f"  {label:<{width}}  {fmt(free.get(n)):>10}  {fmt(rigid.get(n)):>9} {unit}")
+        lines.append(f"verdict: with the joint free the system glides at {fmt(free['V'])} m/s "
+                     f"({fmt(rigid['V'])} m/s as one rigid body)")  # fmt: skip
+        emit(args, data, "\n".join(lines))
         return 0
     eq = find_equilibrium(params, args.model)
-    check_results(args, eq.to_dict())
-    emit(args, eq.to_dict(), eq.to_frame().T)
+    d = eq.to_dict()
+    check_results(args, d)
+    model = "Eaton's model (Eqs. 14-17)" if args.model == "eaton" else "the White-Wolf closed form"
+    lines = [what_was_run(args, "gliding equilibrium", model),
+             *quantity_lines(d, ["V", "u", "w", "alpha_deg", "theta_deg"]),
+             f"verdict: the system glides at {fmt(d['V'])} m/s, at an angle of attack of {fmt(d['alpha_deg'])} deg"]  # fmt: skip
+    emit(args, d, "\n".join(lines))
     return 0
 
 
@@ -98,17 +114,36 @@ def _two_body_stability(args, params) -> int:
     if args.json:
         emit(args, data)
         return 0
-    lines = ["free-joint glide", pd.Series(data["equilibrium"]).to_string(), "",
+    lines = [what_was_run(args, "small-disturbance stability", "two-body model (free joint)"),
+             "free-joint glide:", *quantity_lines(data["equilibrium"], ["V", "alpha_deg", "theta_deg"]), "",
              f"two-body modes (16 dynamic states): {'stable' if data['stable'] else 'unstable'}",
-             pd.DataFrame(data["modes"]).to_string(index=False), ""]  # fmt: skip
-    for key in ("coning", "fast"):
+             *_mode_lines(data["modes"]), ""]  # fmt: skip
+    for key, what in (("coning", "coning pair"), ("fast", "fast (joint) pair")):
         if data[key] is not None:
-            lines.append(f"{key} pair: {data[key][0]:.6g} +- {data[key][1]:.6g}i /s")
-    lines.append(f"the same system as one rigid body: longitudinal "
-                 f"{'stable' if rigid['longitudinal']['stable'] else 'unstable'}, lateral verdict "
-                 f"{rigid['lateral']['verdict']} (parachute stability --json gives its modes under 'rigid')")  # fmt: skip
+            lines.append(f"{what}: λ = {fmt(data[key][0])} ± {fmt(abs(data[key][1]))}i 1/s")
+    lines.append(f"verdict: the two-body glide is {'stable' if data['stable'] else 'unstable'}; as one rigid body "
+                 f"it is longitudinally {'stable' if rigid['longitudinal']['stable'] else 'unstable'}, lateral "
+                 f"verdict {rigid['lateral']['verdict']} (--json gives its modes under 'rigid')")  # fmt: skip
     emit(args, data, "\n".join(lines))
     return 0
+
+
+def _mode_lines(modes) -> list[str]:
+    """A table of modes for people: eigenvalue, period, damping ratio, time to halve or double."""
+    rows = [("  eigenvalue λ [1/s]", "period [s]", "damping ratio", "halves/doubles in [s]", "")]
+    for m in modes:
+        re_, im = m["re"], m["im"]
+        lam = f"{fmt(re_)} ± {fmt(abs(im))}i" if m["kind"] == "oscillatory" else fmt(re_)
+        if m["kind"] == "zero" or re_ == 0:
+            word, t = "neutral", "-"
+        else:
+            word, t = ("decays" if re_ < 0 else "grows"), fmt(m["time_to_double_or_half"], 3)
+        period = fmt(m["period"], 3) if m["kind"] == "oscillatory" else "-"
+        zeta = fmt(m["zeta"], 3) if m["kind"] == "oscillatory" else "-"
+        rows.append((f"  {lam}", period, zeta, t, word))
+    widths = [max(len(r[i]) for r in rows) for i in range(5)]
+    return [f"{r[0]:<{widths[0]}}  {r[1]:>{widths[1]}}  {r[2]:>{widths[2]}}  {r[3]:>{widths[3]}}  {r[4]}".rstrip()
+            for r in rows]  # fmt: skip
 
 
 def cmd_stability(args) -> int:
@@ -125,14 +160,16 @@ def cmd_stability(args) -> int:
     data = rep.to_dict()
     check_results(args, data)
     if not args.json:
-        lines = ["equilibrium", pd.Series(data["equilibrium"]).to_string(), ""]
+        how = "Jacobian of the equations" if args.method == "jacobian" else "Appendix A matrices"
+        lines = [what_was_run(args, "small-disturbance stability", how), "glide:",
+                 *quantity_lines(data["equilibrium"], ["V", "alpha_deg", "theta_deg"]), ""]  # fmt: skip
         for key in ("longitudinal", "lateral"):
             blk = data[key]
-            lines.append(f"{key}: {'stable' if blk['stable'] else 'unstable'}")
-            lines.append(pd.DataFrame(blk["modes"]).to_string(index=False))
-            lines.append("")
+            lines.append(f"{key} modes: {'stable' if blk['stable'] else 'unstable'}")
+            lines += [*_mode_lines(blk["modes"]), ""]
         lines.append(f"lateral criterion (A33 vs A11, Sec. III.C): {data['lateral']['criterion']}")
-        lines.append(f"lateral verdict (with the c2 > 0 condition): {data['lateral']['verdict']}")
+        lines.append(f"verdict: longitudinally {'stable' if data['longitudinal']['stable'] else 'unstable'}; "
+                     f"laterally {data['lateral']['verdict']} (with the c2 > 0 condition)")  # fmt: skip
         emit(args, data, "\n".join(lines))
     else:
         emit(args, data)
@@ -152,13 +189,18 @@ def cmd_boundary(args) -> int:
             )
     df = boundary(params, args.vary, values)
     check_results(args, df.to_dict(orient="records"), {"--values": args.values})
-    emit(args, df.to_dict(orient="records"), df)
+    label = {"density": ("ρ, density", "kg/m^3"), "ai_scale": ("k, apparent-inertia scale", "")}[args.vary]
+    lines = [what_was_run(args, "stability boundary (Figs. 6-7)", f"{len(df)} values of {args.vary}"),
+             f"  {label[0] + (' [' + label[1] + ']' if label[1] else ''):>28}  minimum C_Nα for stability [1/deg]"]
+    for _, row in df.iterrows():
+        lines.append(f"  {fmt(row[args.vary]):>28}  {fmt(row['cn_alpha_min']):>10}")
+    lines.append(f"verdict: the glide is longitudinally stable where C_Nα exceeds these values "
+                 f"({fmt(df['cn_alpha_min'].min())} to {fmt(df['cn_alpha_min'].max())} 1/deg)")  # fmt: skip
+    emit(args, df.to_dict(orient="records"), "\n".join(lines))
     return 0
 
 
 def cmd_apparent_inertia(args) -> int:
-    import pandas as pd
-
     from .inertia import ellipsoid_estimate
 
     a = number(args.a, "--a")
@@ -169,7 +211,10 @@ def cmd_apparent_inertia(args) -> int:
             raise InputError(f"{name} must be > 0, got {val!r}")
     est = ellipsoid_estimate(a, c, b)
     check_results(args, est.to_dict(), {"--a": args.a, "--c": args.c, "--b": args.b})
-    emit(args, est.to_dict(), pd.Series(est.to_dict()).to_string())
+    shape = f"a = {fmt(a)} m, c = {fmt(c)} m" + (f", b = {fmt(b)} m" if b is not None else "")
+    lines = [f"apparent inertia of an ellipsoid (Kidane's estimate, Table 6), semi-axes {shape}",
+             *quantity_lines(est.to_dict(), ["K11", "K33", "beta0", "gamma0"])]  # fmt: skip
+    emit(args, est.to_dict(), "\n".join(lines))
     return 0
 
 

@@ -7,7 +7,17 @@ Bad names or ranges exit with status 2 and a message naming the parameter.
 
 from __future__ import annotations
 
-from .cli_common import InputError, ProgressBar, check_outputs, check_results, check_size, emit, resolve_params
+from .cli_common import (
+    InputError,
+    ProgressBar,
+    check_outputs,
+    check_results,
+    check_size,
+    emit,
+    fmt,
+    resolve_params,
+    what_was_run,
+)
 
 __all__ = ["register", "cmd_atlas", "cmd_sensitivity", "ATLAS_BYTES_PER_CELL", "SOBOL_RESAMPLES"]
 
@@ -82,20 +92,24 @@ def cmd_atlas(args) -> int:
                 df.to_parquet(out_tmp, index=False)
         if plot_tmp is not None:
             fig.savefig(plot_tmp, format=args.plot.rsplit(".", 1)[1], dpi=150)
-    emit(args, result.to_dict(), _atlas_text(result, df))
+    emit(args, result.to_dict(), _atlas_text(result, df, args))
     return 0
 
 
-def _atlas_text(result, df) -> str:
+def _atlas_text(result, df, args=None) -> str:
     cn = df["cn_alpha_min"]
+    over = f"over {result.x} (x) and {result.y} (y), {len(df):,} cells"
     lines = [
-        f"atlas over {result.x} (x) and {result.y} (y): {len(df)} cells",
-        f"minimum C_N_alpha [1/deg]: {cn.min():.5g} to {cn.max():.5g}"
+        what_was_run(args, "stability atlas", over) if args is not None else f"stability atlas {over}",
+        f"minimum C_N_alpha for longitudinal stability: {fmt(cn.min())} to {fmt(cn.max())} 1/deg"
         + (f" ({int(cn.isna().sum())} cells without a boundary in range)" if cn.isna().any() else ""),
-        "lateral verdicts: " + ", ".join(f"{k} {v}" for k, v in df["lateral"].value_counts().items()),
+        "lateral verdicts: " + ", ".join(f"{k} {v:,} cells" for k, v in df["lateral"].value_counts().items()),
     ]
     if len(df) <= 400:
         tab = df.pivot(index=result.y.name, columns=result.x.name, values="cn_alpha_min")
+        tab.columns = [fmt(c) for c in tab.columns]
+        tab.index = [fmt(v) for v in tab.index]
+        tab.columns.name, tab.index.name = result.x.name, result.y.name
         lines += ["", "minimum C_N_alpha [1/deg] (rows: " + result.y.name + ")", tab.to_string(float_format="%.5f")]
     return "\n".join(lines)
 
@@ -175,10 +189,17 @@ def cmd_sensitivity(args) -> int:
     except VaryError as exc:  # a varied input's own problem is the --vary flag's
         raise InputError(f"--vary {exc}") from None
     check_results(args, res.to_dict()["indices"])
+    frame = res.to_frame()
+    top = frame["ST"].idxmax() if len(frame) else None
     text = "\n".join([
-        f"Sobol' indices of {res.output} ({res.preset}), n = {res.n} ({len(res.values)} evaluations), "
-        f"seed {res.seed}, {round(100 * res.conf_level)} % intervals",
-        res.to_frame().to_string(float_format="%.3f"),
+        what_was_run(args, f"Sobol' indices of {res.output}",
+                     f"n = {res.n:,} ({len(res.values):,} evaluations), seed {res.seed}, "
+                     f"{round(100 * res.conf_level)} % intervals"),
+        "varied: " + ", ".join(f"{k} {v}" for k, v in inputs.items()),
+        "  S1: first-order index (the input alone); ST: total index (with its interactions); *_conf: half-width",
+        frame.to_string(float_format="%.3f"),
+        (f"verdict: {top} matters most (total index {frame.loc[top, 'ST']:.2f} ± {frame.loc[top, 'ST_conf']:.2f})"
+         if top is not None else "verdict: no inputs"),
     ])  # fmt: skip
     emit(args, res.to_dict(), text)
     return 0

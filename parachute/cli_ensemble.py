@@ -7,10 +7,14 @@ from .cli_common import (
     ProgressBar,
     Unavailable,
     check_outputs,
+    QUANTITIES,
     check_results,
     emit,
+    fmt,
+    percent,
     positive,
     resolve_params,
+    what_was_run,
 )
 
 __all__ = ["register", "cmd_montecarlo", "MAX_RUNS"]
@@ -187,7 +191,7 @@ def cmd_montecarlo(args) -> int:
         "percentiles": {c: {i: float(v) for i, v in pct[c].items()} for c in pct.columns},
     }
     check_results(args, data["percentiles"], {"--duration": args.duration})
-    text = pct.T.to_string()
+    text = _montecarlo_text(args, preset, summ, n, seed, vary, method, duration)
     if summ.sample_size < n - summ.failed:
         text += (f"\n\npercentiles over a uniform sample of {summ.sample_size:,} of the runs "
                  f"(at most {RESERVOIR:,} are kept); counts and fractions over all of them")  # fmt: skip
@@ -198,6 +202,39 @@ def cmd_montecarlo(args) -> int:
         text += f"\n\n{line}"
     emit(args, data, text)
     return 0
+
+
+def _montecarlo_text(args, preset, summ, n: int, seed: int, vary: dict, method: str, duration: float) -> str:
+    """The summary of ``parachute montecarlo`` for people: what was run and varied, counts, percentiles."""
+    from .ensemble import default_vary
+
+    varied = {} if args.no_defaults else dict(default_vary(preset))
+    varied.update(vary)
+    path = "compiled RK45 path" if method == "fast" else "reference path (solve_ivp RK45)"
+    model = "two-body (9-DoF)" if preset.model is not None else "rigid (6-DoF)"
+    lines = [what_was_run(args, "Monte Carlo ensemble", f"{n:,} runs, seed {seed}, {model}, {path}, "
+                                                       f"at most {duration:g} s each"),
+             "varied: " + (", ".join(f"{k} {v}" for k, v in varied.items()) or "nothing")]  # fmt: skip
+    flew = n - summ.failed
+    lines.append(f"  runs that flew               {flew:>9,} of {n:,}")
+    lines.append(f"  reached the ground           {percent(summ.ground_fraction):>9}")
+    stab = "as one rigid body" if preset.model is not None else "at the start"
+    lines.append(f"  longitudinally stable        {percent(summ.long_stable_fraction):>9} ({stab})")
+    counts = ", ".join(f"{k} {v:,}" for k, v in sorted(summ.lateral.items(), key=lambda kv: -kv[1]))
+    lines.append(f"  lateral verdicts             {counts}")
+    pct = summ.percentiles
+    names = [c for c in pct.columns if c in QUANTITIES]
+    width = max(len(QUANTITIES[c][0]) for c in names)
+    cols = list(pct.index)
+    lines += ["", f"  {'percentiles over ' + format(summ.sample_size, ',') + ' runs':<{width}}  "
+              + "  ".join(f"{c:>8}" for c in cols)]  # fmt: skip
+    for c in names:
+        label, unit = QUANTITIES[c]
+        lines.append(f"  {label:<{width}}  " + "  ".join(f"{fmt(pct.loc[r, c]):>8}" for r in cols) + f"  {unit}")
+    lines.append(f"verdict: {percent(summ.ground_fraction)} of the runs that flew reached the ground; the median "
+                 f"run ended at {fmt(pct.loc['p50', 'V_end'])} m/s with the canopy coning up to "
+                 f"{fmt(pct.loc['p50', 'cone_deg_max'], 3)} deg")  # fmt: skip
+    return "\n".join(lines)
 
 
 def register(sub, add_common) -> None:

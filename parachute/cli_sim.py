@@ -11,15 +11,24 @@ from .cli_common import (
     check_outputs,
     check_results,
     emit,
+    fmt,
     number,
     positive,
+    quantity_lines,
     resolve_params,
+    what_was_run,
 )
 
 __all__ = ["register"]
 
 #: solve_ivp's implicit methods (a stiff run that fails on them gets no hint to use them).
 _IMPLICIT = ("LSODA", "Radau", "BDF")
+
+#: Right-hand-side evaluations one two-body ``simulate`` run may use: ten times the most a preset
+#: needs (baseline-9dof from 1 km, DOP853: 20,663; Radau: 21,086 with its Jacobians).  The
+#: 9-DoF right-hand side is plain Python on this path (about 3.5 ms an evaluation on a loaded
+#: 2-core machine), so the 6-DoF budget (``simulate.MAX_EVALUATIONS``) would run for hours.
+TWO_BODY_EVALUATIONS = 200_000
 
 
 def _parse_disturb(items) -> dict[str, float]:
@@ -106,17 +115,24 @@ def cmd_simulate(args) -> int:
     _check_start(args, params)
     from .simulate import IntegrationError
 
+    from .twobody import TwoBodyParachute
+
+    two_body = isinstance(params, TwoBodyParachute)
+    budget = {"max_evaluations": TWO_BODY_EVALUATIONS} if two_body else {}
     try:
         with ProgressBar(args.preset, "s") as bar:
             traj = run_preset(args.preset, params=params, disturb=disturb, duration=duration, dt=dt,
-                              progress=bar, method=args.method)  # fmt: skip
+                              progress=bar, method=args.method, **budget)  # fmt: skip
     except ValueError as exc:
         if "h" in disturb and "ground" in str(exc):
             raise InputError(f"--disturb h={disturb['h']:g}: {exc}") from None
         raise
     except IntegrationError as exc:
+        if two_body and "right-hand-side evaluations" in exc.message:  # name the joint that made it stiff
+            exc = IntegrationError(f"{exc.message}; stiff: joint_stiffness {params.joint_stiffness:.3g} N m/rad, "
+                                   f"joint_damping {params.joint_damping:.3g} N m s/rad", exc.t, exc.state)  # fmt: skip
         if args.method in _IMPLICIT:
-            raise
+            raise exc from None
         raise IntegrationError(exc.message, exc.t, exc.state, hint=(
             "if the problem is stiff (a stiff joint spring or damper, say), an implicit "
             "method may fly it: --method LSODA")) from None  # fmt: skip
@@ -131,10 +147,32 @@ def cmd_simulate(args) -> int:
 
             log_trajectories([traj], path=tmp_rrd, spawn=args.spawn,
                              shape=get_preset(args.preset).canopy_shape)  # fmt: skip
-    import pandas as pd
-
-    emit(args, summary, pd.Series(summary).to_string())
+    emit(args, summary, _simulate_text(args, traj, summary, duration, dt, disturb))
     return 0
+
+
+def _simulate_text(args, traj, summary: dict, duration: float, dt: float, disturb: dict) -> str:
+    """The summary of ``parachute simulate`` for people: what was flown, the results with units, a verdict."""
+    from .simulate import MAX_DURATION
+
+    model = "two-body (9-DoF)" if traj.x.shape[1] > 12 else "rigid (6-DoF)"
+    until = f"until the ground (at most {MAX_DURATION:g} s)" if args.duration is None else f"for {duration:g} s"
+    extra = f"{model}, {until}, output every {dt:g} s, {args.method}"
+    if disturb:
+        extra += ", disturbed by " + ", ".join(f"{k} {v:+g}" for k, v in disturb.items())
+    names = ["t_end", "V_end", "cone_deg_max", "omega_deg_s_median", "omega_deg_s_p95", "omega_deg_s_max",
+             "joint_deg_max", "joint_deg_median", "t_ground_payload"]  # fmt: skip
+    lines = [what_was_run(args, "descent", extra), *quantity_lines(summary, names)]
+    end = (f"reached the ground after {fmt(summary['t_end'])} s at {fmt(summary['V_end'])} m/s"
+           if summary["ground"] else f"still flying at {fmt(summary['V_end'])} m/s when the run ended "
+           f"at {fmt(summary['t_end'])} s")  # fmt: skip
+    lines.append(f"verdict: {end}; the canopy coned up to {fmt(summary['cone_deg_max'], 3)} deg"
+                 + (f", the payload swung up to {fmt(summary['joint_deg_max'], 3)} deg off the canopy axis"
+                    if "joint_deg_max" in summary else ""))  # fmt: skip
+    outs = [o for o in (args.out, args.rrd) if o]
+    if outs:
+        lines.append("wrote " + " and ".join(outs))
+    return "\n".join(lines)
 
 
 def cmd_view(args) -> int:

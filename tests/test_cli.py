@@ -29,8 +29,84 @@ def test_equilibrium_json_table2(capsys):
 
 
 def test_equilibrium_table(capsys):
+    """For people: what was run, each quantity with its unit at the paper's 4 digits, a verdict in words."""
+    rc, out, err = run(capsys, "equilibrium", "--set", "mass=100.5")
+    lines = out.splitlines()
+    assert rc == 0 and err == ""
+    assert lines[0] == "gliding equilibrium of baseline (Tables 1-2), with mass=100.5, Eaton's model (Eqs. 14-17)"
+    assert lines[-1].startswith("verdict: the system glides at ") and lines[-1].endswith(" deg")
     rc, out, _ = run(capsys, "equilibrium")
-    assert rc == 0 and "alpha_deg" in out and "24.8356" in out
+    # Table 2 prints V = 8.425 m/s and alpha = 24.84 deg (4 digits): the summary gives the same digits
+    assert "  V, glide speed             8.425 m/s" in out and "α, angle of attack         24.84 deg" in out
+    assert "alpha_deg" not in out and "e-" not in out and "nan" not in out.lower()
+
+
+def test_number_format_for_people():
+    from parachute.cli_common import fmt, percent
+
+    assert [fmt(v) for v in (8.425485, 59.975481, 113.73247, 0.0, -0.41352, 1.0e7, float("nan"), None)] == [
+        "8.425", "59.98", "113.7", "0", "-0.4135", "1e+07", "-", "-"]  # fmt: skip
+    assert (percent(1.0), percent(0.996), percent(0.0)) == ("100 %", "99.6 %", "0 %")
+
+
+def test_simulate_summary_for_people(capsys):
+    rc, out, err = run(capsys, "simulate", "--duration", "2", "--dt", "0.5", "--disturb", "theta_deg=10")
+    lines = out.splitlines()
+    assert rc == 0 and err == ""  # no bar: stderr is not a terminal here
+    assert lines[0] == ("descent of baseline (Tables 1-2), rigid (6-DoF), for 2 s, output every 0.5 s, DOP853, "
+                        "disturbed by theta_deg +10")  # fmt: skip
+    assert any(line.startswith("  flight time ") and line.endswith(" 2.000 s") for line in lines)
+    assert any(line.startswith("  speed at the end ") and line.endswith(" m/s") for line in lines)
+    assert any(line.startswith("  largest cone angle ") and line.endswith(" deg") for line in lines)
+    assert lines[-1].startswith("verdict: still flying at ") and "t_end" not in out and "omega_deg_s" not in out
+
+
+def test_simulate_json_unchanged(capsys):
+    from parachute.simulate import SUMMARY_COLUMNS
+
+    rc, out, _ = run(capsys, "simulate", "--duration", "2", "--dt", "0.5", "--json")
+    assert rc == 0 and list(json.loads(out)) == list(SUMMARY_COLUMNS)
+
+
+def test_montecarlo_summary_for_people(capsys):
+    rc, out, err = run(capsys, "montecarlo", "--preset", "mars-ringsail", "--n", "6", "--seed", "1", "--duration", "5",
+                       "--no-defaults", "--vary", "k33=uniform(0.4,0.5)")  # fmt: skip
+    lines = out.splitlines()
+    assert rc == 0
+    assert lines[0] == ("Monte Carlo ensemble of mars-ringsail (Tables 4-7), 6 runs, seed 1, rigid (6-DoF), "
+                        "compiled RK45 path, at most 5 s each")  # fmt: skip
+    assert lines[1] == "varied: k33 uniform(0.4,0.5)"
+    assert "  runs that flew                       6 of 6" in lines and "  reached the ground                 0 %" in lines
+    table = lines[lines.index(next(line for line in lines if "percentiles over 6 runs" in line)):]
+    assert table[0].split()[-3:] == ["p5", "p50", "p95"]
+    assert any(line.startswith("  speed at the end ") and line.endswith(" m/s") for line in table)
+    assert lines[-1].startswith("verdict: 0 % of the runs that flew reached the ground")
+    rc, out, _ = run(capsys, "montecarlo", "--preset", "mars-ringsail", "--n", "6", "--seed", "1", "--duration", "5",
+                     "--no-defaults", "--vary", "k33=uniform(0.4,0.5)", "--json")  # fmt: skip
+    assert set(json.loads(out)) >= {"n", "seed", "percentiles", "lateral", "ground_fraction"}
+
+
+@pytest.mark.parametrize("argv,first", [
+    (["stability"], "small-disturbance stability of baseline (Tables 1-2), Jacobian of the equations"),
+    (["boundary", "--vary", "density", "--values", "1"], "stability boundary (Figs. 6-7) of baseline (Tables 1-2), "
+                                                         "1 values of density"),
+    (["apparent-inertia", "--a", "12.3", "--c", "16.6"], "apparent inertia of an ellipsoid (Kidane's estimate, "
+                                                         "Table 6), semi-axes a = 12.30 m, c = 16.60 m"),
+])  # fmt: skip
+def test_analysis_summaries_for_people(capsys, argv, first):
+    rc, out, _ = run(capsys, *argv)
+    assert rc == 0 and out.splitlines()[0] == first
+    assert "nan" not in out.lower() and "inf" not in out.lower()
+
+
+def test_progress_bar_on_stderr(capsys):
+    from parachute.cli_common import ProgressBar
+
+    with ProgressBar("demo", "run", enabled=True) as bar:
+        bar(5, 10)
+        bar(10, 10)
+    out, err = capsys.readouterr()
+    assert out == "" and "demo: 100%" in err and "10.0/10.0" in err
 
 
 def test_apparent_inertia_table6(capsys):

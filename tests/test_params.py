@@ -106,3 +106,87 @@ def test_frozen():
     with pytest.raises(AttributeError):
         BASELINE.mass = 1.0  # type: ignore[misc]
     assert isinstance(BASELINE, Parachute)
+
+
+# ------------------------------------------------------------------ a file decides its own model (issue 26)
+_FRESH = """
+import sys
+from parachute.params import load_toml
+try:
+    p = load_toml(sys.argv[1])
+except ValueError as exc:
+    print("ValueError:", exc)
+else:
+    print(type(p).__name__)
+"""
+
+
+def _nine_file(tmp_path):
+    from parachute.twobody import TwoBodyParachute  # noqa: F401 - registers the class in this process
+
+    path = tmp_path / "nine.toml"
+    save_toml(get_preset("baseline-9dof").params, path)
+    assert "confluence" in path.read_text()
+    return path
+
+
+def test_two_body_file_loads_as_two_body(tmp_path):
+    from parachute.twobody import TwoBodyParachute
+
+    path = _nine_file(tmp_path)
+    p = load_toml(path)
+    assert type(p) is TwoBodyParachute and p == get_preset("baseline-9dof").params
+    assert type(load_toml(_rigid_file(tmp_path))) is Parachute  # a rigid file stays rigid
+
+
+def _rigid_file(tmp_path):
+    path = tmp_path / "rigid.toml"
+    save_toml(BASELINE, path)
+    return path
+
+
+def test_two_body_file_without_the_model_imported_is_refused_by_name(tmp_path):
+    """In a fresh interpreter where only params is imported, the file is not silently rigid."""
+    import subprocess
+    import sys
+
+    path = _nine_file(tmp_path)
+    r = subprocess.run([sys.executable, "-c", _FRESH, str(path)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == (f"ValueError: parameter file {str(path)!r} names the two-body field 'confluence': "
+                                "import parachute.twobody first (it registers the two-body parameters)")  # fmt: skip
+
+
+def test_register_model_needs_a_parachute_subclass():
+    from parachute.params import register_model
+
+    with pytest.raises(TypeError, match="cls must be a subclass of Parachute, got <class 'dict'>"):
+        register_model("nope", dict)
+
+
+@pytest.mark.parametrize("cmd", ["equilibrium", "stability", "simulate"])
+def test_every_command_flies_a_two_body_file_as_two_body(tmp_path, cmd, capsys):
+    """The same complete baseline-9dof file: the two-body model in every command, whatever ran before."""
+    import json
+
+    from parachute.cli import main
+
+    path = _nine_file(tmp_path)
+    argv = [cmd, "--params", str(path), "--json"] + (["--dt", "1"] if cmd == "simulate" else [])
+    assert main(argv) == 0
+    data = json.loads(capsys.readouterr().out)
+    if cmd == "equilibrium":
+        assert set(data) == {"free_joint", "rigid"}
+    elif cmd == "stability":
+        assert data["model"].startswith("two-body")
+    else:  # the joint's swing is reported only for a 19-state run
+        assert "joint_deg_max" in data
+
+
+def test_two_body_file_with_a_rigid_preset_is_refused(tmp_path, capsys):
+    from parachute.cli import main
+
+    path = _nine_file(tmp_path)
+    assert main(["stability", "--preset", "mars-ringsail", "--params", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "unknown parameter 'confluence' (a field of the two-body presets" in err
