@@ -184,3 +184,102 @@ def register(sub, add_common) -> None:
     sp.add_argument("--seed", default="0", help="seed of the restarts (default 0)")
     sp.add_argument("--max-evaluations", default="200", help="most evaluations of one least-squares round")
     sp.set_defaults(func=cmd_identify)
+
+
+#: What the chapter's cached study depends on: its settings and the source of the code
+#: that computes it (a change in either recomputes it).
+STUDY_SETTINGS = {"seeds": 40, "n_posterior": 10_000}
+_STUDY_SOURCES = ("identify.py", "kernel.py", "dynamics.py", "inertia.py", "aero.py")
+
+
+def study_key(settings: dict | None = None) -> str:
+    """The cache key of the chapter's study: its settings, the package version and code.
+
+    Parameters
+    ----------
+    settings : dict, optional
+        Arguments of :func:`parachute.identify.study` (default :data:`STUDY_SETTINGS`).
+
+    Returns
+    -------
+    str
+        A SHA-256 hex digest.
+    """
+    import hashlib
+    import json
+    from pathlib import Path
+
+    from . import __version__
+
+    h = hashlib.sha256(json.dumps({"settings": settings or STUDY_SETTINGS, "version": __version__},
+                                  sort_keys=True).encode())  # fmt: skip
+    here = Path(__file__).parent
+    for name in _STUDY_SOURCES:
+        h.update((here / name).read_bytes())
+    return h.hexdigest()
+
+
+def cached_study(path, recompute: bool = False, progress=None) -> dict:
+    """The chapter's study, from ``path`` when its key matches, else computed and saved.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The cache (``.npz``), committed beside the chapter.
+    recompute : bool
+        Compute even when the cache matches.
+    progress : callable, optional
+        Passed to :func:`parachute.identify.study`.
+
+    Returns
+    -------
+    dict
+        As :func:`parachute.identify.study` returns it, plus ``key`` and ``cached``
+        (whether it came from the file).
+    """
+    import json
+    from pathlib import Path
+
+    import numpy as np
+
+    from .identify import study
+    from .io import atomic_path
+
+    path = Path(path)
+    key = study_key()
+    if path.exists() and not recompute:
+        with np.load(path, allow_pickle=False) as z:
+            meta = json.loads(str(z["meta"]))
+            if meta.get("key") == key:
+                out: dict = {"free": meta["free"], "design": [tuple(r) for r in meta["design"]], "key": key,
+                             "cached": True, "profile": {}}  # fmt: skip
+                for k in z.files:
+                    if "." in k:
+                        sec, name = k.split(".", 1)
+                        out.setdefault(sec, {})[name] = z[k]
+                out["truth"] = z["truth"]
+                out["earth"]["channels"] = meta["channels"]
+                out["profile"].update(meta["profile"])
+                return out
+    res = study(**STUDY_SETTINGS, progress=progress)
+    arrays, meta = {"truth": np.asarray(res["truth"])}, {"key": key, "free": res["free"], "design": [
+        [r[0], r[1], *(float(x) for x in r[2:])] for r in res["design"]]}  # fmt: skip
+    meta["channels"] = res["earth"].pop("channels")
+    meta["profile"] = {k: res["profile"].pop(k) for k in ("name", "other")}
+    meta["profile"]["corr"] = float(res["profile"].pop("corr"))
+    for sec in ("earth", "short", "profile", "posterior", "coverage", "mars", "line"):
+        for name, v in res[sec].items():
+            arrays[f"{sec}.{name}"] = np.asarray(v)
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as fh:
+            np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays)
+    return cached_study(path)
+
+
+if __name__ == "__main__":  # pragma: no cover - python -m parachute.cli_identify: refresh the chapter's cache
+    from pathlib import Path
+
+    target = Path(__file__).resolve().parents[1] / "notebooks" / "_data" / "identify_study.npz"
+    target.parent.mkdir(exist_ok=True)
+    cached_study(target, recompute="--force" in sys.argv, progress=lambda s: print(s, file=sys.stderr, flush=True))
+    print(target)

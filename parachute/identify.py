@@ -49,6 +49,7 @@ __all__ = [
     "CHANNELS", "STATE_CHANNELS", "Measurement", "MeasurementError", "NotConvergedError",
     "UnidentifiableError", "Identification", "Problem", "measurement", "problem", "identify",
     "profile", "Posterior", "posterior", "twin", "information", "PRIOR_K", "IMU_NOISE",
+    "RELEASE", "SHORT_CASE", "SENSOR_SETS", "study", "design",
 ]  # fmt: skip
 
 #: Channels a measured descent may hold, with their units (the trajectory file's
@@ -346,6 +347,8 @@ class Problem:
     meas : Measurement
     noise : dict
         Channels whose noise standard deviation is given (not estimated), file units.
+    _aero : dict
+        Aerodynamics rows already built, by their four fields (a cache; leave it out).
     """
 
     preset: Preset
@@ -1256,7 +1259,7 @@ def posterior(fit: Identification, n_samples: int = 10_000, *, walkers: int | No
 # ------------------------------------------------------------------ synthetic twins
 def twin(preset="eaton-comparison", params: Parachute | None = None, *, duration: float = 20.0,
          dt: float = 0.05, channels=("p", "q", "r", "phi_deg", "theta_deg", "psi_deg", "ax", "ay", "az"),
-         noise: dict | None = None, disturb: dict | None = None,
+         noise: dict | None = None, disturb: dict | None = None, start: dict | None = None,
          rng: np.random.Generator | int | None = None) -> pd.DataFrame:  # fmt: skip
     """A synthetic measured descent: the model flown with known parameters, plus noise.
 
@@ -1275,6 +1278,8 @@ def twin(preset="eaton-comparison", params: Parachute | None = None, *, duration
         levels for each channel it names, 0 for the others.
     disturb : dict, optional
         Added to the preset's start (see :data:`parachute.simulate.DISTURBANCES`).
+    start : dict, optional
+        Replace start values (same names and units), after ``disturb``.
     rng : numpy.random.Generator or int, optional
         Source of the noise (a seed or a generator).
 
@@ -1301,6 +1306,8 @@ def twin(preset="eaton-comparison", params: Parachute | None = None, *, duration
     aero = preset.aero(params) if preset.aero is not None else None
     p, ap, ep = fast.pack(Model(params, aero, preset.environment(params)))
     x0 = initial_state(preset, params, disturb)
+    for n, v in (start or {}).items():
+        x0[IDX[n.removesuffix("_deg")]] = v * DEG if n.endswith("_deg") else v
     x, acc, status = _fly(x0[None], p[None], ap[None], ep[None], n_t, dt, any(c in _ACCEL for c in channels))
     if status[0] != 0:
         raise ValueError(f"the twin's run failed ({fast.STATUS_MESSAGES.get(int(status[0]), status[0])})")
@@ -1322,3 +1329,153 @@ IMU_NOISE: dict[str, float] = {
     "phi_deg": 0.5, "theta_deg": 0.5, "psi_deg": 0.5, "alpha_deg": 0.5, "cone_deg": 0.5,
     "u": 0.1, "v": 0.1, "w": 0.1, "V": 0.1, "h": 1.0, "north": 1.0, "east": 1.0, "omega_deg_s": 0.3,
 }  # fmt: skip
+
+
+# ------------------------------------------------------------------ the chapter's study
+#: The chapter's drop test: Table 1 baseline flown from Table 3's release (u = -3,
+#: w = 5 m/s, θ = 30°, at rest), on Eqs. (9)-(10).
+RELEASE = {"u": -3.0, "v": 0.0, "w": 5.0, "p": 0.0, "q": 0.0, "r": 0.0, "phi_deg": 0.0, "theta_deg": 30.0, "psi_deg": 0.0}
+#: The chapter's short case: 8 s at 10 Hz, longitudinal channels, start known.
+SHORT_CASE = dict(duration=8.0, dt=0.1, channels=("q", "theta_deg", "ax", "az"))
+#: Channel sets compared by the experiment design.
+SENSOR_SETS = {
+    "gyros": ("p", "q", "r"), "attitude": ("phi_deg", "theta_deg", "psi_deg"), "accelerometers": ("ax", "ay", "az"),
+    "gyros + attitude": ("p", "q", "r", "phi_deg", "theta_deg", "psi_deg"),
+    "IMU + attitude": ("p", "q", "r", "phi_deg", "theta_deg", "psi_deg", "ax", "ay", "az"),
+}  # fmt: skip
+
+
+def design(free=("k11", "k33", "cn_alpha"), *, channels=SENSOR_SETS["IMU + attitude"], theta_deg: float = 30.0,
+           densities=(1.225,), duration: float = 20.0, dt: float = 0.05) -> dict:  # fmt: skip
+    """Cramér-Rao bounds of one drop (or one per density, pooled) at the truth.
+
+    The baseline is released as :data:`RELEASE` but at pitch ``theta_deg``; each
+    density gives one flight (the atmosphere constant at it) and their informations
+    add.  The start is known and the noise is :data:`IMU_NOISE`.
+
+    Parameters
+    ----------
+    free : sequence of str
+        The parameters.
+    channels : sequence of str
+        The channels measured.
+    theta_deg : float
+        Release pitch [deg].
+    densities : sequence of float
+        Air density of each flight [kg/m³].
+    duration, dt : float
+        Length and sample interval of each flight [s].
+
+    Returns
+    -------
+    dict
+        ``sd_rel`` (relative sd of each parameter), ``corr`` (correlation matrix) and
+        ``eig`` (eigenvalues and eigenvectors of the relative information).
+    """
+    from dataclasses import replace
+
+    base = get_preset("baseline").params
+    total = 0.0
+    for rho in densities:
+        params = replace(base, density=float(rho))
+        start = dict(RELEASE, theta_deg=theta_deg)
+        df = twin("baseline", params, duration=duration, dt=dt, channels=channels, noise={}, start=start)
+        prob = problem(df, "baseline", free, params=params, start=start, noise={c: IMU_NOISE[c] for c in channels})
+        total = total + information(prob, prob.start, [IMU_NOISE[c] for c in channels])
+    v = np.array([_value(base, n) for n in free])
+    cov = np.linalg.inv(total)
+    sd = np.sqrt(np.diag(cov))
+    lam, vec = np.linalg.eigh(total * np.outer(v, v))
+    return {"sd_rel": dict(zip(free, sd / np.abs(v))), "corr": cov / np.outer(sd, sd),
+            "eig": (lam[::-1], vec[:, ::-1])}  # fmt: skip
+
+
+def study(seeds: int = 40, n_posterior: int = 10_000, progress: Callable[[str], None] | None = None) -> dict:
+    """Everything the chapter "Can the apparent inertia be measured?" shows.
+
+    Parameters
+    ----------
+    seeds : int
+        Twins of the coverage study.
+    n_posterior : int
+        Posterior samples after burn-in.
+    progress : callable, optional
+        Called with the name of each part as it starts.
+
+    Returns
+    -------
+    dict
+        Plain arrays and numbers (see the chapter for what each is).
+    """
+    say = progress or (lambda _: None)
+    free = ("k11", "k33", "cn_alpha")
+    base = get_preset("baseline").params
+    truth = np.array([_value(base, n) for n in free])
+    out: dict = {"free": list(free), "truth": truth}
+    say("earth drop")
+    df = twin("baseline", start=RELEASE, rng=1)
+    fit = identify(df, "baseline", free, start={k: RELEASE[k] for k in ("u", "v", "w")})
+    out["earth"] = {"values": fit.values[:3], "sd": fit.sd[:3], "corr": fit.correlation.to_numpy(),
+                    "eig_sd": fit.eigen().sd_rel.to_numpy(), "eig_vec": fit.eigen()[list(free)].to_numpy(),
+                    "noise": np.array(list(fit.noise.values())), "channels": list(fit.noise),
+                    "evaluations": fit.evaluations, "t": df.t.to_numpy(), "theta_meas": df.theta_deg.to_numpy(),
+                    "q_meas": df.q.to_numpy()}  # fmt: skip
+    y, _ = fit.problem.predict(fit.values[None])
+    out["earth"]["theta_fit"] = y[0, :, fit.problem.meas.channels.index("theta_deg")]
+    out["earth"]["q_fit"] = y[0, :, fit.problem.meas.channels.index("q")]
+    say("short case, profile and posterior")
+    short = twin("baseline", start=RELEASE, rng=11, **SHORT_CASE)
+    sfit = identify(short, "baseline", free, start=RELEASE)
+    out["short"] = {"values": sfit.values, "cov": sfit.cov, "corr": sfit.correlation.to_numpy()}
+    a, b, r = sfit.most_correlated()
+    i = sfit.free.index(a)
+    grid = sfit.values[i] + sfit.sd[i] * np.linspace(-3, 3, 9)
+    prof = profile(sfit, a, grid)
+    out["profile"] = {"name": a, "other": b, "corr": r, "grid": grid, "delta": prof.delta.to_numpy(),
+                      "other_values": prof[b].to_numpy()}  # fmt: skip
+    post = posterior(sfit, n_samples=n_posterior, seed=1)
+    out["posterior"] = {"samples": post.samples[list(free)].to_numpy(np.float32), "acceptance": post.acceptance,
+                        "autocorr": np.array([post.autocorr[n] for n in free]), "burn": post.burn,
+                        "walkers": post.walkers}  # fmt: skip
+    say("coverage")
+    zs, hits = [], np.zeros(3, int)
+    for s in range(seeds):
+        d = twin("baseline", start=RELEASE, rng=1000 + s, **SHORT_CASE)
+        f = identify(d, "baseline", free, start=RELEASE, restarts=0)
+        zs.append((f.values - truth) / f.sd)
+        hits += np.abs(zs[-1]) <= 1.959964
+    out["coverage"] = {"seeds": seeds, "hits": hits, "z": np.array(zs)}
+    say("mars")
+    mp = get_preset("mars-ringsail").params
+    mtruth = np.array([_value(mp, n) for n in free])
+    mdf = twin("mars-ringsail", duration=20.0, dt=0.1, rng=2)
+    mfit = identify(mdf, "mars-ringsail", free)
+    out["mars"] = {"truth": mtruth, "values": mfit.values[:3], "sd": mfit.sd[:3], "corr": mfit.correlation.to_numpy(),
+                   "eig_sd": mfit.eigen().sd_rel.to_numpy(), "eig_vec": mfit.eigen()[list(free)].to_numpy()}  # fmt: skip
+    say("multimodality")
+    long = twin("mars-ringsail", duration=60.0, dt=0.1, rng=3, channels=("p", "q", "r", "phi_deg", "theta_deg"))
+    lprob = problem(long, "mars-ringsail", free, start={"phi_deg": 0.5, "theta_deg": 50.0, "p": 0.0, "q": 0.0, "r": 0.0},
+                    noise={c: IMU_NOISE[c] for c in ("p", "q", "r", "phi_deg", "theta_deg")})  # fmt: skip
+    scale = np.linspace(0.5, 1.5, 101)
+    th = np.tile(lprob.start, (len(scale), 1))
+    th[:, 0] = mtruth[0] * scale
+    yl, st = lprob.predict(th)
+    sig = np.array([IMU_NOISE[c] for c in lprob.meas.channels])
+    cost = 0.5 * np.nansum(((lprob.observed[None] - yl) / sig) ** 2, axis=(1, 2))
+    cost[st != 0] = np.nan
+    short_k = int(round(20.0 / 0.1)) + 1
+    cost20 = 0.5 * np.nansum(((lprob.observed[None, :short_k] - yl[:, :short_k]) / sig) ** 2, axis=(1, 2))
+    out["line"] = {"scale": scale, "cost60": cost, "cost20": cost20}
+    say("experiment design")
+    rows = []
+    for name, chans in SENSOR_SETS.items():
+        d = design(free, channels=chans)
+        rows.append(("sensors", name, *[d["sd_rel"][n] for n in free], d["corr"][0, 1]))
+    for th0 in (10.0, 30.0, 60.0):
+        d = design(free, theta_deg=th0)
+        rows.append(("release", f"theta0 = {th0:g} deg", *[d["sd_rel"][n] for n in free], d["corr"][0, 1]))
+    for dens in ((1.225,), (0.6,), (1.225, 1.225), (1.225, 0.6)):
+        d = design(free, densities=dens)
+        rows.append(("density", " + ".join(f"{x:g}" for x in dens), *[d["sd_rel"][n] for n in free], d["corr"][0, 1]))
+    out["design"] = rows
+    return out
