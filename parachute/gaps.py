@@ -292,7 +292,7 @@ def measure_baseline(p) -> dict:
     from .equilibrium import eaton_equilibrium, equilibrium_residual, white_wolf_equilibrium
     from .inertia import mass_matrix
     from .linear import appendix_a, linearize
-    from .stability import analyze, boundary, lateral_criterion, max_real_long, min_cn_alpha
+    from .stability import BoundaryNotFoundError, analyze, boundary, lateral_criterion, max_real_long, min_cn_alpha
 
     from .paper import PAPER, matches
 
@@ -323,7 +323,7 @@ def measure_baseline(p) -> dict:
     m["fig07.residual_pct"] = float(100 * np.max(np.abs(fit - k.cn_alpha_min)) / np.ptp(k.cn_alpha_min))
     try:
         m["fig07.at_k0"] = min_cn_alpha(p1.replace(ai_scale=0.0))
-    except Exception:  # noqa: BLE001 - stable for every C_N_alpha: no boundary at k = 0
+    except BoundaryNotFoundError:  # stable for every C_N_alpha: no requirement at k = 0
         m["fig07.at_k0"] = 0.0
     m["fig07.at_k1"] = m["sec4.cn_alpha_min"]
     # "nearly linear": the straight line misses no point by more than 5 % of the range;
