@@ -17,6 +17,7 @@ parts:
       - file: notebooks/10_atlas
       - file: notebooks/11_sensitivity
       - file: notebooks/12_two_body
+      - file: notebooks/13_identify
   - caption: Reference
     chapters:
       - file: book/nomenclature
