@@ -113,17 +113,17 @@ CLAIMS = {
                     "z_CG = -9.186 m 9.2 m above it; the preset uses K_1/m"),
     "table6": Claim(_0, "table6.ok", ("table6.K11", "table6.K33"), "K11 = {table6.K11:.4f}, K33 = {table6.K33:.4f}",
                     "ringsail"),
-    "fig01": Claim(_0, "fig01.ok", ("fig01.diff",), "3-2-1 angles linearize to Eqs. (38)-(40) (largest difference {fig01.diff:.0e})",
+    "fig01": Claim(_0, "fig01.ok", ("fig01.diff",), "3-2-1 angles linearize to Eqs. (38)-(40) (largest difference {fig01.diff:eng})",
                    "fig1", "the paper's nomenclature says x-y-z angles; its Appendix A uses 3-2-1"),
     "fig03": Claim(_0, "fig03.ok", ("fig03.theta_span", "fig03.V_span_pct"),
                    "theta spans {fig03.theta_span:.1f} deg, V {fig03.V_span_pct:.1f} %, alpha {fig03.alpha_span_pct:.1f} %; "
-                   "theta = {fig03.theta_at_k11:.1e} deg at K33 = K11", "fig3-claims"),
+                   "theta = {fig03.theta_at_k11:eng} deg at K33 = K11", "fig3-claims"),
     "fig04": Claim(_0, "fig04.ok", ("fig04.V_span_pct_wide", "fig04.theta_span_wide"),
                    "over 0.01-1 /deg V spans {fig04.V_span_pct_wide:.0f} % and theta {fig04.theta_span_wide:.1f} deg; "
                    "over 0.1-1 /deg {fig04.V_span_pct_narrow:.1f} % and {fig04.theta_span_narrow:.2f} deg", "fig4-range",
                    "'only slightly' (V within 10 %, theta within 1 deg) holds only above about 0.1 /deg; below it "
                    "(Section IV's 0.010-0.015 /deg included) the glide moves a lot; per radian is worse"),
-    "fig05": Claim(_0, "fig05.ok", ("fig05.ptp",), "alpha, theta vary by {fig05.ptp:.0e} deg over the sweep", "equilibrium"),
+    "fig05": Claim(_0, "fig05.ok", ("fig05.ptp",), "alpha, theta vary by {fig05.ptp:eng} deg over the sweep", "equilibrium"),
     "fig06": Claim(_B, "fig06.ok", ("fig06.rise",), "rises monotonically, x{fig06.rise:.2f} from rho = 0.05 to 1.5",
                    "fig6-fig7-claims"),
     "fig07": Claim(_B, "fig07.ok", ("fig07.residual_pct", "fig07.at_k0"),
@@ -142,7 +142,7 @@ CLAIMS = {
                    "'somewhat slower' read as 1-25 % slower with the period within 5 %, measured while the 10 deg "
                    "run is still large"),
     "fig11": Claim(_B, "fig11.ok", ("sec4.theta_amplitude_deg", "fig11.cycle_change_pct"),
-                   "limit cycle +-{sec4.theta_amplitude_deg:.1f} deg, amplitude steady to {fig11.cycle_change_pct:.1e} %",
+                   "limit cycle +-{sec4.theta_amplitude_deg:.1f} deg, amplitude steady to {fig11.cycle_change_pct:eng} %",
                    "sensitivity-gaps"),
     "fig12": Claim(_B, "fig12.ok", ("fig12.theta_1deg_at", "fig12.cone_max", "fig12.V_rise_pct"),
                    "theta' reaches 1 deg at {fig12.theta_1deg_at:.1f} s (lateral linear until "
@@ -191,7 +191,7 @@ CLAIMS = {
         "(period {mars.sim_period:.2f} s)", "mars-lateral"),
     "text.k11_halved": Claim(_0, "table6.ok", ("table6.K11",),
                              "halving gives Table 6; unhalved K11 = {k11.unhalved:.3f}", "ringsail"),
-    "text.scaling": Claim(_0, "scaling.ok", ("scaling.change",), "K11, K33 change by {scaling.change:.0e} at 10x size",
+    "text.scaling": Claim(_0, "scaling.ok", ("scaling.change",), "K11, K33 change by {scaling.change:eng} at 10x size",
                           "ringsail"),
     "eq1-6": Claim(_B, "eq16.ok", ("eq16.min_eig",), "M symmetric positive definite, smallest eigenvalue "
                    "{eq16.min_eig:.2f}", "model"),
@@ -200,11 +200,11 @@ CLAIMS = {
                    "two sign errors in the u r terms and a missing yaw equation; sympy derivation of Kirchhoff's "
                    "equations"),
     "eq11-13": Claim(_B, "eq1113.ok", ("table2.white_wolf.V",), "Table 2, White-Wolf column", "equilibrium"),
-    "eq14-17": Claim(_B, "eq1417.ok", ("eq1417.residual",), "residual {eq1417.residual:.0e}; Table 2, Eaton column",
+    "eq14-17": Claim(_B, "eq1417.ok", ("eq1417.residual",), "residual {eq1417.residual:eng}; Table 2, Eaton column",
                      "equilibrium"),
-    "eq18-22": Claim(_B, "eq1822.ok", ("eq1822.diff",), "Jacobian = corrected Appendix A to {eq1822.diff:.0e}",
+    "eq18-22": Claim(_B, "eq1822.ok", ("eq1822.diff",), "Jacobian = corrected Appendix A to {eq1822.diff:eng}",
                      "longitudinal"),
-    "eq24-25": Claim(_B, "eq2425.ok", ("eq2425.diff",), "Jacobian = Appendix A to {eq2425.diff:.0e}", "lateral"),
+    "eq24-25": Claim(_B, "eq2425.ok", ("eq2425.diff",), "Jacobian = Appendix A to {eq2425.diff:eng}", "lateral"),
     "eq26-30": Claim(_0, "table6.ok", ("table6.K11",), "Table 6 (Eq. 29's beta_0 is Lamb's alpha_0, equal for a = b)",
                      "ringsail"),
     "eq32-40": Claim(_0, "eq3240.ok", ("eq3240.a55_pct",),
@@ -410,6 +410,7 @@ def judge_all(sweep: dict | None = None, free: dict | None = None) -> pd.DataFra
 
 
 def _fmt(x, key: str | None = None) -> str:
+    """A value for the page: printed digits for a paper number, else 4 significant digits, no e-notation."""
     if isinstance(x, (bool, np.bool_)):
         return "holds" if x else "does not hold"
     x = float(x)
@@ -420,7 +421,20 @@ def _fmt(x, key: str | None = None) -> str:
     if x == 0:
         return "0"
     mag = abs(x)
-    return f"{x:.4g}" if 1e-3 <= mag < 1e5 else f"{x:.2e}"
+    if 1e-3 <= mag < 1e3:
+        return f"{x:.4g}"
+    if 1e3 <= mag < 1e6:
+        return f"{x:.0f}"
+    e = int(np.floor(np.log10(mag)))
+    sup = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+    return f"{x / 10**e:.3g} × 10{str(e).translate(sup)}"
+
+
+class _Value(float):
+    """A float whose format spec ``eng`` writes it as :func:`_fmt` does (no e-notation)."""
+
+    def __format__(self, spec):
+        return _fmt(float(self)) if spec == "eng" else super().__format__(spec)
 
 
 class _Namespace(dict):
@@ -436,6 +450,8 @@ class _Namespace(dict):
 def _nest(flat: dict) -> dict:
     out: dict = {}
     for key, val in flat.items():
+        if isinstance(val, (float, np.floating)) and not isinstance(val, (bool, np.bool_)):
+            val = _Value(val)
         head, _, tail = str(key).partition(".")
         if tail:
             node = out.setdefault(head, _Namespace())
