@@ -164,6 +164,10 @@ case(2, "--n: a Sobol' sample of n = 1,099,511,627,776 (", "sensitivity", "--out
 case(2, "--x, --y: a grid of 1,000,000,000 x 1,000,000,000 = 1,000,000,000,000,000,000 cells would need about",
      "atlas", "--x", "density=0.2:1.5:1000000000", "--y", "ai_scale=0:1.5:1000000000")  # fmt: skip
 
+case(2, "sensitivity --preset mars-ringsail-9dof: the input ixx cannot vary alone on a two-body model, whose split "
+     "needs ixx = iyy (--vary gives it)", "sensitivity", "--output", "t_ground", "--preset", "mars-ringsail-9dof",
+     "--n", "4", "--vary", "ixx=uniform(1e6,2e6)")  # fmt: skip
+
 # 6e. view --preset that does not fit the file (exit 2)
 case(2, "'good9.csv' is a two-body trajectory (canopy and payload), but mars-ringsail is a rigid preset", "view",
      "good9.csv", "--preset", "mars-ringsail", "--rrd", "out.rrd")  # fmt: skip
@@ -332,7 +336,7 @@ def test_viewer_not_installed(monkeypatch, tmp_path):
 
 def test_keep_going_counts_failed_draws(capsys, tmp_path):
     out = tmp_path / "mc.parquet"
-    argv = ["montecarlo", "--n", "20", "--seed", "1", "--vary", "cn_alpha=uniform(0.0,0.02)",
+    argv = ["montecarlo", "--n", "20", "--seed", "1", "--vary", "cn_alpha=uniform(0.0,0.004)",
             "--duration", "20", "--json"]  # fmt: skip
     rc = main(argv)
     _, err = capsys.readouterr()

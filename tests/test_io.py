@@ -327,3 +327,47 @@ def test_bad_payload_columns_named(tmp_path, two_body_run, how, match, suffix):
     with pytest.raises(ValueError, match=match) as info:
         read_trajectory(f)
     assert f"bad{suffix}" in str(info.value)
+
+
+# ------------------------------------------------------------------ outputs are regular files (issue 26)
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="FIFOs")
+def test_check_writable_refuses_a_fifo(tmp_path):
+    from parachute.io import atomic_path, check_writable
+
+    fifo = tmp_path / "x.csv"
+    os.mkfifo(fifo)
+    with pytest.raises(ValueError, match=r"'.*x.csv' is a FIFO, not a regular file; not replacing it"):
+        check_writable(fifo)
+    with pytest.raises(ValueError, match="is a FIFO"):
+        with atomic_path(fifo):
+            pass  # pragma: no cover - refused before the block
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["x.csv"]
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="FIFOs")
+def test_a_fifo_made_while_writing_is_not_replaced(tmp_path):
+    """The target is checked again just before the rename: a node made meanwhile stays."""
+    import stat
+
+    from parachute.io import atomic_path
+
+    target = tmp_path / "x.csv"
+    with pytest.raises(ValueError, match="is a FIFO"):
+        with atomic_path(target) as tmp:
+            tmp.write_text("t\n0\n")
+            os.mkfifo(target)
+    assert stat.S_ISFIFO(os.stat(target).st_mode) and sorted(p.name for p in tmp_path.iterdir()) == ["x.csv"]
+
+
+@pytest.mark.parametrize("named", [False, True], ids=["no-filename", "the-temporary"])
+def test_disk_full_names_the_output(tmp_path, named):
+    """ENOSPC without a file name, or with the temporary's, comes out naming the target."""
+    from parachute.io import atomic_paths
+
+    a, b = tmp_path / "a.csv", tmp_path / "b.rrd"
+    with pytest.raises(OSError) as info:
+        with atomic_paths([a, b]) as (ta, tb):
+            raise OSError(28, "No space left on device", *([str(tb)] if named else []))
+    assert info.value.errno == 28
+    assert info.value.filename == (str(b) if named else f"{a} or {b}")
+    assert list(tmp_path.iterdir()) == []
