@@ -9,7 +9,8 @@ process, so the ratio carries over between machines: the run is the same descent
 :func:`parachute.fast.solve_one`; the fit is :func:`parachute.identify.identify` of
 its twin (gyros, attitude, accelerometers: 9 channels, 401 samples; 3 parameters and
 6 initial states free).  Then the posterior (emcee, default 10,000 samples after
-burn-in) of the chapter's case, as a ratio to one of its runs.  Nothing here asserts.
+burn-in) of the chapter's short case (8 s at 10 Hz, Eqs. 9-10, start known), as a ratio
+to one of its runs.  Nothing here asserts.
 """
 
 from __future__ import annotations
@@ -52,9 +53,9 @@ def main(n_posterior: int = 10_000) -> None:
         print(f"3-parameter fit, {restarts} restarts: {t_fit:.2f} s = {t_fit / t_run:.0f} single runs "
               f"({n_eval} runs flown, in batches on {identify.fast.threads()} threads; the issue's limit: 300)")
 
-    # the posterior of the chapter's case (see parachute.identify_cache)
-    short = identify.twin("eaton-comparison", duration=8.0, dt=0.1, channels=("q", "theta_deg", "ax", "az"), rng=11)
-    fit = identify.identify(short, "eaton-comparison", free, start={"q": 0.0, "theta_deg": 30.0}, restarts=0)
+    # the posterior of the chapter's short case (parachute.identify.study)
+    short = identify.twin("baseline", start=identify.RELEASE, rng=11, **identify.SHORT_CASE)
+    fit = identify.identify(short, "baseline", free, start=identify.RELEASE, restarts=0)
     t_short = _one_run_time(fit.problem)
     t0 = time.perf_counter()
     post = identify.posterior(fit, n_samples=n_posterior, seed=1)
