@@ -244,8 +244,8 @@ def summarize(traj: Trajectory) -> dict:
         two-body run adds ``joint_deg_max`` and ``joint_deg_median`` [deg], the
         payload's swing off the canopy axis, and ``t_ground_payload`` [s] and
         ``V_ground_payload`` [m/s]: when the payload's centre, the system's lowest
-        point, reaches h = 0 (linear between samples; NaN if it does not within the
-        run) and its speed then (from the sampled positions).  ``t_end`` and
+        point, reaches h = 0 (linear between samples; absent if it does not within
+        the run) and its speed then (from the sampled positions).  ``t_end`` and
         ``ground`` stay those of O, where the run stops.
     """
     out = np.empty(len(kernel.SUMMARY_FIELDS))
@@ -260,8 +260,7 @@ def summarize(traj: Trajectory) -> dict:
         pay = _payload_columns(traj.x, traj.params)
         h, t = pay["payload_h"], traj.t
         below = np.nonzero(h <= 0.0)[0]
-        row.update(t_ground_payload=float("nan"), V_ground_payload=float("nan"))
-        if len(t) >= 2 and len(below):
+        if len(t) >= 2 and len(below):  # absent (not NaN: the CLI prints only finite results) when it does not
             pos = np.column_stack([pay["payload_north"], pay["payload_east"], h])
             speed = np.linalg.norm(np.gradient(pos, t, axis=0), axis=1)
             i = int(below[0])

@@ -67,3 +67,10 @@ def test_joint_map_free_corner_is_the_free_joint():
     assert m.attrs["rigid"] == rigidity.glide_modes(MARS9.rigid())["coning"].real
     assert m.attrs["key"] == rigidity.map_key({"stiffness": (0.0,), "damping": (0.0,)})
     assert rigidity.map_key() != m.attrs["key"]
+
+
+def test_payload_still_aloft_has_no_ground_event():
+    tr = _falling(MARS9, 19, split(MARS9).distance)
+    high = Trajectory(tr.t, tr.x + np.eye(19)[11] * 1000.0, "duration", "high", MARS9)  # 1 km higher throughout
+    assert "t_ground_payload" not in summarize(high)  # absent, so the CLI's finite-result check still passes
+    assert np.isnan(rigidity.descent_summary(high)["t_ground_payload"])
