@@ -15,10 +15,14 @@ must therefore follow from what rounding *can* do, never from what one machine s
   solution by its global error ``E``, and from each other by at most about ``2 E``.  ``E`` is
   measured against a run at ``rtol = 1e-12`` (its own error is 1e-4 of ``E`` or less), per
   column as the largest error along the run (an error crosses zero pointwise, so pointwise
-  values are no bound), and the paths must agree within ``10 E``: the factor 2 of the
-  triangle inequality times 5 for a step sequence whose error constant differs from the
-  measured one.  The floor ``1e-9`` of a column's scale covers columns whose error is
-  exactly zero in the measured run (a planar run's lateral states).
+  values are no bound).  A measured error can still be accidentally small (a single
+  summary such as the time to ground, where one step sequence happens to land close), so
+  the error scale is never taken below the local tolerance, ``rtol`` times the column's
+  scale: an adaptive method keeps each step's error near that, and the global error is
+  not expected below it.  The paths must agree within ``10`` times that scale: the factor
+  2 of the triangle inequality times 5 for a step sequence whose error constant differs
+  from the measured one.  A wrong method (a coefficient off, a missed stage) misses this
+  by orders of magnitude.
 """
 
 from __future__ import annotations
@@ -30,8 +34,6 @@ EPS = np.finfo(float).eps
 N_ROUNDINGS = 1e3
 #: Triangle inequality (2) times a step-sequence allowance (5): see the module docstring.
 GLOBAL_FACTOR = 10.0
-#: Below this fraction of a column's scale a measured global error is not a bound.
-GLOBAL_FLOOR = 1e-9
 
 
 def eval_tol(values, cond: float = 1.0) -> float:
@@ -71,7 +73,7 @@ def global_error(at_rtol, truth) -> np.ndarray:
     return d.max(axis=0) if d.ndim > 1 else d.max()
 
 
-def assert_within_global_error(a, b, truth, what: str = "") -> None:
+def assert_within_global_error(a, b, truth, what: str = "", rtol: float = 1e-8) -> None:
     """Assert that two paths agree within the bound of :func:`global_error`.
 
     Parameters
@@ -82,14 +84,16 @@ def assert_within_global_error(a, b, truth, what: str = "") -> None:
         ``b``'s problem at ``rtol = 1e-12``.
     what : str, optional
         A label for the failure message.
+    rtol : float, optional
+        The relative tolerance both paths ran at (the floor of the error scale).
     """
     a, b = np.asarray(a, float), np.asarray(b, float)
     scale = np.abs(b).max(axis=0) if b.ndim > 1 else np.abs(b).max()
-    tol = GLOBAL_FACTOR * global_error(b, truth) + GLOBAL_FLOOR * np.maximum(scale, 1.0)
+    tol = GLOBAL_FACTOR * np.maximum(global_error(b, truth), rtol * np.maximum(scale, 1.0))
     err = np.abs(a - b).max(axis=0) if a.ndim > 1 else np.abs(a - b).max()
     bad = np.atleast_1d(err > tol)
     assert not bad.any(), (
-        f"{what}: paths differ beyond 10x the global error in columns {np.flatnonzero(bad).tolist()}: "
+        f"{what}: paths differ beyond 10x the global error scale in columns {np.flatnonzero(bad).tolist()}: "
         f"difference {np.atleast_1d(err)[bad]} against bound {np.atleast_1d(tol)[bad]}"
     )
 
