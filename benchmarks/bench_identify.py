@@ -41,16 +41,20 @@ def main(n_posterior: int = 10_000) -> None:
     free = ("k11", "k33", "cn_alpha")
     prob = identify.problem(df, "eaton-comparison", free)
     prob.predict(prob.start[None])  # compile or load the compiled path once
-    t_run = _one_run_time(prob)
-    rows = []
+    # the single run is timed before and after each fit and averaged: on a shared
+    # machine the load drifts, and the ratio should see the same load on both sides
+    rows, singles = [], []
     for restarts in (0, 2):
+        before = _one_run_time(prob)
         t0 = time.perf_counter()
         fit = identify.identify(prob, restarts=restarts)
         t_fit = time.perf_counter() - t0
-        rows.append((restarts, t_fit, fit.evaluations))
+        singles += [before, _one_run_time(prob)]
+        rows.append((restarts, t_fit / (0.5 * (singles[-1] + singles[-2])), t_fit, fit.evaluations))
+    t_run = float(np.mean(singles))
     print(f"one compiled run of the 20 s drop at 20 Hz: {1e3 * t_run:.1f} ms")
-    for restarts, t_fit, n_eval in rows:
-        print(f"3-parameter fit, {restarts} restarts: {t_fit:.2f} s = {t_fit / t_run:.0f} single runs "
+    for restarts, ratio, t_fit, n_eval in rows:
+        print(f"3-parameter fit, {restarts} restarts: {t_fit:.2f} s = {ratio:.0f} single runs "
               f"({n_eval} runs flown, in batches on {identify.fast.threads()} threads; the issue's limit: 300)")
 
     # the posterior of the chapter's short case (parachute.identify.study)
