@@ -18,3 +18,29 @@ def section4():
     from parachute.presets import BASELINE
 
     return BASELINE.replace(density=1.0, cn_alpha=0.015)
+
+
+#: Tests that fly ensembles, fits or long runs on the compiled path and so need its speed:
+#: ``make test-portability`` leaves them out of its ``NUMBA_DISABLE_JIT=1`` run (where the
+#: compiled path runs as plain Python, 100-1000x slower), and keeps them in its
+#: ``NUMBA_OPT=0`` and fastmath runs.  Listed by module and name prefix (every
+#: parametrization), in one place, so that a file's owner need not mark them one by one.
+COMPILED_SPEED = {
+    "test_fast.py": ("test_ensemble_agrees_with_reference_path", "test_same_seed_same_bits",
+                     "test_cli_montecarlo"),
+    "test_ensemble.py": ("test_two_body_fast_equals_reference", "test_cli_montecarlo_two_body"),
+    "test_gaps.py": ("test_recomputed_baseline_points_match_the_cache",),
+    "test_params.py": ("test_every_command_flies_a_two_body_file_as_two_body",),
+    "test_sensitivity.py": ("test_limit_cycle_matches_the_reference_run",
+                            "test_planar_limit_cycle_ignores_lateral_inertia"),
+    "test_hostile.py": ("test_keep_going_counts_failed_draws", "test_keep_going_all_failed_names_the_draw"),
+    "test_identify.py": ("",),  # every fit flies batches of compiled runs
+}  # fmt: skip
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark the :data:`COMPILED_SPEED` tests ``compiled_speed``."""
+    for item in items:
+        prefixes = COMPILED_SPEED.get(item.path.name, ())
+        if any(item.name.startswith(p) for p in prefixes):
+            item.add_marker(pytest.mark.compiled_speed)
