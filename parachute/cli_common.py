@@ -69,6 +69,8 @@ _SPEEDS = {"u", "v", "w", "V", "V_end"}
 #: Results that are legitimately infinite (a real mode has no period; a zero
 #: eigenvalue never doubles): checked through the eigenvalues they come from.
 _MAY_BE_INFINITE = {"period", "time_to_double_or_half", "zeta"}
+#: Times of events that may not happen in a run (NaN then; ``--json`` prints null, a summary "-").
+_MAY_BE_ABSENT = {"t_ground_payload", "V_ground_payload"}
 
 
 class Parser(argparse.ArgumentParser):
@@ -194,6 +196,8 @@ def _first_bad(obj, where: str):
     if isinstance(obj, dict):
         for k, v in obj.items():
             name = f"{where}.{k}" if where else str(k)
+            if str(k) in _MAY_BE_ABSENT and _is_number(v) and math.isnan(v):
+                continue
             if str(k) in _MAY_BE_INFINITE and _is_number(v):
                 if math.isnan(v) and str(k) != "zeta":
                     return name, v, "is not a number"
@@ -565,6 +569,7 @@ QUANTITIES: dict[str, tuple[str, str]] = {
     "joint_deg_max": ("largest joint angle (payload off the axis)", "deg"),
     "joint_deg_median": ("median joint angle", "deg"),
     "t_ground_payload": ("payload on the ground after", "s"),
+    "V_ground_payload": ("payload's speed at the ground", "m/s"),
     "u": ("u, speed along body x", "m/s"),
     "v": ("v, speed along body y", "m/s"),
     "w": ("w, speed along body z", "m/s"),
@@ -632,7 +637,8 @@ def quantity_lines(values: dict, names=None, indent: str = "  ") -> list[str]:
     -------
     list of str
     """
-    names = [n for n in (names or values) if n in values and n in QUANTITIES]
+    names = [n for n in (names or values) if n in values and n in QUANTITIES
+             and not (n in _MAY_BE_ABSENT and fmt(values[n]) == "-")]  # an event that did not happen: no line
     width = max((len(QUANTITIES[n][0]) for n in names), default=0)
     out = []
     for n in names:

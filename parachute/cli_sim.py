@@ -161,7 +161,7 @@ def _simulate_text(args, traj, summary: dict, duration: float, dt: float, distur
     if disturb:
         extra += ", disturbed by " + ", ".join(f"{k} {v:+g}" for k, v in disturb.items())
     names = ["t_end", "V_end", "cone_deg_max", "omega_deg_s_median", "omega_deg_s_p95", "omega_deg_s_max",
-             "joint_deg_max", "joint_deg_median", "t_ground_payload"]  # fmt: skip
+             "joint_deg_max", "joint_deg_median", "t_ground_payload", "V_ground_payload"]  # fmt: skip
     lines = [what_was_run(args, "descent", extra), *quantity_lines(summary, names)]
     end = (f"reached the ground after {fmt(summary['t_end'])} s at {fmt(summary['V_end'])} m/s"
            if summary["ground"] else f"still flying at {fmt(summary['V_end'])} m/s when the run ended "
@@ -203,7 +203,7 @@ def cmd_view(args) -> int:
         _check_spawn()
     label = args.label or "trajectory"
     params, shape = None, None
-    if args.preset is not None:  # draw the bodies at this preset's size (a file carries no D_P)
+    if args.preset_given:  # draw the bodies at this preset's size (a file carries no D_P)
         from .presets import get_preset
 
         preset = get_preset(args.preset)
@@ -212,7 +212,7 @@ def cmd_view(args) -> int:
         df = read_trajectory(args.file)
     except FileNotFoundError:
         raise InputError(f"trajectory file {args.file!r} does not exist") from None
-    if args.preset is not None:
+    if args.preset_given:
         _check_view_preset(args.file, df, args.preset, preset.params)
     from .viewer import log_frames
 
