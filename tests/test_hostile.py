@@ -626,7 +626,7 @@ def test_disk_full_names_the_file(tmp_path, monkeypatch, capsys):
 
 def test_library_newline_is_flattened(monkeypatch, capsys):
     """A library's message with a newline (scipy's "...measured by the \\n improvement") stays one line."""
-    from parachute import twobody
+    from parachute import rigidity, twobody  # noqa: F401 - imported before the patch: its own binding stays real
 
     def stuck(*a, **k):
         raise twobody.NoFreeJointEquilibriumError(
@@ -653,7 +653,7 @@ def test_no_nan_or_inf_quoted_as_a_reason(argv, capsys):
 
 def test_free_joint_solution_that_is_not_a_glide_exit_3(monkeypatch, capsys):
     """A solver root head down at 0.73 m/s (the issue's confluence=1e-6 case, now refused earlier) is exit 3."""
-    from parachute import twobody
+    from parachute import rigidity, twobody  # noqa: F401 - imported before the patch: its own binding stays real
 
     real = twobody.free_joint_equilibrium
 
