@@ -267,7 +267,7 @@ def cached_study(path, recompute: bool = False, progress=None) -> dict:
     meta["channels"] = res["earth"].pop("channels")
     meta["profile"] = {k: res["profile"].pop(k) for k in ("name", "other")}
     meta["profile"]["corr"] = float(res["profile"].pop("corr"))
-    for sec in ("earth", "short", "profile", "posterior", "coverage", "mars", "line"):
+    for sec in ("earth", "short", "profile", "posterior", "coverage", "mars", "line", "coning"):
         for name, v in res[sec].items():
             arrays[f"{sec}.{name}"] = np.asarray(v)
     with atomic_path(path) as tmp:

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["corner", "fit_plot", "profile_plot", "line_plot", "design_plot", "LABELS"]
+__all__ = ["corner", "fit_plot", "profile_plot", "line_plot", "design_plot", "coning_plot", "LABELS"]
 
 #: Axis labels of the free parameters (symbol and unit).
 LABELS = {"k11": "K₁₁ [-]", "k33": "K₃₃ [-]", "cn_alpha": "C_Nα [1/deg]", "k55": "K₅₅ [-]"}
@@ -199,5 +199,39 @@ def design_plot(labels, sd_rel: np.ndarray, names):
     ax.set_xscale("log")
     ax.set_xlabel("relative standard deviation of one drop [%]", fontsize=9)
     ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def coning_plot(t, measured: dict, fits: dict, units: dict):
+    """Measured channels (dots) and several fits (lines) against time.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Time [s].
+    measured : dict of numpy.ndarray
+        By channel name.
+    fits : dict of dict
+        Legend label to that fit's channels (by channel name).
+    units : dict of str
+        Each channel's axis label.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(measured), 1, figsize=(7, 2.3 * len(measured)), sharex=True, squeeze=False)
+    styles = ["C3--", "C0-", "C2:"]
+    for ax, (c, y) in zip(axes[:, 0], measured.items()):
+        ax.plot(t, y, ".", ms=2, color="0.5", label="measured (twin + noise)")
+        for style, (label, f) in zip(styles, fits.items()):
+            ax.plot(t, f[c], style, lw=1.2, label=label)
+        ax.set_ylabel(units[c], fontsize=9)
+        ax.tick_params(labelsize=8)
+    axes[0, 0].legend(fontsize=8)
+    axes[-1, 0].set_xlabel("t [s]", fontsize=9)
     fig.tight_layout()
     return fig

@@ -191,6 +191,91 @@ def test_unidentifiable_names_the_combination():
     assert err.value.names == ["ixx"]
 
 
+# ------------------------------------------------------------------ the unstable case
+#: The Mars coning twin of the unstable case: 20 s at 10 Hz, gyros and attitude, the
+#: start known (Table 7's 50° pitch, 0.5° roll), the noise known (:data:`IMU_NOISE`).
+CONING_CHANNELS = ("p", "q", "r", "phi_deg", "theta_deg")
+CONING_START = {"phi_deg": 0.5, "theta_deg": 50.0, "p": 0.0, "q": 0.0, "r": 0.0}
+
+
+@pytest.fixture(scope="module")
+def coning():
+    """The coning twin's problem started with K11 20 % low, and the cost at the truth."""
+    mp = get_preset("mars-ringsail").params
+    df = ident.twin("mars-ringsail", duration=20.0, dt=0.1, rng=3, channels=CONING_CHANNELS)
+    noise = {c: ident.IMU_NOISE[c] for c in CONING_CHANNELS}
+    prob = ident.problem(df, "mars-ringsail", FREE, params=replace(mp, k11=0.8 * mp.k11), start=CONING_START,
+                         noise=noise)  # fmt: skip
+    sigma = np.array([noise[c] for c in CONING_CHANNELS])
+    at_truth = ident._nll(ident._Objective(prob, sigma)(_truth("mars-ringsail")), sigma, len(df))
+    return prob, at_truth
+
+
+#: Half the 99.9 % point of chi-square with 3 degrees of freedom (scipy.stats.chi2.ppf(
+#: 0.999, 3) / 2): a cost this far above the truth's is no noise realization's optimum.
+_CHI2_3_999_HALF = 8.13
+
+
+def test_output_error_lands_in_a_wrong_minimum_on_the_coning(coning):
+    prob, at_truth = coning
+    oe = ident.identify(prob, restarts=0, grow=False)  # the whole record at once
+    assert oe.converged  # least_squares stopped at a stationary point: a local minimum
+    assert oe.cost > at_truth + _CHI2_3_999_HALF
+    z = (oe.values[:3] - _truth("mars-ringsail")) / oe.sd[:3]
+    assert np.max(np.abs(z)) > 3.29, z  # the truth is far outside its intervals
+
+
+@pytest.mark.slow
+def test_multiple_shooting_recovers_the_coning(coning):
+    prob, at_truth = coning
+    ms = ident.identify_shooting(prob)
+    assert ms.converged and ms.defect < 1e-3
+    assert ms.segments == 10 and ms.segment_starts.shape == (9, len(ms.segment_states))
+    # the truth within the reported 95 % interval of each coefficient
+    z = (ms.values[:3] - _truth("mars-ringsail")) / ms.sd[:3]
+    assert np.all(np.abs(z) < 1.959964), z
+    # the single trajectory from the estimate fits at least as well as the truth's (an
+    # optimum's cost is below the truth's by ½ chi-square(3); the penalty's relaxation
+    # of the continuity, 1e-4 of each state's scale, costs far less than 0.1)
+    assert ms.cost < at_truth + 0.1
+    # its bound is the output-error Cramér-Rao bound of that trajectory: both from central
+    # differences whose columns hold about three digits (the module's _FD_STEP), so 1 %
+    sigma = np.array([ms.noise[c] for c in CONING_CHANNELS])
+    cr = np.sqrt(np.diag(np.linalg.inv(ident.information(prob, ms.values, sigma))))
+    np.testing.assert_allclose(ms.sd, cr, rtol=0.01)
+
+
+def test_multiple_shooting_agrees_with_output_error_on_a_stable_drop(short_fit):
+    df, fit = short_fit
+    ms = ident.identify_shooting(df, "eaton-comparison", FREE, start=SHORT_START, noise=fit.noise)
+    assert ms.converged and ms.segments == 4
+    # the same likelihood, one continuous trajectory at the end: the estimates differ by
+    # the penalty's relaxation of the continuity (1e-4 of each state's scale, below the
+    # noise by two orders), a small fraction of the bound; 0.05 sd is the bound
+    assert np.all(np.abs(ms.values[:3] - fit.values[:3]) < 0.05 * fit.sd[:3])
+    np.testing.assert_allclose(ms.sd[:3], fit.sd[:3], rtol=0.01)  # both central differences: 1 %
+    df_ms = ms.to_frame()
+    assert list(df_ms.index) == list(FREE)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"segment": 0.1}, "at least 2 samples"),
+        ({"segment": 8.0}, "shorter than the record"),
+        ({"segment": float("nan")}, "segment"),
+        ({"stages": (1e-2, 1e-1)}, "decreasing"),
+        ({"stages": ()}, "decreasing"),
+        ({"stages": (1e-1, -1.0)}, "positive"),
+        ({"max_evaluations": 0}, "max_evaluations"),
+    ],
+)
+def test_multiple_shooting_bad_arguments(kwargs, match):
+    df = ident.twin("eaton-comparison", rng=1, **SHORT)
+    with pytest.raises(ValueError, match=match):
+        ident.identify_shooting(df, "eaton-comparison", FREE, start=SHORT_START, **kwargs)
+
+
 # ------------------------------------------------------------------ coverage (slow)
 #: Seeds of the coverage study.  Each parameter's 95 % interval covers the truth in
 #: X ~ Binomial(40, 0.95) of them if the bound is right; P(X <= 33) = 0.0048
