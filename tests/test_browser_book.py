@@ -252,7 +252,8 @@ def measure(site, page: str, width: int) -> dict:
             "buttons": pg.locator("button.rerun-load").all_inner_texts(),
             "iframes": pg.locator("iframe.rerun-viewer").count(),
         }
-        pg.screenshot(path=str(_shot_name(page, width)), full_page=True)
+        # the whole page at the desktop width; the first screen on a phone
+        pg.screenshot(path=str(_shot_name(page, width)), full_page=width == WIDTHS[0], timeout=120_000)
     finally:
         pg.close()
     result.update(requests=list(requests), errors=errors, failed=failed)
@@ -288,7 +289,11 @@ def test_patterns_catch_their_defect(pattern, good, bad):
 
 
 def test_toc_pages_cover_the_book():
-    assert len(PAGES) == 20 and PAGES[0] == "book/intro.html" and "search.html" in PAGES
+    """Every notebook and every page of book/ is read, and the search page."""
+    sources = {str(p.relative_to(ROOT).with_suffix(".html"))
+               for p in [*ROOT.glob("notebooks/[0-9]*.ipynb"), *ROOT.glob("book/*.md")]}  # fmt: skip
+    assert sources <= set(PAGES), sorted(sources - set(PAGES))
+    assert PAGES[0] == "book/intro.html" and "search.html" in PAGES
     assert set(VIEWER_PAGES) <= set(PAGES)
 
 
@@ -326,6 +331,24 @@ def test_canopy_pixels_detects_orange_only():
     Image.fromarray(img).save(buf, "PNG")
     assert canopy_pixels(buf.getvalue(), (0, 0, 1, 1)) == (400, 20)
     assert canopy_pixels(buf.getvalue(), (0.7, 0.7, 1, 1)) == (0, 0)
+
+
+def test_overflow_detector_in_the_browser(site):
+    """The column check finds a block wider than the article and spares one that scrolls."""
+    _, ctx, _ = site
+    pg = ctx.new_page()
+    try:
+        pg.set_content("""<body style="margin:0"><article class="bd-article" style="width:300px">
+          <p>fits</p><div id="wide" style="width:600px">too wide</div>
+          <div style="overflow-x:auto"><div style="width:900px">scrolls</div></div></article></body>""")
+        ov = pg.evaluate(_OVERFLOW_JS)
+        pg.set_content('<article class="bd-article"><figure><img src="data:,"><figcaption>Fig. 1.</figcaption>'
+                       '</figure><div class="cell_output"><img src="data:,"></div></article>')
+        images = pg.evaluate(_IMAGES_JS)
+    finally:
+        pg.close()
+    assert [o["text"] for o in ov["offenders"]] == ["too wide"], ov
+    assert [(i["captioned"], i["in_output"]) for i in images] == [(True, False), (False, True)]
 
 
 # ---------------------------------------------------------------- every page, each class
