@@ -23,10 +23,33 @@ the free parameters make the model fly it, and how sure can one be?
   :class:`UnidentifiableError`, naming the combination, when one is not).
 * **Profile likelihood** (:func:`profile`) and a **Bayesian posterior**
   (:func:`posterior`, emcee's affine-invariant ensemble over the same likelihood).
+* **Multiple shooting** (:func:`identify_shooting`) for the unstable case.  Along a
+  coning descent a small parameter change shifts the phase of a growing motion, and
+  the output-error cost over the whole record is multimodal: a fit started 20 % off
+  can stop in a wrong valley.  Multiple shooting cuts the record into segments of a
+  few seconds, each started from its own state (extra unknowns), and asks the
+  segments to join (continuity defects as extra residuals, tightened in stages):
+  no segment lasts long enough for a phase error to grow.  It is chosen over
+  filter error (an EKF or UKF with the parameters in the state) because (1) it
+  maximizes the same likelihood as output error (white measurement noise, a
+  deterministic model), so at convergence its estimate and its Cramér-Rao bound are
+  those of output error and the two can be compared directly, while a filter
+  changes the likelihood by a process-noise model that a still-air twin does not
+  have and that would itself have to be identified; (2) it flies on the same
+  batched compiled path (all segments, and every Jacobian column's segments, as one
+  batch of short runs), where a filter needs a propagation per sample and per sigma
+  point called one by one from Python; (3) its covariance is an exact information
+  matrix (the constrained Gauss-Newton one), where a filter's augmented-state
+  covariance of the parameters is an approximation; (4) it needs no new dependency.
+  :func:`identify`'s growing horizons are a cheaper continuation that also keeps
+  a fit in the truth's valley when the start state is known; multiple shooting does
+  not depend on a horizon schedule (Bock 1983; Jategaonkar 2015, ch. 5).
 
 References: Maine & Iliff (1985), *Identification of dynamic systems*, NASA RP-1138
 (output error, relaxation, Cramér-Rao bounds); Jategaonkar (2015), *Flight vehicle
-system identification*, AIAA (filter error, multiple shooting); Foreman-Mackey et al.
+system identification*, AIAA (filter error, multiple shooting); Bock (1983),
+"Recent advances in parameter identification techniques for ODE", in *Numerical
+Treatment of Inverse Problems*, Birkhäuser (multiple shooting); Foreman-Mackey et al.
 (2013), PASP 125, 306 (emcee).
 """
 
@@ -1063,11 +1086,40 @@ SHOOTING_STAGES = (1e-1, 1e-2, 1e-3, 1e-4)
 
 @dataclass(frozen=True)
 class ShootingIdentification(Identification):
-    """A multiple-shooting fit (:func:`identify_shooting`): an :class:`Identification`
-    whose covariance is that of the continuity-constrained problem, plus its segments.
+    """A multiple-shooting fit (:func:`identify_shooting`), with its segments.
+
+    An :class:`Identification` whose covariance is the Cramér-Rao bound of the
+    continuity-constrained problem.
 
     Attributes
     ----------
+    names : tuple of str
+        Every unknown of the problem: the free parameters, then the first segment's
+        estimated initial states.
+    values : numpy.ndarray
+        Their estimates (SI, radians).
+    cov : numpy.ndarray
+        Their covariance, (Zᵀ JᵀJ Z)⁻¹ (see :func:`identify_shooting`).
+    noise : dict
+        Noise standard deviation of each channel [channel units]: estimated, or as given.
+    rms : dict
+        RMS residual of each channel of the single trajectory flown from the estimate.
+    whiteness : dict
+        Lag-one autocorrelation of those residuals.
+    cost : float
+        Output-error negative log-likelihood of that trajectory, less its constant [-].
+    converged : bool
+        The last stage converged and the defects are below 1e-3 of each state's scale.
+    restarts : tuple of float
+        Empty (multiple shooting makes no restarts).
+    evaluations : int
+        Compiled runs flown, in runs of the whole record.
+    free : tuple of str
+        The free parameters.
+    problem : Problem
+        The set-up.
+    solution : object
+        The last stage's ``scipy.optimize.OptimizeResult``.
     segments : int
         Number of shooting segments.
     segment_states : tuple of str
@@ -1268,8 +1320,8 @@ def identify_shooting(data, preset="baseline", free=("k11", "k33", "cn_alpha"), 
     ShootingIdentification
         ``cost`` is the output-error negative log-likelihood of the single trajectory
         flown from the estimate (comparable with :func:`identify`'s); ``converged``
-        says the last stage converged and every defect fell below 1e-3 of its state's
-        typical magnitude.
+        says the last stage converged, the noise estimates settled and every defect
+        fell below 1e-3 of its state's typical magnitude.
 
     Raises
     ------
@@ -1280,8 +1332,8 @@ def identify_shooting(data, preset="baseline", free=("k11", "k33", "cn_alpha"), 
     UnidentifiableError
         When the constrained information matrix is singular (naming the combination).
     ValueError
-        For bad arguments: a segment shorter than two samples or longer than the
-        record, stages not positive and decreasing, ``max_evaluations`` < 1.
+        For bad arguments: a segment shorter than two samples or longer than half
+        the record, stages not positive and decreasing, ``max_evaluations`` < 1.
     """
     from scipy.optimize import least_squares
 
@@ -1297,8 +1349,8 @@ def identify_shooting(data, preset="baseline", free=("k11", "k33", "cn_alpha"), 
     meas = prob.meas
     n_t = len(meas.t)
     length = int(round(segment / meas.dt)) if math.isfinite(segment) else 0
-    if not (length >= 2 and length < n_t - 1):
-        raise ValueError(f"segment must span at least 2 samples and be shorter than the record "
+    if not (2 <= length <= (n_t - 1) // 2):
+        raise ValueError(f"segment must span at least 2 samples and at most half the record "
                          f"({meas.t[-1]:.4g} s at {meas.dt:.4g} s), got {segment!r}")  # fmt: skip
     n_seg = (n_t - 1) // length  # the last segment takes the remainder (< one segment)
     measured = {STATE_CHANNELS[c][0] for c in meas.channels if c in STATE_CHANNELS}
@@ -1324,7 +1376,7 @@ def identify_shooting(data, preset="baseline", free=("k11", "k33", "cn_alpha"), 
         starts.append([y0[IDX[s]] for s in states])
     z = np.r_[z_prob, np.ravel(starts)]
     runs = float(n_seg - 1) * length / (n_t - 1)
-    sol, ok = None, True
+    sol, settled = None, False
     for i, w in enumerate(stages):
         for _ in range(12):  # the noise relaxed with the unknowns, as in identify
             obj = _Shooting(prob, sigma, n_seg, length, states, w)
@@ -1365,7 +1417,7 @@ def identify_shooting(data, preset="baseline", free=("k11", "k33", "cn_alpha"), 
     runs += oe.runs
     res = (r_single * np.repeat(sigma[None], n_t, 0).ravel()).reshape(-1, len(channels))
     rms, white = _residual_stats(res, channels)
-    converged = bool(sol.status > 0 and defect_rel < 1e-3)
+    converged = bool(sol.status > 0 and settled and defect_rel < 1e-3)
     return ShootingIdentification(
         names=prob.names, values=z[:n0], cov=cov, noise=dict(zip(channels, (float(s) for s in sigma))),
         rms=rms, whiteness=white, cost=_nll(r_single, sigma, n_t), converged=converged, restarts=(),

@@ -262,7 +262,7 @@ def test_multiple_shooting_agrees_with_output_error_on_a_stable_drop(short_fit):
     ("kwargs", "match"),
     [
         ({"segment": 0.1}, "at least 2 samples"),
-        ({"segment": 8.0}, "shorter than the record"),
+        ({"segment": 4.1}, "at most half the record"),
         ({"segment": float("nan")}, "segment"),
         ({"stages": (1e-2, 1e-1)}, "decreasing"),
         ({"stages": ()}, "decreasing"),
