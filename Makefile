@@ -105,6 +105,7 @@ bench: venv
 	$(PY) benchmarks/bench_speed.py
 	$(PY) benchmarks/bench_sweeps.py
 	$(PY) benchmarks/bench_simulate.py
+	$(PY) benchmarks/bench_identify.py
 
 clean:
 	rm -rf _build .pytest_cache .hypothesis

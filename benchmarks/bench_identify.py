@@ -10,7 +10,9 @@ process, so the ratio carries over between machines: the run is the same descent
 its twin (gyros, attitude, accelerometers: 9 channels, 401 samples; 3 parameters and
 6 initial states free).  Then the posterior (emcee, default 10,000 samples after
 burn-in) of the chapter's short case (8 s at 10 Hz, Eqs. 9-10, start known), as a ratio
-to one of its runs.  Nothing here asserts.
+to one of its runs.  Last the unstable case (the chapter's Mars coning twin, K11 started
+20 % low): whole-record output error, growing-horizon output error and multiple
+shooting, each as a ratio to one run of that descent.  Nothing here asserts.
 """
 
 from __future__ import annotations
@@ -69,6 +71,31 @@ def main(n_posterior: int = 10_000) -> None:
           f"{runs} runs): {t_post:.1f} s = {t_post / t_short:.0f} single runs of its 8 s descent "
           f"({1e3 * t_short:.1f} ms each); acceptance {post.acceptance:.2f}, "
           f"autocorrelation times {np.round(list(post.autocorr.values()), 1)} steps")
+
+    # the unstable case (the chapter's coning twin): whole-record output error, growing
+    # horizons and multiple shooting from K11 20 % low, each as a ratio to one of its runs
+    from dataclasses import replace
+
+    from parachute.presets import get_preset
+
+    mp = get_preset("mars-ringsail").params
+    chans = ("p", "q", "r", "phi_deg", "theta_deg")
+    cdf = identify.twin("mars-ringsail", duration=20.0, dt=0.1, rng=3, channels=chans)
+    cprob = identify.problem(cdf, "mars-ringsail", free, params=replace(mp, k11=identify.CONING_OFF * mp.k11),
+                             start=identify.CONING_START, noise={c: identify.IMU_NOISE[c] for c in chans})  # fmt: skip
+    cprob.predict(cprob.start[None])
+    truth = np.array([mp.k11, mp.k33, mp.cn_alpha])
+    for label, fn in (("output error, whole record", lambda: identify.identify(cprob, restarts=0, grow=False)),
+                      ("output error, growing horizons", lambda: identify.identify(cprob, restarts=0)),
+                      ("multiple shooting", lambda: identify.identify_shooting(cprob))):  # fmt: skip
+        before = _one_run_time(cprob)
+        t0 = time.perf_counter()
+        f = fn()
+        t_fit = time.perf_counter() - t0
+        t_one = 0.5 * (before + _one_run_time(cprob))
+        z = np.max(np.abs(f.values[:3] - truth) / f.sd[:3])
+        print(f"coning, {label}: {t_fit:.2f} s = {t_fit / t_one:.0f} single runs of the 20 s Mars descent "
+              f"({1e3 * t_one:.1f} ms each; {f.evaluations} runs flown); max |estimate - truth|/sd {z:.3g}")
 
 
 if __name__ == "__main__":
