@@ -113,7 +113,9 @@ def reader_blueprint(names: Sequence[str], follow: Sequence[str] | None = None, 
     d = float(distance)
     if not d > 0:
         raise ValueError(f"distance must be > 0 m, got {distance}")
-    offset = (np.array([-0.8, -0.6, -0.45]) * d).tolist()  # behind, to the side and above (NED)
+    # behind, to the side and above (NED), at 0.65 of the tracking view's distance: the
+    # canopy fills about a third of a view's height, the payload still in frame
+    offset = (np.array([-0.8, -0.6, -0.45]) * 0.65 * d).tolist()
     views = []
     for n in follow:
         e = _entity(n)
@@ -147,7 +149,7 @@ def _label_runs(rec, frames: Mapping[str, pd.DataFrame], plots: Sequence[str]) -
         e, color = _entity(name), RUN_COLORS[i % len(RUN_COLORS)]
         # the same path parachute.viewer draws (NED, the start's altitude as zero), coloured
         pos = np.column_stack([df["north"], df["east"], -(df["h"] - df["h"].iloc[0])]).astype(float)
-        rec.log(f"runs/{e}/trail", rr.LineStrips3D([pos], colors=[color], labels=[name]), static=True)
+        rec.log(f"runs/{e}/trail", rr.LineStrips3D([pos], colors=[color]), static=True)
         rec.log(f"runs/{e}/label", rr.Points3D([pos[-1]], colors=[color], radii=[0.5], labels=[name]),
                 static=True)  # fmt: skip
         for col in PLOT_COLUMNS:
