@@ -1,8 +1,10 @@
 """The ``parachute identify`` subcommand (an edge over :mod:`parachute.identify`).
 
 ``parachute identify MEASURED.csv|.parquet --preset NAME --free k11,k33,cn_alpha
-[--start NAME=VALUE,...] [--noise CHANNEL=SD,...] [--json]`` fits the free parameters
-to a measured descent by output-error maximum likelihood and prints each one's value,
+[--start NAME=VALUE,...] [--noise CHANNEL=SD,...] [--method output-error|multiple-shooting
+[--segment SECONDS]] [--json]`` fits the free parameters to a measured descent by
+output-error maximum likelihood (or by multiple shooting, for a coning descent whose
+output-error cost is multimodal) and prints each one's value,
 standard deviation (Cramér-Rao) and 95 % interval, the correlations, the noise of
 each channel and the residuals.  Exit status: 2 for a bad file or flag (naming the
 column or the flag), 3 for a fit that does not converge (with its residual) or an
@@ -115,6 +117,7 @@ def cmd_identify(args) -> int:
                                                           (args.max_evaluations, "--max-evaluations")))  # fmt: skip
     if max_eval < 1:
         raise InputError(f"--max-evaluations must be >= 1, got {args.max_evaluations!r}")
+    segment = number(args.segment, "--segment")
     df = read_measured(args.measured)
     try:
         prob = ident.problem(df, args.preset, free, params=params, start=start, noise=noise)
@@ -123,13 +126,25 @@ def cmd_identify(args) -> int:
     except ValueError as exc:
         flag = "--free" if "free" in str(exc) else "--start" if "start" in str(exc) else "--noise" if "noise" in str(exc) else "--preset"
         raise InputError(f"{flag}: {exc}") from None
+    shooting = args.method == "multiple-shooting"
     try:
-        with ProgressBar("identify", "round") as bar:
-            fit = ident.identify(prob, restarts=restarts, seed=seed, max_evaluations=max_eval, progress=bar)
+        with ProgressBar("identify", "stage" if shooting else "round") as bar:
+            if shooting:
+                fit = ident.identify_shooting(prob, segment=segment, max_evaluations=max_eval, progress=bar)
+            else:
+                fit = ident.identify(prob, restarts=restarts, seed=seed, max_evaluations=max_eval, progress=bar)
     except (ident.NotConvergedError, ident.UnidentifiableError) as exc:
         print(f"parachute: no solution: {exc}", file=sys.stderr)
         return EXIT_NO_SOLUTION
+    except ValueError as exc:
+        if shooting and str(exc).startswith("segment"):  # a --segment the record cannot hold
+            raise InputError(f"--segment: {exc}") from None
+        raise
     data = fit.to_dict()
+    data["method"] = args.method
+    if shooting:
+        data["segments"] = int(fit.segments)
+        data["defect"] = float(fit.defect)
     check_results(args, data)
     emit(args, data, _table(fit))
     return 0
@@ -137,9 +152,11 @@ def cmd_identify(args) -> int:
 
 def _table(fit) -> str:
     df = fit.to_frame()
-    lines = [f"output-error fit of {len(fit.problem.meas.t)} samples x {len(fit.problem.meas.channels)} channels "
-             f"({'converged' if fit.converged else 'NOT converged'}; "
-             f"{'unique optimum' if fit.optimum_unique else 'restarts found other optima'})", "",
+    segs = getattr(fit, "segments", None)
+    how = f"multiple-shooting fit ({segs} segments)" if segs is not None else "output-error fit"
+    check = "no restarts" if segs is not None else "unique optimum" if fit.optimum_unique else "restarts found other optima"
+    lines = [f"{how} of {len(fit.problem.meas.t)} samples x {len(fit.problem.meas.channels)} channels "
+             f"({'converged' if fit.converged else 'NOT converged'}; {check})", "",
              "parameter        value           sd       95 % interval         unit"]  # fmt: skip
     for n, row in df.iterrows():
         lines.append(f"{n:<12} {row.value:>12.6g} {row.sd:>12.3g}   [{row.ci95_low:.6g}, {row.ci95_high:.6g}]  {row.unit}")
@@ -183,6 +200,10 @@ def register(sub, add_common) -> None:
     sp.add_argument("--restarts", default="2", help="seeded restarts that check the optimum (default 2)")
     sp.add_argument("--seed", default="0", help="seed of the restarts (default 0)")
     sp.add_argument("--max-evaluations", default="200", help="most evaluations of one least-squares round")
+    sp.add_argument("--method", default="output-error", choices=("output-error", "multiple-shooting"),
+                    help="output-error ML (default), or multiple shooting for a coning descent")
+    sp.add_argument("--segment", default="2", metavar="SECONDS",
+                    help="multiple shooting's segment length [s] (default 2)")
     sp.set_defaults(func=cmd_identify)
 
 

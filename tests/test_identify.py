@@ -358,6 +358,30 @@ def test_cli_json(measured, capsys):
     assert data["converged"] is True
 
 
+def test_cli_multiple_shooting_json_and_table(measured, capsys):
+    args = ["identify", str(measured), "--preset", "eaton-comparison", "--free", "k11,k33,cn_alpha",
+            "--start", "q=0,theta_deg=30", "--method", "multiple-shooting", "--segment", "2"]  # fmt: skip
+    rc = main([*args, "--json"])
+    out = capsys.readouterr()
+    assert rc == 0, out.err
+    data = json.loads(out.out)
+    assert data["method"] == "multiple-shooting" and data["segments"] == 4 and data["converged"] is True
+    assert 0 <= data["defect"] < 1e-3
+    for n in FREE:
+        v = data[n]
+        assert v["ci95"][0] < v["value"] < v["ci95"][1] and v["sd"] > 0
+    assert main(args) == 0
+    assert "multiple-shooting fit (4 segments)" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(("segment", "match"), [("0.1", "at least 2 samples"), ("5", "at most half"), ("x", "--segment")])
+def test_cli_bad_segment_exit_2(measured, capsys, segment, match):
+    rc = main(["identify", str(measured), "--preset", "eaton-comparison", "--free", "k11", "--start",
+               "q=0,theta_deg=30", "--method", "multiple-shooting", "--segment", segment])  # fmt: skip
+    err = capsys.readouterr().err
+    assert rc == 2 and "--segment" in err and match in err, err
+
+
 def test_cli_table(measured, capsys):
     rc = main(["identify", str(measured), "--preset", "eaton-comparison", "--free", "k11",
                "--start", "q=0,theta_deg=30", "--restarts", "0"])  # fmt: skip
