@@ -9,7 +9,7 @@ exclude_patterns: [".venv/*", "_build/*", "**/.ipynb_checkpoints", "tests/*", "b
 execute:
   execute_notebooks: cache     # re-execute only notebooks whose code changed (jupyter-cache)
   cache: _build/.jupyter_cache
-  timeout: 300
+  timeout: 1200               # per cell; the two-body descents of chapter 12 take minutes on 2 loaded cores
   allow_errors: false          # a notebook that raises fails the build
   run_in_temp: false
 

@@ -681,7 +681,7 @@ class Identification:
         return all(abs(c - self.cost) < 0.01 for c in self.restarts)
 
     def most_correlated(self) -> tuple[str, str, float] | None:
-        """The pair of free parameters with the largest |correlation|, and its value.
+        """The pair of free parameters with the largest absolute correlation, and its value.
 
         Returns
         -------

@@ -369,7 +369,7 @@ def damping_sweep(fractions=DAMPINGS, params: TwoBodyParachute | None = None) ->
         glide) and ``locked_bent`` (the growth of the joint locked at that bend: one
         rigid body, but bent), and ``v_share``: the share of the side velocity v in
         the canopy's velocity part (u, v, w, p, q, r, in the state's units) of the
-        fastest mode's eigenvector at the heaviest damping, |v|² / Σ|·|².
+        fastest mode's eigenvector at the heaviest damping, v² over the sum of every component's square.
     """
     p = get_preset("mars-ringsail-9dof").params if params is None else params
     p = p.replace(joint_stiffness=0.0, joint_damping=0.0)

@@ -312,7 +312,7 @@ def check_glide(free: dict, rigid_speed: float) -> None:
     Raises
     ------
     NoFreeJointEquilibriumError
-        If an angle is outside a physical range (|α| < 90°, |θ| <= 180°) or V is more than
+        If an angle is outside a physical range (α within ±90°, θ within ±180°) or V is more than
         :data:`GLIDE_SPEED_RATIO` times off the rigid glide's.
     """
     why = []
