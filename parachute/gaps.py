@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import ast
 import hashlib
+import os
 import itertools
 import json
 import time
@@ -591,7 +592,10 @@ def cache_key() -> str:
 def _write(result: dict, key: str, cost: float, path: Path) -> None:
     doc = {"key": key, "cost_s": round(cost, 1),
            "cases": {c: json.loads(df.to_json(orient="split", double_precision=15)) for c, df in result.items()}}
-    path.write_text(json.dumps(doc, indent=0) + "\n", encoding="utf-8")
+    # atomic: notebooks run in parallel (nbval -n 2) may recompute and read it at once
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    tmp.write_text(json.dumps(doc, indent=0) + "\n", encoding="utf-8")
+    os.replace(tmp, path)
 
 
 def load(path=None, recompute: bool = True) -> dict:
