@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
+from _bounds import assert_within_global_error
 from parachute import kernel, kernel9
 from parachute.dynamics import Model
 from parachute.environment import Environment
@@ -66,6 +67,8 @@ def test_split_reproduces_the_rigid_system(params):
     s = split(params)
     r = params.diameter / 2
     d = s.distance
+    # exact identities of the split, each a few operations on the inputs: a few eps, so
+    # 1e-14 (45 eps) bounds them; the I_zz sum subtracts terms up to 10x larger (1e-13)
     assert s.canopy_mass + s.payload_mass == pytest.approx(params.mass, rel=1e-14)
     assert s.payload_mass * d == pytest.approx(params.k1, rel=1e-14)
     iyy = s.canopy_inertia + s.payload_inertia + s.payload_mass * d**2
@@ -296,16 +299,22 @@ def test_compiled_9dof_run_is_the_reference_run():
     assert packed[0].shape == (kernel9.N_PARAMS9,)
     t, x, _, reason, status = fast.solve_one(x0, *packed, 3600.0, 0.1, rtol=1e-10, atol=1e-10)
     ref = run_preset("mars-ringsail-9dof", params=p, dt=0.1, rtol=1e-10, atol=1e-10, method="RK45")
+    t12, x12, *_ = fast.solve_one(x0, *packed, 3600.0, 0.1, rtol=1e-12, atol=1e-12)
     assert status == 0 and reason == 1 and ref.reason == "ground"
-    assert len(t) == len(ref.t) and t[-1] == pytest.approx(ref.t[-1], abs=1e-9)
-    assert np.max(np.abs(x - ref.x)) < 1e-8
+    # bound: 10x the reference path's global error at rtol 1e-10 (tests/_bounds.py); the
+    # ground event may fall one output sample apart when it lands near a sample time
+    n = min(len(t), len(ref.t), len(t12))
+    assert max(len(t), len(ref.t), len(t12)) - n <= 1
+    assert_within_global_error(t[-1], ref.t[-1], t12[-1], what="time to ground", rtol=1e-10)
+    assert_within_global_error(x[: n - 1], ref.x[: n - 1], x12[: n - 1], what="states", rtol=1e-10)
     # the batched path flies 19-state rows too, and summarizes the canopy as the reference does
     rows = fast.solve_many(np.tile(x0, (3, 1)), *(np.tile(a, (3, 1)) for a in packed), 3600.0, 0.1,
                            rtol=1e-10, atol=1e-10)  # fmt: skip
+    truth = fast.solve_many(x0[None, :], *(a[None, :] for a in packed), 3600.0, 0.1, rtol=1e-12, atol=1e-12)[0]
     want = summarize(ref)
     for col in ("t_end", "V_end", "cone_deg_max", "omega_deg_s_median", "omega_deg_s_max"):
-        got = rows[:, fast.SUMMARY_FIELDS.index(col)]
-        assert np.allclose(got, want[col], rtol=1e-7, atol=1e-7), col
+        k = fast.SUMMARY_FIELDS.index(col)
+        assert_within_global_error(rows[:, k], np.full(3, want[col]), np.full(3, truth[k]), what=col, rtol=1e-10)
     with pytest.raises(ValueError, match="free joint only"):
         fast.pack(TwoBodyModel(p, locked=True))
 
@@ -365,6 +374,9 @@ def test_joint_angle_of_a_known_swing(angle):
     s0, s = swing[0], swing[1:]
     x[kernel9.I_E0] = w0 * s0 - w @ s
     x[kernel9.I_E1 :] = w0 * s + s0 * w + np.cross(w, s)  # payload = canopy ⊗ swing
+    # atan2 of the swing quaternion built from the angle: exact to a few eps of the angle;
+    # the quaternion's own rounding (unit norm to eps) moves it by at most sqrt(eps) only
+    # where the angle is near pi, which the cases avoid: 1e-9 relative
     assert kernel9.joint_angle(x) == pytest.approx(angle, rel=1e-9, abs=1e-15)
     assert joint_angles(x[None, :])[0] == pytest.approx(angle, rel=1e-9, abs=1e-15)
 
@@ -378,6 +390,8 @@ def test_coning_pair_is_the_rigid_live_pair_continued():
     for p in (BASE9, MARS9):
         live = max(analyze(p.rigid()).lat_eigenvalues, key=lambda z: z.real)
         rigid = rigidity.glide_modes(p.rigid())["coning"]
+        # the same simple eigenvalue of two linearizations of one equilibrium (complex step
+        # and Appendix A agree to 4500 eps of the largest entry, test_linear); κ of order 1
         assert rigid == pytest.approx(complex(live.real, abs(live.imag)), rel=1e-9)
         free = rigidity.glide_modes(p)["coning"]
         assert free.real > 0 and abs(free - rigid) < 0.2 * abs(rigid)  # the same mode, moved a little
