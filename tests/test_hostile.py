@@ -745,8 +745,10 @@ def test_signal_stops_compiled_ensemble(tmp_path, sig, code, line):
 
     argv = ["montecarlo", "--preset", "mars-ringsail-9dof", "--n", "4", "--seed", "1", "--vary",
             "joint_damping=uniform(1e9,1e10)", "--keep-going", "--out", "mc.parquet"]  # fmt: skip
+    from _procs import default_sigint
+
     proc = subprocess.Popen([sys.executable, "-c", _SIGNALLED, *argv], cwd=tmp_path, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)  # fmt: skip
+                            stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint)  # fmt: skip
     try:
         lines = []
         while True:  # the compile notice may come first

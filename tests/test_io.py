@@ -199,9 +199,11 @@ _SLOW_WRITE = textwrap.dedent(
       "parachute: hung up (SIGHUP)" if hasattr(signal, "SIGHUP") else "parachute: terminated")],
 )  # fmt: skip
 def test_signal_during_write_leaves_nothing(tmp_path, sig, code, line):
+    from _procs import default_sigint
+
     proc = subprocess.Popen(
         [sys.executable, "-c", _SLOW_WRITE, "simulate", "--duration", "1", "--out", "a.csv", "--rrd", "a.rrd"],
-        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint,
     )  # fmt: skip
     try:
         first = proc.stdout.readline()
