@@ -9,7 +9,7 @@ so nbval and the book build fail, and otherwise returns one line for the page, s
 
 from __future__ import annotations
 
-__all__ = ["Checks", "ChecksFailed"]
+__all__ = ["Checks", "ChecksFailed", "sci"]
 
 
 class ChecksFailed(AssertionError):
@@ -72,3 +72,47 @@ class Checks:
             raise ChecksFailed(f"{len(failed)} of {len(self.items)} checks fail: " + "; ".join(failed))
         n = len(self.items)
         return f"✓ {n} check{'s' if n != 1 else ''} against {self.against} pass{'es' if n == 1 else ''}"
+
+
+class _Text(str):
+    """A string that shows itself without quotes (glue stores ``repr``)."""
+
+    def __repr__(self) -> str:
+        return str(self)
+
+
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def sci(x: float, digits: int = 1) -> str:
+    """A number in scientific notation for a reader: ``2.3 × 10⁻¹⁵``, not ``2.3e-15``.
+
+    For glued residuals and tolerances; a physical quantity keeps its unit and plain digits.
+
+    Parameters
+    ----------
+    x : float
+        The value (finite).
+    digits : int, optional
+        Digits after the decimal point of the mantissa.
+
+    Returns
+    -------
+    str
+        The text, which also shows without quotes when glued.
+
+    Examples
+    --------
+    >>> print(sci(2.34e-15), sci(-5e7, 0), sci(0.0))
+    2.3 × 10⁻¹⁵ -5 × 10⁷ 0
+    """
+    x = float(x)
+    if x != x or x in (float("inf"), float("-inf")):
+        raise ValueError(f"x must be finite, got {x!r}")
+    if x == 0.0:
+        return _Text("0")
+    mantissa, exponent = f"{x:.{digits}e}".split("e")
+    e = int(exponent)
+    if e == 0:
+        return _Text(mantissa)
+    return _Text(f"{mantissa} × 10{str(e).translate(_SUPERSCRIPT)}")

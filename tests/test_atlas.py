@@ -20,6 +20,8 @@ def rho_k():
 
 def test_rows_agree_with_boundary_density(rho_k):
     for i, k in enumerate(rho_k.y.values):
+        # two root brackets of width <= 2 xtol (1e-10 /deg) around one boundary: they differ by
+        # at most 4e-10 /deg; 1e-9 adds the rounding of the bracket's ends (see test_sweep)
         ref = stability.boundary(BASELINE.replace(ai_scale=float(k)), "density", rho_k.x.values)
         np.testing.assert_allclose(rho_k.line("x", i)["cn_alpha_min"], ref["cn_alpha_min"], rtol=0, atol=1e-9)
 
@@ -32,6 +34,8 @@ def test_columns_agree_with_boundary_ai_scale(rho_k):
 
 def test_cells_agree_with_one_at_a_time_min_cn_alpha(rho_k):
     i, j = 2, 3
+    # two root brackets of width <= 2 xtol (1e-10 /deg) around one boundary: they differ by
+    # at most 4e-10 /deg; 1e-9 adds the rounding of the bracket's ends (see test_sweep)
     p = BASELINE.replace(density=float(rho_k.x.values[j]), ai_scale=float(rho_k.y.values[i]))
     assert rho_k.cn_alpha_min[i, j] == pytest.approx(stability.min_cn_alpha(p), abs=1e-9)
 
@@ -111,6 +115,8 @@ def test_cli_atlas_json(capsys):
     assert by[(0.35, 0.2)] == stability.lateral_verdict(eaton_equilibrium(p))
     ref = stability.min_cn_alpha(BASELINE.replace(density=1.0, k11=0.2, k33=0.5))
     got = next(c["cn_alpha_min"] for c in out["cells"] if (c["k11"], c["k33"]) == (0.2, 0.5))
+    # two root brackets of width <= 2 xtol (1e-10 /deg) around one boundary: they differ by
+    # at most 4e-10 /deg; 1e-9 adds the rounding of the bracket's ends (see test_sweep)
     assert got == pytest.approx(ref, abs=1e-9)
     # K33 = K11: no couple, stable at every C_Na of the search range: no boundary, null
     with pytest.raises(stability.BoundaryNotFoundError):

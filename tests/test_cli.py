@@ -135,6 +135,8 @@ def test_stability_methods_agree(capsys):
     eb = json.loads(b)["longitudinal"]["eigenvalues"]
     import numpy as np
 
+    # one root polished to xtol 1e-15 rad on two routes into the same solver (flags against a
+    # parameter file): the inputs agree to a few eps, the conditioning is below ~1e5 (test_sweep)
     np.testing.assert_allclose(ea, eb, rtol=1e-9, atol=1e-12)
 
 
@@ -256,6 +258,7 @@ def test_stability_of_a_two_body_preset_gives_the_two_body_modes(capsys):
     d = json.loads(out)
     g = rigidity.glide_modes(p)
     assert rc == 0 and d["model"].startswith("two-body")
+    # the CLI prints the same computation's result through JSON (17 significant digits)
     assert d["coning"] == pytest.approx([g["coning"].real, abs(g["coning"].imag)], rel=1e-9)
     assert d["stable"] is False and d["coning"][0] > 0  # coning with apparent inertia
     assert len([m for m in d["modes"] if m["kind"] != "zero"]) >= 6

@@ -66,6 +66,8 @@ def test_evaluate_matches_one_at_a_time_boundary():
     y = se.evaluate("cn_alpha_min", x)
     ref = [min_cn_alpha(BASELINE.replace(density=1.0, k33=0.45)),
            min_cn_alpha(BASELINE.replace(density=1.1, k33=0.55))]  # fmt: skip
+    # two root brackets of width <= 2 xtol (1e-10 /deg) around one boundary: they differ by
+    # at most 4e-10 /deg; 1e-9 adds the rounding of the bracket's ends (see test_sweep)
     np.testing.assert_allclose(y, ref, rtol=0, atol=1e-9)
 
 
