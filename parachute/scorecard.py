@@ -650,7 +650,9 @@ def to_markdown(card: pd.DataFrame) -> str:
         if r["point_values"]:
             lines += [f"*Reproduced at the gap point:* {_md(r['point_values'])}", ""]
         if r["evidence"]:
-            lines += [f"*Evidence:* {{ref}}`{r['evidence']}`", ""]
+            # an explicit title: some evidence labels mark a paragraph, which has no title
+            # of its own for Sphinx to use (a bare {ref} to one fails the -W build)
+            lines += [f"*Evidence:* {{ref}}`{r['evidence']} <{r['evidence']}>`", ""]
         if r["note"]:
             lines += ["```{container} sc-note", _md(r["note"]), "```"]
         lines += ["````", ""]
