@@ -1,7 +1,7 @@
 """What every ``parachute`` subcommand shares: input errors, parameters, output.
 
 An edge module.  Library functions raise plain ``ValueError``; the commands turn
-them into :class:`InputError` with the flag's name, and :func:`parachute.cli.main`
+them into :class:`~parachute.cli_common.InputError` with the flag's name, and :func:`parachute.cli.main`
 maps each error class to its exit status.
 """
 
@@ -77,7 +77,7 @@ class Parser(argparse.ArgumentParser):
     """An argument parser whose errors are one line and exit status 2."""
 
     def error(self, message):
-        """Raise :class:`InputError` instead of printing the usage and exiting."""
+        """Raise :class:`~parachute.cli_common.InputError` instead of printing the usage and exiting."""
         raise InputError(message)
 
 

@@ -234,9 +234,18 @@ def study_key(settings: dict | None = None) -> str:
 
     h = hashlib.sha256(json.dumps({"settings": settings or STUDY_SETTINGS, "version": __version__},
                                   sort_keys=True).encode())  # fmt: skip
+    import ast
+
     here = Path(__file__).parent
     for name in _STUDY_SOURCES:
-        h.update((here / name).read_bytes())
+        # the code only: docstrings and comments do not change what the study computes
+        tree = ast.parse((here / name).read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            body = getattr(node, "body", None)
+            if (isinstance(body, list) and body and isinstance(body[0], ast.Expr)
+                    and isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str)):
+                node.body = body[1:] or [ast.Pass()]
+        h.update(ast.dump(tree).encode())
     return h.hexdigest()
 
 

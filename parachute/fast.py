@@ -67,7 +67,9 @@ STATUS_OK = 0
 STATUS_STEP_COLLAPSE = -1
 STATUS_NONFINITE = -2
 STATUS_BUFFER_FULL = -3
+#: The run took more than :data:`MAX_STEPS` accepted steps (stiff or runaway).
 STATUS_STEP_BUDGET = -4
+#: The run was stopped by another thread (a signal reached the main thread).
 STATUS_STOPPED = -5
 #: Accepted steps one compiled run may take (the longest preset descent, the baseline from
 #: 1 km on the two-body model, takes about 2,700): past it the run is a runaway or a stiff

@@ -665,7 +665,7 @@ class Identification:
 
     @property
     def sd(self) -> np.ndarray:
-        """Standard deviations (Cramér-Rao) of :attr:`values`."""
+        """Standard deviations (Cramér-Rao) of ``values``."""
         return np.sqrt(np.diag(self.cov))
 
     @property
@@ -1078,7 +1078,7 @@ def _nll(r: np.ndarray, sigma: np.ndarray, n_t: int) -> float:
 #: (yaw and the horizontal position enter no force; they are added when measured).
 _DYNAMIC_STATES = ("u", "v", "w", "p", "q", "r", "phi", "theta", "h")
 #: Continuation of the defects' weight: each stage weights the continuity defect of
-#: every state by 1/(stage × its typical magnitude, :data:`_STATE_SCALE`), loose
+#: every state by 1/(stage × its typical magnitude, ``_STATE_SCALE``), loose
 #: first (each segment follows its own data, as a filter would) and tight last (the
 #: defects fall far below the noise: one trajectory).
 SHOOTING_STAGES = (1e-1, 1e-2, 1e-3, 1e-4)
@@ -1271,7 +1271,7 @@ def identify_shooting(data, preset="baseline", free=("k11", "k33", "cn_alpha"), 
     """Multiple-shooting maximum-likelihood estimates of the free parameters, with their bound.
 
     The record is cut into segments of ``segment`` seconds; each later segment starts
-    from its own state (the dynamic states, :data:`_DYNAMIC_STATES`, and the measured
+    from its own state (the dynamic states, ``_DYNAMIC_STATES``, and the measured
     ones), estimated with the parameters, and its end must meet the next one's start:
     the continuity defects are residuals weighted by 1/(stage × the state's typical
     magnitude), tightened stage by stage (:data:`SHOOTING_STAGES`).  Every segment, and
@@ -1723,7 +1723,7 @@ RELEASE = {"u": -3.0, "v": 0.0, "w": 5.0, "p": 0.0, "q": 0.0, "r": 0.0, "phi_deg
 SHORT_CASE = dict(duration=8.0, dt=0.1, channels=("q", "theta_deg", "ax", "az"))
 #: The chapter's unstable case: the Mars coning twin (20 s at 10 Hz, gyros and
 #: attitude) fitted with its start known (Table 7's release) and K₁₁ started at
-#: :data:`CONING_OFF` times the truth.
+#: ``CONING_OFF`` times the truth.
 CONING_START = {"phi_deg": 0.5, "theta_deg": 50.0, "p": 0.0, "q": 0.0, "r": 0.0}
 CONING_OFF = 0.8
 #: Channel sets compared by the experiment design.
@@ -1780,7 +1780,7 @@ def design(free=("k11", "k33", "cn_alpha"), *, channels=SENSOR_SETS["IMU + attit
 
 
 def _coning(free, mp: Parachute, mtruth: np.ndarray) -> dict:
-    """The chapter's unstable case: one coning twin fitted from :data:`CONING_OFF` by
+    """The chapter's unstable case: one coning twin fitted from ``CONING_OFF`` by
     output error (whole record; growing horizons) and by multiple shooting."""
     cch = ("p", "q", "r", "phi_deg", "theta_deg")
     cdf = twin("mars-ringsail", duration=20.0, dt=0.1, rng=3, channels=cch)
