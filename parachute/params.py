@@ -117,6 +117,26 @@ class Parachute:
         """The fields as a plain dict (names as in the command line)."""
         return dataclasses.asdict(self)
 
+    def rigid(self) -> "Parachute":
+        """The same system as one rigid body: itself (a model with a joint returns its 6-DoF set).
+
+        Returns
+        -------
+        Parachute
+            The parameters the paper's small-disturbance analysis takes.
+        """
+        return self
+
+    def check_physical(self) -> None:
+        """Refuse a set no integrator can fly, before any work (nothing beyond the field rules here).
+
+        Raises
+        ------
+        ValueError
+            In a subclass (the two-body set) for inputs it refuses; never for this class.
+        """
+        return None
+
 
 def _real(name: str, value: object) -> float:
     """``value`` as a finite float, or a ValueError naming the field.
@@ -316,12 +336,11 @@ def load_toml(path: str | Path, base: Parachute | None = None) -> Parachute:
         raise ValueError(str(exc)) from None
 
 
-#: Parameter classes a file may become, by the fields that only they have: the two-body class
-#: registers itself (:func:`register_model`) when :mod:`parachute.twobody` is imported.
-_MODELS: dict[str, type] = {}
-
-#: What each registered model is called in messages, and the module that registers it.
-_MODEL_MODULES = {"two-body": "parachute.twobody"}
+#: Parameter classes a file may become, by the fields that only they have: ``{name: (module,
+#: class name)}``.  Filled when :mod:`parachute.params` is imported (so with ``import
+#: parachute``), each class imported the first time a file names one of its fields; a model
+#: of another package adds itself with :func:`register_model`.
+_MODELS: dict[str, type | tuple[str, str]] = {"two-body": ("parachute.twobody", "TwoBodyParachute")}
 
 
 def register_model(name: str, cls: type) -> None:
@@ -344,26 +363,31 @@ def register_model(name: str, cls: type) -> None:
     _MODELS[name] = cls
 
 
+def _registered(name: str) -> type:
+    """The class registered as ``name``, imported on first use."""
+    import importlib
+
+    entry = _MODELS[name]
+    if isinstance(entry, tuple):
+        module, attr = entry
+        entry = _MODELS[name] = getattr(importlib.import_module(module), attr)
+    return entry
+
+
 def _class_for(data: dict, path: Path) -> type:
     """The class the file's own keys call for: Parachute, or the registered model holding them all.
 
     The keys decide, not what happens to be imported: a key that only a model's class
-    has (``confluence``) selects that class, and a file whose extra keys belong to a
-    model that is not registered is refused with the module to import.
+    has (``confluence``) selects that class.
     """
     base = {f.name for f in fields(Parachute)}
     extra = set(data) - base
     if not extra:
         return Parachute
-    for name, cls in _MODELS.items():
+    for name in list(_MODELS):
+        cls = _registered(name)
         if extra <= {f.name for f in fields(cls)}:
             return cls
-    two_body = sorted(extra & set(TWO_BODY_FIELD_DOCS))
-    if two_body and "two-body" not in _MODELS:
-        raise ValueError(
-            f"parameter file {str(path)!r} names the two-body field {two_body[0]!r}: import "
-            f"{_MODEL_MODULES['two-body']} first (it registers the two-body parameters)"
-        )
     return Parachute
 
 

@@ -145,16 +145,28 @@ def _rigid_file(tmp_path):
     return path
 
 
-def test_two_body_file_without_the_model_imported_is_refused_by_name(tmp_path):
-    """In a fresh interpreter where only params is imported, the file is not silently rigid."""
+def test_two_body_file_loads_as_two_body_with_only_params_imported(tmp_path):
+    """In a fresh interpreter where only params is imported, the file loads as its own model (issue 21)."""
     import subprocess
     import sys
 
     path = _nine_file(tmp_path)
     r = subprocess.run([sys.executable, "-c", _FRESH, str(path)], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
-    assert r.stdout.strip() == (f"ValueError: parameter file {str(path)!r} names the two-body field 'confluence': "
-                                "import parachute.twobody first (it registers the two-body parameters)")  # fmt: skip
+    assert r.stdout.strip() == "TwoBodyParachute"
+
+
+def test_a_file_with_fields_no_model_has_is_refused_by_name(tmp_path):
+    path = tmp_path / "odd.toml"
+    path.write_text(_rigid_file(tmp_path).read_text().replace("[parachute]", "[parachute]\nwingspan = 3.0"))
+    with pytest.raises(ValueError, match="unknown parameter 'wingspan'"):
+        load_toml(path)
+
+
+def test_rigid_is_itself_and_the_two_body_set_gives_its_rigid_counterpart():
+    nine = get_preset("baseline-9dof").params
+    assert BASELINE.rigid() is BASELINE
+    assert type(nine.rigid()) is Parachute and nine.rigid() == BASELINE
 
 
 def test_register_model_needs_a_parachute_subclass():
