@@ -61,13 +61,16 @@ def test_entities_and_samples(recording):
 def test_quaternion_order_and_canopy_axis():
     """theta = 30 deg pitches the body z axis (canopy to payload) forward: (sin 30, 0, cos 30) in NED."""
     q = attitude_quaternions(np.array([0.0]), np.array([30 * DEG]), np.array([0.0]))[0]
+    # one evaluation of a half-angle sine and cosine: a few ulp, far inside approx's 1e-6
     assert q[3] == pytest.approx(np.cos(15 * DEG))  # scalar last (x, y, z, w), as rerun wants
     assert q[1] == pytest.approx(np.sin(15 * DEG))
     z_ned = Rotation.from_quat(q).apply([0, 0, 1])
-    np.testing.assert_allclose(z_ned, [np.sin(30 * DEG), 0, np.cos(30 * DEG)], atol=1e-15)
+    # quaternion -> matrix -> product: about ten operations on numbers of size <= 1, so each
+    # component is within 10 ulp of 1 (2.2e-15) on any IEEE machine, FMA or not
+    np.testing.assert_allclose(z_ned, [np.sin(30 * DEG), 0, np.cos(30 * DEG)], atol=1e-14)
     # a yaw of 90 deg turns body x (north) to east
     q = attitude_quaternions(np.array([0.0]), np.array([0.0]), np.array([90 * DEG]))[0]
-    np.testing.assert_allclose(Rotation.from_quat(q).apply([1, 0, 0]), [0, 1, 0], atol=1e-15)
+    np.testing.assert_allclose(Rotation.from_quat(q).apply([1, 0, 0]), [0, 1, 0], atol=1e-14)
 
 
 def test_numerical_core_does_not_import_rerun():
@@ -163,6 +166,7 @@ def test_two_body_file_poses_payload_where_the_kernel_has_it(two_body, capsys):
     # the payload's attitude: its own quaternion, xyzw, not the canopy's
     q = np.array([v[0] for v in _logged(viewed, f"{ent}/payload", "Transform3D:quaternion")], dtype=float)
     want = traj.x[:, [16, 17, 18, 15]] / np.linalg.norm(traj.x[:, 15:19], axis=1, keepdims=True)
+    # float32 storage of components <= 1: half an ulp is <= 2**-25 = 3e-8, so 1e-7 bounds it
     np.testing.assert_allclose(q, want, atol=1e-7)
     rows = _rows_per_entity(viewed)
     assert rows[f"{ent}/body"] == rows[f"{ent}/payload"] == rows[f"{ent}/riser"] == len(traj.t)
@@ -180,7 +184,7 @@ def test_live_run_and_file_log_the_same_payload(two_body):
     # the suspension lines meet at the confluence in both (the file has no D_P: a generic canopy rim)
     (a,), (b,) = (_logged(f, f"{ent}/body/lines", "LineStrips3D:strips") for f in (live, viewed))
     assert len(a) == len(b) == 16 and {tuple(s[1]) for s in a} == {tuple(s[1]) for s in b}
-    np.testing.assert_allclose(a[0][1], [0.0, 0.0, 35.0], atol=1e-9)  # l_c of the preset
+    np.testing.assert_allclose(a[0][1], [0.0, 0.0, 35.0], atol=1e-9)  # l_c of the preset (35 is exact in float32)
 
 
 def test_payload_pose_from_the_frame_is_the_kernels(two_body):
@@ -190,12 +194,15 @@ def test_payload_pose_from_the_frame_is_the_kernels(two_body):
 
     traj, csv, _, _ = two_body
     top, centre = _kernel_riser(traj)
+    # positions of tens of metres from a few products of the same doubles (the CSV keeps
+    # 17 digits): rounding is ~1e-14 m; 1e-9 m bounds it with room for another summation order
     for source in (traj, read_trajectory(csv)):
         pose = _payload_pose(source)
         np.testing.assert_allclose(pose["center"], centre, rtol=0, atol=1e-9)
         np.testing.assert_allclose(pose["top"], top, rtol=0, atol=1e-9)
         np.testing.assert_allclose(pose["apex"], [0.0, 0.0, traj.params.confluence], rtol=0, atol=1e-9)
-    np.testing.assert_allclose(np.linalg.norm(pose["quaternion"], axis=1), 1.0, atol=1e-15)
+    # a normalized quaternion's norm: division, four squares and a square root, <= 10 ulp of 1
+    np.testing.assert_allclose(np.linalg.norm(pose["quaternion"], axis=1), 1.0, atol=1e-14)
 
 
 def test_rigid_file_has_no_payload_pose(tmp_path):
@@ -239,4 +246,5 @@ def test_view_with_a_preset_draws_its_canopy(two_body, tmp_path):
     from parachute.presets import get_preset
 
     d = get_preset("mars-ringsail-9dof").params.diameter
+    # float32 storage: relative rounding <= 2**-24 = 6e-8 per coordinate, inside rel 1e-6
     assert np.max(np.hypot(rim[:, 0], rim[:, 1])) == pytest.approx(d / 2, rel=1e-6)
