@@ -29,6 +29,7 @@ def test_rows_agree_with_boundary_density(rho_k):
 def test_columns_agree_with_boundary_ai_scale(rho_k):
     for j, rho in enumerate(rho_k.x.values):
         ref = stability.boundary(BASELINE.replace(density=float(rho)), "ai_scale", rho_k.y.values)
+        # both are roots found to xtol = 1e-10 /deg (stability's default) plus rounding: 1e-9 bounds their gap
         np.testing.assert_allclose(rho_k.line("y", j)["cn_alpha_min"], ref["cn_alpha_min"], rtol=0, atol=1e-9)
 
 
@@ -92,7 +93,7 @@ def test_bad_axes_raise_value_error_naming_the_parameter(x, y, match):
 def test_parse_axis_values():
     ax = parse_axis("k11 = 0.2:0.3:3")
     assert ax == Axis("k11", 0.2, 0.3, 3)
-    np.testing.assert_allclose(ax.values, [0.2, 0.25, 0.3])
+    np.testing.assert_allclose(ax.values, [0.2, 0.25, 0.3])  # linspace: within an ulp, inside rtol 1e-7
 
 
 def test_progress_reaches_the_total():

@@ -130,6 +130,7 @@ def test_the_ensemble_s_default_draws_use_the_gap_ranges():
     assert v["k55"].bounds() == (g["mars.k55"].lo, g["mars.k55"].hi)
     assert v["k15"].bounds() == (g["baseline.k15"].lo, g["baseline.k15"].hi)
     rho = g["mars.rho0"]
+    # one division each, possibly done in another order: a few ulp, inside rel 1e-12
     assert v["density_scale"].bounds() == pytest.approx((rho.lo / rho.preset, rho.hi / rho.preset), rel=1e-12)
     for name, (kind, mu, sigma) in G.START_SPREAD.items():
         assert (v[name].kind, v[name].a, v[name].b) == (kind, pr.initial.get(name, 0.0), sigma), name

@@ -120,6 +120,8 @@ def test_accelerometer_matches_differenced_velocity():
     grav = g * np.column_stack([-np.sin(th), np.sin(phi) * np.cos(th), np.cos(phi) * np.cos(th)])
     f = vdot + np.cross(om[1:-1], vel[1:-1]) - grav[1:-1]
     late = d.t.to_numpy()[1:-1] >= 0.5
+    # a central difference at dt = 0.01 s errs by dt^2/6 |v'''|; the late, settled descent's
+    # jerk is below ~10 m/s^3, so the truncation is <= 2e-4 m/s^2 and 2e-3 bounds it tenfold
     np.testing.assert_allclose(f[late], d[["ax", "ay", "az"]].to_numpy()[1:-1][late], atol=2e-3)
 
 
@@ -148,11 +150,16 @@ def test_result_tables(short_fit):
     df = fit.to_frame()
     assert list(df.index) == list(FREE)
     assert np.all(df.ci95_low < df.value) and np.all(df.value < df.ci95_high)
-    np.testing.assert_allclose(df.ci95_high - df.ci95_low, 2 * 1.959964 * df.sd, rtol=1e-12)
+    # a 95 % normal interval: its half-width is the normal's 97.5 % point times sd; the code
+    # carries that point to 7 digits (1.959964), so 1e-6 relative is the bound
+    from scipy.stats import norm
+
+    np.testing.assert_allclose(df.ci95_high - df.ci95_low, 2 * norm.ppf(0.975) * df.sd, rtol=1e-6)
     d = fit.to_dict()
     for n in FREE:
         assert set(d[n]) >= {"value", "sd", "ci95"}
     c = fit.correlation.to_numpy()
+    # cov / (sd sd^T) of a symmetric covariance: the two halves round alike to a few ulp of 1
     np.testing.assert_allclose(c, c.T, atol=1e-12)
     np.testing.assert_allclose(np.diag(c), 1.0, atol=1e-12)
     eig = fit.eigen()
@@ -169,6 +176,8 @@ def test_profile_agrees_with_the_bound(short_fit):
     _, fit = short_fit
     v, s = fit.values[1], fit.sd[1]
     prof = ident.profile(fit, "k33", [v - s, v, v + s])
+    # at the optimum the profile rises by no more than the optimizer's stopping tolerance on the
+    # cost; at +-1 sd a quadratic cost rises by exactly 1/2 and the nonlinear one within 30 %
     assert prof.delta.iloc[1] == pytest.approx(0.0, abs=1e-3)
     np.testing.assert_allclose(prof.delta.iloc[[0, 2]], 0.5, rtol=0.3)
     with pytest.raises(ValueError, match="not a free parameter"):
@@ -229,7 +238,7 @@ def test_output_error_lands_in_a_wrong_minimum_on_the_coning(coning):
 def test_multiple_shooting_recovers_the_coning(coning):
     prob, at_truth = coning
     ms = ident.identify_shooting(prob)
-    assert ms.converged and ms.defect < 1e-3
+    assert ms.converged and ms.defect < 1e-3  # the continuity defect the method stops at (its own bound)
     assert ms.segments == 10 and ms.segment_starts.shape == (9, len(ms.segment_states))
     # the truth within the reported 95 % interval of each coefficient
     z = (ms.values[:3] - _truth("mars-ringsail")) / ms.sd[:3]
@@ -366,7 +375,7 @@ def test_cli_multiple_shooting_json_and_table(measured, capsys):
     assert rc == 0, out.err
     data = json.loads(out.out)
     assert data["method"] == "multiple-shooting" and data["segments"] == 4 and data["converged"] is True
-    assert 0 <= data["defect"] < 1e-3
+    assert 0 <= data["defect"] < 1e-3  # the continuity defect the method stops at
     for n in FREE:
         v = data[n]
         assert v["ci95"][0] < v["value"] < v["ci95"][1] and v["sd"] > 0

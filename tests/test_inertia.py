@@ -25,6 +25,7 @@ axes = st.floats(0.05, 50.0)
 def test_eq4_6_definitions(baseline):
     t = apparent_terms(baseline)
     rho, d = baseline.density, baseline.diameter
+    # Eqs. 4-6 inverted: a handful of products of the same numbers, so a few ulp; approx allows 1e-6
     assert 6 * t.a11 / (math.pi * rho * d**3) == pytest.approx(baseline.k11)
     assert 6 * t.a33 / (math.pi * rho * d**3) == pytest.approx(baseline.k33)
     assert 60 * t.a55 / (math.pi * rho * d**5) == pytest.approx(baseline.k55)
@@ -33,7 +34,7 @@ def test_eq4_6_definitions(baseline):
 def test_ai_scale_is_linear_eq23(baseline):
     a1 = apparent_inertia(baseline)
     a2 = apparent_inertia(baseline.replace(ai_scale=2.5))
-    np.testing.assert_allclose(a2, 2.5 * a1)
+    np.testing.assert_allclose(a2, 2.5 * a1)  # one product per entry: an ulp, inside rtol 1e-7
     assert not np.any(apparent_inertia(baseline.replace(ai_scale=0.0)))
 
 
@@ -56,6 +57,7 @@ def test_mass_matrix_symmetric_positive_definite(params):
 
 def test_rigid_body_first_moment(baseline):
     b = rigid_body_inertia(baseline)
+    # the same product m z_CG: exact or one ulp, inside approx's 1e-6
     assert b[0, 4] == pytest.approx(baseline.mass * baseline.z_cg)
     assert b[1, 3] == pytest.approx(-baseline.mass * baseline.z_cg)
 
@@ -67,6 +69,7 @@ def test_mass_matrix_rejects_impossible_inertia(baseline):
 
 def test_sphere_limit():
     ints = ellipsoid_integrals(2.0, 2.0, 2.0)
+    # the sphere's closed form: elliprd at equal arguments is accurate to a few ulp (Carlson), inside 1e-14
     np.testing.assert_allclose(ints, [2 / 3] * 3, rtol=1e-14)
     est = ellipsoid_estimate(3.0, 3.0)
     assert est.k33 == pytest.approx(0.5)  # Lamb's sphere: added mass = half displaced

@@ -75,6 +75,9 @@ def test_limit_cycle_matches_the_reference_run():
     from parachute.simulate import pitching_amplitude
 
     y = se.evaluate("limit_cycle_deg", pd.DataFrame({"k33": [0.45]}))
+    # two integrations at rtol 1e-9 (compiled RK45 against the reference path), sampled at the
+    # same times: the amplitude differs by their global error, ~1e-8 relative over 120 s
+    # (tests/_bounds.py measures such runs); 1e-4 deg is 3e-6 of the 35 deg amplitude
     assert y[0] == pytest.approx(pitching_amplitude(BASELINE.replace(k33=0.45)), abs=1e-4)
 
 
@@ -188,6 +191,8 @@ def test_cli_sensitivity_json(capsys):
     assert rc == 0 and out["output"] == "cn_alpha_min" and out["n"] == 16 and out["seed"] == 3
     assert set(out["indices"]) == {"k33", "ixx"}
     assert set(out["indices"]["k33"]) == {"S1", "S1_conf", "ST", "ST_conf"}
+    # I_xx does not enter C_Nα,min (a longitudinal quantity): its outputs are identical, so the
+    # Sobol' total index is 0 up to the rounding of sums of exact zeros' differences
     assert out["indices"]["ixx"]["ST"] == pytest.approx(0.0, abs=1e-12)
 
 
