@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .aero import DEG, AeroModel, PolynomialAero
+from .kernel import polynomial_aero
 from .dynamics import IDX, N_STATE, Model
 from .inertia import apparent_terms
 from .params import Parachute
@@ -30,6 +31,7 @@ __all__ = [
     "Equilibrium",
     "NoEquilibriumError",
     "eaton_equilibrium",
+    "eaton_glides",
     "white_wolf_equilibrium",
     "find_equilibrium",
     "couple_function",
@@ -47,6 +49,9 @@ class NoEquilibriumError(RuntimeError):
     residual : float, optional
         The solver's best residual, where one was found.
     """
+
+    #: The command line's exit status and words for it (no solution for these inputs).
+    exit_status, exit_words = 3, "no equilibrium"
 
     def __init__(self, reason: str, residual: float | None = None):
         super().__init__(reason)
@@ -121,6 +126,24 @@ class Equilibrium:
         return pd.DataFrame([self.to_dict()], index=pd.Index([self.model], name="model"))
 
 
+#: The scan of α [rad] that brackets the roots of f: 0.05° steps from 10⁻⁴ rad to 89°.
+_SCAN = np.linspace(1e-4, 89.0 * DEG, 1781)
+
+#: Sets scanned together (bounds memory: ``_CHUNK * _SCAN.size`` values at once).
+_CHUNK = 256
+
+
+def _couple(params):
+    """2 (A_33 − A_11) / (ρ S) [m], the apparent-inertia term of f, for a set or a batch."""
+    t = apparent_terms(params)
+    return 2.0 * (t.a33 - t.a11) / (params.density * params.area)
+
+
+def _f(alpha, zc, c, cn):
+    """f(α) = z_CG C_N(α) + c sin α cos α [m], the module docstring's balance."""
+    return zc * cn + c * np.sin(alpha) * np.cos(alpha)
+
+
 def couple_function(params: Parachute, aero: AeroModel | None = None):
     """f(α) of the module docstring, the Eq. (16) balance after Eqs. (14)-(15).
 
@@ -137,15 +160,182 @@ def couple_function(params: Parachute, aero: AeroModel | None = None):
         f(α) [m], α in radians.
     """
     aero = PolynomialAero.from_params(params) if aero is None else aero
-    t = apparent_terms(params)
-    c = 2.0 * (t.a33 - t.a11) / (params.density * params.area)
-    zc = params.z_cg
+    c, zc = _couple(params), params.z_cg
+    return lambda alpha: _f(alpha, zc, c, aero.coefficients(alpha)[0])
 
-    def f(alpha):
-        cn, _ = aero.coefficients(alpha)
-        return zc * cn + c * np.sin(alpha) * np.cos(alpha)
 
-    return f
+#: Relative tolerance of the glide root: a bracket narrower than this times abs(α) is
+#: two adjacent floats (one ulp is at most eps abs(α); the margin covers a power of 2).
+_ALPHA_RTOL = 1.001 * np.finfo(float).eps
+
+
+def _find_root(f, lo, hi, args, xtol, rtol=4 * np.finfo(float).eps):
+    """Roots of ``f`` in the brackets (lo, hi), elementwise, by Chandrupatla's method.
+
+    ``scipy.optimize.elementwise.find_root`` stops when the bracket is narrower than
+    ``xtol + rtol abs(x)`` and returns the end with the smaller abs(f).
+    """
+    from scipy.optimize.elementwise import find_root
+
+    return find_root(f, (lo, hi), args=args, tolerances={"xatol": xtol, "xrtol": rtol}).x
+
+
+def _h(x):
+    """h(α) = sin 2α / 2α."""
+    y = 2.0 * x
+    return np.sin(y) / y
+
+
+def _big_g(x, at, kappa):
+    """G(α) = α/α_t − 1 + κ h(α): f / (z_CG C_Nα α) for the quadratic fit."""
+    return x / at - 1.0 + kappa * _h(x)
+
+
+def _unique_root(at, kappa, xtol):
+    """The root of G in (10⁻⁴ rad, 89°), unique for z_CG C_Nα > 0 and α_t < 45° (NaN where none).
+
+    For κ ≤ 0, G increases everywhere; for κ > 0 every root lies below α_t, where
+    G' ≥ cos 2α_t / (α_t h(α_t)) > 0 once κ h(α_t) ≤ 1 (h(α) = sin 2α / 2α), and no root
+    exists when κ h(α_t) > 1.  The root is refined by :func:`_newton_bracket`.
+    """
+    lo = np.full(at.shape, _SCAN[0])
+    hi = np.where(kappa > 0, np.minimum(at, _SCAN[-1]), _SCAN[-1])
+    g_lo, g_hi = _big_g(lo, at, kappa), _big_g(hi, at, kappa)
+    has = (g_lo < 0) & (g_hi >= 0) & ~((kappa > 0) & (kappa * _h(at) > 1.0))
+    out = np.where(has & (g_hi == 0), hi, np.nan)
+    sel = has & (g_hi != 0)
+    if sel.any():
+        out[sel] = _newton_bracket(lo[sel], hi[sel], g_lo[sel], g_hi[sel], at[sel], kappa[sel], xtol)
+    return out
+
+
+def _newton_bracket(lo, hi, g_lo, g_hi, at, kappa, xtol, max_iter: int = 200):
+    """Newton's method on G, kept inside the bracket, down to two adjacent floats (or ``xtol``).
+
+    Each step updates the bracket by the sign of G; a step outside it bisects, and a step
+    under 2 ulp is made 2 ulp, so that the far end moves too.  The result is the end of
+    the last bracket with the smaller abs(G) (the left one for a tie), as
+    ``scipy.optimize.elementwise.find_root`` returns, or a zero of G where one is hit.
+    (``find_root`` itself costs about 1 ms a call in overhead, five times the whole
+    one-set glide: too much for the one-set API.)
+    """
+    x = np.clip(at * (1.0 - kappa * _h(at)), lo, hi)  # first order in κ
+    out = np.full(lo.shape, np.nan)
+    active = np.ones(lo.shape, dtype=bool)
+    for _ in range(max_iter):
+        g = _big_g(x, at, kappa)
+        neg = g < 0
+        lo, g_lo = np.where(neg, x, lo), np.where(neg, g, g_lo)
+        hi, g_hi = np.where(neg, hi, x), np.where(neg, g_hi, g)
+        zero = g == 0
+        stop = active & (zero | (np.nextafter(lo, np.inf) >= hi) | (hi - lo <= xtol))
+        out = np.where(stop, np.where(zero, x, np.where(np.abs(g_lo) <= np.abs(g_hi), lo, hi)), out)
+        active &= ~stop
+        if not active.any():
+            break
+        s2, c2 = np.sin(2 * x), np.cos(2 * x)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = -g / (1.0 / at + kappa * (2 * x * c2 - s2) / (2 * x * x))
+        tiny = 2.0 * np.spacing(x)
+        xn = x + np.where(np.abs(step) < tiny, np.copysign(tiny, step), step)
+        x = np.where(~np.isfinite(xn) | (xn <= lo) | (xn >= hi), 0.5 * (lo + hi), xn)
+    return out
+
+
+def _nearest_root(f, args, at, xtol):
+    """Per set, the root of f nearest α_t among the scan's brackets (NaN where none).
+
+    Every bracket where f/α changes sign is refined (a zero on the grid is a root as it
+    stands), and of the roots the one nearest α_t is kept.
+    """
+    n = at.size
+    out = np.full(n, np.nan)
+    grid = _SCAN
+    for start in range(0, n, _CHUNK):
+        rows = np.arange(start, min(n, start + _CHUNK))
+        g = f(grid[None, :], *(a[rows, None] for a in args)) / grid[None, :]  # drops the root α = 0
+        change = np.sign(g[:, :-1]) * np.sign(g[:, 1:]) <= 0
+        roots = np.where(change & (g[:, :-1] == 0), grid[None, :-1], np.nan)
+        r, k = np.nonzero(change & (g[:, :-1] != 0) & (g[:, 1:] != 0))
+        if r.size:
+            roots[r, k] = _find_root(f, grid[k], grid[k + 1], tuple(a[rows[r]] for a in args), xtol, _ALPHA_RTOL)
+        dist = np.where(np.isnan(roots), np.inf, np.abs(roots - at[rows, None]))
+        j = np.argmin(dist, axis=1)  # the first of equals, as min() over ascending roots
+        has = np.isfinite(dist[np.arange(rows.size), j])
+        out[rows[has]] = roots[np.nonzero(has)[0], j[has]]
+    return out
+
+
+def eaton_glides(params, aero: AeroModel | None = None, *, xtol: float = 0.0):
+    """Eaton's glide, Eqs. (14)-(17), of one parameter set or of many, on arrays.
+
+    Parameters
+    ----------
+    params : Parachute or ParameterBatch
+        One set (a batch of one) or a :class:`~parachute.sweep.ParameterBatch`.
+    aero : AeroModel, optional
+        Aerodynamics; defaults to Eqs. (9)-(10) from ``params`` (one fit per set).  Any
+        other model is shared by every set.
+    xtol : float
+        Absolute tolerance on α [rad]; with the default 0 the root is refined to two
+        adjacent floats (where the computed f changes sign) and the end with the
+        smaller abs(f) is returned.
+
+    Returns
+    -------
+    u, w, theta, alpha, ct : numpy.ndarray, shape (n,)
+        Body velocity [m/s], pitch [rad], the glide root α [rad] and C_T there.  α is
+        NaN where f(α) has no root in (10⁻⁴ rad, 89°); u, w, θ are NaN there and where
+        C_T ≤ 0 at the root (no glide).
+
+    Notes
+    -----
+    The root is the one nearest the aerodynamic trim α_t.  For the quadratic fit with
+    z_CG C_Nα > 0 and α_t < 45° it is unique: it is bracketed directly and refined by a
+    bracketed Newton iteration on G(α) = f / (z_CG C_Nα α).  Otherwise a 1781-point scan
+    (0.05° steps) brackets every root, each is refined by
+    ``scipy.optimize.elementwise.find_root``, and the one nearest α_t is kept.  Then
+    q S = m g / √(C_N² + C_T²), Eqs. (14)-(15), V = √(2 q S / (ρ S)) and
+    tan θ = −C_N / C_T.  One set is the case n = 1 (:func:`eaton_equilibrium`).
+    """
+    aero = PolynomialAero.from_params(params) if aero is None else aero
+    zc, c, at = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float))
+                                      for v in (params.z_cg, _couple(params), aero.alpha_trim)))  # fmt: skip
+    n = zc.size
+    alpha = np.full(n, np.nan)
+    if isinstance(aero, PolynomialAero):
+        cna, ctt, cta = (np.broadcast_to(np.asarray(v, dtype=float), (n,)) for v in
+                         (aero.cn_alpha, aero.ct_trim, aero.ct_alpha))  # fmt: skip
+
+        def f(x, zc, c, cna, ctt, cta, at):
+            return _f(x, zc, c, polynomial_aero(x, cna, ctt, cta, at)[0])
+
+        args = (zc, c, cna, ctt, cta, at)
+        unique = (zc * cna > 0) & (at < 45.0 * DEG)
+    else:
+
+        def f(x, zc, c):
+            return _f(x, zc, c, np.reshape(aero.coefficients(np.ravel(x))[0], np.shape(x)))
+
+        args = (zc, c)
+        unique = np.zeros(n, dtype=bool)
+    if unique.any():
+        alpha[unique] = _unique_root(at[unique], c[unique] / (zc * cna)[unique], xtol)
+    if not unique.all():
+        alpha[~unique] = _nearest_root(f, [a[~unique] for a in args], at[~unique], xtol)
+    root = ~np.isnan(alpha)
+    if isinstance(aero, PolynomialAero):
+        cn, ct = polynomial_aero(alpha, cna, ctt, cta, at)
+    else:
+        cn, ct = np.full(n, np.nan), np.full(n, np.nan)
+        if root.any():
+            cn[root], ct[root] = aero.coefficients(alpha[root])
+    glide = root & (ct > 0)
+    cn, ct_g = np.where(glide, cn, np.nan), np.where(glide, ct, np.nan)
+    qs = params.mass * params.gravity / np.hypot(cn, ct_g)
+    v = np.sqrt(2.0 * qs / (params.density * params.area))
+    theta = np.arctan2(-cn, ct_g)
+    return v * np.sin(alpha), v * np.cos(alpha), theta, alpha, ct
 
 
 def white_wolf_equilibrium(params: Parachute, aero: AeroModel | None = None) -> Equilibrium:
@@ -180,9 +370,9 @@ def white_wolf_equilibrium(params: Parachute, aero: AeroModel | None = None) -> 
 
 
 def eaton_equilibrium(
-    params: Parachute, aero: AeroModel | None = None, *, xtol: float = 1e-15
+    params: Parachute, aero: AeroModel | None = None, *, xtol: float = 0.0
 ) -> Equilibrium:
-    """Gliding equilibrium of Eaton's model, Eqs. (14)-(17), by a bracketing root search.
+    """Gliding equilibrium of Eaton's model, Eqs. (14)-(17): :func:`eaton_glides` of one set.
 
     Parameters
     ----------
@@ -191,7 +381,7 @@ def eaton_equilibrium(
     aero : AeroModel, optional
         Aerodynamics; defaults to Eqs. (9)-(10).
     xtol : float
-        Absolute tolerance on α [rad] for ``scipy.optimize.brentq``.
+        Absolute tolerance on α [rad] (:func:`eaton_glides`).
 
     Returns
     -------
@@ -215,42 +405,21 @@ def eaton_equilibrium(
     >>> round(eq.u, 3), round(eq.w, 3), round(math.degrees(eq.theta), 3)
     (3.539, 7.646, 5.209)
     """
-    from scipy.optimize import brentq
-
     aero = PolynomialAero.from_params(params) if aero is None else aero
-    f = couple_function(params, aero)
-    at = aero.alpha_trim
-    grid = np.linspace(1e-4, 89.0 * DEG, 1781)
-    g = f(grid) / grid  # removes the trivial root at alpha = 0
-    roots = []
-    for i in np.nonzero(np.sign(g[:-1]) * np.sign(g[1:]) <= 0)[0]:
-        if g[i] == 0.0:
-            roots.append(grid[i])
-        elif g[i + 1] != 0.0:
-            roots.append(brentq(f, grid[i], grid[i + 1], xtol=xtol, rtol=4 * np.finfo(float).eps))
-    if not roots:
-        t = apparent_terms(params)
-        couple = 2.0 * (t.a33 - t.a11) / (params.density * params.area)
+    u, w, theta, alpha, ct = (float(x[0]) for x in eaton_glides(params, aero, xtol=xtol))
+    if math.isnan(alpha):
         raise NoEquilibriumError(
             "no gliding equilibrium: the apparent-inertia couple "
-            f"2(A33-A11)/(rho S) = {couple:.4g} m is not balanced by the gravity moment at any "
-            f"angle of attack below 89 deg (z_CG C_N_alpha = {params.z_cg * params.cn_alpha / DEG:.4g} m "
+            f"2(A33-A11)/(rho S) = {float(_couple(params)):.4g} m is not balanced by the gravity moment at "
+            f"any angle of attack below 89 deg (z_CG C_N_alpha = {params.z_cg * params.cn_alpha / DEG:.4g} m "
             "per rad); C_N_alpha is too small for the couple"
         )
-    alpha = min(roots, key=lambda a: abs(a - at))
-    cn, ct = aero.coefficients(alpha)
     if not ct > 0:
         raise NoEquilibriumError(
             f"no gliding equilibrium: the glide root at alpha = {alpha / DEG:.3f} deg has "
             f"C_T = {ct:.3g} <= 0 (the aerodynamic fit pushes instead of drags there)"
         )
-    qs = params.mass * params.gravity / math.hypot(cn, ct)
-    v = math.sqrt(2.0 * qs / (params.density * params.area))
-    theta = math.atan2(-cn, ct)
-    eq = Equilibrium(
-        u=v * math.sin(alpha), w=v * math.cos(alpha), theta=theta, alpha=alpha,
-        model="eaton", residual=0.0, params=params,
-    )  # fmt: skip
+    eq = Equilibrium(u=u, w=w, theta=theta, alpha=alpha, model="eaton", residual=0.0, params=params)
     res = equilibrium_residual(eq, Model(params, aero))
     scale = params.gravity
     if res > 1e-8 * scale:

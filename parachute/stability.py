@@ -2,10 +2,9 @@
 
 * Longitudinal (Section III.B): the equilibrium moves with C_Nα, so the boundary
   is found by recomputing the equilibrium at each trial C_Nα and solving
-  max Re λ(A_long) = 0 with a bracketing root search (``scipy.optimize.brentq`` in
-  :func:`min_cn_alpha`, one set at a time).  :func:`boundary` solves all its points
-  at once with :func:`parachute.sweep.min_cn_alpha_many` (same scan and bracket,
-  agreement to about 1e-10 /deg).
+  max Re λ(A_long) = 0 with a bracketing root search.  The search is written once,
+  on arrays (:func:`parachute.sweep.min_cn_alpha_many`); :func:`min_cn_alpha` is its
+  one-set case and :func:`boundary` solves all its points at once.
 * Lateral (Section III.C): A_lat over (v', p', r', φ', ψ') always has three zero
   eigenvalues.  ψ' does not appear in any rate, so its column is zero (heading is
   arbitrary); ṙ' = 0, Eq. 37, so its row is zero (the spin about the symmetry axis
@@ -25,17 +24,16 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import pandas as pd
-from scipy.optimize import brentq
-
 from .aero import AeroModel
-from .equilibrium import Equilibrium, NoEquilibriumError, eaton_equilibrium
-from .inertia import apparent_terms
+from .equilibrium import Equilibrium, eaton_equilibrium
 from .linear import LinearModel, Mode, appendix_a, linearize, modes
 from .params import Parachute
+from .sweep import ParameterBatch, lateral_c2, lateral_rules, min_cn_alpha_many
 
 __all__ = [
     "StabilityReport",
@@ -50,13 +48,11 @@ __all__ = [
 ]
 
 
-#: Growth rate [1/s] assigned to trial C_N_alpha values that have no glide, so that the
-#: bracketing search treats them as unstable (brentq needs only the sign).
-_NO_GLIDE = 1e3
-
-
 class BoundaryNotFoundError(RuntimeError):
     """No sign change of max Re λ(A_long) was found in the C_Nα search range."""
+
+    #: The command line's exit status and words for it (no solution for these inputs).
+    exit_status, exit_words = 3, "no boundary"
 
 
 @dataclass(frozen=True)
@@ -181,7 +177,7 @@ def min_cn_alpha(
     n_scan : int
         Geometric scan points used only to bracket the root.
     xtol : float
-        Tolerance on C_Nα [1/deg] for ``brentq``.
+        Absolute tolerance on C_Nα [1/deg].
 
     Returns
     -------
@@ -192,27 +188,22 @@ def min_cn_alpha(
     ------
     BoundaryNotFoundError
         If max Re λ does not change sign from + to − in [lo, hi].
+    ValueError
+        If not 0 < lo < hi, or n_scan < 2.
 
     Notes
     -----
-    At each trial C_Nα the equilibrium is recomputed (Eqs. 14-17), as Section III.B
-    requires.  Trial values without a gliding equilibrium count as unstable.
+    :func:`parachute.sweep.min_cn_alpha_many` of one set: at each trial C_Nα the
+    equilibrium is recomputed (Eqs. 14-17), as Section III.B requires, and trial values
+    without a gliding equilibrium count as unstable.
     """
 
-    def f(c):
-        try:
-            return max_real_long(params.replace(cn_alpha=float(c)))
-        except NoEquilibriumError:
-            return _NO_GLIDE
-
-    grid = np.geomspace(lo, hi, n_scan)
-    vals = [f(c) for c in grid]
-    for i in range(len(grid) - 1):
-        if vals[i] > 0 and vals[i + 1] < 0:
-            return float(brentq(f, grid[i], grid[i + 1], xtol=xtol))
-    raise BoundaryNotFoundError(
-        f"max Re(lambda) of A_long does not change sign for C_N_alpha in [{lo}, {hi}] /deg"
-    )
+    c = float(min_cn_alpha_many(ParameterBatch.from_params(params), lo, hi, n_scan, xtol)[0])
+    if math.isnan(c):
+        raise BoundaryNotFoundError(
+            f"max Re(lambda) of A_long does not change sign for C_N_alpha in [{lo}, {hi}] /deg"
+        )
+    return c
 
 
 def boundary(params: Parachute, vary: str, values) -> pd.DataFrame:
@@ -241,8 +232,6 @@ def boundary(params: Parachute, vary: str, values) -> pd.DataFrame:
     All values are solved together (:func:`parachute.sweep.min_cn_alpha_many`); the
     result equals :func:`min_cn_alpha` value by value to about 1e-10 /deg.
     """
-    from .sweep import ParameterBatch, min_cn_alpha_many
-
     if vary not in ("density", "ai_scale"):
         raise ValueError(f"vary must be 'density' or 'ai_scale', got {vary!r}")
     vals = np.array([float(v) for v in values], dtype=float)
@@ -262,10 +251,7 @@ def boundary(params: Parachute, vary: str, values) -> pd.DataFrame:
 
 def lateral_criterion(params: Parachute) -> str:
     """Section III.C: ``"unstable"`` (A_33 > A_11), ``"neutral"`` or ``"stable"``."""
-    t = apparent_terms(params)
-    if np.isclose(t.a33, t.a11, rtol=1e-12, atol=0.0):
-        return "neutral"
-    return "unstable" if t.a33 > t.a11 else "stable"
+    return str(lateral_rules(params)[0])
 
 
 def lateral_margin(eq: Equilibrium) -> float:
@@ -278,15 +264,7 @@ def lateral_margin(eq: Equilibrium) -> float:
     (``parachute.symbolic.lateral_minor_sum_closed_form``).  Negative c₂ means a
     real lateral divergence whatever the sign of A_33 − A_11.
     """
-    p = eq.params
-    t = apparent_terms(p)
-    k = p.k1 + t.a15
-    zc, m, w0 = p.z_cg, p.mass, eq.w
-    det = (m + t.a11) * (p.ixx + t.a55) - k * k
-    n = (t.a33 - t.a11) * w0**2 * (zc * (m + t.a33) - k) + m * p.gravity * zc * np.cos(
-        eq.theta
-    ) * (zc * (m + t.a11) - k)
-    return float(n / (zc * det))
+    return float(lateral_c2(eq.params, eq.w, eq.theta)[0])
 
 
 def lateral_verdict(eq: Equilibrium) -> str:

@@ -39,7 +39,7 @@ from typing import Callable, Iterable, Mapping, Sequence
 import numpy as np
 
 from .aero import PolynomialAero
-from .kernel import polynomial_aero
+from .equilibrium import _find_root, eaton_glides
 from .inertia import apparent_terms
 from .linear import appendix_a_lat, appendix_a_long
 from .params import FIELD_RULES, Parachute
@@ -53,6 +53,8 @@ __all__ = [
     "long_matrices",
     "lat_matrices",
     "lateral_pair",
+    "lateral_rules",
+    "lateral_c2",
     "max_real_long_many",
     "min_cn_alpha_many",
     "analyze_many",
@@ -63,12 +65,9 @@ _DEG = math.pi / 180.0
 #: The numeric fields of :class:`~parachute.params.Parachute`, in declaration order.
 FIELDS = tuple(f.name for f in dataclasses.fields(Parachute))
 
-#: Growth rate [1/s] of trial C_Nα values without a glide (as in ``stability``).
+#: Growth rate [1/s] given to trial C_Nα values without a glide, so that the bracketing
+#: search of :func:`min_cn_alpha_many` treats them as unstable (it needs only the sign).
 _NO_GLIDE = 1e3
-
-#: The equilibrium scan of :func:`parachute.equilibrium.eaton_equilibrium`.
-_SCAN = np.linspace(1e-4, 89.0 * _DEG, 1781)
-
 
 
 class ParameterBatch:
@@ -324,82 +323,6 @@ class EquilibriumBatch:
         return np.hypot(self.u, self.w)
 
 
-def _h(alpha):
-    x = 2.0 * alpha
-    return np.sin(x) / x
-
-
-def _newton_g(lo, hi, at, kappa, iters: int = 60):
-    """Root of G(α) = α/α_t − 1 + κ h(α), increasing on [lo, hi] with G(lo) < 0 < G(hi)."""
-    x = np.clip(at * (1.0 - kappa * _h(at)), lo, hi)  # first order in κ
-    lo, hi = lo.copy(), hi.copy()
-    active = np.ones(x.shape, bool)
-    for _ in range(iters):
-        xa, ka, ta = x[active], kappa[active], at[active]
-        s2, c2 = np.sin(2 * xa), np.cos(2 * xa)
-        h = s2 / (2 * xa)
-        g = xa / ta - 1.0 + ka * h
-        dg = 1.0 / ta + ka * (2 * xa * c2 - s2) / (2 * xa * xa)
-        la, ha = lo[active], hi[active]
-        neg = g < 0
-        la = np.where(neg, xa, la)
-        ha = np.where(neg, ha, xa)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            xn = xa - g / dg
-        bad = ~np.isfinite(xn) | (xn <= la) | (xn >= ha)
-        xn = np.where(bad, 0.5 * (la + ha), xn)
-        done = (np.abs(xn - xa) <= 1e-15 * np.maximum(1.0, xa)) | (g == 0) | (ha - la <= 1e-16)
-        xn = np.where(g == 0, xa, xn)
-        idx = np.nonzero(active)[0]
-        x[idx], lo[idx], hi[idx] = xn, la, ha
-        active[idx[done]] = False
-        if not active.any():
-            break
-    return x
-
-
-def _scan_roots(cna, ctt, cta, at, zc, c):
-    """The one-at-a-time scan, vectorized: the root nearest α_t (NaN where none)."""
-    n = cna.size
-    out = np.full(n, np.nan)
-    grid = _SCAN
-    for start in range(0, n, 256):
-        sl = slice(start, min(n, start + 256))
-        a = grid[None, :]
-        cn, _ = polynomial_aero(a, cna[sl, None], ctt[sl, None], cta[sl, None], at[sl, None])
-        f = zc[sl, None] * cn + c[sl, None] * np.sin(a) * np.cos(a)
-        g = f / a
-        sg = np.sign(g)
-        change = sg[:, :-1] * sg[:, 1:] <= 0
-        mid = 0.5 * (grid[:-1] + grid[1:])
-        dist = np.where(change, np.abs(mid[None, :] - at[sl, None]), np.inf)
-        k = np.argmin(dist, axis=1)
-        has = np.isfinite(dist[np.arange(dist.shape[0]), k])
-        rows = np.nonzero(has)[0]
-        if rows.size == 0:
-            continue
-        lo, hi = grid[k[rows]], grid[k[rows] + 1]
-        glo = g[rows, k[rows]]
-        args = (cna[sl][rows], ctt[sl][rows], cta[sl][rows], at[sl][rows], zc[sl][rows], c[sl][rows])
-
-        def fval(x, args=args):
-            cn_, _ = polynomial_aero(x, *args[:4])
-            return args[4] * cn_ + args[5] * np.sin(x) * np.cos(x)
-
-        flo = np.where(glo == 0, 0.0, fval(lo))
-        exact = flo == 0
-        for _ in range(64):
-            m = 0.5 * (lo + hi)
-            fm = fval(m)
-            left = np.sign(fm) == np.sign(flo)
-            lo = np.where(left, m, lo)
-            flo = np.where(left, fm, flo)
-            hi = np.where(left, hi, m)
-        root = np.where(exact, grid[k[rows]], 0.5 * (lo + hi))
-        out[np.arange(n)[sl][rows]] = root
-    return out
-
-
 def equilibria(batch: ParameterBatch) -> EquilibriumBatch:
     """Eaton gliding equilibria (Eqs. 14-17) of every set of ``batch``.
 
@@ -421,46 +344,10 @@ def equilibria(batch: ParameterBatch) -> EquilibriumBatch:
     it is converged to about 1e-15 rad.  The one-at-a-time solver's residual check
     of the nonlinear right-hand side is not repeated.
     """
-    cna, ctt, cta, at = batch.aero()
-    a11, a33, _, _ = batch.apparent()
-    rho, s, zc = batch.density, batch.area, batch.z_cg
-    c = 2.0 * (a33 - a11) / (rho * s)
-    a = zc * cna
-    alpha = np.full(batch.n, np.nan)
-    fast = (a > 0) & (at < 45.0 * _DEG)
-    lo_s, hi_s = _SCAN[0], _SCAN[-1]
-    if fast.any():
-        idx = np.nonzero(fast)[0]
-        kap = c[idx] / a[idx]
-        ta = at[idx]
-
-        def big_g(x):
-            return x / ta - 1.0 + kap * _h(x)
-
-        g_lo = big_g(np.full(idx.size, lo_s))
-        hi = np.where(kap > 0, np.minimum(ta, hi_s), hi_s)
-        g_hi = big_g(hi)
-        has = (g_lo < 0) & (g_hi >= 0) & ~((kap > 0) & (kap * _h(ta) > 1.0))
-        exact_hi = has & (g_hi == 0)
-        sel = has & ~exact_hi
-        root = np.full(idx.size, np.nan)
-        root[exact_hi] = hi[exact_hi]
-        if sel.any():
-            root[sel] = _newton_g(np.full(sel.sum(), lo_s), hi[sel], ta[sel], kap[sel])
-        alpha[idx] = root
-    slow = ~fast
-    if slow.any():
-        idx = np.nonzero(slow)[0]
-        alpha[idx] = _scan_roots(cna[idx], ctt[idx], cta[idx], at[idx], zc[idx], c[idx])
-    cn, ct = polynomial_aero(alpha, cna, ctt, cta, at)
+    u, w, theta, alpha, ct = eaton_glides(batch)
     with np.errstate(invalid="ignore"):
-        glide = np.isfinite(alpha) & (ct > 0)
-    alpha = np.where(glide, alpha, np.nan)
-    cn, ct = np.where(glide, cn, np.nan), np.where(glide, ct, np.nan)
-    qs = batch.mass * batch.gravity / np.hypot(cn, ct)
-    v = np.sqrt(2.0 * qs / (rho * s))
-    theta = np.arctan2(-cn, ct)
-    return EquilibriumBatch(u=v * np.sin(alpha), w=v * np.cos(alpha), theta=theta, alpha=alpha, glide=glide)
+        glide = ~np.isnan(alpha) & (ct > 0)
+    return EquilibriumBatch(u=u, w=w, theta=theta, alpha=np.where(glide, alpha, np.nan), glide=glide)
 
 
 def _coefficients(batch: ParameterBatch, eq: EquilibriumBatch):
@@ -547,20 +434,65 @@ def lateral_pair(batch: ParameterBatch, eq: EquilibriumBatch | None = None):
     eq = equilibria(batch) if eq is None else eq
     a = lat_matrices(batch, eq)
     tr = a[:, 0, 0] + a[:, 1, 1]
-    a11, a33, a55, a15 = batch.apparent()
-    k = batch.k1 + a15
-    zc, m, w0 = batch.z_cg, batch.mass, eq.w
-    det = (m + a11) * (batch.ixx + a55) - k * k
-    num = (a33 - a11) * w0**2 * (zc * (m + a33) - k) + m * batch.gravity * zc * np.cos(eq.theta) * (
-        zc * (m + a11) - k
-    )
-    c2 = num / (zc * det)
+    c2 = lateral_c2(batch, eq.w, eq.theta)
     disc = 0.25 * tr * tr - c2
     with np.errstate(invalid="ignore"):
         root = np.sqrt(np.abs(disc))
         growth = 0.5 * tr + np.where(disc > 0, root, 0.0)
         freq = np.where(disc < 0, root, 0.0)
     return tr, c2, growth, freq
+
+
+def lateral_rules(params) -> np.ndarray:
+    """Section III.C's rule of each set: ``"unstable"`` (A_33 > A_11), ``"neutral"`` or ``"stable"``.
+
+    Parameters
+    ----------
+    params : Parachute or ParameterBatch
+        One set (a batch of one) or many.
+
+    Returns
+    -------
+    numpy.ndarray of str (object), shape (n,)
+        ``"neutral"`` where A_33 and A_11 agree to 1e-12 relative (their rounding).
+    """
+    t = apparent_terms(params)
+    a11, a33 = np.atleast_1d(t.a11), np.atleast_1d(t.a33)
+    neutral = np.isclose(a33, a11, rtol=1e-12, atol=0.0)
+    return np.where(neutral, "neutral", np.where(a33 > a11, "unstable", "stable")).astype(object)
+
+
+def lateral_c2(params, w0, theta0) -> np.ndarray:
+    """c₂, the product of the live lateral eigenvalues [1/s²], in closed form, on arrays.
+
+    Parameters
+    ----------
+    params : Parachute or ParameterBatch
+        One set (a batch of one) or many.
+    w0 : array_like
+        Equilibrium w [m/s].
+    theta0 : array_like
+        Equilibrium pitch θ0 [rad].
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        c₂ = N / (z_CG det); negative means a real lateral divergence.
+
+    Notes
+    -----
+    N = (A_33 − A_11) w0² [z_CG (m + A_33) − K] + m g z_CG cos θ0 [z_CG (m + A_11) − K],
+    K = K_1 + A_15, det = (m + A_11)(I_xx + A_55) − K²
+    (``parachute.symbolic.lateral_minor_sum_closed_form``).
+    """
+    t = apparent_terms(params)
+    k = params.k1 + t.a15
+    zc, m = params.z_cg, params.mass
+    det = (m + t.a11) * (params.ixx + t.a55) - k * k
+    num = (t.a33 - t.a11) * w0**2 * (zc * (m + t.a33) - k) + m * params.gravity * zc * np.cos(theta0) * (
+        zc * (m + t.a11) - k
+    )
+    return np.atleast_1d(num / (zc * det))
 
 
 def max_real_long_many(batch: ParameterBatch, eq: EquilibriumBatch | None = None) -> np.ndarray:
@@ -628,9 +560,12 @@ def min_cn_alpha_many(
 
     Notes
     -----
-    The scan and the choice of bracket are those of
-    :func:`parachute.stability.min_cn_alpha`; inside the bracket an Illinois
-    iteration replaces ``brentq``, so the two agree to about ``xtol``.
+    A geometric scan of ``n_scan`` points brackets the first crossing from + to −, and
+    ``scipy.optimize.elementwise.find_root`` (Chandrupatla's method) refines every
+    bracket at once, to ``xtol`` plus 4 eps relative.  At each trial C_Nα the
+    equilibrium is recomputed (Eqs. 14-17), as Section III.B requires; trial values
+    without a gliding equilibrium count as unstable.  :func:`parachute.stability.min_cn_alpha`
+    is this function for one set.
     """
     if not (0 < lo < hi):
         raise ValueError(f"the C_N_alpha search range must satisfy 0 < lo < hi, got lo={lo!r}, hi={hi!r}")
@@ -647,6 +582,16 @@ def min_cn_alpha_many(
     return out
 
 
+def _max_real_of(cn_alpha, *columns):
+    """max Re λ(A_long) at trial ``cn_alpha`` of the sets whose :data:`FIELDS` are ``columns``.
+
+    An elementwise function for ``find_root``: it may pass any shape, and subsets.
+    """
+    cols = {f: np.ravel(c) for f, c in zip(FIELDS, columns)}
+    cols["cn_alpha"] = np.ravel(cn_alpha)  # finite trial values in a valid bracket: still valid
+    return max_real_long_many(ParameterBatch._trusted(cols)).reshape(np.shape(cn_alpha))
+
+
 def _boundary_chunk(sub: ParameterBatch, grid: np.ndarray, xtol: float) -> np.ndarray:
     n, ns = sub.n, grid.size
     vals = _max_real_at(sub.repeat(ns), np.tile(grid, n)).reshape(n, ns)
@@ -656,50 +601,10 @@ def _boundary_chunk(sub: ParameterBatch, grid: np.ndarray, xtol: float) -> np.nd
     if not found.any():
         return out
     rows = np.nonzero(found)[0]
-    i = np.argmax(cross[rows], axis=1)
-    a, b = grid[i], grid[i + 1]
-    fa, fb = vals[rows, i], vals[rows, i + 1]
+    i = np.argmax(cross[rows], axis=1)  # the first + -> - bracket
     part = sub.take(rows)
-    x = _illinois(part, a, b, fa, fb, xtol)
-    out[rows] = x
+    out[rows] = _find_root(_max_real_of, grid[i], grid[i + 1], tuple(part._cols[f] for f in FIELDS), xtol)
     return out
-
-
-def _illinois(part: ParameterBatch, a, b, fa, fb, xtol: float, max_iter: int = 200):
-    """Bracketed Illinois iteration on max Re λ(C_Nα), vectorized, with a bisection guard."""
-    a, b, fa, fb = a.copy(), b.copy(), fa.copy(), fb.copy()
-    best = b.copy()
-    active = np.ones(a.size, bool)
-    width0 = np.abs(b - a)
-    side = np.zeros(a.size, int)  # which end was replaced last: +1 a, -1 b
-    for it in range(max_iter):
-        idx = np.nonzero(active)[0]
-        if idx.size == 0:
-            break
-        aa, bb, faa, fbb = a[idx], b[idx], fa[idx], fb[idx]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            x = (aa * fbb - bb * faa) / (fbb - faa)
-        slow = np.abs(bb - aa) > 0.5 * width0[idx]
-        bad = ~np.isfinite(x) | (x <= np.minimum(aa, bb)) | (x >= np.maximum(aa, bb))
-        if it % 3 == 2:
-            x = np.where(slow, 0.5 * (aa + bb), x)
-            width0[idx] = np.abs(bb - aa)
-        x = np.where(bad, 0.5 * (aa + bb), x)
-        fx = _max_real_at(part.take(idx), x)
-        # keep the bracket: the root lies between the ends whose values differ in sign
-        same_a = np.sign(fx) == np.sign(faa)
-        sd = side[idx]
-        # replace a when fx has a's sign, else replace b; halve the stale end (Illinois)
-        new_a = np.where(same_a, x, aa)
-        new_fa = np.where(same_a, fx, np.where(sd == -1, 0.5 * faa, faa))
-        new_b = np.where(same_a, bb, x)
-        new_fb = np.where(same_a, np.where(sd == 1, 0.5 * fbb, fbb), fx)
-        side[idx] = np.where(same_a, 1, -1)
-        a[idx], b[idx], fa[idx], fb[idx] = new_a, new_b, new_fa, new_fb
-        best[idx] = x
-        done = (np.abs(new_b - new_a) <= xtol) | (fx == 0)
-        active[idx[done]] = False
-    return best
 
 
 @dataclass(frozen=True)
@@ -800,9 +705,7 @@ def analyze_many(params) -> StabilityBatch:
         long_growth[glide] = np.linalg.eigvals(long_matrices(batch, eq)[glide]).real.max(axis=1)
     with np.errstate(invalid="ignore"):
         long_stable = glide & (long_growth < 0)
-    a11, a33, _, _ = batch.apparent()
-    neutral = np.isclose(a33, a11, rtol=1e-12, atol=0.0)
-    rule = np.where(neutral, "neutral", np.where(a33 > a11, "unstable", "stable")).astype(object)
+    rule = lateral_rules(batch)
     with np.errstate(invalid="ignore", divide="ignore"):
         _, c2, growth, freq = lateral_pair(batch, eq)
         verdict = np.where((rule == "stable") & (c2 < 0), "divergent", rule).astype(object)

@@ -1,10 +1,19 @@
-"""Batched stability (parachute.sweep) against the one-at-a-time path it replaces in sweeps."""
+"""Batched stability (parachute.sweep): each result is one function on arrays, and the
+one-set API (``eaton_equilibrium``, ``min_cn_alpha``, ``lateral_margin``) is its n = 1 case.
+
+The tests compare a batch's rows with independent references written here the old way,
+one set at a time with ``scipy.optimize.brentq`` (:func:`_brentq_alpha`,
+:func:`_brentq_boundary`), and with the nonlinear model's Jacobian.
+"""
 
 import numpy as np
 import pytest
 
+from scipy.optimize import brentq
+
 from parachute import stability, sweep
-from parachute.equilibrium import NoEquilibriumError, eaton_equilibrium
+from parachute.aero import PolynomialAero
+from parachute.equilibrium import NoEquilibriumError, couple_function, eaton_equilibrium
 from parachute.linear import appendix_a, linearize
 from parachute.presets import BASELINE, MARS_RINGSAIL
 
@@ -29,6 +38,34 @@ def _cases():
 CASES = _cases()
 
 
+def _brentq_alpha(p):
+    """Reference glide root: a 1781-point scan of f(α)/α, brentq in every bracket, the root nearest α_t."""
+    f = couple_function(p)
+    at = PolynomialAero.from_params(p).alpha_trim
+    grid = np.linspace(1e-4, np.radians(89.0), 1781)
+    g = f(grid) / grid
+    roots = [grid[i] if g[i] == 0 else brentq(f, grid[i], grid[i + 1], xtol=1e-15, rtol=4 * np.finfo(float).eps)
+             for i in np.nonzero(np.sign(g[:-1]) * np.sign(g[1:]) <= 0)[0] if g[i] == 0 or g[i + 1] != 0]  # fmt: skip
+    return min(roots, key=lambda a: abs(a - at)) if roots else np.nan
+
+
+def _brentq_boundary(p, lo=1e-4, hi=1.0, n_scan=48):
+    """Reference minimum C_Nα: the first + to − bracket of a geometric scan, then brentq (xtol 1e-10)."""
+
+    def f(c):
+        try:
+            return stability.max_real_long(p.replace(cn_alpha=float(c)))
+        except NoEquilibriumError:
+            return 1e3  # no glide counts as unstable
+
+    grid = np.geomspace(lo, hi, n_scan)
+    vals = [f(c) for c in grid]
+    for i in range(n_scan - 1):
+        if vals[i] > 0 and vals[i + 1] < 0:
+            return brentq(f, grid[i], grid[i + 1], xtol=1e-10)
+    return np.nan
+
+
 def _rightmost(a):
     """Indices (in scipy.linalg.eig order) of the eigenvalues with the largest real part."""
     from scipy.linalg import eig
@@ -37,11 +74,12 @@ def _rightmost(a):
     return np.flatnonzero(lam.real == lam.real.max())
 
 
-def test_equilibria_match_one_at_a_time():
+def test_equilibria_match_one_at_a_time_and_the_brentq_reference():
     b = sweep.ParameterBatch.from_params(CASES)
     eq = sweep.equilibria(b)
     n_glide = 0
     for i, p in enumerate(CASES):
+        alpha_ref = _brentq_alpha(p)
         try:
             ref = eaton_equilibrium(p)
         except NoEquilibriumError:
@@ -50,10 +88,11 @@ def test_equilibria_match_one_at_a_time():
             continue
         n_glide += 1
         assert eq.glide[i], f"case {i}: batched solver missed a glide"
-        # both solvers polish the root of Eq. (14)-(17)'s one-variable residual to machine
-        # precision (brentq: xtol 1e-15, rtol 4 eps; batched Newton: 60 iterations), so each
-        # lies within eps |residual terms| / |f'| of it: 1e-13 rad allows a condition of ~400
-        # (the cases' largest, alpha_t = 40 deg, is ~20); theta, u, w are smooth in alpha
+        # every solver here polishes the root of Eq. (14)-(17)'s one-variable residual to
+        # machine precision (brentq: xtol 1e-15, rtol 4 eps; find_root: adjacent floats), so
+        # each lies within eps |residual terms| / |f'| of it: 1e-13 rad allows a condition of
+        # ~400 (the cases' largest, alpha_t = 40 deg, is ~20); theta, u, w are smooth in alpha
+        assert eq.alpha[i] == pytest.approx(alpha_ref, abs=1e-13)
         assert eq.alpha[i] == pytest.approx(ref.alpha, abs=1e-13)
         assert eq.theta[i] == pytest.approx(ref.theta, abs=1e-13)
         assert eq.u[i] == pytest.approx(ref.u, rel=1e-12)
@@ -125,11 +164,22 @@ def test_analyze_many_flags_a_lateral_divergence():
 def test_min_cn_alpha_many_matches_brentq(vary, values):
     base = BASELINE if vary == "density" else BASELINE.replace(density=1.0)
     got = sweep.min_cn_alpha_many(sweep.ParameterBatch.from_base(base, **{vary: values}))
-    ref = np.array([stability.min_cn_alpha(base.replace(**{vary: float(v)})) for v in values])
-    # brentq and the batched Illinois search both stop with the root inside a bracket of
-    # width <= 2 xtol (xtol = 1e-10 /deg): they differ by at most 4e-10; 1e-9 adds the
-    # rounding of the bracket's end points
+    ref = np.array([_brentq_boundary(base.replace(**{vary: float(v)})) for v in values])
+    one = np.array([stability.min_cn_alpha(base.replace(**{vary: float(v)})) for v in values])
+    # brentq and find_root both stop with the root inside a bracket of width <= 2 xtol
+    # (xtol = 1e-10 /deg): they differ by at most 4e-10; 1e-9 adds the rounding of the
+    # bracket's end points.  The one-set API is the batch of one: the same bound
     np.testing.assert_allclose(got, ref, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(one, got, rtol=0, atol=1e-9)
+
+
+@pytest.mark.parametrize("lo, hi, n_scan, match", [(0.0, 1.0, 48, "0 < lo < hi"), (0.5, 0.1, 48, "0 < lo < hi"),
+                                                   (1e-4, 1.0, 1, "n_scan must be >= 2")])  # fmt: skip
+def test_min_cn_alpha_bad_search_range(lo, hi, n_scan, match):
+    with pytest.raises(ValueError, match=match):
+        stability.min_cn_alpha(BASELINE, lo=lo, hi=hi, n_scan=n_scan)
+    with pytest.raises(ValueError, match=match):
+        sweep.min_cn_alpha_many(sweep.ParameterBatch.from_params(BASELINE), lo=lo, hi=hi, n_scan=n_scan)
 
 
 def test_min_cn_alpha_many_marks_missing_boundary_with_nan():
@@ -212,11 +262,14 @@ def test_property_batched_equals_one_at_a_time(changes):
             eq = eaton_equilibrium(p)
         except NoEquilibriumError:
             assert not res.equilibrium.glide[i]
+            a_ref = _brentq_alpha(p)  # the reference finds no root either, or one with C_T <= 0
+            assert np.isnan(a_ref) or not PolynomialAero.from_params(p).coefficients(a_ref)[1] > 0
             continue
         assert res.equilibrium.glide[i]
         # random cases reach glides conditioned up to ~1e5 (alpha_t near 80 deg, tiny C_Na):
         # 1e-9 rad is eps times that, with a factor 50
         assert res.equilibrium.alpha[i] == pytest.approx(eq.alpha, abs=1e-9)
+        assert eq.alpha == pytest.approx(_brentq_alpha(p), abs=1e-9)
         assert res.equilibrium.theta[i] == pytest.approx(eq.theta, abs=1e-9)
         assert res.lat_verdict[i] == stability.lateral_verdict(eq)
         ref = stability.max_real_long(p)
