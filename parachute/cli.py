@@ -38,7 +38,6 @@ from . import __version__
 from .cli_common import (
     InputError,
     Parser,
-    Unavailable,
     add_common,
     check_results,
     emit,
@@ -64,13 +63,13 @@ EXIT = {
 # ------------------------------------------------------------------ commands
 def cmd_equilibrium(args) -> int:
     from .equilibrium import find_equilibrium
-    from .twobody import TwoBodyParachute, check_glide, free_joint_equilibrium
+    from .rigid import model_class
+    from .twobody import check_glide
 
     params, _ = resolve_params(args)
-    if isinstance(params, TwoBodyParachute):  # the free-joint glide, and the rigid one beside it
-        import pandas as pd
-
-        free = free_joint_equilibrium(params).to_dict()
+    model = model_class(params)(params)
+    if model.beside_rigid:  # the model's glide (the free joint's), and the rigid body's beside it
+        free = model.equilibrium().to_dict()
         rigid = find_equilibrium(params.rigid(), args.model).to_dict()
         check_glide(free, rigid["V"])  # a "glide" head down at 0.7 m/s is no glide: exit 3
         data = {"free_joint": free, "rigid": rigid}
@@ -97,17 +96,18 @@ def cmd_equilibrium(args) -> int:
     return 0
 
 
-def _two_body_stability(args, params) -> int:
-    import pandas as pd
-
+def _beside_rigid_stability(args, model) -> int:
     from .equilibrium import find_equilibrium
-    from .rigidity import free_joint_report
+    from .rigidity import glide_report
     from .stability import analyze
-    from .twobody import check_glide, free_joint_equilibrium
+    from .twobody import check_glide
 
-    check_glide(free_joint_equilibrium(params).to_dict(), find_equilibrium(params.rigid()).V)
+    params = model.params
+    eq = model.equilibrium()
+    check_glide(eq.to_dict(), find_equilibrium(params.rigid()).V)
+    report = glide_report(model, eq)
 
-    data = {"model": "two-body (9-DoF), free joint", **free_joint_report(params)}
+    data = {"model": "two-body (9-DoF), free joint", **report}
     rigid = analyze(params.rigid(), method=args.method).to_dict()
     data["rigid"] = rigid
     check_results(args, data)
@@ -151,11 +151,12 @@ def cmd_stability(args) -> int:
 
     from .stability import analyze
 
-    params, _ = resolve_params(args)
-    from .twobody import TwoBodyParachute
+    from .rigid import model_class
 
-    if isinstance(params, TwoBodyParachute):
-        return _two_body_stability(args, params)
+    params, _ = resolve_params(args)
+    model = model_class(params)(params)
+    if model.beside_rigid:
+        return _beside_rigid_stability(args, model)
     rep = analyze(params, method=args.method)
     data = rep.to_dict()
     check_results(args, data)
@@ -238,11 +239,27 @@ def build_parser() -> Parser:
     -------
     Parser
     """
+    from . import cli_analysis, cli_ensemble, cli_identify, cli_sim
+
     ap = Parser(prog="parachute", description="Parachute dynamic stability with apparent inertia.")
     ap.add_argument("--version", action="version", version=f"parachute {__version__}")
     ap.add_argument("--debug", action="store_true", help="show the traceback of an error")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=Parser)
+    for module in (sys.modules[__name__], cli_sim, cli_ensemble, cli_identify, cli_analysis):
+        module.register(sub, add_common)  # every subcommand is added by its module's register()
+    return ap
 
+
+def register(sub, add_common) -> None:
+    """Add ``equilibrium``, ``stability``, ``boundary``, ``apparent-inertia`` and ``presets``.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        From ``add_subparsers``.
+    add_common : callable
+        Adds the shared options (:func:`parachute.cli_common.add_common`).
+    """
     sp = sub.add_parser("equilibrium", help="gliding equilibrium (Table 2)")
     add_common(sp)
     sp.add_argument("--model", choices=["eaton", "white-wolf"], default="eaton")
@@ -270,19 +287,6 @@ def build_parser() -> Parser:
     sp.add_argument("--json", action="store_true")
     sp.set_defaults(func=cmd_presets)
 
-    from . import cli_ensemble, cli_identify, cli_sim
-
-    cli_sim.register(sub, add_common)
-    cli_ensemble.register(sub, add_common)
-    cli_identify.register(sub, add_common)
-    try:
-        from . import cli_analysis
-    except ImportError:  # the atlas and sensitivity commands, while they are being added
-        cli_analysis = None
-    if cli_analysis is not None:
-        cli_analysis.register(sub, add_common)
-    return ap
-
 
 class _Terminated(BaseException):
     """SIGTERM or SIGHUP, raised in the main thread so that open writes clean up (no .part file)."""
@@ -298,30 +302,17 @@ def _on_sigterm(signum, frame):
 
 def _exit_status(exc: BaseException) -> tuple[int, str]:
     """The exit status and the one line to print for an exception of a command."""
-    eq = sys.modules.get("parachute.equilibrium")
-    sim = sys.modules.get("parachute.simulate")
-    ens = sys.modules.get("parachute.ensemble")
-    if ens is not None and isinstance(exc, ens.DrawError):
+    if getattr(exc, "wraps_cause", False):  # a drawn run's failure (ensemble.DrawError): its cause's
         code, line = _exit_status(exc.cause)
         return code, line.replace("parachute: ", f"parachute: draw {exc.run}: ", 1)
-    if eq is not None and isinstance(exc, eq.NoEquilibriumError):
-        return EXIT["no_equilibrium"], f"parachute: no equilibrium: {exc.reason}"
-    two = sys.modules.get("parachute.twobody")
-    if two is not None and isinstance(exc, two.NoFreeJointEquilibriumError):
-        return EXIT["no_equilibrium"], f"parachute: no equilibrium: {exc}"
-    if sim is not None and isinstance(exc, sim.IntegrationError):
-        return EXIT["integration"], f"parachute: integration failed: {exc}"
-    stab = sys.modules.get("parachute.stability")
-    if stab is not None and isinstance(exc, stab.BoundaryNotFoundError):
-        return EXIT["no_boundary"], f"parachute: no boundary: {exc}"
-    if isinstance(exc, Unavailable):
-        return EXIT["unavailable"], f"parachute: unavailable: {exc}"
+    if isinstance(getattr(type(exc), "exit_status", None), int):  # the error says its own status
+        return type(exc).exit_status, f"parachute: {type(exc).exit_words}: {exc}"
     if isinstance(exc, ImportError) and getattr(exc, "name", None):
         top = exc.name.split(".")[0]
         extra = {"rerun": "viz", "distributed": "dask", "dask": "dask"}.get(top)
         hint = f" (pip install 'parachute[{extra}]')" if extra else ""
         return EXIT["unavailable"], f"parachute: unavailable: this command needs the package {top!r}{hint}"
-    if isinstance(exc, (InputError, ValueError)):
+    if isinstance(exc, ValueError):
         return EXIT["input"], f"parachute: error: {exc}"
     if isinstance(exc, OverflowError):
         return EXIT["input"], f"parachute: error: a result overflows for these inputs ({exc})"

@@ -12,6 +12,8 @@ from .cli_common import (
     ProgressBar,
     check_outputs,
     check_results,
+    check_suffix,
+    count,
     check_size,
     emit,
     fmt,
@@ -57,9 +59,8 @@ def cmd_atlas(args) -> int:
     x, y = _axis(args.x, "--x"), _axis(args.y, "--y")
     if x.name == y.name:
         raise InputError(f"--x and --y must name different parameters, got {x.name!r} twice")
-    for opt, allowed in ((args.out, (".csv", ".parquet")), (args.plot, (".png", ".pdf", ".svg"))):
-        if opt is not None and not opt.lower().endswith(allowed):
-            raise InputError(f"output file {opt!r}: suffix must be one of {', '.join(allowed)}")
+    check_suffix(args.out, (".csv", ".parquet"))
+    check_suffix(args.plot, (".png", ".pdf", ".svg"))
     check_outputs(out=args.out, plot=args.plot)  # both, before any work
     cells = x.n * y.n
     check_size("--x, --y", f"a grid of {x.n:,} x {y.n:,} = {cells:,} cells", cells * ATLAS_BYTES_PER_CELL)
@@ -115,19 +116,23 @@ def _atlas_text(result, df, args=None) -> str:
 
 
 def _parse_vary(items):
-    from .ensemble import parse_distribution
+    """``--vary`` items as distributions (:func:`parachute.ensemble.parse_vary`; any input name:
+    :func:`parachute.sensitivity.sobol` names an unknown one)."""
+    from .ensemble import VaryError, parse_vary
 
-    out = {}
-    for item in items or []:
-        if "=" not in item:
-            raise InputError(f"--vary expects NAME=uniform(A,B) or NAME=normal(MU,SIGMA), got {item!r}")
-        name, spec = (s.strip() for s in item.split("=", 1))
-        try:
-            out[name] = parse_distribution(spec, name)
-        except ValueError as exc:
-            msg = str(exc)
-            raise InputError(msg if msg.startswith("--vary") else f"--vary {msg}") from None
-    return out
+    try:
+        return parse_vary(items, check_names=False)
+    except VaryError as exc:
+        raise InputError(f"--vary {exc}") from None
+
+
+def _tied(params, name: str) -> bool:
+    """Whether ``params`` refuses ``name`` changed alone (the two-body split ties ixx to iyy)."""
+    try:
+        params.replace(**{name: 2.0 * getattr(params, name)})
+    except ValueError:
+        return True
+    return False
 
 
 def cmd_sensitivity(args) -> int:
@@ -151,21 +156,12 @@ def cmd_sensitivity(args) -> int:
     if not getattr(args, "preset_given", True) and args.params is None:
         args.preset = OUTPUT_PRESETS[args.output]
     params, _ = resolve_params(args)
-    try:
-        n = int(args.n)
-    except ValueError:
-        raise InputError(f"--n: {args.n!r} is not an integer") from None
+    n = count(args.n, "--n", -(2**63))  # any integer here; a power of 2 below
     if n < 2 or n & (n - 1):
         raise InputError(f"--n must be a power of 2 (Sobol' sampling), got {n}")
-    try:
-        seed = int(args.seed)
-    except ValueError:
-        raise InputError(f"--seed: {args.seed!r} is not an integer") from None
-    if seed < 0:
-        raise InputError(f"--seed must be a non-negative integer, got {seed}")
+    seed = count(args.seed, "--seed")
     vary = _parse_vary(args.vary)
     from .sensitivity import default_inputs
-    from .twobody import TwoBodyParachute
 
     try:
         inputs = {} if args.no_defaults else dict(default_inputs(args.output, args.preset, params))
@@ -176,7 +172,7 @@ def cmd_sensitivity(args) -> int:
     # Saltelli's sample (n (2d + 2) rows of d values), the outputs, and the bootstrap's resample indices
     estimate = 8.0 * n * ((2 * d + 2) * (d + 1) + 2 * SOBOL_RESAMPLES)
     check_size("--n", f"a Sobol' sample of n = {n:,} ({n * (d + 2):,} evaluations of {d} inputs)", estimate)
-    if isinstance(params, TwoBodyParachute) and ("ixx" in inputs) != ("iyy" in inputs):
+    if ("ixx" in inputs) != ("iyy" in inputs) and _tied(params, "ixx"):
         alone = "ixx" if "ixx" in inputs else "iyy"
         given = "--vary gives it" if alone in vary else "it is among the default inputs"
         raise InputError(f"sensitivity --preset {args.preset}: the input {alone} cannot vary alone on a two-body "

@@ -45,9 +45,15 @@ __all__ = [
 class InputError(ValueError):
     """Bad command-line input (exit status 2)."""
 
+    #: The exit status and the words before the message.
+    exit_status, exit_words = 2, "error"
+
 
 class Unavailable(RuntimeError):
     """Something the command needs is not there: a viewer, a display, a scheduler (exit 6)."""
+
+    #: The exit status and the words before the message.
+    exit_status, exit_words = 6, "unavailable"
 
 
 class ResultError(InputError):
@@ -312,7 +318,6 @@ def resolve_params(args):
         For an unknown preset, a bad file or a bad value (also a subnormal ``--set``
         value: nonzero, below 2.2e-308, a few digits of precision).
     """
-    from . import twobody  # registers the two-body parameters: a file's own keys pick its model
     from .params import load_toml, with_updates
     from .presets import PRESETS, get_preset
 
@@ -321,12 +326,13 @@ def resolve_params(args):
         base = get_preset(args.preset).params if args.preset_given else None
         params = load_toml(args.params, base=base)
         name = args.preset if args.preset_given else "custom"
-        if isinstance(params, twobody.TwoBodyParachute) and get_preset(args.preset).model is None:
-            # a two-body file without --preset flies the two-body counterpart of the default case
-            counterpart = f"{args.preset}-9dof"
-            if counterpart not in PRESETS:
-                raise InputError(f"--params {args.params}: a two-body parameter file needs a two-body preset "
-                                 "(--preset baseline-9dof or mars-ringsail-9dof)")  # fmt: skip
+        own = type(get_preset(args.preset).params)
+        if type(params) is not own:  # a file of another model than the preset's: fly that model's counterpart
+            fits = [k for k, v in PRESETS.items() if type(v.params) is type(params)]
+            counterpart = next((k for k in fits if k.startswith(f"{args.preset}-")), None)
+            if counterpart is None:
+                raise InputError(f"--params {args.params}: a {type(params).__name__} parameter file needs a "
+                                 f"preset of its model (--preset {' or '.join(fits) or '...'})")  # fmt: skip
             args.preset = counterpart
     else:
         params = preset.params
@@ -343,8 +349,7 @@ def resolve_params(args):
                 f"{sys.float_info.min:.3g}), where floats keep only a few digits; use 0 or a larger value"
             )
     params = with_updates(params, sets)
-    if isinstance(params, twobody.TwoBodyParachute):
-        twobody.check_physical(params)  # before any work: a joint no integrator resolves, no room for the payload
+    params.check_physical()  # before any work: a two-body joint no integrator resolves, no room for the payload
     return params, name
 
 
@@ -407,6 +412,21 @@ def _bytes(n: float) -> str:
     return f"{n / 2**10:.3g} kB"
 
 
+class _PresetOption(argparse._StoreAction):
+    """``--preset NAME``; its help lists the presets as they are when it is shown (one added
+    at run time too), and building the parser builds none of them."""
+
+    @property
+    def help(self) -> str:
+        from .presets import PRESETS
+
+        return f"one of: {', '.join(PRESETS)} (default baseline; see `parachute presets`)"
+
+    @help.setter
+    def help(self, value) -> None:  # argparse sets it; the property gives it
+        pass
+
+
 def add_common(sp: argparse.ArgumentParser) -> None:
     """Add ``--preset``, ``--params``, ``--set`` and ``--json`` to a subcommand.
 
@@ -416,10 +436,8 @@ def add_common(sp: argparse.ArgumentParser) -> None:
         The subcommand's parser.
     """
     from .params import FIELD_DOCS, TWO_BODY_FIELD_DOCS
-    from .presets import PRESET_NAMES
 
-    sp.add_argument("--preset", default=None,
-                    help=f"one of: {', '.join(PRESET_NAMES)} (default baseline; see `parachute presets`)")  # fmt: skip
+    sp.add_argument("--preset", default=None, action=_PresetOption)
     sp.add_argument("--params", default=None, metavar="FILE.toml", help="parameter file (TOML)")
     sp.add_argument(
         "--set", action="append", default=[], metavar="NAME=VALUE",
@@ -485,6 +503,60 @@ def number(text: str, what: str) -> float:
         raise InputError(f"{what}: {text!r} is not a number") from None
     if not math.isfinite(val):
         raise InputError(f"{what}: {text!r} must be finite")
+    return val
+
+
+def check_suffix(path: str | None, allowed: tuple[str, ...]) -> None:
+    """Refuse an output file whose suffix is not one of ``allowed`` (before any work).
+
+    Parameters
+    ----------
+    path : str or None
+        The output file as given (None: no such output).
+    allowed : tuple of str
+        Accepted suffixes, lower case with the dot (``(".csv", ".parquet")``).
+
+    Raises
+    ------
+    InputError
+        Naming the file and the accepted suffixes.
+    """
+    if path is not None and not path.lower().endswith(allowed):
+        raise InputError(f"output file {path!r}: suffix must be one of {', '.join(allowed)}")
+
+
+def count(text: str, what: str, minimum: int = 0, maximum: int | None = None) -> int:
+    """One integer in ``[minimum, maximum]`` (``--n``, ``--seed``).
+
+    Parameters
+    ----------
+    text : str
+        The value as typed.
+    what : str
+        The flag, for the message.
+    minimum : int
+        Smallest accepted value (0: a non-negative integer).
+    maximum : int, optional
+        Largest accepted value.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    InputError
+        For a non-integer ("1.5", "1e3") or a value out of range.
+    """
+    try:
+        val = int(text)
+    except ValueError:
+        raise InputError(f"{what}: {text!r} is not an integer") from None
+    if maximum is not None and not minimum <= val <= maximum:
+        raise InputError(f"{what} must be in {minimum}..{maximum:,}, got {val:,}")
+    if val < minimum:
+        raise InputError(f"{what} must be a non-negative integer, got {val}" if minimum == 0
+                         else f"{what} must be >= {minimum}, got {val}")  # fmt: skip
     return val
 
 

@@ -7,6 +7,8 @@ from .cli_common import (
     ProgressBar,
     Unavailable,
     check_outputs,
+    check_suffix,
+    count,
     QUANTITIES,
     check_results,
     emit,
@@ -45,15 +47,13 @@ def _check_scheduler(address: str) -> None:
 
 def _check_joint_ranges(params, vary) -> None:
     """Both ends of a varied two-body field must pass :func:`parachute.twobody.check_physical` (exit 2)."""
-    from .twobody import TwoBodyParachute, check_physical
+    from .params import TWO_BODY_FIELD_DOCS
 
-    if not isinstance(params, TwoBodyParachute):
-        return
-    for name in ("confluence", "joint_stiffness", "joint_damping"):
-        if name in vary:
+    for name in TWO_BODY_FIELD_DOCS:
+        if name in vary and hasattr(params, name):  # the joint's fields, on a model that has them
             for end in vary[name].bounds():
                 try:
-                    check_physical(params.replace(**{name: max(end, 0.0)}))
+                    params.replace(**{name: max(end, 0.0)}).check_physical()
                 except ValueError as exc:
                     raise InputError(f"--vary {name}: {vary[name]}: at {end:g}, {exc}") from None
 
@@ -84,20 +84,9 @@ def cmd_montecarlo(args) -> int:
     from .presets import get_preset
 
     params, _ = resolve_params(args)
-    try:
-        n = int(args.n)
-    except ValueError:
-        raise InputError(f"--n: {args.n!r} is not an integer") from None
-    if not 0 < n <= MAX_RUNS:
-        raise InputError(f"--n must be in 1..{MAX_RUNS:,}, got {n:,}")
-    try:
-        seed = int(args.seed)
-    except ValueError:
-        raise InputError(f"--seed: {args.seed!r} is not an integer") from None
-    if seed < 0:
-        raise InputError(f"--seed must be a non-negative integer, got {seed}")
-    if args.out and not args.out.lower().endswith(".parquet"):
-        raise InputError(f"--out {args.out!r}: suffix must be .parquet")
+    n = count(args.n, "--n", 1, MAX_RUNS)
+    seed = count(args.seed, "--seed")
+    check_suffix(args.out, (".parquet",))
     duration = positive(args.duration, "--duration")
     if args.scheduler is not None and args.reference:
         raise InputError("--scheduler sends the compiled runs to Dask; --reference runs here: give one of them")
@@ -179,9 +168,9 @@ def cmd_montecarlo(args) -> int:
     data = {
         "n": n,
         "seed": seed,
-        "model": "two-body (9-DoF)" if preset.model is not None else "rigid (6-DoF)",
+        "model": preset.model.description,
         # lateral and long_stable_fraction: the glide's small-disturbance analysis (Sec. III)
-        "stability_of": "the same system as one rigid body" if preset.model is not None else "the model flown",
+        "stability_of": preset.model.stability_of,
         "method": method,
         "failed": summ.failed,
         "ground_fraction": summ.ground_fraction,
@@ -211,14 +200,14 @@ def _montecarlo_text(args, preset, summ, n: int, seed: int, vary: dict, method: 
     varied = {} if args.no_defaults else dict(default_vary(preset))
     varied.update(vary)
     path = "compiled RK45 path" if method == "fast" else "reference path (solve_ivp RK45)"
-    model = "two-body (9-DoF)" if preset.model is not None else "rigid (6-DoF)"
+    model = preset.model.description
     lines = [what_was_run(args, "Monte Carlo ensemble", f"{n:,} runs, seed {seed}, {model}, {path}, "
                                                        f"at most {duration:g} s each"),
              "varied: " + (", ".join(f"{k} {v}" for k, v in varied.items()) or "nothing")]  # fmt: skip
     flew = n - summ.failed
     lines.append(f"  runs that flew               {flew:>9,} of {n:,}")
     lines.append(f"  reached the ground           {percent(summ.ground_fraction):>9}")
-    stab = "as one rigid body" if preset.model is not None else "at the start"
+    stab = "at the start" if preset.model.stability_of == "the model flown" else "as one rigid body"
     lines.append(f"  longitudinally stable        {percent(summ.long_stable_fraction):>9} ({stab})")
     counts = ", ".join(f"{k} {v:,}" for k, v in sorted(summ.lateral.items(), key=lambda kv: -kv[1]))
     lines.append(f"  lateral verdicts             {counts}")

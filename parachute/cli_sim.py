@@ -10,6 +10,7 @@ from .cli_common import (
     Unavailable,
     check_outputs,
     check_results,
+    check_suffix,
     emit,
     fmt,
     number,
@@ -23,13 +24,6 @@ __all__ = ["register"]
 
 #: solve_ivp's implicit methods (a stiff run that fails on them gets no hint to use them).
 _IMPLICIT = ("LSODA", "Radau", "BDF")
-
-#: Right-hand-side evaluations one two-body ``simulate`` run may use: ten times the most a preset
-#: needs (baseline-9dof from 1 km, DOP853: 20,663; Radau: 21,086 with its Jacobians).  The
-#: 9-DoF right-hand side is plain Python on this path (about 3.5 ms an evaluation on a loaded
-#: 2-core machine), so the 6-DoF budget (``simulate.MAX_EVALUATIONS``) would run for hours.
-TWO_BODY_EVALUATIONS = 200_000
-
 
 def _parse_disturb(items) -> dict[str, float]:
     from .simulate import DISTURBANCES
@@ -106,19 +100,17 @@ def cmd_simulate(args) -> int:
     dt = positive(args.dt, "--dt")
     if dt > duration:
         raise InputError(f"--dt ({dt}) must not exceed --duration ({duration})")
-    for opt, allowed in ((args.out, (".csv", ".parquet")), (args.rrd, (".rrd",))):
-        if opt is not None and not opt.lower().endswith(allowed):
-            raise InputError(f"output file {opt!r}: suffix must be one of {', '.join(allowed)}")
+    check_suffix(args.out, (".csv", ".parquet"))
+    check_suffix(args.rrd, (".rrd",))
     check_outputs(out=args.out, rrd=args.rrd)  # before the run, not after it
     if args.spawn:
         _check_spawn()
     _check_start(args, params)
+    from .presets import get_preset
     from .simulate import IntegrationError
 
-    from .twobody import TwoBodyParachute
-
-    two_body = isinstance(params, TwoBodyParachute)
-    budget = {"max_evaluations": TWO_BODY_EVALUATIONS} if two_body else {}
+    model = get_preset(args.preset).model
+    budget = {} if model.evaluation_budget is None else {"max_evaluations": model.evaluation_budget}
     try:
         with ProgressBar(args.preset, "s") as bar:
             traj = run_preset(args.preset, params=params, disturb=disturb, duration=duration, dt=dt,
@@ -128,14 +120,14 @@ def cmd_simulate(args) -> int:
             raise InputError(f"--disturb h={disturb['h']:g}: {exc}") from None
         raise
     except IntegrationError as exc:
-        if two_body and "right-hand-side evaluations" in exc.message:  # name the joint that made it stiff
-            exc = IntegrationError(f"{exc.message}; stiff: joint_stiffness {params.joint_stiffness:.3g} N m/rad, "
-                                   f"joint_damping {params.joint_damping:.3g} N m s/rad", exc.t, exc.state)  # fmt: skip
+        if "right-hand-side evaluations" in exc.message:  # a model with a joint names what made it stiff
+            exc = IntegrationError(exc.message + model.stiffness_note(model(params).pack()[0]), exc.t,
+                                   exc.state, names=exc.names)  # fmt: skip
         if args.method in _IMPLICIT:
             raise exc from None
         raise IntegrationError(exc.message, exc.t, exc.state, hint=(
             "if the problem is stiff (a stiff joint spring or damper, say), an implicit "
-            "method may fly it: --method LSODA")) from None  # fmt: skip
+            "method may fly it: --method LSODA"), names=exc.names) from None  # fmt: skip
     summary = traj.summary()  # a two-body run's has the joint's swing
     check_results(args, summary, {"--duration": args.duration, "--dt": args.dt})
     with atomic_paths([args.out, args.rrd]) as (tmp_out, tmp_rrd):  # all outputs or none
@@ -155,7 +147,9 @@ def _simulate_text(args, traj, summary: dict, duration: float, dt: float, distur
     """The summary of ``parachute simulate`` for people: what was flown, the results with units, a verdict."""
     from .simulate import MAX_DURATION
 
-    model = "two-body (9-DoF)" if traj.x.shape[1] > 12 else "rigid (6-DoF)"
+    from .rigid import model_class
+
+    model = model_class(traj.params).description
     until = f"until the ground (at most {MAX_DURATION:g} s)" if args.duration is None else f"for {duration:g} s"
     extra = f"{model}, {until}, output every {dt:g} s, {args.method}"
     if disturb:
@@ -196,8 +190,7 @@ def cmd_view(args) -> int:
     from .io import read_trajectory
 
     out = args.rrd or str(args.file).rsplit(".", 1)[0] + ".rrd"
-    if not out.lower().endswith(".rrd"):
-        raise InputError(f"--rrd {out!r}: suffix must be .rrd")
+    check_suffix(out, (".rrd",))
     check_outputs(rrd=out)
     if args.spawn:
         _check_spawn()
@@ -231,11 +224,11 @@ def _check_view_preset(path, df, name: str, params) -> None:
     reverse), or a riser length (O to the confluence) other than the preset's (exit 2)."""
     import numpy as np
 
+    from .rigid import model_class
     from .simulate import PAYLOAD_COLUMNS
-    from .twobody import TwoBodyParachute
 
     two_body_file = all(c in df.columns for c in PAYLOAD_COLUMNS)
-    two_body_preset = isinstance(params, TwoBodyParachute)
+    two_body_preset = set(PAYLOAD_COLUMNS) <= set(model_class(params).extra_columns)
     if two_body_file != two_body_preset:
         kinds = ("a two-body trajectory (canopy and payload)", "a rigid-body trajectory")
         raise InputError(f"view --preset {name}: {str(path)!r} is {kinds[0] if two_body_file else kinds[1]}, "

@@ -36,7 +36,9 @@ from .environment import ConstantDensity, ConstantGravity, Environment
 from .inertia import apparent_inertia, apparent_terms, mass_matrix, rigid_body_inertia
 from .params import Parachute
 
-__all__ = ["STATE", "IDX", "N_STATE", "DYNAMIC_STATES", "Model", "euler_to_dcm", "pack_params"]
+__all__ = [
+    "STATE", "IDX", "N_STATE", "DYNAMIC_STATES", "DISTURBANCES", "Model", "euler_to_dcm", "pack_params", "cached_environment",
+]  # fmt: skip
 
 #: Names of the state components, in order (defined in :mod:`parachute.kernel`).
 STATE: tuple[str, ...] = kernel.STATE
@@ -46,6 +48,12 @@ N_STATE = kernel.N_STATE
 #: The states that enter the dynamics (the position ``north east h`` does not,
 #: except through the environment's altitude dependence).
 DYNAMIC_STATES: tuple[str, ...] = STATE[: kernel.N_DYNAMIC]
+
+#: Names a start or a disturbance may give (``--disturb``, a preset's ``initial``), with units.
+DISTURBANCES = {
+    "u": "m/s", "v": "m/s", "w": "m/s", "p": "rad/s", "q": "rad/s", "r": "rad/s",
+    "phi_deg": "deg", "theta_deg": "deg", "psi_deg": "deg", "h": "m",
+}  # fmt: skip
 
 
 def pack_params(params: Parachute) -> np.ndarray:
@@ -91,6 +99,26 @@ def euler_to_dcm(phi: float, theta: float, psi: float) -> np.ndarray:
     return Rotation.from_euler("ZYX", [psi, theta, phi]).as_matrix()
 
 
+def cached_environment(environment: Environment) -> tuple[float, float] | None:
+    """``(rho, g)`` of an environment that does not change with altitude, else ``None``.
+
+    Parameters
+    ----------
+    environment : Environment
+        The model's atmosphere and gravity.
+
+    Returns
+    -------
+    (float, float) or None
+        Density [kg/m^3] and gravity [m/s^2] for a constant density and gravity, which
+        the right-hand side then need not look up at every call.
+    """
+    const = isinstance(environment.atmosphere, ConstantDensity) and isinstance(
+        environment.gravity, ConstantGravity
+    )
+    return environment.at(0.0) if const else None
+
+
 class Model:
     """Eaton's 6-DoF parachute model: parameters, aerodynamics and environment.
 
@@ -134,11 +162,7 @@ class Model:
         self.rigid = rigid_body_inertia(params)
         self.apparent_per_density = apparent_inertia(params, density=1.0)
         mass_matrix(params)  # raises early if not positive definite
-        self._const = isinstance(self.environment.atmosphere, ConstantDensity) and isinstance(
-            self.environment.gravity, ConstantGravity
-        )
-        if self._const:
-            self._rho_g = self.environment.at(0.0)
+        self._rho_g = cached_environment(self.environment)
         self._p = pack_params(params)
 
     # ------------------------------------------------------------------ pieces
@@ -147,9 +171,115 @@ class Model:
         return self.rigid + density * self.apparent_per_density
 
     def _env(self, x):
-        if self._const:
+        if self._rho_g is not None:
             return self._rho_g
         return self.environment.at(float(np.real(x[kernel.I_H])))
+
+    # ------------------------------------------------------------------ the model protocol
+    #: What the model is, in words (the CLI's summaries).
+    description: str = "rigid (6-DoF)"
+    #: Whose small-disturbance stability an ensemble's ``long_stable``/``lat_verdict`` give.
+    stability_of: str = "the model flown"
+    #: Whether the command line shows its glide and modes beside the same system as one
+    #: rigid body (:meth:`parachute.params.Parachute.rigid`): not for the rigid body itself.
+    beside_rigid: bool = False
+    #: The kernel's id, which :meth:`pack` puts in ``p[0]`` (``KERNEL_ID`` of :mod:`parachute.kernel`;
+    #: a model with its own kernel registers its id with :func:`parachute.fast.register_kernel`).
+    kernel_id: int = kernel.KERNEL_ID
+    #: Columns :meth:`frame_columns` adds to a trajectory's table (none for the 6-DoF).
+    extra_columns: tuple[str, ...] = ()
+    #: Right-hand-side evaluations a command-line run may use (``None``: the default of
+    #: :func:`parachute.simulate.simulate`).
+    evaluation_budget: int | None = None
+
+    @staticmethod
+    def stiffness_note(p: np.ndarray) -> str:
+        """What may make a run of packed ``p`` stiff, for a run past its step budget: nothing named.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            :meth:`pack`'s parameter vector.
+
+        Returns
+        -------
+        str
+            ``""`` (a model with a joint names its spring and damper).
+        """
+        return ""
+
+    def pack(self, density_scale: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The compiled path's vectors of this model (:mod:`parachute.fast`).
+
+        Parameters
+        ----------
+        density_scale : float
+            Multiplies the environment's density everywhere
+            (:meth:`~parachute.environment.Environment.scaled`).
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+            ``p``: the kernel's id (:attr:`kernel_id`) in ``p[0]`` and its
+            parameter vector (:func:`pack_params`) after it; the aerodynamics and the
+            environment vectors in the layouts of :mod:`parachute.kernel`.
+
+        Raises
+        ------
+        ValueError
+            If the aerodynamics has no compiled form (no ``packed()``).
+        """
+        aero = self.aero
+        if not hasattr(aero, "packed"):
+            raise ValueError(
+                f"the compiled path has no form of the aerodynamics {type(aero).__name__} "
+                "(it defines no packed()); use the reference path"
+            )
+        p = np.concatenate([[float(self.kernel_id)], self._p])
+        env = self.environment.scaled(density_scale)
+        return p, np.asarray(aero.packed(), float), env.packed()
+
+    @classmethod
+    def summary(cls, traj) -> dict:
+        """The summary of one run of this model (:func:`parachute.kernel.summarize`).
+
+        Parameters
+        ----------
+        traj : parachute.simulate.Trajectory
+            A run of this model.
+
+        Returns
+        -------
+        dict
+            ``t_end`` [s], ``ground`` (bool), ``V_end`` [m/s], ``cone_deg_max`` [deg] and
+            the minimum, 5th percentile, median, 95th percentile and maximum of
+            Ω = √(p²+q²+r²) [deg/s] over the samples (:data:`parachute.kernel.SUMMARY_FIELDS`
+            without ``status``).
+        """
+        out = np.empty(len(kernel.SUMMARY_FIELDS))
+        kernel.summarize(traj.x, len(traj.t), float(traj.t[-1]), float(traj.reason == "ground"), 0.0, out)
+        row = dict(zip(kernel.SUMMARY_FIELDS, (float(v) for v in out)))
+        row.pop("status")
+        row["ground"] = bool(row["ground"])
+        return row
+
+    @classmethod
+    def frame_columns(cls, x: np.ndarray, params: Parachute) -> dict[str, np.ndarray]:
+        """Columns beyond the 6-DoF ones for a trajectory's table: none.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape (n, 12)
+            Sampled states.
+        params : Parachute
+            The run's parameters.
+
+        Returns
+        -------
+        dict
+            ``{}`` (a model with more states names its columns in :attr:`extra_columns`).
+        """
+        return {}
 
     def loads(self, x, rho: float, g: float):
         """External force and moment about O in body axes (:func:`parachute.kernel.loads`).

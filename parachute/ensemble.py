@@ -36,14 +36,13 @@ import numpy as np
 import pandas as pd
 
 from .aero import DEG
-from .dynamics import IDX, Model
+from .dynamics import DISTURBANCES, IDX, Model
 from .equilibrium import NoEquilibriumError
-from .params import Parachute
-from .presets import Preset, get_preset
-from .simulate import DISTURBANCES, IntegrationError, initial_state, simulate, summarize
+from .params import TWO_BODY_FIELD_DOCS, Parachute
+from .presets import Preset, as_preset
+from .simulate import IntegrationError, preset_model, simulate, summarize
 from .simulate import SUMMARY_COLUMNS as RUN_COLUMNS
-from .sweep import ParameterBatch, analyze_many, equilibria
-from .twobody import TWO_BODY_FIELD_DOCS, NoFreeJointEquilibriumError, TwoBodyParachute
+from .sweep import ParameterBatch, analyze_many
 
 __all__ = [
     "VaryError",
@@ -97,6 +96,9 @@ class DrawError(RuntimeError):
         What went wrong.
     """
 
+    #: The command line gives a draw's failure its cause's exit status, naming the draw.
+    wraps_cause = True
+
     def __init__(self, run: int, cause: Exception):
         super().__init__(f"draw {run}: {cause}")
         self.run = run
@@ -109,9 +111,17 @@ _PARAM_NAMES = tuple(f.name for f in dataclasses.fields(Parachute) if f.name != 
 _JOINT_NAMES = tuple(TWO_BODY_FIELD_DOCS)
 
 
-def _two_body(preset: Preset) -> bool:
-    """Whether ``preset`` flies the two-body (9-DoF) model."""
-    return isinstance(preset.params, TwoBodyParachute)
+def _own_fields(params: Parachute) -> tuple[str, ...]:
+    """The fields ``params``' class adds to :class:`~parachute.params.Parachute` (a joint's)."""
+    return tuple(f.name for f in dataclasses.fields(params) if f.name not in _PARAM_NAMES + ("first_moment",))
+
+
+def _count(value, name: str, minimum: int = 1) -> int:
+    """``value`` as an int of at least ``minimum`` (a bool is no count), else a ValueError naming it."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
+        what = "a positive integer" if minimum == 1 else "a non-negative integer"
+        raise ValueError(f"{name} must be {what}, got {value!r}")
+    return int(value)
 
 
 @dataclass(frozen=True)
@@ -197,13 +207,15 @@ def parse_distribution(text: str, name: str = "value") -> Distribution:
     return Distribution(kind, a, b)
 
 
-def parse_vary(items) -> dict[str, Distribution]:
+def parse_vary(items, *, check_names: bool = True) -> dict[str, Distribution]:
     """``["NAME=dist(...)", ...]`` to ``{name: Distribution}``.
 
     Parameters
     ----------
     items : sequence of str
         ``NAME=uniform(A,B)`` or ``NAME=normal(MU,SIGMA)``.
+    check_names : bool
+        Refuse a name an ensemble cannot vary (the sensitivity analysis checks its own).
 
     Returns
     -------
@@ -220,7 +232,7 @@ def parse_vary(items) -> dict[str, Distribution]:
             raise VaryError("", f"expects NAME=uniform(A,B) or NAME=normal(MU,SIGMA), got {item!r}")
         name, spec = (s.strip() for s in item.split("=", 1))
         known = _PARAM_NAMES + _JOINT_NAMES + ("density_scale",) + _STATE_NAMES
-        if name not in known:
+        if check_names and name not in known:
             raise VaryError("", f"unknown name {name!r}; known: {', '.join(known)}")
         out[name] = parse_distribution(spec, name)
     return out
@@ -311,22 +323,24 @@ def draw(
         For a distribution that gives invalid parameters (the message names the
         field and the offending value).
     """
-    preset = get_preset(preset) if isinstance(preset, str) else preset
-    if isinstance(n, bool) or not (isinstance(n, (int, np.integer)) and n > 0):
-        raise ValueError(f"n must be a positive integer, got {n!r}")
+    preset = as_preset(preset)
+    _count(n, "n")
     if not isinstance(seed, np.random.Generator):
-        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-            raise ValueError(f"seed must be a non-negative integer or a numpy Generator, got {seed!r}")
+        try:
+            _count(seed, "seed", 0)
+        except ValueError:
+            raise ValueError(f"seed must be a non-negative integer or a numpy Generator, got {seed!r}") from None
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(int(seed))
     base = preset.params if params is None else params
     dists = dict(default_vary(preset, base)) if defaults else {}
     dists.update(vary or {})
+    own = _own_fields(base)
     for name in dists:
-        if name in _JOINT_NAMES and not isinstance(base, TwoBodyParachute):
+        if name in _JOINT_NAMES and name not in own:
             raise VaryError(name, f"{name} is a field of the two-body (9-DoF) presets only; "
                                   f"{preset.name} is one rigid body")  # fmt: skip
     for name, d in dists.items():  # a range that gives invalid parameters fails up front
-        if name in _PARAM_NAMES + _JOINT_NAMES and d.kind == "uniform":
+        if name in _PARAM_NAMES + own and d.kind == "uniform":
             for v in d.bounds():
                 if (why := _invalid(base, name, v)) is not None:
                     raise VaryError(name, f"{d}: {why}")
@@ -340,7 +354,7 @@ def draw(
                 ParameterBatch.from_base(base, **{name: df[name].to_numpy()})
             except ValueError as exc:
                 raise VaryError(name, f"{dists[name]}: a draw is not a valid {name} ({exc})") from None
-        if name in _JOINT_NAMES:
+        if name in own:
             for v in df[name].to_numpy():
                 if (why := _invalid(base, name, v)) is not None:
                     raise VaryError(name, f"{dists[name]}: a draw is not a valid {name} ({why})")
@@ -361,32 +375,25 @@ def _invalid(base, name, v) -> str | None:
 
 
 def _setup(preset: Preset, base: Parachute, row: pd.Series):
-    """The model, density scale and initial state of one drawn run.
+    """The model (``preset.model``), density scale and initial state of one drawn run.
 
-    A two-body preset gives its :class:`~parachute.twobody.TwoBodyModel` and a 19-state
-    start: drawn canopy values replace the preset's; an explicit start keeps the joint
-    straight (the payload turns with the canopy), a free-joint glide start keeps the
-    payload hanging.
+    Drawn values replace the preset's: with an explicit start they are part of the start
+    the model builds (a two-body model keeps its joint straight, the payload turning with
+    the canopy); with a glide start they replace its values after it (a two-body model
+    keeps its payload hanging).
     """
-    changes = {k: float(v) for k, v in row.items() if k in _PARAM_NAMES + _JOINT_NAMES}
+    changes = {k: float(v) for k, v in row.items() if k in _PARAM_NAMES + _own_fields(base)}
     params = base.replace(**changes) if changes else base
     scale = float(row.get("density_scale", 1.0))
-    aero = preset.aero(params) if preset.aero is not None else None
-    env = preset.environment(params).scaled(scale)
+    model = preset_model(preset, params, density_scale=scale)
     drawn = {name: float(row[name]) for name in _STATE_NAMES if name in row}
-    if preset.model is not None:
-        model = preset.model(params, aero, env)
-        initial = dict(preset.initial)
-        if initial.get("equilibrium"):
-            x0 = model.initial_state(initial)
-        else:  # explicit values: the drawn ones replace them, the joint straight
-            x0 = model.initial_state({**initial, **drawn})
-            drawn = {}
-    else:
-        model = Model(params, aero, env)
-        x0 = initial_state(preset, params)
-    for name, val in drawn.items():  # drawn initial values replace the preset's
-        x0[IDX[name.removesuffix("_deg")]] = val * (DEG if name.endswith("_deg") else 1.0)
+    initial = dict(preset.initial)
+    if initial.get("equilibrium"):
+        x0 = model.initial_state(initial)
+        for name, val in drawn.items():  # drawn initial values replace the glide's
+            x0[model.state_names.index(name.removesuffix("_deg"))] = val * (DEG if name.endswith("_deg") else 1.0)
+    else:  # explicit values: the drawn ones replace them
+        x0 = model.initial_state({**initial, **drawn})
     return model, scale, x0
 
 
@@ -398,8 +405,7 @@ def _start_stability(params: Parachute, scale: float) -> tuple[bool, str]:
     from .equilibrium import eaton_equilibrium
     from .stability import lateral_verdict, max_real_long
 
-    if isinstance(params, TwoBodyParachute):
-        params = params.rigid()
+    params = params.rigid()
     p = params.replace(density=params.density * scale)
     try:
         eq = eaton_equilibrium(p)
@@ -412,71 +418,86 @@ def _start_stability(params: Parachute, scale: float) -> tuple[bool, str]:
 _NO_START = "the start is a glide that does not exist for this draw: Eqs. (14)-(17) have no root"
 
 
-def _pack_two_body(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool) -> dict:
-    """:func:`_pack` for a two-body preset: one draw at a time (each start may need its
-    own free-joint glide, a root search), stability of the rigid counterpart batched."""
-    from . import fast, kernel9
+def _stability(draws: pd.DataFrame, base: Parachute, out: dict) -> None:
+    """``long_stable`` and ``lat_verdict`` of every draw's start, batched, into ``out``: of the
+    same system as one rigid body (:meth:`~parachute.params.Parachute.rigid`)."""
+    n = len(draws)
+    drawn = {k: draws[k].to_numpy(float) for k in draws.columns if k in _PARAM_NAMES}
+    # n rows even when only start values are drawn (a batch of scalars would be one row)
+    batch = ParameterBatch.from_base(base.rigid(), **(drawn or {"mass": np.full(n, base.mass)}))
+    scale = draws["density_scale"].to_numpy(float) if "density_scale" in draws else np.ones(n)
+    st = analyze_many(batch.replace(density=batch.density * scale))
+    out["long_stable"] = st.long_stable
+    out["lat_verdict"] = st.lat_verdict
+
+
+def _pack_each(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool) -> dict:
+    """:func:`_pack` one draw at a time through the model protocol (``initial_state``,
+    ``pack``): any model; a start may need its own glide, a root search."""
+    from . import fast
 
     n = len(draws)
-    y0s = np.zeros((n, kernel9.N_STATE9))
-    ps = np.zeros((n, kernel9.N_PARAMS9))
-    aps, eps = [], []
+    y0s = np.zeros((n, len(preset.model.state_names)))
+    rows, aps, eps = [], [], []
     no_start = np.zeros(n, dtype=bool)
     why = np.full(n, "", dtype=object)
     fallback = None
     for i, (run_id, row) in enumerate(draws.iterrows()):
         try:
-            model, _, x0 = _setup(preset, base, row)
-        except NoFreeJointEquilibriumError as exc:
-            no_start[i], why[i] = True, str(exc)
+            model, scale, x0 = _setup(preset, base, row)
+        except NoEquilibriumError as exc:  # the glide this start needs does not exist
+            no_start[i], why[i] = True, str(exc) if str(exc) else _NO_START
             if fallback is None:
-                fallback = fast.pack(preset.model(base, preset.aero(base) if preset.aero else None,
-                                                  preset.environment(base)))  # fmt: skip
-            ps[i], ap, ep = fallback
-        except ValueError as exc:  # a combination the split refuses
+                fallback = preset_model(preset, base).pack()
+            p, ap, ep = fallback
+        except ValueError as exc:  # a combination the model refuses (the two-body split)
             raise DrawError(int(run_id), exc) from None
         else:
             y0s[i] = x0
-            ps[i], ap, ep = fast.pack(model)
+            p, ap, ep = model.pack()  # the model's environment is already scaled
+        rows.append(p)
         aps.append(ap)
         eps.append(ep)
-    out = {"y0s": y0s, "ps": ps, "aps": fast.pack_many(aps), "eps": np.array(eps),
+    out = {"y0s": y0s, "ps": np.array(rows), "aps": fast.pack_many(aps), "eps": np.array(eps),
            "no_start": no_start, "no_start_why": why}  # fmt: skip
     if stability:
-        drawn = {k: draws[k].to_numpy(float) for k in draws.columns if k in _PARAM_NAMES}
-        batch = ParameterBatch.from_base(base.rigid(), **(drawn or {"mass": np.full(n, base.mass)}))
-        scale = draws["density_scale"].to_numpy(float) if "density_scale" in draws else np.ones(n)
-        st = analyze_many(batch.replace(density=batch.density * scale))
-        out["long_stable"] = st.long_stable
-        out["lat_verdict"] = st.lat_verdict
+        _stability(draws, base, out)
     return out
 
 
 def _pack(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool) -> dict:
-    """Vectorized set-up of every draw for the compiled path.
+    """The compiled path's inputs of every draw (``model.pack()`` rows).
 
-    Returns a dict of arrays: ``y0s, ps, aps, eps`` (the rows of
-    :func:`parachute.fast.pack`), ``no_start`` (draws whose start is a glide that does
-    not exist) and, with ``stability``, ``long_stable`` and ``lat_verdict``.
+    Returns a dict of arrays: ``y0s, ps, aps, eps`` (the rows of the model's
+    :meth:`~parachute.dynamics.Model.pack`), ``no_start`` (draws whose start is a glide
+    that does not exist), ``no_start_why`` and, with ``stability``, ``long_stable`` and
+    ``lat_verdict``.  A model class that packs a whole
+    :class:`~parachute.sweep.ParameterBatch` at once (``pack_batch`` and ``glides``,
+    :class:`~parachute.rigid.RigidModel`) is set up vectorized, any other one draw at a time.
     """
+    if getattr(preset.model, "pack_batch", None) is None:
+        return _pack_each(draws, preset, base, stability)
+    return _pack_batched(draws, preset, base, stability)
+
+
+def _pack_batched(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool) -> dict:
+    """:func:`_pack` vectorized: ``preset.model.pack_batch`` rows, ``preset.model.glides`` starts."""
     from . import fast, kernel
     from .aero import PolynomialAero
-    from .dynamics import pack_params
 
-    if _two_body(preset):
-        return _pack_two_body(draws, preset, base, stability)
     n = len(draws)
     drawn = {k: draws[k].to_numpy(float) for k in draws.columns if k in _PARAM_NAMES}
     # n rows even when only start values are drawn (a batch of scalars would be one row)
     batch = ParameterBatch.from_base(base, **(drawn or {"mass": np.full(n, base.mass)}))  # validated
     scale = draws["density_scale"].to_numpy(float) if "density_scale" in draws else np.ones(n)
-    ps = pack_params(batch)
+    ps = preset.model.pack_batch(batch)
+    q = ps[:, 1:]  # the kernel's own vector, after its id
     # the generalized mass matrix must be positive definite (Model checks it one by one)
-    a11, a33, a55, a15 = (batch.density * a for a in ps[:, 5:9].T)
-    k = ps[:, 1] + a15
-    mx = ps[:, 0] + a11
-    bad = ~((mx * (ps[:, 3] + a55) - k * k > 0) & (mx * (ps[:, 2] + a55) - k * k > 0)
-            & (ps[:, 0] + a33 > 0))  # fmt: skip
+    a11, a33, a55, a15 = (batch.density * a for a in q[:, 5:9].T)
+    k = q[:, 1] + a15
+    mx = q[:, 0] + a11
+    bad = ~((mx * (q[:, 3] + a55) - k * k > 0) & (mx * (q[:, 2] + a55) - k * k > 0)
+            & (q[:, 0] + a33 > 0))  # fmt: skip
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         raise DrawError(int(draws.index[i]), ValueError(
@@ -496,12 +517,11 @@ def _pack(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool)
     y0s = np.zeros((n, kernel.N_STATE))
     init = dict(preset.initial)
     no_start = np.zeros(n, dtype=bool)
-    eq = None
     if init.pop("equilibrium", False):
-        eq = equilibria(batch)
+        eq = preset.model.glides(batch)
         no_start = ~eq.glide
         y0s[:, kernel.I_U], y0s[:, kernel.I_W], y0s[:, kernel.I_THETA] = eq.u, eq.w, eq.theta
-    for name, val in init.items():  # as simulate.initial_state: added to the start
+    for name, val in init.items():  # as the model's initial_state: added to the start
         y0s[:, IDX[name.removesuffix("_deg")]] += val * (DEG if name.endswith("_deg") else 1.0)
     for name in _STATE_NAMES:  # drawn initial values replace the preset's
         if name in draws:
@@ -546,7 +566,7 @@ def pack_runs(draws: pd.DataFrame, preset: Preset | str, params: Parachute | Non
     ValueError
         When the preset's aerodynamics or environment has no compiled form.
     """
-    preset = get_preset(preset) if isinstance(preset, str) else preset
+    preset = as_preset(preset)
     base = preset.params if params is None else params
     pk = _pack(draws, preset, base, stability)
     if pk["no_start"].any():
@@ -611,8 +631,7 @@ def _check_run_args(draws, method, duration, dt, rtol, atol, chunk, on_error) ->
         raise ValueError(f"dt ({dt!r}) must not exceed duration ({duration!r})")
     if rtol < 1e-13:
         raise ValueError(f"rtol must be >= 1e-13 (RK45 cannot resolve less), got {rtol!r}")
-    if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)) or chunk <= 0:
-        raise ValueError(f"chunk must be a positive integer, got {chunk!r}")
+    _count(chunk, "chunk")
 
 
 def run(
@@ -671,7 +690,7 @@ def run(
     """
     _check_run_args(draws, method, duration, dt, rtol, atol, chunk, on_error)
     progress = _callback(progress)
-    preset = get_preset(preset) if isinstance(preset, str) else preset
+    preset = as_preset(preset)
     base = preset.params if params is None else params
     if method == "reference":
         rows = _run_reference(draws, preset, base, duration, dt, rtol, atol, progress, on_error)
@@ -698,7 +717,7 @@ def _run_reference(draws, preset, base, duration, dt, rtol, atol, progress, on_e
         try:
             model, scale, x0 = _setup(preset, base, row)
             summ = run_model(model, x0, duration, dt, rtol, atol)
-        except (NoEquilibriumError, NoFreeJointEquilibriumError, IntegrationError) as exc:
+        except (NoEquilibriumError, IntegrationError) as exc:
             if on_error == "raise":
                 raise DrawError(int(run_id), exc) from exc
             rows.append(_failed_row(str(exc)))
@@ -711,7 +730,8 @@ def _run_reference(draws, preset, base, duration, dt, rtol, atol, progress, on_e
 
 
 def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, progress,
-              on_error) -> list:  # fmt: skip
+              on_error) -> dict:  # fmt: skip
+    """The compiled path: ``{column: array}`` of :data:`SUMMARY_COLUMNS` for every draw."""
     from . import fast
 
     pk = _pack(draws, preset, base, stability=True)
@@ -754,11 +774,12 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     good_ids = draws.index[keep]
     if bad.size and on_error == "raise":
         i = int(bad[0])
-        msg = _fast_failure(int(status[i]), ps[i], _two_body(preset))
-        if _two_body(preset):
+        msg = _fast_failure(int(status[i]), ps[i], preset.model)
+        if preset.model.stiffness_note(ps[i]):  # a model with a joint: say what flies a stiff one
             msg += (" (the compiled path is explicit, RK45, and a very stiff or heavily damped joint is a "
                     "stiff problem: fly it alone with simulate(method='LSODA'))")  # fmt: skip
-        raise DrawError(int(good_ids[i]), IntegrationError(msg, float(summ[i, 0]), y0s[i]))
+        raise DrawError(int(good_ids[i]), IntegrationError(msg, float(summ[i, 0]), y0s[i],
+                                                           names=preset.model.state_names))  # fmt: skip
     cols = {c: np.full(len(draws), np.nan) for c in RUN_COLUMNS}
     for c in RUN_COLUMNS:
         vals = summ[:, fast.SUMMARY_FIELDS.index(c)].copy()
@@ -774,19 +795,20 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     why[~keep] = [f"no equilibrium: {w}" for w in pk["no_start_why"][~keep]]
     sub = why[keep]
     for i in bad:
-        sub[i] = _fast_failure(int(status[i]), ps[i], _two_body(preset))
+        sub[i] = _fast_failure(int(status[i]), ps[i], preset.model)
     why[keep] = sub
     cols.update(long_stable=long_stable, lat_verdict=verdict, failed=why)
     return cols
 
 
-def _fast_failure(status: int, p_row: np.ndarray, two_body: bool) -> str:
-    """Why a compiled run failed, in words; a two-body run past its step budget names its joint."""
+def _fast_failure(status: int, p_row: np.ndarray, model: type) -> str:
+    """Why a compiled run failed, in words; a run past its step budget names what made it stiff
+    (the model's ``stiffness_note``: a two-body run's joint)."""
     from . import fast
 
     msg = f"compiled integration failed: {fast.STATUS_MESSAGES.get(status, status)}"
-    if status == fast.STATUS_STEP_BUDGET and two_body:  # pack_params9: K_j and D_j at 7 and 8
-        msg += (f"; stiff: joint_stiffness {p_row[7]:.3g} N m/rad, joint_damping {p_row[8]:.3g} N m s/rad")
+    if status == fast.STATUS_STEP_BUDGET:
+        msg += model.stiffness_note(p_row)
     return msg
 
 
@@ -840,7 +862,7 @@ def trajectories(draws, preset, runs=None, *, duration: float = 400.0, dt: float
     from . import fast
     from .simulate import Trajectory
 
-    preset = get_preset(preset) if isinstance(preset, str) else preset
+    preset = as_preset(preset)
     if runs is None:
         sel = draws
     else:
@@ -856,7 +878,7 @@ def trajectories(draws, preset, runs=None, *, duration: float = 400.0, dt: float
     out = {}
     for i, (run_id, row) in enumerate(sel.iterrows()):
         t, x, _, reason, _ = fast.solve_one(y0s[i], ps[i], aps[i], eps[i], duration, dt, rtol, atol)
-        changes = {k: float(v) for k, v in row.items() if k in _PARAM_NAMES + _JOINT_NAMES}
+        changes = {k: float(v) for k, v in row.items() if k in _PARAM_NAMES + _own_fields(preset.params)}
         params = preset.params.replace(**changes) if changes else preset.params  # the draw's own
         tr = Trajectory(t, x, "ground" if reason else "duration", f"run {run_id}", params)
         out[int(run_id)] = tr.to_frame()
@@ -993,14 +1015,11 @@ def montecarlo(
     >>> s.n, s.sample_size, s.ground_fraction
     (6, 6, 0.0)
     """
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n <= 0:
-        raise ValueError(f"n must be a positive integer, got {n!r}")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
-    if isinstance(batch, bool) or not isinstance(batch, (int, np.integer)) or batch <= 0:
-        raise ValueError(f"batch must be a positive integer, got {batch!r}")
+    _count(n, "n")
+    _count(seed, "seed", 0)
+    _count(batch, "batch")
     progress = _callback(progress)
-    preset = get_preset(preset) if isinstance(preset, str) else preset
+    preset = as_preset(preset)
     n_batches = -(-int(n) // int(batch))
     children = np.random.SeedSequence(int(seed)).spawn(n_batches + 1)
     pick = np.random.default_rng(children[-1])  # the reservoir's own stream

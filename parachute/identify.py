@@ -64,7 +64,7 @@ import pandas as pd
 
 from . import fast, kernel
 from .aero import DEG
-from .dynamics import IDX, Model
+from .dynamics import IDX, STATE, Model
 from .params import FIELD_DOCS, FIELD_RULES, Parachute, with_updates
 from .presets import Preset, get_preset
 
@@ -437,7 +437,7 @@ class Problem:
             try:
                 params = with_updates(self.params, dict(zip(self.free, (float(v) for v in th[:nf])))) if nf else self.params
                 aero = self.preset.aero(params) if self.preset.aero is not None else None
-                packed.append(fast.pack(Model(params, aero, self.preset.environment(params))))
+                packed.append(Model(params, aero, self.preset.environment(params)).pack())
             except ValueError:  # no model at these values (a table without trim...): a failed run
                 ok[i] = False
                 packed.append(packed[-1] if packed else None)
@@ -445,7 +445,7 @@ class Problem:
             good = next((p for p in packed if p is not None), None)
             if good is None:  # the base parameters' model stands in (its run is discarded)
                 aero = self.preset.aero(self.params) if self.preset.aero is not None else None
-                good = fast.pack(Model(self.params, aero, self.preset.environment(self.params)))
+                good = Model(self.params, aero, self.preset.environment(self.params)).pack()
             packed = [good if p is None else p for p in packed]
         ps = np.array([p for p, _, _ in packed])
         aps = fast.pack_many([a for _, a, _ in packed])
@@ -460,13 +460,13 @@ class Problem:
         does), so it is built once per distinct set of them and kept.
         """
         from .aero import PolynomialAero
-        from .dynamics import pack_params
+        from .rigid import RigidModel
         from .sweep import ParameterBatch
 
         n = len(values)
         cols = {name: values[:, k] for k, name in enumerate(self.free)} or {"mass": np.full(n, self.params.mass)}
         batch = ParameterBatch.from_base(self.params, **cols)
-        ps = np.atleast_2d(pack_params(batch))
+        ps = RigidModel.pack_batch(batch)  # the kernel id, then pack_params, as Model.pack() gives one row
         if self.preset.aero is None:
             pa = PolynomialAero.from_params(batch)
             aps = np.column_stack(np.broadcast_arrays(
@@ -569,8 +569,8 @@ def problem(data, preset="baseline", free=("k11", "k33", "cn_alpha"), *, params=
     from .simulate import DISTURBANCES, initial_state
 
     preset = get_preset(preset) if isinstance(preset, str) else preset
-    if preset.model is not None:
-        raise ValueError(f"identify flies 6-DoF presets; {preset.name!r} is a two-body model")
+    if tuple(preset.model.state_names) != STATE:  # the outputs and the batched packing are the 12 states'
+        raise ValueError(f"identify flies 6-DoF presets; {preset.name!r} is a {preset.model.description} model")
     base = preset.params if params is None else params
     free = tuple(free)
     for n in free:
@@ -1680,15 +1680,15 @@ def twin(preset="eaton-comparison", params: Parachute | None = None, *, duration
     from .simulate import initial_state
 
     preset = get_preset(preset) if isinstance(preset, str) else preset
-    if preset.model is not None:
-        raise ValueError(f"twin flies 6-DoF presets; {preset.name!r} is a two-body model")
+    if tuple(preset.model.state_names) != STATE:  # the outputs are the 12 states'
+        raise ValueError(f"twin flies 6-DoF presets; {preset.name!r} is a {preset.model.description} model")
     params = preset.params if params is None else params
     for c in channels:
         if c not in CHANNELS:
             raise ValueError(f"unknown channel {c!r}; known: {', '.join(CHANNELS)}")
     n_t = int(round(duration / dt)) + 1
     aero = preset.aero(params) if preset.aero is not None else None
-    p, ap, ep = fast.pack(Model(params, aero, preset.environment(params)))
+    p, ap, ep = Model(params, aero, preset.environment(params)).pack()
     x0 = initial_state(preset, params, disturb)
     for n, v in (start or {}).items():
         x0[IDX[n.removesuffix("_deg")]] = v * DEG if n.endswith("_deg") else v

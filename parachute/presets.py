@@ -9,6 +9,7 @@ results move with them.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 from typing import Callable
 
@@ -18,9 +19,10 @@ from .aero import DEG, AeroModel, PolynomialAero, TabulatedAero
 from .environment import MARS_ATMOSPHERE, MARS_GRAVITY, Environment
 from .inertia import ellipsoid_estimate, lamb_coefficients
 from .params import Parachute
+from .rigid import RigidModel
 
 __all__ = [
-    "Preset", "PRESETS", "get_preset", "lumped_inertia", "eaton_standin_aero", "BASELINE",
+    "Preset", "PRESETS", "get_preset", "as_preset", "lumped_inertia", "eaton_standin_aero", "BASELINE",
     "MARS_RINGSAIL",
 ]  # fmt: skip
 
@@ -124,11 +126,11 @@ class Preset:
         the parameters; ``None`` means Eqs. (9)-(10) from the parameters.  The CLI,
         the ensembles and :func:`parachute.simulate.run_preset` all fly it, so a
         preset is flown the same way everywhere.
-    model : callable or None
-        ``model(params, aero, environment)`` builds a model other than the 6-DoF
-        :class:`~parachute.dynamics.Model` (the two-body presets build a
-        :class:`~parachute.twobody.TwoBodyModel`); the model's own
-        ``initial_state(initial, disturb)`` then gives the start.  ``None``: 6-DoF.
+    model : type
+        The model class that flies it, ``model(params, aero, environment)``: the 6-DoF
+        :class:`~parachute.rigid.RigidModel` (the default) or the two-body
+        :class:`~parachute.twobody.TwoBodyModel`; its ``initial_state(initial, disturb)``
+        gives the start (the model protocol, :mod:`parachute.rigid`).
     """
 
     name: str
@@ -141,11 +143,9 @@ class Preset:
     )
     canopy_shape: tuple[float, float] | None = None
     aero: Callable[[Parachute], AeroModel] | None = None
-    model: Callable | None = None
+    model: type = RigidModel
 
 
-#: Names of the paper's presets (known without building them; ``PRESETS`` holds them).
-PRESET_NAMES = ("baseline", "mars-ringsail", "eaton-comparison", "mars-ringsail-9dof", "baseline-9dof")
 #: The values built on first use (the ellipsoid integrals load scipy.special, which is
 #: slow to import; ``parachute --help`` and ``import parachute`` need none of it).
 _LAZY = ("BASELINE", "MARS_RINGSAIL", "K55_ESTIMATE", "PRESETS")
@@ -162,6 +162,8 @@ def _built() -> dict:
 def __getattr__(name: str):
     if name in _LAZY:
         return _built()[name]
+    if name == "PRESET_NAMES":  # the names of PRESETS as it is now (a preset added at run time too)
+        return tuple(_built()["PRESETS"])
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
@@ -256,9 +258,6 @@ def _build() -> dict:
 
     from .twobody import TwoBodyModel, TwoBodyParachute
 
-    def _two_body_model(p, aero, environment):
-        return TwoBodyModel(p, aero, environment)
-
     MARS_RINGSAIL_9DOF = TwoBodyParachute.from_rigid(MARS_RINGSAIL, confluence=35.0)
     """Table 4's system split (:mod:`parachute.twobody`): a 31.0 kg canopy shell of radius
     D_P/2 at O and a 3323 kg payload sphere of radius 1.71 m whose centre is 47.40 m below
@@ -299,30 +298,32 @@ def _build() -> dict:
             initial={"u": -3.0, "w": 5.0, "theta_deg": 30.0, "h": 1000.0},
             aero=eaton_standin_aero,
         ),
-        "mars-ringsail-9dof": Preset(
-            name="mars-ringsail-9dof",
-            params=MARS_RINGSAIL_9DOF,
-            tables="Tables 4-7, split into canopy and payload",
-            description="Mars ringsail with the payload on a free joint 35 m below the canopy (9-DoF)",
-            initial={"u": 35.0, "v": 20.0, "w": 405.0, "phi_deg": 0.5, "theta_deg": 50.0, "h": 8000.0},
-            environment=lambda p: Environment.mars(),
-            canopy_shape=(_TABLE6.a, _TABLE6.c),
-            model=_two_body_model,
-        ),
-        "baseline-9dof": Preset(
-            name="baseline-9dof",
-            params=BASELINE_9DOF,
-            tables="Tables 1-2, split into a 10 kg canopy and the payload",
-            description="Baseline with the payload on a free joint 6.5 m below O (9-DoF), free-joint glide",
-            initial={"equilibrium": True, "h": 1000.0},
-            model=_two_body_model,
-        ),
     }
+    # the two-body presets: their rigid preset's start, environment and canopy, the system split
+    for rigid, params, tables, description in (
+        ("mars-ringsail", MARS_RINGSAIL_9DOF, "Tables 4-7, split into canopy and payload",
+         "Mars ringsail with the payload on a free joint 35 m below the canopy (9-DoF)"),
+        ("baseline", BASELINE_9DOF, "Tables 1-2, split into a 10 kg canopy and the payload",
+         "Baseline with the payload on a free joint 6.5 m below O (9-DoF), free-joint glide"),
+    ):  # fmt: skip
+        PRESETS[f"{rigid}-9dof"] = dataclasses.replace(
+            PRESETS[rigid], name=f"{rigid}-9dof", params=params, tables=tables, description=description,
+            initial=dict(PRESETS[rigid].initial), model=TwoBodyModel,
+        )  # fmt: skip
     return {"_TABLE6": _TABLE6, "K55_ESTIMATE": K55_ESTIMATE, "_BASE_IT": _BASE_IT, "_BASE_IZ": _BASE_IZ, "BASELINE": BASELINE, "_MARS_M": _MARS_M, "_MARS_K1": _MARS_K1, "_MARS_H0": _MARS_H0, "MARS_RINGSAIL": MARS_RINGSAIL, "PRESETS": PRESETS}
 
 
 def get_preset(name: str) -> Preset:
     """The preset called ``name``.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PRESETS` (``parachute presets`` lists them).
+
+    Returns
+    -------
+    Preset
 
     Raises
     ------
@@ -343,3 +344,23 @@ def get_preset(name: str) -> Preset:
         ) from None
 
 
+
+
+def as_preset(preset: "Preset | str") -> Preset:
+    """``preset`` itself, or the preset of that name (:func:`get_preset`).
+
+    Parameters
+    ----------
+    preset : Preset or str
+        A preset or its name.
+
+    Returns
+    -------
+    Preset
+
+    Raises
+    ------
+    ValueError
+        For an unknown name.
+    """
+    return get_preset(preset) if isinstance(preset, str) else preset

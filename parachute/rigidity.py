@@ -13,11 +13,10 @@ import numpy as np
 import pandas as pd
 
 from .aero import DEG
-from .dynamics import Model
-from .equilibrium import eaton_equilibrium
 from .linear import jacobian
 from .params import Parachute
 from .presets import get_preset
+from .rigid import model_class
 from .simulate import Trajectory, run_preset
 from .twobody import TwoBodyModel, TwoBodyParachute, critical_damping, free_joint_equilibrium, split
 
@@ -57,7 +56,7 @@ def descent_summary(traj: Trajectory, payload_distance: float | None = None) -> 
     """
     s = traj.summary()
     pay = {k: s.get(k, float("nan")) for k in ("t_ground_payload", "V_ground_payload")}
-    if traj.x.shape[1] == 12 and payload_distance is not None:
+    if payload_distance is not None and "joint_deg_max" not in s:  # a summary without a payload of its own
         down = np.cos(traj["phi"]) * np.cos(traj["theta"])  # NED down component of the body z axis
         ned = np.column_stack([traj["north"], traj["east"], traj["h"]])
         ned[:, 2] -= payload_distance * down
@@ -138,7 +137,7 @@ def compare(runs: dict[tuple[str, bool], Trajectory], payload_distance: float | 
         Indexed by (case, apparent_inertia).
     """
     if payload_distance is None:
-        two = [tr.params for tr in runs.values() if isinstance(tr.params, TwoBodyParachute)]
+        two = [tr.params for tr in runs.values() if hasattr(tr.params, "confluence")]  # a run with a payload split
         payload_distance = split(two[0]).distance if two else None
     rows = {key: descent_summary(tr, payload_distance) for key, tr in runs.items()}
     frame = pd.DataFrame.from_dict(rows, orient="index")
@@ -172,21 +171,17 @@ def glide_modes(params: Parachute) -> dict:
     the largest real part: the pitching pair of the rigid body, and with a joint also
     the canopy rocking about the confluence (after a split: every oscillating mode).
     """
-    if isinstance(params, TwoBodyParachute):
-        eq = free_joint_equilibrium(params)
-        model, x0 = TwoBodyModel(params), eq.state(h=0.0)
-    else:
-        eq = eaton_equilibrium(params)
-        model, x0 = Model(params), eq.state(h=0.0)
-    ev = np.linalg.eigvals(jacobian(model, x0))
-    return {**_pairs(ev, params), "theta_deg": float(eq.theta / DEG), "eigenvalues": ev[np.abs(ev) > 1e-9]}
+    model = model_class(params)(params)
+    ev = model.modes()
+    theta = model.equilibrium().theta
+    return {**_pairs(ev, params), "theta_deg": float(theta / DEG), "eigenvalues": ev[np.abs(ev) > 1e-9]}
 
 
 def _pairs(ev: np.ndarray, params: Parachute) -> dict:
     """The coning and fast pairs among the eigenvalues ``ev`` (see :func:`glide_modes`)."""
     from .stability import analyze
 
-    rigid = params.rigid() if isinstance(params, TwoBodyParachute) else params
+    rigid = params.rigid()
     live = max(analyze(rigid).lat_eigenvalues, key=lambda z: z.real)  # without k: a neutral one
     live = complex(live.real, abs(live.imag))
     ev = ev[(np.abs(ev) > 1e-9) & (ev.imag >= 0)]
@@ -198,8 +193,47 @@ def _pairs(ev: np.ndarray, params: Parachute) -> dict:
     return {"coning": coning, "fast": quick}
 
 
+def glide_report(model, eq=None) -> dict:
+    """A model's glide and the modes about it (``parachute stability`` of a two-body set).
+
+    Parameters
+    ----------
+    model : object
+        Any model of the protocol (:mod:`parachute.rigid`), at its parameters' ``density``
+        and ``gravity``.
+    eq : object, optional
+        Its :meth:`equilibrium`, if already found.
+
+    Returns
+    -------
+    dict
+        ``equilibrium`` (the glide's ``to_dict()``), ``modes``
+        (:meth:`~parachute.linear.Mode.to_dict` of every mode of the complex-step
+        Jacobian over the dynamic states), ``stable`` (every non-zero mode decays), and
+        ``coning`` and ``fast`` as ``[re, im]`` (:func:`glide_modes`).
+
+    Raises
+    ------
+    NoEquilibriumError
+        When the glide is not found (:class:`~parachute.twobody.NoFreeJointEquilibriumError`
+        for the free joint).
+    """
+    from .linear import modes
+
+    eq = model.equilibrium() if eq is None else eq
+    a = jacobian(model, eq.state(h=0.0))
+    ms = modes(a)
+    pairs = _pairs(np.linalg.eigvals(a), model.params)
+    return {
+        "equilibrium": eq.to_dict(),
+        "modes": [m.to_dict() for m in ms],
+        "stable": all(m.stable for m in ms if m.kind != "zero"),
+        **{k: None if z is None else [z.real, abs(z.imag)] for k, z in pairs.items()},
+    }
+
+
 def free_joint_report(params: TwoBodyParachute) -> dict:
-    """The free-joint glide and the modes about it (``parachute stability`` of a two-body set).
+    """The free-joint glide and the modes about it (:func:`glide_report` of its model).
 
     Parameters
     ----------
@@ -209,28 +243,14 @@ def free_joint_report(params: TwoBodyParachute) -> dict:
     Returns
     -------
     dict
-        ``equilibrium`` (:meth:`~parachute.twobody.FreeJointEquilibrium.to_dict`),
-        ``modes`` (:meth:`~parachute.linear.Mode.to_dict` of every mode of the
-        complex-step Jacobian over the 16 dynamic states), ``stable`` (every non-zero
-        mode decays), and ``coning`` and ``fast`` as ``[re, im]`` (:func:`glide_modes`).
+        As :func:`glide_report`.
 
     Raises
     ------
     NoFreeJointEquilibriumError
         When the free-joint glide is not found.
     """
-    from .linear import modes
-
-    eq = free_joint_equilibrium(params)
-    a = jacobian(TwoBodyModel(params), eq.state(h=0.0))
-    ms = modes(a)
-    pairs = _pairs(np.linalg.eigvals(a), params)
-    return {
-        "equilibrium": eq.to_dict(),
-        "modes": [m.to_dict() for m in ms],
-        "stable": all(m.stable for m in ms if m.kind != "zero"),
-        **{k: None if z is None else [z.real, abs(z.imag)] for k, z in pairs.items()},
-    }
+    return glide_report(model_class(params)(params))
 
 
 def confluence_sweep(confluences=CONFLUENCES, damping_fraction: float = DAMPING_FRACTION,

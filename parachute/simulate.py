@@ -20,13 +20,13 @@ from typing import Callable
 import numpy as np
 import pandas as pd
 
-from . import kernel, kernel9
+from . import kernel
 from .aero import DEG, AeroModel
-from .dynamics import IDX, N_STATE, STATE, Model
-from .equilibrium import eaton_equilibrium
+from .dynamics import DISTURBANCES, IDX, N_STATE, STATE, Model
 from .params import Parachute
-from .presets import Preset, get_preset
-from .twobody import TwoBodyParachute, body_axes, joint_angles, split
+from .presets import Preset, as_preset
+from .rigid import RigidModel, model_class
+from .twobody import PAYLOAD_COLUMNS
 
 __all__ = [
     "Trajectory",
@@ -35,6 +35,7 @@ __all__ = [
     "initial_state",
     "DISTURBANCES",
     "run_preset",
+    "preset_model",
     "pitching_amplitude",
     "equilibrium_start",
     "SECTION4_DENSITY",
@@ -47,12 +48,6 @@ __all__ = [
     "MAX_DURATION",
 ]
 
-#: Names accepted by ``--disturb`` and :func:`initial_state`, with their units.
-DISTURBANCES = {
-    "u": "m/s", "v": "m/s", "w": "m/s", "p": "rad/s", "q": "rad/s", "r": "rad/s",
-    "phi_deg": "deg", "theta_deg": "deg", "psi_deg": "deg", "h": "m",
-}  # fmt: skip
-
 #: Columns of :meth:`Trajectory.to_frame`, in order: time ``t`` [s], altitude ``h`` [m],
 #: speed ``V`` [m/s], body velocity ``u v w`` [m/s] and rates ``p q r`` [rad/s] (canopy
 #: axes), the 3-2-1 Euler angles, total angle of attack, cone angle [deg], Ω [deg/s]
@@ -61,20 +56,6 @@ OUTPUT_COLUMNS = (
     "t", "h", "V", "u", "v", "w", "p", "q", "r", "phi_deg", "theta_deg", "psi_deg",
     "alpha_deg", "cone_deg", "omega_deg_s", "north", "east",
 )  # fmt: skip
-
-#: Columns a two-body (19-state, :mod:`parachute.kernel9`) run adds after
-#: :data:`OUTPUT_COLUMNS`, in order: the payload's angular velocity ``p2 q2 r2``
-#: [rad/s] in payload axes; its payload-to-NED quaternion ``e0 e1 e2 e3`` (scalar
-#: first, as integrated); the swing ``joint_deg`` of the payload off the canopy axis
-#: [deg] (:func:`parachute.twobody.joint_angles`); and the two ends of the riser, the
-#: confluence C = O + R1 (0, 0, l_c) and the payload's centre P = C + R2 (0, 0, L2),
-#: as ``north east`` [m] and altitude ``h`` [m] like O's own columns.  A file with
-#: them needs no parameter set to draw canopy, riser and payload.
-PAYLOAD_COLUMNS = (
-    "p2", "q2", "r2", "e0", "e1", "e2", "e3", "joint_deg",
-    "confluence_north", "confluence_east", "confluence_h", "payload_north", "payload_east", "payload_h",
-)  # fmt: skip
-
 
 class IntegrationError(RuntimeError):
     """The integrator failed (step-size collapse or a non-finite state).
@@ -89,12 +70,18 @@ class IntegrationError(RuntimeError):
         The state there (12 or, for a two-body run, 19 values, named as such).
     hint : str
         What might help, appended to the message.
+    names : sequence of str, optional
+        The state's names (the model's ``state_names``; default the 6-DoF
+        :data:`~parachute.dynamics.STATE`, then ``x12``, ``x13``... beyond it).
     """
 
-    def __init__(self, message: str, t: float, state: np.ndarray, hint: str = ""):
-        from .kernel9 import STATE9
+    #: The command line's exit status and words for it.
+    exit_status, exit_words = 4, "integration failed"
 
-        names = STATE9 if len(state) == len(STATE9) else STATE
+    def __init__(self, message: str, t: float, state: np.ndarray, hint: str = "", names=None):
+        if names is None:
+            names = STATE + tuple(f"x{i}" for i in range(N_STATE, len(state)))
+        self.names = tuple(names)
         super().__init__(
             f"{message} at t = {t:.6g} s, state "
             + ", ".join(f"{n}={x:.6g}" for n, x in zip(names, state))
@@ -167,9 +154,16 @@ class Trajectory:
         Raises
         ------
         ValueError
-            For a 19-state run whose ``params`` are not a
-            :class:`~parachute.twobody.TwoBodyParachute` (the riser's geometry).
+            If the states do not fit the model of ``params``
+            (:func:`parachute.rigid.model_class`: a 19-state run needs a
+            :class:`~parachute.twobody.TwoBodyParachute` for the riser's geometry).
         """
+        model = model_class(self.params)
+        if self.x.shape[1] != len(model.state_names):
+            raise ValueError(
+                f"a {self.x.shape[1]}-state trajectory does not fit {type(self.params).__name__} params, "
+                f"whose model ({model.description}) has {len(model.state_names)} states"
+            )
         d = {
             "t": self.t,
             "h": self["h"],
@@ -184,33 +178,12 @@ class Trajectory:
             "north": self["north"],
             "east": self["east"],
         }
-        if self.x.shape[1] == N_STATE:
-            return pd.DataFrame(d, columns=list(OUTPUT_COLUMNS))
-        d.update(_payload_columns(self.x, self.params))
-        return pd.DataFrame(d, columns=list(OUTPUT_COLUMNS + PAYLOAD_COLUMNS))
+        d.update(model.frame_columns(self.x, self.params))
+        return pd.DataFrame(d, columns=list(OUTPUT_COLUMNS + model.extra_columns))
 
     def summary(self) -> dict:
         """The run's :func:`summarize` row (the same names as the ensembles' columns)."""
         return summarize(self)
-
-
-def _payload_columns(x: np.ndarray, params) -> dict[str, np.ndarray]:
-    """:data:`PAYLOAD_COLUMNS` of 19-state samples ``x`` (the riser from ``params``' split)."""
-    if not isinstance(params, TwoBodyParachute):
-        raise ValueError(
-            f"a {x.shape[1]}-state (two-body) trajectory needs TwoBodyParachute params for the riser, "
-            f"got {type(params).__name__}"
-        )
-    lc, hang = params.confluence, split(params).hang
-    z1, z2 = body_axes(x)  # canopy and payload z axes in NED
-    o = np.column_stack([x[:, IDX["north"]], x[:, IDX["east"]], -x[:, IDX["h"]]])
-    conf = o + lc * z1
-    centre = conf + hang * z2
-    out = {n: x[:, kernel9.STATE9.index(n)] for n in PAYLOAD_COLUMNS[:7]}
-    out["joint_deg"] = joint_angles(x) / DEG
-    for name, pt in (("confluence", conf), ("payload", centre)):
-        out[f"{name}_north"], out[f"{name}_east"], out[f"{name}_h"] = pt[:, 0], pt[:, 1], -pt[:, 2]
-    return out
 
 
 #: The cap of a run "until the ground" [s]: ten times the longest preset descent
@@ -229,7 +202,7 @@ SUMMARY_COLUMNS = tuple(f for f in kernel.SUMMARY_FIELDS if f != "status")
 
 
 def summarize(traj: Trajectory) -> dict:
-    """The summary of one run (:func:`parachute.kernel.summarize`, the compiled one's source).
+    """The summary of one run: its model's (the model protocol's ``summary``).
 
     Parameters
     ----------
@@ -238,37 +211,12 @@ def summarize(traj: Trajectory) -> dict:
     Returns
     -------
     dict
-        :data:`SUMMARY_COLUMNS`: ``t_end`` [s], ``ground`` (bool), ``V_end`` [m/s],
-        ``cone_deg_max`` [deg] and the minimum, 5th percentile, median, 95th
-        percentile and maximum of Ω = √(p²+q²+r²) [deg/s] over the samples; a
-        two-body run adds ``joint_deg_max`` and ``joint_deg_median`` [deg], the
-        payload's swing off the canopy axis, and ``t_ground_payload`` [s] and
-        ``V_ground_payload`` [m/s]: when the payload's centre, the system's lowest
-        point, reaches h = 0 (linear between samples; absent if it does not within
-        the run) and its speed then (from the sampled positions).  ``t_end`` and
-        ``ground`` stay those of O, where the run stops.
+        :data:`SUMMARY_COLUMNS` (:meth:`parachute.dynamics.Model.summary`: ``t_end``
+        [s], ``ground`` (bool), ``V_end`` [m/s], ``cone_deg_max`` [deg] and the minimum,
+        5th percentile, median, 95th percentile and maximum of Ω = √(p²+q²+r²) [deg/s]);
+        a two-body run adds the payload's (:meth:`parachute.twobody.TwoBodyModel.summary`).
     """
-    out = np.empty(len(kernel.SUMMARY_FIELDS))
-    kernel.summarize(traj.x, len(traj.t), float(traj.t[-1]), float(traj.reason == "ground"), 0.0, out)
-    row = dict(zip(kernel.SUMMARY_FIELDS, (float(v) for v in out)))
-    row.pop("status")
-    row["ground"] = bool(row["ground"])
-    if traj.x.shape[1] > N_STATE:  # a two-body run: the swing of the payload off the canopy axis
-        joint = joint_angles(traj.x) / DEG
-        row.update(joint_deg_max=float(joint.max()), joint_deg_median=float(np.median(joint)))
-        # the payload's centre, the system's lowest point, reaching h = 0 (linear between samples)
-        pay = _payload_columns(traj.x, traj.params)
-        h, t = pay["payload_h"], traj.t
-        below = np.nonzero(h <= 0.0)[0]
-        if len(t) >= 2 and len(below):  # absent (not NaN: the CLI prints only finite results) when it does not
-            pos = np.column_stack([pay["payload_north"], pay["payload_east"], h])
-            speed = np.linalg.norm(np.gradient(pos, t, axis=0), axis=1)
-            i = int(below[0])
-            f = 0.0 if i == 0 else h[i - 1] / (h[i - 1] - h[i])
-            j = max(i - 1, 0)
-            row.update(t_ground_payload=float(t[j] + f * (t[i] - t[j])),
-                       V_ground_payload=float(speed[j] + f * (speed[i] - speed[j])))  # fmt: skip
-    return row
+    return model_class(traj.params).summary(traj)
 
 
 def simulate(
@@ -285,13 +233,15 @@ def simulate(
     progress: Callable[[float, float], None] | None = None,
     max_evaluations: int = MAX_EVALUATIONS,
 ) -> Trajectory:
-    """Integrate the 6-DoF equations from ``x0``.
+    """Integrate a model's equations from ``x0``.
 
     Parameters
     ----------
     model : Model
-        Parameters, aerodynamics and environment.
-    x0 : array_like, shape (12,)
+        Parameters, aerodynamics and environment: any model with ``state_names`` and
+        ``rhs(t, x)`` (the 6-DoF :class:`~parachute.dynamics.Model`, the two-body
+        :class:`~parachute.twobody.TwoBodyModel`).
+    x0 : array_like, shape (len(model.state_names),)
         Initial state (see :data:`parachute.dynamics.STATE`).
     duration : float
         Longest time to run [s].
@@ -370,7 +320,7 @@ def simulate(
         if evaluations[0] > max_evaluations:
             raise IntegrationError(
                 f"more than {max_evaluations:,} right-hand-side evaluations (a runaway or stiff run)",
-                float(t), np.asarray(y),
+                float(t), np.asarray(y), names=model.state_names,
             )  # fmt: skip
         if progress is not None and t > reported[0]:
             reported[0] = t
@@ -379,7 +329,7 @@ def simulate(
             dy = model.rhs(t, y)
         if not np.all(np.isfinite(dy)):
             # solve_ivp would shrink the step forever on NaN: stop here, naming the place
-            raise IntegrationError("non-finite state derivative", float(t), np.asarray(y))
+            raise IntegrationError("non-finite state derivative", float(t), np.asarray(y), names=model.state_names)
         return dy
 
     def hit_ground(t, y):
@@ -395,7 +345,7 @@ def simulate(
         dense_output=True, events=events,
     )  # fmt: skip
     if sol.status == -1 or not np.all(np.isfinite(sol.y[:, -1])):
-        raise IntegrationError(sol.message, float(sol.t[-1]), sol.y[:, -1])
+        raise IntegrationError(sol.message, float(sol.t[-1]), sol.y[:, -1], names=model.state_names)
     t_end = float(sol.t[-1])
     reason = "ground" if sol.status == 1 else "duration"
     t = sample_times(t_end, dt)
@@ -427,19 +377,26 @@ def sample_times(t_end: float, dt: float) -> np.ndarray:
 def initial_state(
     preset: Preset, params: Parachute | None = None, disturb: dict[str, float] | None = None
 ) -> np.ndarray:
-    """The preset's starting state plus disturbances.
+    """The preset's starting state plus disturbances (its model's ``initial_state``).
 
     ``baseline`` starts on its Eaton equilibrium (recomputed for ``params``),
-    ``mars-ringsail`` from Table 7, ``eaton-comparison`` from Table 3.
+    ``mars-ringsail`` from Table 7, ``eaton-comparison`` from Table 3; the two-body
+    presets on the free-joint glide or with the joint straight.
 
     Parameters
     ----------
     preset : Preset
+        The case.
     params : Parachute, optional
         Parameters the equilibrium is computed for (default ``preset.params``).
     disturb : dict, optional
         Additions by name (see :data:`DISTURBANCES`: ``phi_deg`` etc. in degrees,
         rates in rad/s).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``len(preset.model.state_names)`` values.
 
     Raises
     ------
@@ -448,27 +405,35 @@ def initial_state(
     NoEquilibriumError
         If the preset starts on an equilibrium that does not exist.
     """
+    return preset_model(preset, params).initial_state(preset.initial, disturb)
+
+
+def preset_model(preset: Preset | str, params: Parachute | None = None, aero: AeroModel | None = None,
+                 density_scale: float = 1.0):  # fmt: skip
+    """The model a preset flies: its class, with its aerodynamics and environment.
+
+    Parameters
+    ----------
+    preset : Preset or str
+        The case.
+    params : Parachute, optional
+        Parameters (default the preset's).
+    aero : AeroModel, optional
+        Aerodynamics (default the preset's ``aero``, else Eqs. 9-10).
+    density_scale : float
+        Multiplies the environment's density everywhere.
+
+    Returns
+    -------
+    object
+        ``preset.model(params, aero, environment)``.
+    """
+    preset = as_preset(preset)
     params = preset.params if params is None else params
-    init = dict(preset.initial)
-    x = np.zeros(N_STATE)
-    if init.pop("equilibrium", False):
-        x = eaton_equilibrium(params).state()
-    for name, val in init.items():
-        _add(x, name, val)
-    for name, val in (disturb or {}).items():
-        if name not in DISTURBANCES:
-            raise ValueError(
-                f"unknown disturbance {name!r}; known: {', '.join(DISTURBANCES)}"
-            )
-        _add(x, name, val)
-    return x
-
-
-def _add(x: np.ndarray, name: str, val: float) -> None:
-    if name.endswith("_deg"):
-        x[IDX[name[:-4]]] += val * DEG
-    else:
-        x[IDX[name]] += val
+    if aero is None and preset.aero is not None:
+        aero = preset.aero(params)
+    env = preset.environment(params)
+    return preset.model(params, aero, env if density_scale == 1.0 else env.scaled(density_scale))
 
 
 def run_preset(
@@ -507,20 +472,12 @@ def run_preset(
     -------
     Trajectory
     """
-    preset = get_preset(name)
-    params = preset.params if params is None else params
-    env = preset.environment(params)
-    if aero is None and preset.aero is not None:
-        aero = preset.aero(params)
-    if preset.model is not None:  # another model (the 9-DoF presets): its own start
-        model = preset.model(params, aero, env)
-        x0 = model.initial_state(preset.initial, disturb)
-    else:
-        model = Model(params, aero, env)
-        x0 = initial_state(preset, params, disturb)
+    preset = as_preset(name)
+    model = preset_model(preset, params, aero)
+    x0 = model.initial_state(preset.initial, disturb)
     if duration is None:
         duration = MAX_DURATION
-    return simulate(model, x0, duration, dt, label=label or name, **kwargs)
+    return simulate(model, x0, duration, dt, label=label or preset.name, **kwargs)
 
 
 #: Section IV: the baseline at a constant density of 1 kg/m^3.
@@ -552,12 +509,7 @@ def equilibrium_start(
     NoEquilibriumError
         If ``params`` has no gliding equilibrium.
     """
-    x = eaton_equilibrium(params).state(h=h)
-    for name, val in (disturb or {}).items():
-        if name not in DISTURBANCES:
-            raise ValueError(f"unknown disturbance {name!r}; known: {', '.join(DISTURBANCES)}")
-        _add(x, name, val)
-    return x
+    return RigidModel(params).initial_state({"equilibrium": True, "h": h}, disturb)
 
 
 def pitching_amplitude(
@@ -580,7 +532,7 @@ def pitching_amplitude(
     duration, settle : float
         Run length and the time after which the cycle is measured [s].
     """
-    base = get_preset("baseline").params if params is None else params
+    base = as_preset("baseline").params if params is None else params
     p = base.replace(density=SECTION4_DENSITY, cn_alpha=cn_alpha)
     x0 = equilibrium_start(p, disturb={"theta_deg": disturbance_deg})
     tr = simulate(Model(p), x0, duration, 0.05, ground=False)

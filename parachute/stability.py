@@ -54,6 +54,9 @@ class BoundaryNotFoundError(RuntimeError):
     #: The command line's exit status and words for it (no solution for these inputs).
     exit_status, exit_words = 3, "no boundary"
 
+    #: The command line's exit status and words for it (no solution for these inputs).
+    exit_status, exit_words = 3, "no boundary"
+
 
 @dataclass(frozen=True)
 class StabilityReport:

@@ -33,16 +33,32 @@ import numpy as np
 
 from . import kernel, kernel9
 from .aero import DEG, AeroModel, PolynomialAero
-from .environment import ConstantDensity, ConstantGravity, Environment
+from .dynamics import Model, cached_environment
+from .environment import Environment
+from .equilibrium import NoEquilibriumError
 from .inertia import apparent_terms
 from .params import TWO_BODY_FIELD_DOCS, Parachute, register_model
+from .rigid import register_model_class
 
 __all__ = [
     "TwoBodyParachute", "Split", "split", "pack_params9", "TwoBodyModel", "critical_damping",
     "FreeJointEquilibrium", "NoFreeJointEquilibriumError", "free_joint_equilibrium",
     "euler_to_quaternion", "joint_angles", "body_axes", "TWO_BODY_FIELD_DOCS",
     "joint_time_scales", "check_physical", "check_glide", "MIN_JOINT_TIME_SCALE", "GLIDE_SPEED_RATIO",
+    "PAYLOAD_COLUMNS", "payload_columns",
 ]  # fmt: skip
+
+#: Columns a two-body (19-state, :mod:`parachute.kernel9`) run adds to a trajectory's table
+#: after :data:`parachute.simulate.OUTPUT_COLUMNS`, in order: the payload's angular velocity
+#: ``p2 q2 r2`` [rad/s] in payload axes; its payload-to-NED quaternion ``e0 e1 e2 e3`` (scalar
+#: first, as integrated); the swing ``joint_deg`` of the payload off the canopy axis [deg]
+#: (:func:`joint_angles`); and the two ends of the riser, the confluence C = O + R1 (0, 0, l_c)
+#: and the payload's centre P = C + R2 (0, 0, L2), as ``north east`` [m] and altitude ``h`` [m]
+#: like O's own columns.  A file with them needs no parameter set to draw canopy, riser and payload.
+PAYLOAD_COLUMNS = (
+    "p2", "q2", "r2", "e0", "e1", "e2", "e3", "joint_deg",
+    "confluence_north", "confluence_east", "confluence_h", "payload_north", "payload_east", "payload_h",
+)  # fmt: skip
 
 
 
@@ -172,8 +188,24 @@ class TwoBodyParachute(Parachute):
                    joint_damping=joint_damping)  # fmt: skip
 
     def rigid(self) -> Parachute:
-        """The same system as one rigid body (the 6-DoF parameters)."""
+        """The same system as one rigid body (the 6-DoF parameters).
+
+        Returns
+        -------
+        Parachute
+            The inherited fields, without the joint's.
+        """
         return Parachute(**{f.name: getattr(self, f.name) for f in dataclasses.fields(Parachute)})
+
+    def check_physical(self) -> None:
+        """Refuse inputs no physical system or integrator can fly (:func:`check_physical`).
+
+        Raises
+        ------
+        ValueError
+            Naming the field, its value and the bound.
+        """
+        check_physical(self)
 
 
 register_model("two-body", TwoBodyParachute)  # a parameter file with the joint's fields loads as this class
@@ -419,6 +451,43 @@ def joint_angles(x: np.ndarray) -> np.ndarray:
     return np.arctan2(np.linalg.norm(np.cross(z1, z2), axis=1), np.einsum("ij,ij->i", z1, z2))
 
 
+def payload_columns(x: np.ndarray, params: TwoBodyParachute) -> dict[str, np.ndarray]:
+    """:data:`PAYLOAD_COLUMNS` of 19-state samples ``x`` (the riser from ``params``' split).
+
+    Parameters
+    ----------
+    x : numpy.ndarray, shape (n, 19)
+        States (:data:`parachute.kernel9.STATE9`).
+    params : TwoBodyParachute
+        Their parameters (the riser's geometry).
+
+    Returns
+    -------
+    dict
+        ``{column: numpy.ndarray (n,)}``.
+
+    Raises
+    ------
+    ValueError
+        If ``params`` is not a :class:`TwoBodyParachute`.
+    """
+    if not isinstance(params, TwoBodyParachute):
+        raise ValueError(
+            f"a {x.shape[1]}-state (two-body) trajectory needs TwoBodyParachute params for the riser, "
+            f"got {type(params).__name__}"
+        )
+    lc, hang = params.confluence, split(params).hang
+    z1, z2 = body_axes(x)  # canopy and payload z axes in NED
+    o = np.column_stack([x[:, kernel.I_NORTH], x[:, kernel.I_EAST], -x[:, kernel.I_H]])
+    conf = o + lc * z1
+    centre = conf + hang * z2
+    out = {n: x[:, kernel9.STATE9.index(n)] for n in PAYLOAD_COLUMNS[:7]}
+    out["joint_deg"] = joint_angles(x) / DEG
+    for name, pt in (("confluence", conf), ("payload", centre)):
+        out[f"{name}_north"], out[f"{name}_east"], out[f"{name}_h"] = pt[:, 0], pt[:, 1], -pt[:, 2]
+    return out
+
+
 class TwoBodyModel:
     """The 9-DoF canopy-payload model (:mod:`parachute.kernel9`).
 
@@ -444,6 +513,22 @@ class TwoBodyModel:
     state_names: tuple[str, ...] = kernel9.STATE9
     #: The states that enter the dynamics (all but the position of O).
     dynamic_states: tuple[str, ...] = kernel9.DYNAMIC9
+    #: What the model is, in words (the model protocol, :mod:`parachute.rigid`).
+    description: str = "two-body (9-DoF)"
+    #: Whose small-disturbance stability an ensemble's ``long_stable``/``lat_verdict`` give.
+    stability_of: str = "the same system as one rigid body"
+    #: The command line shows its glide and modes beside the rigid body's.
+    beside_rigid: bool = True
+    #: The kernel's id, which :meth:`pack` puts in ``p[0]`` (:mod:`parachute.kernel9`'s).
+    kernel_id: int = kernel9.KERNEL_ID
+    #: Columns :meth:`frame_columns` adds to a trajectory's table.
+    extra_columns: tuple[str, ...] = PAYLOAD_COLUMNS
+    #: Right-hand-side evaluations one command-line run may use: ten times the most a preset
+    #: needs (baseline-9dof from 1 km, DOP853: 20,663; Radau: 21,086 with its Jacobians).  The
+    #: 9-DoF right-hand side is plain Python on the reference path (about 3.5 ms an evaluation
+    #: on a loaded 2-core machine), so the 6-DoF budget (``simulate.MAX_EVALUATIONS``) would
+    #: run for hours.
+    evaluation_budget: int | None = 200_000
 
     def __init__(self, params: TwoBodyParachute, aero: AeroModel | None = None,
                  environment: Environment | None = None, locked: bool = False):  # fmt: skip
@@ -457,16 +542,126 @@ class TwoBodyModel:
         self.locked = bool(locked)
         self.split = split(params)
         self._p = pack_params9(params)
-        self._const = isinstance(self.environment.atmosphere, ConstantDensity) and isinstance(
-            self.environment.gravity, ConstantGravity
-        )
-        if self._const:
-            self._rho_g = self.environment.at(0.0)
+        self._rho_g = cached_environment(self.environment)
 
-    def _env(self, x):
-        if self._const:
-            return self._rho_g
-        return self.environment.at(float(np.real(x[kernel.I_H])))
+    _env = Model._env  # the environment at the canopy, cached when constant
+
+    # ------------------------------------------------------------------ the model protocol
+    def pack(self, density_scale: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The compiled path's vectors: ``p[0]`` the 9-DoF kernel's id, then :func:`pack_params9`.
+
+        Parameters
+        ----------
+        density_scale : float
+            Multiplies the environment's density everywhere.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+            Parameters, aerodynamics and environment vectors (:meth:`parachute.dynamics.Model.pack`).
+
+        Raises
+        ------
+        ValueError
+            If the aerodynamics has no compiled form, or for a locked model (fly it on
+            the reference path: it is the 6-DoF).
+        """
+        if self.locked:
+            raise ValueError("the compiled path flies the free joint only; fly a locked model on the reference path")
+        return Model.pack(self, density_scale)
+
+    def equilibrium(self) -> "FreeJointEquilibrium":
+        """The glide with the joint free (:func:`free_joint_equilibrium`).
+
+        Returns
+        -------
+        FreeJointEquilibrium
+
+        Raises
+        ------
+        NoFreeJointEquilibriumError
+            If the root search fails.
+        """
+        return free_joint_equilibrium(self.params, self.aero)
+
+    def modes(self) -> np.ndarray:
+        """Eigenvalues of the Jacobian over the 16 dynamic states at the free-joint glide [1/s].
+
+        Returns
+        -------
+        numpy.ndarray, complex, shape (16,)
+            Of :func:`parachute.linear.jacobian` at :meth:`equilibrium` (h = 0).
+        """
+        from .linear import jacobian
+
+        return np.linalg.eigvals(jacobian(self, self.equilibrium().state(h=0.0)))
+
+    @classmethod
+    def summary(cls, traj) -> dict:
+        """The 6-DoF summary of a run (:meth:`parachute.dynamics.Model.summary`) and the payload's.
+
+        Parameters
+        ----------
+        traj : parachute.simulate.Trajectory
+            A two-body run.
+
+        Returns
+        -------
+        dict
+            Adds ``joint_deg_max`` and ``joint_deg_median`` [deg], the payload's swing off
+            the canopy axis, and ``t_ground_payload`` [s] and ``V_ground_payload`` [m/s]:
+            when the payload's centre, the system's lowest point, reaches h = 0 (linear
+            between samples; absent if it does not within the run) and its speed then
+            (from the sampled positions).  ``t_end`` and ``ground`` stay those of O.
+        """
+        row = Model.summary.__func__(cls, traj)
+        joint = joint_angles(traj.x) / DEG
+        row.update(joint_deg_max=float(joint.max()), joint_deg_median=float(np.median(joint)))
+        pay = payload_columns(traj.x, traj.params)
+        h, t = pay["payload_h"], traj.t
+        below = np.nonzero(h <= 0.0)[0]
+        if len(t) >= 2 and len(below):  # absent (not NaN: the CLI prints only finite results) when it does not
+            pos = np.column_stack([pay["payload_north"], pay["payload_east"], h])
+            speed = np.linalg.norm(np.gradient(pos, t, axis=0), axis=1)
+            i = int(below[0])
+            f = 0.0 if i == 0 else h[i - 1] / (h[i - 1] - h[i])
+            j = max(i - 1, 0)
+            row.update(t_ground_payload=float(t[j] + f * (t[i] - t[j])),
+                       V_ground_payload=float(speed[j] + f * (speed[i] - speed[j])))  # fmt: skip
+        return row
+
+    @classmethod
+    def frame_columns(cls, x: np.ndarray, params: TwoBodyParachute) -> dict[str, np.ndarray]:
+        """:data:`PAYLOAD_COLUMNS` of the samples ``x`` (:func:`payload_columns`).
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape (n, 19)
+            Sampled states.
+        params : TwoBodyParachute
+            The run's parameters.
+
+        Returns
+        -------
+        dict
+        """
+        return payload_columns(x, params)
+
+    @staticmethod
+    def stiffness_note(p: np.ndarray) -> str:
+        """The joint's spring and damper of a packed ``p``, for a run past its step budget.
+
+        Parameters
+        ----------
+        p : numpy.ndarray
+            :meth:`pack`'s parameter vector (the kernel id, then :func:`pack_params9`).
+
+        Returns
+        -------
+        str
+        """
+        kj, dj = p[1 + 7], p[1 + 8]  # pack_params9: K_j and D_j at 7 and 8, after the id
+        return f"; stiff: joint_stiffness {kj:.3g} N m/rad, joint_damping {dj:.3g} N m s/rad"
 
     def _coefficients(self, x):
         return self.aero.coefficients(kernel.total_alpha(x[kernel.I_U], x[kernel.I_V], x[kernel.I_W]))
@@ -648,7 +843,7 @@ class TwoBodyModel:
         return x
 
 
-class NoFreeJointEquilibriumError(RuntimeError):
+class NoFreeJointEquilibriumError(NoEquilibriumError):
     """The free-joint glide was not found.
 
     Parameters
@@ -660,8 +855,7 @@ class NoFreeJointEquilibriumError(RuntimeError):
     """
 
     def __init__(self, message: str, residual: float):
-        super().__init__(f"{message} (residual {residual:.3g})")
-        self.residual = residual
+        super().__init__(f"{message} (residual {residual:.3g})", residual)
 
 
 @dataclass(frozen=True)
@@ -782,3 +976,5 @@ def free_joint_equilibrium(params: TwoBodyParachute, aero: AeroModel | None = No
         raise NoFreeJointEquilibriumError(f"no free-joint glide found: {sol.message}", res)
     return FreeJointEquilibrium(*(float(v) for v in sol.x), residual=res, params=params, solution=sol)
 
+
+register_model_class(TwoBodyParachute, TwoBodyModel)  # a two-body set's runs summarize and tabulate as 9-DoF

@@ -25,7 +25,7 @@ def test_vectorized_pack_equals_one_at_a_time(name):
         scale = float(row["density_scale"])
         aero = pr.aero(params) if pr.aero else None
         m = Model(params, aero, pr.environment(params).scaled(scale))
-        p, ap, ep = fast.pack(m)
+        p, ap, ep = m.pack()
         x0 = initial_state(pr, params)
         for s in ("u", "v", "w", "p", "q", "r", "phi_deg", "theta_deg", "psi_deg", "h"):
             if s in row:
@@ -187,7 +187,8 @@ def test_two_body_drawn_start_keeps_the_joint_straight_or_the_payload_hanging():
     mars = get_preset("mars-ringsail-9dof")
     d = ensemble.draw(mars, 4, seed=9)
     y0s, ps, *_ = ensemble.pack_runs(d, mars, stability=False)
-    assert y0s.shape == (4, kernel9.N_STATE9) and ps.shape == (4, kernel9.N_PARAMS9)
+    assert y0s.shape == (4, kernel9.N_STATE9) and ps.shape == (4, 1 + kernel9.N_PARAMS9)
+    assert (ps[:, 0] == kernel9.KERNEL_ID).all()  # the model's pack(): its kernel's id, then its vector
     for i, (_, row) in enumerate(d.iterrows()):
         assert y0s[i, kernel.I_THETA] == pytest.approx(row["theta_deg"] * np.pi / 180, rel=1e-14)
         want = euler_to_quaternion(*y0s[i, [kernel.I_PHI, kernel.I_THETA, kernel.I_PSI]])

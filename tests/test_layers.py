@@ -18,11 +18,12 @@ LAYERS = {
     "kernel": 0,
     "kernel9": 0,
     # model: parameters, presets, aerodynamics, environment, apparent inertia, dynamics
-    **dict.fromkeys(["params", "presets", "aero", "environment", "inertia", "dynamics", "twobody"], 1),
-    # analyses: no printing, no files, no arguments, no bars
+    **dict.fromkeys(["params", "aero", "environment", "inertia", "dynamics"], 1),
+    # analyses: no printing, no files, no arguments, no bars; the model classes with their glide
+    # and modes (rigid, twobody) and the presets that name them sit here, above equilibrium and linear
     **dict.fromkeys(
         ["equilibrium", "linear", "stability", "sweep", "simulate", "fast", "ensemble", "symbolic",
-         "atlas", "sensitivity", "response", "rigidity", "identify"], 2,
+         "atlas", "sensitivity", "response", "rigidity", "identify", "rigid", "twobody", "presets"], 2,
     ),  # fmt: skip
     # edges: command line, plots, viewers, files, the paper's runs and printed values
     **dict.fromkeys(

@@ -295,8 +295,8 @@ def test_compiled_9dof_run_is_the_reference_run():
     p = MARS9.replace(joint_damping=0.05 * critical_damping(MARS9))
     m = TwoBodyModel(p, environment=Environment.mars())
     x0 = m.initial_state(get_preset("mars-ringsail-9dof").initial)
-    packed = fast.pack(m)
-    assert packed[0].shape == (kernel9.N_PARAMS9,)
+    packed = m.pack()
+    assert packed[0].shape == (1 + kernel9.N_PARAMS9,) and packed[0][0] == kernel9.KERNEL_ID
     t, x, _, reason, status = fast.solve_one(x0, *packed, 3600.0, 0.1, rtol=1e-10, atol=1e-10)
     ref = run_preset("mars-ringsail-9dof", params=p, dt=0.1, rtol=1e-10, atol=1e-10, method="RK45")
     t12, x12, *_ = fast.solve_one(x0, *packed, 3600.0, 0.1, rtol=1e-12, atol=1e-12)
