@@ -53,9 +53,6 @@ class NoEquilibriumError(RuntimeError):
     #: The command line's exit status and words for it (no solution for these inputs).
     exit_status, exit_words = 3, "no equilibrium"
 
-    #: The command line's exit status and words for it (no solution for these inputs).
-    exit_status, exit_words = 3, "no equilibrium"
-
     def __init__(self, reason: str, residual: float | None = None):
         super().__init__(reason)
         self.reason = reason

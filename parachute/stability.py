@@ -54,9 +54,6 @@ class BoundaryNotFoundError(RuntimeError):
     #: The command line's exit status and words for it (no solution for these inputs).
     exit_status, exit_words = 3, "no boundary"
 
-    #: The command line's exit status and words for it (no solution for these inputs).
-    exit_status, exit_words = 3, "no boundary"
-
 
 @dataclass(frozen=True)
 class StabilityReport:
@@ -232,8 +229,8 @@ def boundary(params: Parachute, vary: str, values) -> pd.DataFrame:
 
     Notes
     -----
-    All values are solved together (:func:`parachute.sweep.min_cn_alpha_many`); the
-    result equals :func:`min_cn_alpha` value by value to about 1e-10 /deg.
+    All values are solved together by :func:`parachute.sweep.min_cn_alpha_many`, the
+    function :func:`min_cn_alpha` calls for one set.
     """
     if vary not in ("density", "ai_scale"):
         raise ValueError(f"vary must be 'density' or 'ai_scale', got {vary!r}")

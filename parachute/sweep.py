@@ -1,29 +1,23 @@
 """Batched stability: equilibria, A_long, A_lat and the C_Nα boundary of many parameter sets.
 
-The one-at-a-time path (:func:`parachute.equilibrium.eaton_equilibrium`,
-:func:`parachute.linear.appendix_a`, :func:`parachute.stability.min_cn_alpha`) solves
-one parameter set per call.  Sweeps (Figs. 6-7, the stability atlas, Monte Carlo
-set-up, Sobol' samples) need thousands; here every step works on arrays of N sets:
+Sweeps (Figs. 6-7, the stability atlas, Monte Carlo set-up, Sobol' samples) need
+thousands of parameter sets; here every result is written once, on arrays of N sets,
+and the one-set API is its case N = 1: :func:`parachute.equilibrium.eaton_equilibrium`,
+:func:`parachute.stability.min_cn_alpha`, :func:`~parachute.stability.lateral_criterion`
+and :func:`~parachute.stability.lateral_margin` call the functions here (or
+:func:`parachute.equilibrium.eaton_glides`) with one set.
 
-* **Equilibrium** (Eqs. 14-17).  Dividing the Eq. (16) balance by z_CG C_Nα α gives
-  G(α) = α/α_t − 1 + κ h(α) with h(α) = sin 2α / 2α and κ = 2 (A_33 − A_11) /
-  (ρ S z_CG C_Nα) (radians).  For z_CG C_Nα > 0 and α_t < 45° the root is unique
-  whenever it exists: for κ ≤ 0, G increases everywhere; for κ > 0 every root lies
-  below α_t, where G' ≥ cos 2α_t / (α_t h(α_t)) > 0 once κ h(α_t) ≤ 1, and no root
-  exists when κ h(α_t) > 1.  Those sets are solved by a vectorized, bracketed
-  Newton iteration.  Any other set (negative z_CG or C_Nα, α_t ≥ 45°) goes through
-  the same 1781-point scan as the one-at-a-time solver, vectorized, and the root
-  nearest α_t is refined by bisection.
+* **Equilibrium** (Eqs. 14-17): :func:`parachute.equilibrium.eaton_glides`.
 * **Linearization**: Appendix A's Eqs. (32)-(40) from
   :func:`parachute.linear.appendix_a_long` and :func:`~parachute.linear.appendix_a_lat`,
-  which :func:`parachute.linear.appendix_a` calls for one set: the entries are
-  written once, on arrays.
+  which :func:`parachute.linear.appendix_a` calls for one set.
 * **Eigenvalues**: ``numpy.linalg.eigvals`` on stacked 4x4 matrices for A_long; for
   A_lat the characteristic polynomial is λ³ (λ² − T λ + c₂) (three zero
-  eigenvalues), so the live pair comes in closed form from T = tr A_lat and c₂.
-* **Boundary** (minimum C_Nα): the same geometric scan and first + → − bracket as
-  :func:`parachute.stability.min_cn_alpha`, then a vectorized Illinois (regula falsi)
-  iteration with a bisection guard, to an absolute tolerance on C_Nα.
+  eigenvalues), so the live pair comes in closed form from T = tr A_lat and c₂
+  (:func:`lateral_c2`).
+* **Boundary** (minimum C_Nα): a geometric scan brackets the first + → − crossing of
+  max Re λ(A_long), and ``scipy.optimize.elementwise.find_root`` (Chandrupatla's
+  method) refines every bracket at once, to an absolute tolerance on C_Nα.
 
 SI units and radians inside; the C_Nα values are per degree, like the
 :class:`~parachute.params.Parachute` field they stand for.
@@ -340,9 +334,9 @@ def equilibria(batch: ParameterBatch) -> EquilibriumBatch:
 
     Notes
     -----
-    The root is the one the one-at-a-time solver picks (see the module docstring);
-    it is converged to about 1e-15 rad.  The one-at-a-time solver's residual check
-    of the nonlinear right-hand side is not repeated.
+    :func:`parachute.equilibrium.eaton_glides` of the batch, the function that
+    :func:`~parachute.equilibrium.eaton_equilibrium` calls for one set; the one-set
+    API's residual check of the nonlinear right-hand side is not repeated.
     """
     u, w, theta, alpha, ct = eaton_glides(batch)
     with np.errstate(invalid="ignore"):
