@@ -104,7 +104,18 @@ class Equilibrium:
         return self.theta / DEG
 
     def state(self, h: float = 0.0) -> np.ndarray:
-        """The 12-state vector at this equilibrium (position at the origin, altitude h)."""
+        """The 12-state vector at this equilibrium (position at the origin, altitude h).
+
+        Parameters
+        ----------
+        h : float
+            Altitude [m] (the state's ``h``).
+
+        Returns
+        -------
+        numpy.ndarray, shape (12,)
+            u, w, θ and h set; every other state zero.
+        """
         x = np.zeros(N_STATE)
         x[IDX["u"]], x[IDX["w"]], x[IDX["theta"]], x[IDX["h"]] = self.u, self.w, self.theta, h
         return x

@@ -76,7 +76,25 @@ class LinearModel:
     equilibrium: Equilibrium = field(repr=False)
 
     def frame(self, which: str = "long") -> pd.DataFrame:
-        """``A_long`` or ``A_lat`` as a labelled DataFrame (row: derivative of)."""
+        """``A_long`` or ``A_lat`` as a labelled DataFrame (row: derivative of).
+
+        Parameters
+        ----------
+        which : {"long", "lat"}
+            The longitudinal (u', w', q', θ') or lateral (v', p', r', φ', ψ') block.
+
+        Returns
+        -------
+        pandas.DataFrame
+            Rows and columns labelled with the primed state names.
+
+        Raises
+        ------
+        ValueError
+            For another ``which``.
+        """
+        if which not in ("long", "lat"):
+            raise ValueError(f"which must be 'long' or 'lat', got {which!r}")
         names = LONG if which == "long" else LAT
         mat = self.a_long if which == "long" else self.a_lat
         lab = [n + "'" for n in names]

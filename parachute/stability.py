@@ -154,7 +154,23 @@ def analyze(params: Parachute, aero: AeroModel | None = None, method: str = "jac
 
 
 def max_real_long(params: Parachute) -> float:
-    """max Re λ(A_long) at the Eaton equilibrium of ``params`` [1/s] (Appendix A)."""
+    """max Re λ(A_long) at the Eaton equilibrium of ``params`` [1/s] (Appendix A).
+
+    Parameters
+    ----------
+    params : Parachute
+        The parameter set.
+
+    Returns
+    -------
+    float
+        Negative for a longitudinally stable glide.
+
+    Raises
+    ------
+    NoEquilibriumError
+        When no glide exists.
+    """
     eq = eaton_equilibrium(params)
     return float(np.max(np.linalg.eigvals(appendix_a(eq).a_long).real))
 
@@ -250,12 +266,33 @@ def boundary(params: Parachute, vary: str, values) -> pd.DataFrame:
 
 
 def lateral_criterion(params: Parachute) -> str:
-    """Section III.C: ``"unstable"`` (A_33 > A_11), ``"neutral"`` or ``"stable"``."""
+    """Section III.C: ``"unstable"`` (A_33 > A_11), ``"neutral"`` or ``"stable"``.
+
+    Parameters
+    ----------
+    params : Parachute
+        The parameter set (only its apparent inertia counts).
+
+    Returns
+    -------
+    str
+        :func:`parachute.sweep.lateral_rules` of the one set.
+    """
     return str(lateral_rules(params)[0])
 
 
 def lateral_margin(eq: Equilibrium) -> float:
     """c₂, the product of the live lateral eigenvalues [1/s²] (closed form).
+
+    Parameters
+    ----------
+    eq : Equilibrium
+        The glide (its ``w``, ``theta`` and ``params``).
+
+    Returns
+    -------
+    float
+        :func:`parachute.sweep.lateral_c2` of the one set.
 
     Notes
     -----
@@ -269,6 +306,11 @@ def lateral_margin(eq: Equilibrium) -> float:
 
 def lateral_verdict(eq: Equilibrium) -> str:
     """The complete lateral verdict: the paper's rule plus the c₂ > 0 condition.
+
+    Parameters
+    ----------
+    eq : Equilibrium
+        The glide.
 
     Returns
     -------

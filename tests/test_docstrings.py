@@ -3,7 +3,9 @@
 As python-control's ``control/tests/docstrings_test.py`` does: each module's
 ``__all__`` is walked, each public function, class and public method is parsed with
 ``numpydoc.docscrape``, and a parameter of the signature missing from the
-``Parameters`` section fails the test.  The main entry points must also carry an
+``Parameters`` section fails the test, however few parameters it has (``self`` and
+``cls`` aside): a one-argument function documents its argument too, as in
+python-control's test, which has no exemption.  The main entry points must also carry an
 ``Examples`` section, which ``test_examples_run`` executes with doctest.
 """
 
@@ -88,8 +90,6 @@ def test_parameters_documented(name, obj, is_class):
     assert inspect.getdoc(obj), f"{name} lacks a docstring"
     summary = inspect.getdoc(obj).splitlines()[0]
     assert summary.strip() and len(summary) <= 100, f"{name}: summary line {summary!r}"
-    if not is_class and len(inspect.signature(obj).parameters) <= (2 if "." in name.split(".", 1)[1] else 1):
-        return  # a method of one argument, or a function of one: the summary says it
     missing = _undocumented(obj, is_class)
     assert not missing, f"{name} leaves parameters undocumented: {missing}"
 

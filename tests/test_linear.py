@@ -236,3 +236,12 @@ def test_boundary_bad_vary(baseline):
 def test_analyze_bad_method(baseline):
     with pytest.raises(ValueError, match="method must be"):
         analyze(baseline, method="nope")
+
+
+def test_linear_model_frame_labels_and_bad_block(section4):
+    lin = linearize(eaton_equilibrium(section4))
+    long, lat = lin.frame("long"), lin.frame("lat")
+    assert list(long.index) == ["u'", "w'", "q'", "theta'"] and long.shape == (4, 4)
+    assert lat.shape == (5, 5) and (lat.to_numpy() == lin.a_lat).all()
+    with pytest.raises(ValueError, match="which must be 'long' or 'lat'"):
+        lin.frame("longitudinal")
