@@ -83,7 +83,18 @@ class Parser(argparse.ArgumentParser):
     """An argument parser whose errors are one line and exit status 2."""
 
     def error(self, message):
-        """Raise :class:`~parachute.cli_common.InputError` instead of printing the usage and exiting."""
+        """Raise :class:`~parachute.cli_common.InputError` instead of printing the usage and exiting.
+
+        Parameters
+        ----------
+        message : str
+            argparse's message (it names the flag).
+
+        Raises
+        ------
+        InputError
+            Always.
+        """
         raise InputError(message)
 
 

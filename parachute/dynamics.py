@@ -167,7 +167,17 @@ class Model:
 
     # ------------------------------------------------------------------ pieces
     def mass_matrix(self, density: float) -> np.ndarray:
-        """Generalized 6x6 mass matrix B + A(ρ) about O."""
+        """Generalized 6x6 mass matrix B + A(ρ) about O.
+
+        Parameters
+        ----------
+        density : float
+            ρ [kg/m^3], which scales the apparent inertia A.
+
+        Returns
+        -------
+        numpy.ndarray, shape (6, 6)
+        """
         return self.rigid + density * self.apparent_per_density
 
     def _env(self, x):
@@ -324,13 +334,33 @@ class Model:
         return out
 
     def energy(self, x) -> float:
-        """Kinetic energy of body and fluid, ½ νᵀ M ν [J]."""
+        """Kinetic energy of body and fluid, ½ νᵀ M ν [J].
+
+        Parameters
+        ----------
+        x : array_like, shape (12,)
+            State (see :data:`STATE`); the density is the environment's at its altitude.
+
+        Returns
+        -------
+        float
+        """
         rho, _ = self.environment.at(float(x[kernel.I_H]))
         nu = np.asarray(x[:6], dtype=float)
         return 0.5 * nu @ self.mass_matrix(rho) @ nu
 
     def impulse_ned(self, x) -> np.ndarray:
-        """Linear impulse of body and fluid, P = (M ν)[:3], in NED axes [kg m/s]."""
+        """Linear impulse of body and fluid, P = (M ν)[:3], in NED axes [kg m/s].
+
+        Parameters
+        ----------
+        x : array_like, shape (12,)
+            State (see :data:`STATE`).
+
+        Returns
+        -------
+        numpy.ndarray, shape (3,)
+        """
         rho, _ = self.environment.at(float(x[kernel.I_H]))
         nu = np.asarray(x[:6], dtype=float)
         return euler_to_dcm(x[kernel.I_PHI], x[kernel.I_THETA], x[kernel.I_PSI]) @ (self.mass_matrix(rho) @ nu)[:3]

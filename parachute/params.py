@@ -110,7 +110,18 @@ class Parachute:
         return math.pi * self.diameter**2 / 4.0
 
     def replace(self, **changes: float) -> "Parachute":
-        """Return a copy with some fields changed (``dataclasses.replace``)."""
+        """Return a copy with some fields changed (``dataclasses.replace``).
+
+        Parameters
+        ----------
+        **changes : float
+            New values by field name.
+
+        Returns
+        -------
+        Parachute
+            Of the same class, validated again.
+        """
         return dataclasses.replace(self, **changes)
 
     def to_dict(self) -> dict[str, float | None]:
