@@ -1,11 +1,18 @@
 """A compiled path for many trajectories (numba, optional extra ``[fast]``).
 
 * The right-hand side, the environment, the aerodynamics and the run summary are
-  :mod:`parachute.kernel` — the very source the reference path runs — compiled by
-  numba (``_compiled`` executes that file's code once more with numba's ``njit``
-  applied; nothing is copied by hand).  The two-body right-hand side is
-  :mod:`parachute.kernel9`, compiled the same way; one integrator flies both, the
-  state's length (12 or 19) choosing the right-hand side, and both are cached.
+  :mod:`parachute.kernel` — the very functions the reference path runs — compiled by
+  numba as they are: :func:`jitable` registers each with numba's ``register_jitable``,
+  which leaves it the plain Python function and compiles it wherever compiled code
+  calls it (no second copy, no ``exec`` of source).
+* One integrator flies every model; the kernel id in ``p[0]`` of the packed parameter
+  vector (``KERNEL_ID`` of the kernel module: 0 :mod:`parachute.kernel`, 1
+  :mod:`parachute.kernel9`) picks the right-hand side and ``p[1:]`` is the kernel's own
+  vector.  A kernel joins with :func:`register_kernel` (a third model needs its kernel
+  file, its model class and a preset, and no edit here); the integrator receives it as a
+  first-class function, compiled and cached once for all kernels.  The two built-in
+  kernels are called directly instead, so that they inline (through a function pointer
+  the 6-DoF run is about 5 % slower: ``benchmarks/bench_kernels.py``).
 * The integrator is scipy's ``RK45`` (Dormand-Prince 5(4), its step-size controller,
   initial-step rule and quartic dense output) written in numba.  Its Butcher tables
   and controller constants are copied below from scipy 1.17.1,
@@ -34,14 +41,13 @@ import os
 import numpy as np
 
 from . import kernel, kernel9
-from .dynamics import pack_params
 
 __all__ = [
     "available", "pack", "pack_many", "solve_one", "solve_many", "SUMMARY_FIELDS",
     "STATUS_OK", "STATUS_STEP_COLLAPSE", "STATUS_NONFINITE", "STATUS_BUFFER_FULL",
     "REASON_DURATION", "REASON_GROUND", "STATUS_MESSAGES", "threads", "STATUS_STEP_BUDGET", "STATUS_STOPPED",
     "MAX_STEPS",
-    "cache_ready", "warm",
+    "cache_ready", "warm", "register_kernel", "compiled_rhs", "jitable", "KERNEL_SIGNATURE",
 ]  # fmt: skip
 
 try:
@@ -121,14 +127,12 @@ def available() -> bool:
 
 
 def pack(model, density_scale: float = 1.0):
-    """The vectors the compiled path flies for ``model``.
+    """The vectors the compiled path flies for ``model``: ``model.pack(density_scale)``.
 
     Parameters
     ----------
     model : Model or TwoBodyModel
-        Parameters, aerodynamics and environment: the 6-DoF
-        :class:`~parachute.dynamics.Model` or the free-joint
-        :class:`~parachute.twobody.TwoBodyModel` (9-DoF).
+        Any model of the model protocol (its ``pack()``, carrying its kernel id).
     density_scale : float
         Multiplies the environment's density everywhere
         (:meth:`~parachute.environment.Environment.scaled`).
@@ -136,7 +140,8 @@ def pack(model, density_scale: float = 1.0):
     Returns
     -------
     (numpy.ndarray, numpy.ndarray, numpy.ndarray)
-        Parameters (:func:`~parachute.dynamics.pack_params`, or
+        Parameters (the kernel id ``KERNEL_ID`` of its kernel module in ``p[0]``, the
+        kernel's own vector in ``p[1:]``: :func:`~parachute.dynamics.pack_params`, or
         :func:`~parachute.twobody.pack_params9` for a two-body model), aerodynamics
         and environment vectors in the layouts of :mod:`parachute.kernel`.
 
@@ -151,25 +156,10 @@ def pack(model, density_scale: float = 1.0):
     >>> from parachute.dynamics import Model
     >>> from parachute.presets import get_preset
     >>> p, ap, ep = pack(Model(get_preset("baseline").params))
-    >>> p.shape, bool(ap[0] == kernel.AERO_POLYNOMIAL), ep.shape
-    ((11,), True, (6,))
+    >>> p.shape, bool(p[0] == kernel.KERNEL_ID), bool(ap[0] == kernel.AERO_POLYNOMIAL), ep.shape
+    ((12,), True, True, (6,))
     """
-    from .twobody import TwoBodyModel, pack_params9
-
-    aero = model.aero
-    if not hasattr(aero, "packed"):
-        raise ValueError(
-            f"the compiled path has no form of the aerodynamics {type(aero).__name__} "
-            "(it defines no packed()); use the reference path"
-        )
-    if isinstance(model, TwoBodyModel):
-        if model.locked:
-            raise ValueError("the compiled path flies the free joint only; fly a locked model on the reference path")
-        p = pack_params9(model.params)
-    else:
-        p = pack_params(model.params)
-    env = model.environment.scaled(density_scale)
-    return p, np.asarray(aero.packed(), float), env.packed()
+    return model.pack(density_scale)
 
 
 def pack_many(aero_vectors) -> np.ndarray:
@@ -190,60 +180,226 @@ def pack_many(aero_vectors) -> np.ndarray:
     return out
 
 
-def _compiled(module, functions):
-    """Execute ``module``'s own source once more, its ``functions`` wrapped by ``njit``."""
+def _functions_of(module) -> list:
+    """The functions defined in ``module`` (not those it imports)."""
+    import inspect
+
+    return [f for f in vars(module).values() if inspect.isfunction(f) and f.__module__ == module.__name__]
+
+
+def jitable(module) -> None:
+    """Make every function defined in ``module`` callable from compiled code, as it is.
+
+    numba's ``register_jitable`` leaves each function the plain Python function the
+    reference path (and the complex step) calls, and teaches numba to compile it, with
+    this module's options, wherever compiled code calls it: one source, no copy, no
+    ``exec``.
+
+    Parameters
+    ----------
+    module : module
+        A kernel module (plain-float functions of scalars, arrays and numpy ufuncs).
+
+    Raises
+    ------
+    ImportError
+        Without numba.
+    """
+    if nb is None:  # pragma: no cover
+        raise ImportError("the fast path needs numba: pip install '.[fast]'")
+    from numba.extending import register_jitable
+
+    if module.__name__ in _JITABLE:
+        return
+    for fn in _functions_of(module):
+        register_jitable(fastmath=_FASTMATH)(fn)
+    _JITABLE.add(module.__name__)
+
+
+#: Modules whose functions :func:`jitable` registered.
+_JITABLE: set[str] = set()
+#: kernel id -> the compiled right-hand side (a numba ``cfunc`` of :data:`KERNEL_SIGNATURE`).
+_KERNELS: dict[int, object] = {}
+#: kernel id -> the Python function it compiles from, and whether numba may cache it.
+_KERNEL_SOURCES: dict[int, object] = {}
+_KERNEL_CACHE: dict[int, bool] = {}
+
+
+def register_kernel(kernel_id: int, rhs) -> None:
+    """Fly packed vectors whose ``p[0]`` is ``kernel_id`` with the right-hand side ``rhs``.
+
+    A model reaches the compiled path by a kernel function and this call, made where
+    its kernel module is imported; :mod:`parachute.fast` itself is not edited.  The
+    integrator receives the compiled ``rhs`` as a first-class function (numba's
+    ``FunctionType``), so it is compiled and cached once for every kernel, and a change
+    to a kernel's file recompiles that kernel only.
+
+    Parameters
+    ----------
+    kernel_id : int
+        ``>= 0``; the ``KERNEL_ID`` of the kernel module (0 :mod:`parachute.kernel`,
+        1 :mod:`parachute.kernel9`).  The model's ``pack()`` puts it in ``p[0]``.
+    rhs : callable
+        ``rhs(x, p, rho, g, cn, ct, out)``, the signature of
+        :func:`parachute.kernel.rhs`: the state ``x`` (its first 12 components the
+        canopy's 6-DoF state, :data:`parachute.kernel.STATE`, whose velocity gives the
+        angle of attack and whose ``h`` the altitude), the kernel's parameters
+        ``p = packed[1:]``, density [kg/m^3] and gravity [m/s^2] at the canopy, the
+        aerodynamic coefficients, and ``out`` to fill with dx/dt.  The functions of its
+        module are made callable from compiled code (:func:`jitable`); it may also call
+        those of :mod:`parachute.kernel`.
+
+    Raises
+    ------
+    ValueError
+        If ``kernel_id`` is not an integer >= 0, or is taken by another function.
+    ImportError
+        Without numba.
+
+    Examples
+    --------
+    >>> from parachute import kernel
+    >>> register_kernel(kernel.KERNEL_ID, kernel.rhs)  # done at import; again is a no-op
+    """
+    if nb is None:  # pragma: no cover
+        raise ImportError("the fast path needs numba: pip install '.[fast]'")
+    import inspect
     import sys
-    import types
 
-    name = f"{module.__name__}_jit".replace("parachute.", "parachute._")
-    if name in sys.modules:
-        return sys.modules[name].__dict__
-    path = module.__file__
-    with open(path, encoding="utf-8") as fh:
-        code = compile(fh.read(), path, "exec")
-    mod = types.ModuleType(name)
-    mod.__file__ = path
-    mod.__package__ = "parachute"  # kernel9's ``from . import kernel`` (its constants)
-    sys.modules[name] = mod  # numba's cache finds the globals by module name
-    exec(code, mod.__dict__)  # noqa: S102 - our own module's source, compiled from its file
-    jit = nb.njit(**_JIT)
-    for fn in functions:
-        mod.__dict__[fn] = jit(mod.__dict__[fn])
-    return mod.__dict__
-
-
-def _compiled_kernel():
-    """``kernel.py`` under ``njit``."""
-    return _compiled(kernel, (
-        "exponential_density", "inverse_square_gravity", "density", "gravity", "polynomial_aero",
-        "_piece", "table_aero", "aero_coefficients", "total_alpha", "loads", "rhs", "summarize",
-    ))  # fmt: skip
+    if isinstance(kernel_id, bool) or not isinstance(kernel_id, (int, np.integer)) or kernel_id < 0:
+        raise ValueError(f"register_kernel: kernel_id must be an integer >= 0, got {kernel_id!r}")
+    kernel_id = int(kernel_id)
+    if kernel_id in _KERNEL_SOURCES:
+        if _KERNEL_SOURCES[kernel_id] is rhs:
+            return
+        raise ValueError(f"register_kernel: kernel id {kernel_id} is taken by "
+                         f"{_KERNEL_SOURCES[kernel_id].__module__}.{_KERNEL_SOURCES[kernel_id].__qualname__}")  # fmt: skip
+    jitable(kernel)
+    module = sys.modules.get(rhs.__module__)
+    if module is not None:
+        jitable(module)
+    try:  # cached when numba can locate the source file (not for a function typed in a notebook)
+        cache = os.path.isfile(inspect.getfile(rhs))
+    except TypeError:
+        cache = False
+    _KERNEL_SOURCES[kernel_id] = rhs
+    _KERNEL_CACHE[kernel_id] = cache
+    _KERNELS.pop(kernel_id, None)  # compiled (or loaded from numba's cache) on first use
 
 
-def _compiled_kernel9():
-    """``kernel9.py`` (the two-body right-hand side) under ``njit``."""
-    from . import kernel9
+def compiled_rhs(kernel_id):
+    """The compiled right-hand side registered for ``kernel_id`` (:func:`register_kernel`).
 
-    return _compiled(kernel9, ("euler_dcm", "quaternion_dcm", "relative_dcm", "system", "solve", "rhs"))
+    Parameters
+    ----------
+    kernel_id : int or float
+        A kernel id, as ``p[0]`` of a packed vector holds it.
+
+    Returns
+    -------
+    numba cfunc
+        Callable from compiled code as ``rhs(x, p[1:], rho, g, cn, ct, out)``.
+
+    Raises
+    ------
+    ValueError
+        If no kernel is registered under that id.
+    """
+    k = float(kernel_id)
+    if not k.is_integer() or int(k) not in _KERNEL_SOURCES:
+        raise ValueError(f"no compiled kernel has id {k:g} (registered: {sorted(_KERNEL_SOURCES)}); "
+                         "a kernel module registers with parachute.fast.register_kernel")  # fmt: skip
+    k = int(k)
+    if k not in _KERNELS and nb.config.DISABLE_JIT:  # numba switched off: the Python kernel itself
+        _KERNELS[k] = _KERNEL_SOURCES[k]
+    if k not in _KERNELS:
+        _KERNELS[k] = _Compiled(nb.cfunc(KERNEL_SIGNATURE, cache=_KERNEL_CACHE[k], fastmath=_FASTMATH)(_KERNEL_SOURCES[k]))
+    return _KERNELS[k]
+
+
+_KERNEL6 = float(kernel.KERNEL_ID)
+_BUILT_IN = (float(kernel.KERNEL_ID), float(kernel9.KERNEL_ID))
+def _with_kernel(ps):
+    """``(what the integrator receives, contiguous rows)`` of parameter rows of one kernel."""
+    ps = np.ascontiguousarray(ps, float)
+    ids = ps[..., 0]
+    first = ids.flat[0]
+    if (ids != first).any():
+        raise ValueError(f"the packed rows mix kernels {np.unique(ids).tolist()}: fly one model per call")
+    return _rhs_arg(first), ps
+
+
+def _rhs_arg(kernel_id):
+    """What the integrator receives for ``kernel_id``: ``None`` for the two built-in kernels
+    (called directly, inlined), else the compiled right-hand side (:func:`compiled_rhs`)."""
+    if kernel_id in _BUILT_IN:
+        return None
+    return compiled_rhs(kernel_id)
 
 
 if nb is not None:
-    _K = _compiled_kernel()
-    _rhs_k, _alpha_k, _aero_k = _K["rhs"], _K["total_alpha"], _K["aero_coefficients"]
-    _density_k, _gravity_k, _summarize = _K["density"], _K["gravity"], _K["summarize"]
-    _rhs9_k = _compiled_kernel9()["rhs"]
+    from numba import types as _nt
+    from numba.extending import typeof_impl
+
+    _VEC = _nt.float64[::1]
+    #: Signature of every compiled right-hand side: ``rhs(x, p, rho, g, cn, ct, out)``.
+    KERNEL_SIGNATURE = _nt.void(_VEC, _VEC, _nt.float64, _nt.float64, _nt.float64, _nt.float64, _VEC)
+    _RHS_TYPE = _nt.FunctionType(KERNEL_SIGNATURE)
+
+    class _Compiled(_nt.WrapperAddressProtocol):
+        """A compiled right-hand side as compiled code receives it: a function pointer of
+        :data:`KERNEL_SIGNATURE`, its numba type built once (numba would rebuild it from a
+        ``cfunc`` at every call, ~0.3 ms)."""
+
+        def __init__(self, cfunc):
+            self.cfunc = cfunc
+            self._address = cfunc.address
+
+        def __wrapper_address__(self):
+            return self._address
+
+        def signature(self):
+            return KERNEL_SIGNATURE
+
+        def __call__(self, *args):  # from Python (numba switched off): the kernel itself
+            return self.cfunc(*args)
+
+    @typeof_impl.register(_Compiled)
+    def _typeof_compiled(val, c):
+        return _RHS_TYPE
+
+    jitable(kernel)
+    register_kernel(kernel.KERNEL_ID, kernel.rhs)
+    register_kernel(kernel9.KERNEL_ID, kernel9.rhs)
+    _summarize = kernel.summarize
+    _gravity_k = kernel.gravity
 
     @nb.njit(**_JIT)
-    def _fun(y, p, ap, ep, out):
-        # the model is told by the state's length: 12 (kernel, 6-DoF) or 19 (kernel9,
-        # canopy and payload); both share the first 12 states, so the altitude, the
-        # canopy's angle of attack and the summary read the same indices
+    def _eval(rhs, kid, y, pk, ap, ep, out):
+        # every kernel's canopy: the first 12 states are the 6-DoF state, so the altitude,
+        # the angle of attack and the summary read the same indices for every model
         h = y[_I_H]
-        cn, ct = _aero_k(_alpha_k(y[0], y[1], y[2]), ap)
-        if y.size == _N_STATE9:
-            _rhs9_k(y, p, _density_k(ep, h), _gravity_k(ep, h), cn, ct, out)
+        cn, ct = kernel.aero_coefficients(kernel.total_alpha(y[0], y[1], y[2]), ap)
+        rho, g = kernel.density(ep, h), kernel.gravity(ep, h)
+        if rhs is None:
+            # the built-in kernels, called directly so that they inline: through a function
+            # pointer the 6-DoF run is about 5 % slower (measured, benchmarks/bench_kernels.py)
+            if kid == _KERNEL6:
+                kernel.rhs(y, pk, rho, g, cn, ct, out)
+            else:
+                kernel9.rhs(y, pk, rho, g, cn, ct, out)
         else:
-            _rhs_k(y, p, _density_k(ep, h), _gravity_k(ep, h), cn, ct, out)
+            rhs(y, pk, rho, g, cn, ct, out)
+
+    @nb.njit(**_JIT)
+    def _fun(rhs, y, p, ap, ep, out):
+        """dy/dt of the packed vector ``p`` (kernel id in ``p[0]``); ``rhs`` as :func:`_rhs_arg` gives it."""
+        _eval(rhs, p[0], y, p[1:], ap, ep, out)
+
+    @nb.njit(**_JIT)
+    def _aero_k(alpha, ap):
+        """:func:`parachute.kernel.aero_coefficients`, compiled (for tests)."""
+        return kernel.aero_coefficients(alpha, ap)
 
     @nb.njit(**_JIT)
     def _rms(x):
@@ -260,19 +416,22 @@ if nb is not None:
             out[i] = y_old[i] + h * (q[i, 0] * p1 + q[i, 1] * p2 + q[i, 2] * p3 + q[i, 3] * p4)
 
     @nb.njit(**_JIT)
-    def _integrate(y0, p, ap, ep, t_bound, dt, rtol, atol, ground, samples, steps, control):
-        """RK45 as in scipy.  Fills ``samples`` (rows t_k = k dt, then the end state)
+    def _integrate(rhs, y0, p, ap, ep, t_bound, dt, rtol, atol, ground, samples, steps, control):
+        """RK45 as in scipy, of the compiled right-hand side ``rhs`` (:func:`compiled_rhs`
+        of ``p[0]``).  Fills ``samples`` (rows t_k = k dt, then the end state)
         and ``steps`` (accepted step end times).  Returns (n_samples, n_steps, t_end,
         reason, status): see REASON_* and STATUS_*.  The ground event watches the
         altitude ``y[_I_H]``.  ``control`` is [stop, step budget]: the run ends with
         STATUS_STOPPED as soon as another thread sets stop, and STATUS_STEP_BUDGET
         past the budget."""
         n = y0.size
+        kid = p[0]
+        pk = p[1:]  # the kernel's own parameters (p[0] is its id)
         k = np.empty((7, n))  # the six stages and f(t + h, y_new)
         y = y0.copy()
         t = 0.0
         f = np.empty(n)
-        _fun(y, p, ap, ep, f)
+        _eval(rhs, kid, y, pk, ap, ep, f)
         # initial step (scipy common.select_initial_step, order 4)
         scale = atol + np.abs(y) * rtol
         d0 = _rms(y / scale)
@@ -281,7 +440,7 @@ if nb is not None:
         h0 = min(h0, t_bound)
         y1 = y + h0 * f
         f1 = np.empty(n)
-        _fun(y1, p, ap, ep, f1)
+        _eval(rhs, kid, y1, pk, ap, ep, f1)
         d2 = _rms((f1 - f) / scale) / h0
         if d1 <= 1e-15 and d2 <= 1e-15:
             h1 = max(1e-6, h0 * 1e-3)
@@ -327,13 +486,13 @@ if nb is not None:
                         for j in range(s):
                             acc += k[j, i] * _A[s, j]
                         ys[i] = y[i] + acc * h
-                    _fun(ys, p, ap, ep, k[s])
+                    _eval(rhs, kid, ys, pk, ap, ep, k[s])
                 for i in range(n):
                     acc = 0.0
                     for j in range(6):
                         acc += k[j, i] * _B[j]
                     y_new[i] = y[i] + h * acc
-                _fun(y_new, p, ap, ep, f_new)
+                _eval(rhs, kid, y_new, pk, ap, ep, f_new)
                 k[6, :] = f_new
                 err2 = 0.0
                 finite = True
@@ -413,7 +572,7 @@ if nb is not None:
         return n_samp, n_steps, t, reason, status
 
     @nb.njit(**_JIT, nogil=True)
-    def _many(y0s, ps, aps, eps, t_bound, dt, rtol, atol, ground, out, control):
+    def _many(rhs, y0s, ps, aps, eps, t_bound, dt, rtol, atol, ground, out, control):
         # serial and without the GIL: solve_many runs blocks of rows on threads (a
         # parallel=True prange compiled 40 % slower for the same speed)
         max_samp = int(t_bound / dt) + 3
@@ -421,7 +580,7 @@ if nb is not None:
         steps = np.empty(0)
         for r in range(y0s.shape[0]):
             ns, _, t_end, reason, status = _integrate(
-                y0s[r], ps[r], aps[r], eps[r], t_bound, dt, rtol, atol, ground, samples, steps, control
+                rhs, y0s[r], ps[r], aps[r], eps[r], t_bound, dt, rtol, atol, ground, samples, steps, control
             )
             _summarize(samples, ns, t_end, reason, status, out[r])
             if status == STATUS_STOPPED:
@@ -434,11 +593,12 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
 
     Parameters
     ----------
-    y0 : array_like, shape (12,) or (19,)
-        Initial state: 6-DoF (:data:`parachute.kernel.STATE`) or two-body
-        (:data:`parachute.kernel9.STATE9`); the length picks the right-hand side.
+    y0 : array_like
+        Initial state of the model ``p`` packs: 6-DoF (:data:`parachute.kernel.STATE`),
+        two-body (:data:`parachute.kernel9.STATE9`) or any registered kernel's.
     p, ap, ep : numpy.ndarray
-        From :func:`pack` (of a model with that many states).
+        From :func:`pack`; the kernel id ``p[0]`` picks the right-hand side
+        (:func:`register_kernel`).
     duration, dt : float
         Longest run and output interval [s].
     rtol, atol : float
@@ -459,17 +619,13 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
     """
     if nb is None:  # pragma: no cover
         raise ImportError("the fast path needs numba: pip install '.[fast]'")
-    return _solve_with(_integrate, y0, p, ap, ep, duration, dt, rtol, atol, ground, max_steps, step_budget)
-
-
-def _solve_with(integrate, y0, p, ap, ep, duration, dt, rtol, atol, ground, max_steps, step_budget=MAX_STEPS):
-    """One run of a compiled ``integrate`` (6- or 9-DoF), sampled like ``Trajectory``."""
+    rhs, p = _with_kernel(p)
     max_samp = int(duration / dt) + 3
     y0 = np.asarray(y0, float)
     samples = np.empty((max_samp, y0.size))
     steps = np.empty(max_steps)
-    ns, nst, t_end, reason, status = integrate(
-        y0, np.ascontiguousarray(p, float), np.ascontiguousarray(ap, float),
+    ns, nst, t_end, reason, status = _integrate(
+        rhs, y0, p, np.ascontiguousarray(ap, float),
         np.ascontiguousarray(ep, float), float(duration), float(dt), float(rtol), float(atol),
         bool(ground), samples, steps, np.array([0.0, float(step_budget)]),
     )  # fmt: skip
@@ -485,10 +641,11 @@ def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=Tru
 
     Parameters
     ----------
-    y0s : array_like, shape (n, 12) or (n, 19)
-        Initial states, all of one model (the length picks it, as in :func:`solve_one`).
+    y0s : array_like, shape (n, n_state)
+        Initial states, all of one model.
     ps, aps, eps : array_like, shape (n, ...)
-        Rows from :func:`pack` (aerodynamics rows padded by :func:`pack_many`).
+        Rows from :func:`pack` (aerodynamics rows padded by :func:`pack_many`), all of
+        one kernel: ``ps[:, 0]`` picks the right-hand side, as in :func:`solve_one`.
     duration, dt : float
         Longest run and output interval [s].
     rtol, atol : float
@@ -512,7 +669,8 @@ def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=Tru
     if nb is None:  # pragma: no cover
         raise ImportError("the fast path needs numba: pip install '.[fast]'")
     y0s = np.ascontiguousarray(y0s, float)
-    ps, aps, eps = (np.ascontiguousarray(a, float) for a in (ps, aps, eps))
+    rhs, ps = _with_kernel(np.atleast_2d(ps))
+    aps, eps = (np.ascontiguousarray(a, float) for a in (aps, eps))
     out = np.empty((y0s.shape[0], len(SUMMARY_FIELDS)))
     args = (float(duration), float(dt), float(rtol), float(atol), bool(ground))
     n = y0s.shape[0]
@@ -530,7 +688,7 @@ def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=Tru
         try:  # from the first submit on: a signal at any point must stop the runs begun
             for a, b in zip(bounds[:-1], bounds[1:]):
                 if b > a:
-                    jobs.append(pool.submit(_many, y0s[a:b], ps[a:b], aps[a:b], eps[a:b], *args, out[a:b], control))
+                    jobs.append(pool.submit(_many, rhs, y0s[a:b], ps[a:b], aps[a:b], eps[a:b], *args, out[a:b], control))
             pending = set(jobs)
             while pending:
                 _, pending = wait(pending, timeout=0.1, return_when=FIRST_EXCEPTION)
@@ -594,8 +752,10 @@ def warm() -> None:
     y0 = np.zeros((2, kernel.N_STATE))
     y0[:, kernel.I_W] = 10.0
     y0[:, kernel.I_H] = 100.0
-    p = np.tile([100.0, 800.0, 7000.0, 7000.0, 80.0, 10.0, 15.0, 1.0, 0.0, 7.6, 33.0], (2, 1))
+    p = np.tile([kernel.KERNEL_ID, 100.0, 800.0, 7000.0, 7000.0, 80.0, 10.0, 15.0, 1.0, 0.0, 7.6, 33.0], (2, 1))
     ap = np.tile([kernel.AERO_POLYNOMIAL, 23.0, 0.7, -5.7, 0.44], (2, 1))
     ep = np.tile([kernel.ATM_CONSTANT, 1.2, 1.0, kernel.GRAVITY_CONSTANT, 9.8, 1.0], (2, 1))
     solve_many(y0, p, ap, ep, 0.5, 0.25)
     solve_one(y0[0], p[0], ap[0], ep[0], 0.5, 0.25)
+    for kid in _KERNEL_SOURCES:  # every registered kernel's right-hand side
+        compiled_rhs(kid)

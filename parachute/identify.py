@@ -264,7 +264,7 @@ if fast.nb is not None:
     _jit = dict(getattr(fast, "_JIT", {"cache": True}), nogil=True)
 
     @fast.nb.njit(**_jit)
-    def _sample_many(y0s, ps, aps, eps, t_bound, dt, rtol, atol, accel, out, acc, status, control):
+    def _sample_many(rhs, y0s, ps, aps, eps, t_bound, dt, rtol, atol, accel, out, acc, status, control):
         # fast's RK45 (no ground stop), each row's samples at k dt and, when asked, the
         # specific force at O in canopy axes: f = v' + w x v - R^T (0, 0, g)
         n_t = out.shape[1]
@@ -273,7 +273,7 @@ if fast.nb is not None:
         f = np.empty(y0s.shape[1])
         for r in range(y0s.shape[0]):
             ns, _, _, _, st = fast._integrate(
-                y0s[r], ps[r], aps[r], eps[r], t_bound, dt, rtol, atol, False, samples, steps, control
+                rhs, y0s[r], ps[r], aps[r], eps[r], t_bound, dt, rtol, atol, False, samples, steps, control
             )
             status[r] = st if st != 0 else (0 if ns >= n_t else -9)
             if status[r] != 0:
@@ -282,7 +282,7 @@ if fast.nb is not None:
             if accel:
                 for k in range(n_t):
                     y = samples[k]
-                    fast._fun(y, ps[r], aps[r], eps[r], f)
+                    fast._fun(rhs, y, ps[r], aps[r], eps[r], f)
                     g = fast._gravity_k(eps[r], y[11])
                     u, v, w, p, q, rr = y[0], y[1], y[2], y[3], y[4], y[5]
                     sf, cf, st_, ct_ = np.sin(y[6]), np.cos(y[6]), np.sin(y[7]), np.cos(y[7])
@@ -295,6 +295,7 @@ def _fly(y0s, ps, aps, eps, n_t, dt, accel):
     """States (m, n_t, 12), specific forces (m, n_t, 3) and status (m,) of m runs, on threads."""
     if fast.nb is None:  # pragma: no cover - numba is a dependency of the fast extra
         raise ImportError("identification flies on the compiled path: pip install '.[fast]'")
+    rhs, ps = fast._with_kernel(ps)  # the right-hand side of the kernel id in ps[:, 0]
     m = y0s.shape[0]
     out = np.zeros((m, n_t, y0s.shape[1]))
     acc = np.zeros((m, n_t, 3))
@@ -303,13 +304,13 @@ def _fly(y0s, ps, aps, eps, n_t, dt, accel):
     control = np.array([0.0, float(getattr(fast, "MAX_STEPS", 10_000_000))])  # [stop, step budget]
     workers = max(1, min(fast.threads(), m))
     if workers == 1:
-        _sample_many(y0s, ps, aps, eps, *args, out, acc, status, control)
+        _sample_many(rhs, y0s, ps, aps, eps, *args, out, acc, status, control)
     else:
         from concurrent.futures import ThreadPoolExecutor
 
         bounds = np.linspace(0, m, workers + 1).astype(int)
         with ThreadPoolExecutor(workers) as pool:  # _sample_many releases the GIL
-            jobs = [pool.submit(_sample_many, y0s[a:b], ps[a:b], aps[a:b], eps[a:b], *args,
+            jobs = [pool.submit(_sample_many, rhs, y0s[a:b], ps[a:b], aps[a:b], eps[a:b], *args,
                                 out[a:b], acc[a:b], status[a:b], control)
                     for a, b in zip(bounds[:-1], bounds[1:]) if b > a]  # fmt: skip
             for job in jobs:

@@ -31,12 +31,13 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
-    "STATE", "N_STATE", "N_DYNAMIC", "N_PARAMS", "N_ENV",
+    "KERNEL_ID", "STATE", "N_STATE", "N_DYNAMIC", "N_PARAMS", "N_ENV",
     "I_U", "I_V", "I_W", "I_P", "I_Q", "I_R", "I_PHI", "I_THETA", "I_PSI", "I_NORTH", "I_EAST", "I_H",
     "ATM_CONSTANT", "ATM_EXPONENTIAL", "GRAVITY_CONSTANT", "GRAVITY_INVERSE_SQUARE",
     "AERO_POLYNOMIAL", "AERO_TABLE", "SUMMARY_FIELDS",
     "exponential_density", "inverse_square_gravity", "density", "gravity",
     "polynomial_aero", "table_aero", "aero_coefficients", "total_alpha", "loads", "rhs", "summarize",
+    "aero_force", "impulses", "euler_rotation", "euler_dcm", "kinematics",
 ]  # fmt: skip
 
 #: Names of the state components, in order.
@@ -52,6 +53,8 @@ I_U, I_V, I_W, I_P, I_Q, I_R, I_PHI, I_THETA, I_PSI, I_NORTH, I_EAST, I_H = rang
 
 #: Length of the parameter vector.
 N_PARAMS = 11
+#: This kernel's id in ``p[0]`` of a packed vector (:func:`parachute.fast.register_kernel`).
+KERNEL_ID = 0
 _M, _K1, _IXX, _IYY, _IZZ, _A11, _A33, _A55, _A15, _ZCG, _S = range(N_PARAMS)
 
 #: Length of the environment vector and its kinds.
@@ -248,28 +251,139 @@ def loads(x, p, rho, g, cn, ct):
     C_N q S opposes the cross-flow (u, v) and the tangential force C_T q S opposes w,
     both at O (Eqs. 14-15), so they have no moment about O.
     """
-    u, v, w = x[I_U], x[I_V], x[I_W]
     phi, theta = x[I_PHI], x[I_THETA]
     mg = p[_M] * g
     ct_ = np.cos(theta)
     fgx = -mg * np.sin(theta)
     fgy = mg * np.sin(phi) * ct_
     fgz = mg * np.cos(phi) * ct_
-    s = np.sqrt(u * u + v * v)
-    qs = 0.5 * rho * (u * u + v * v + w * w) * p[_S]
-    if s.real > 1e-300:
-        fn = cn * qs / s
-    else:
-        fn = 0.0 * s
+    fax, fay, faz = aero_force(x[I_U], x[I_V], x[I_W], rho, p[_S], cn, ct)
     zc = p[_ZCG]
     return (
-        fgx - fn * u,
-        fgy - fn * v,
-        fgz - ct * qs,
+        fgx + fax,
+        fgy + fay,
+        fgz + faz,
         -zc * fgy,
         zc * fgx,
         0.0 * fgx,
     )
+
+
+def aero_force(u, v, w, rho, area, cn, ct):
+    """The aerodynamic force at O in body axes [N] (Eqs. 14-15).
+
+    Parameters
+    ----------
+    u, v, w : float or complex
+        Body velocity of O [m/s].
+    rho : float
+        Density [kg/m^3].
+    area : float
+        Reference area S [m^2].
+    cn, ct : float or complex
+        Aerodynamic coefficients at the current angle of attack.
+
+    Returns
+    -------
+    tuple
+        ``(F_x, F_y, F_z)``: the normal force C_N q S against the cross-flow (u, v),
+        the tangential force C_T q S against w.
+    """
+    s = np.sqrt(u * u + v * v)
+    qs = 0.5 * rho * (u * u + v * v + w * w) * area
+    if s.real > 1e-300:
+        fn = cn * qs / s
+    else:
+        fn = 0.0 * s
+    return -fn * u, -fn * v, -ct * qs
+
+
+def impulses(mx, mz, ix, iy, iz, k, u, v, w, pp, q, r):
+    """The impulse P = M ν and angular impulse H of an axisymmetric body with its fluid.
+
+    Parameters
+    ----------
+    mx, mz : float
+        m + ρA11 and m + ρA33 [kg].
+    ix, iy, iz : float
+        I_xx + ρA55, I_yy + ρA55 and I_zz about O [kg m^2].
+    k : float
+        The first moment K = K1 + ρA15 [kg m].
+    u, v, w, pp, q, r : float or complex
+        Body velocity of O [m/s] and angular velocity [rad/s].
+
+    Returns
+    -------
+    tuple
+        ``(P1, P2, P3, H1, H2, H3)``: P = ((m+A11)u + K q, (m+A11)v − K p, (m+A33)w),
+        H = ((Ixx+A55)p − K v, (Iyy+A55)q + K u, Izz r).
+    """
+    return mx * u + k * q, mx * v - k * pp, mz * w, ix * pp - k * v, iy * q + k * u, iz * r
+
+
+def euler_rotation(sf, cf, st, ct, sp, cp):
+    """The entries of R, body to NED axes for 3-2-1 Euler angles, row by row.
+
+    The one rotation matrix of the package: :func:`euler_dcm` and :func:`kinematics`
+    read it.
+
+    Parameters
+    ----------
+    sf, cf, st, ct, sp, cp : float or complex
+        Sines and cosines of φ, θ and ψ.
+
+    Returns
+    -------
+    tuple
+        ``(R00, R01, R02, R10, R11, R12, R20, R21, R22)``.
+    """
+    return (
+        ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp,
+        ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp,
+        -st, sf * ct, cf * ct,
+    )  # fmt: skip
+
+
+def euler_dcm(phi, theta, psi, out):
+    """Fill ``out`` (3x3) with R, body to NED axes, for 3-2-1 Euler angles [rad].
+
+    Parameters
+    ----------
+    phi, theta, psi : float or complex
+        Roll, pitch, yaw [rad].
+    out : array, shape (3, 3)
+    """
+    e = euler_rotation(np.sin(phi), np.cos(phi), np.sin(theta), np.cos(theta), np.sin(psi), np.cos(psi))
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = e[3 * i + j]
+
+
+def kinematics(u, v, w, pp, q, r, phi, theta, psi, out):
+    """Fill the Euler-angle rates and the NED velocity of O (``out[I_PHI:]``).
+
+    Parameters
+    ----------
+    u, v, w : float or complex
+        Body velocity of O [m/s].
+    pp, q, r : float or complex
+        Body angular velocity [rad/s].
+    phi, theta, psi : float or complex
+        3-2-1 Euler angles [rad].
+    out : array, shape (>= 12,)
+        Its :data:`I_PHI` ... :data:`I_H` entries are filled (h = −z_NED).
+    """
+    sf, cf = np.sin(phi), np.cos(phi)
+    st, cth = np.sin(theta), np.cos(theta)
+    sp, cp = np.sin(psi), np.cos(psi)
+    a = q * sf + r * cf
+    out[I_PHI] = pp + a * st / cth
+    out[I_THETA] = q * cf - r * sf
+    out[I_PSI] = a / cth
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = euler_rotation(sf, cf, st, cth, sp, cp)
+    out[I_NORTH] = r00 * u + r01 * v + r02 * w
+    out[I_EAST] = r10 * u + r11 * v + r12 * w
+    out[I_H] = -(r20 * u + r21 * v + r22 * w)
 
 
 def rhs(x, p, rho, g, cn, ct, out):
@@ -302,13 +416,7 @@ def rhs(x, p, rho, g, cn, ct, out):
     iz = p[_IZZ]
     k = p[_K1] + rho * p[_A15]
     fx, fy, fz, mox, moy, moz = loads(x, p, rho, g, cn, ct)
-    # impulses
-    p1 = mx * u + k * q
-    p2 = mx * v - k * pp
-    p3 = mz * w
-    h1 = ix * pp - k * v
-    h2 = iy * q + k * u
-    h3 = iz * r
+    p1, p2, p3, h1, h2, h3 = impulses(mx, mz, ix, iy, iz, k, u, v, w, pp, q, r)
     # right-hand sides of M nu_dot = f
     f1 = fx - (q * p3 - r * p2)
     f2 = fy - (r * p1 - pp * p3)
@@ -325,18 +433,8 @@ def rhs(x, p, rho, g, cn, ct, out):
     out[I_P] = (mx * f4 + k * f2) / d_vp
     out[I_W] = f3 / mz
     out[I_R] = f6 / iz
-    # 3-2-1 Euler kinematics, Eqs. (38)-(40) when linearized
-    sf, cf = np.sin(phi), np.cos(phi)
-    st, cth = np.sin(theta), np.cos(theta)
-    sp, cp = np.sin(psi), np.cos(psi)
-    a = q * sf + r * cf
-    out[I_PHI] = pp + a * st / cth
-    out[I_THETA] = q * cf - r * sf
-    out[I_PSI] = a / cth
-    # NED position of O; h = -z_NED
-    out[I_NORTH] = cth * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w
-    out[I_EAST] = cth * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w
-    out[I_H] = st * u - sf * cth * v - cf * cth * w
+    # 3-2-1 Euler kinematics (Eqs. (38)-(40) when linearized) and the NED position of O
+    kinematics(u, v, w, pp, q, r, phi, theta, psi, out)
 
 
 def summarize(x, n, t_end, reason, status, out):

@@ -51,7 +51,7 @@ import numpy as np
 from . import kernel
 
 __all__ = [
-    "STATE9", "N_STATE9", "N_DYNAMIC9", "N_PARAMS9", "I_P2", "I_Q2", "I_R2", "I_E0", "I_E1", "I_E2",
+    "KERNEL_ID", "STATE9", "N_STATE9", "N_DYNAMIC9", "N_PARAMS9", "I_P2", "I_Q2", "I_R2", "I_E0", "I_E1", "I_E2",
     "I_E3", "DYNAMIC9", "euler_dcm", "quaternion_dcm", "relative_dcm", "system", "solve", "rhs",
     "energy", "impulse_ned", "joint_angle",
 ]  # fmt: skip
@@ -69,30 +69,13 @@ DYNAMIC9: tuple[str, ...] = kernel.STATE[: kernel.N_DYNAMIC] + STATE9[kernel.N_S
 
 #: Length of the parameter vector.
 N_PARAMS9 = 14
+#: This kernel's id in ``p[0]`` of a packed vector (:func:`parachute.fast.register_kernel`).
+KERNEL_ID = 1
 _MC, _ICT, _ICZ, _MP, _IP, _LC, _L2, _KJ, _DJ, _A11, _A33, _A55, _A15, _S = range(N_PARAMS9)
 
 
-def euler_dcm(phi, theta, psi, out):
-    """Fill ``out`` (3x3) with R1, canopy to NED, for 3-2-1 Euler angles [rad].
-
-    Parameters
-    ----------
-    phi, theta, psi : float or complex
-        Roll, pitch, yaw [rad].
-    out : array, shape (3, 3)
-    """
-    sf, cf = np.sin(phi), np.cos(phi)
-    st, ct = np.sin(theta), np.cos(theta)
-    sp, cp = np.sin(psi), np.cos(psi)
-    out[0, 0] = ct * cp
-    out[0, 1] = sf * st * cp - cf * sp
-    out[0, 2] = cf * st * cp + sf * sp
-    out[1, 0] = ct * sp
-    out[1, 1] = sf * st * sp + cf * cp
-    out[1, 2] = cf * st * sp - sf * cp
-    out[2, 0] = -st
-    out[2, 1] = sf * ct
-    out[2, 2] = cf * ct
+#: R1, canopy to NED, for 3-2-1 Euler angles: :func:`parachute.kernel.euler_dcm` (the one rotation matrix).
+euler_dcm = kernel.euler_dcm
 
 
 def quaternion_dcm(e0, e1, e2, e3, out):
@@ -127,7 +110,7 @@ def relative_dcm(x, r1, r2, r12):
     r1, r2, r12 : array, shape (3, 3)
         Filled.
     """
-    euler_dcm(x[kernel.I_PHI], x[kernel.I_THETA], x[kernel.I_PSI], r1)
+    kernel.euler_dcm(x[kernel.I_PHI], x[kernel.I_THETA], x[kernel.I_PSI], r1)
     quaternion_dcm(x[I_E0], x[I_E1], x[I_E2], x[I_E3], r2)
     for i in range(3):
         for j in range(3):
@@ -174,21 +157,11 @@ def system(x, p, rho, g, cn, ct, mm, f):
     ix = p[_ICT] + rho * p[_A55]
     iz = p[_ICZ]
     k = rho * p[_A15]
-    p1 = mx * u + k * q
-    p2_ = mx * v - k * pp
-    p3 = mz * w
-    h1 = ix * pp - k * v
-    h2 = ix * q + k * u
-    h3 = iz * r
+    p1, p2_, p3, h1, h2, h3 = kernel.impulses(mx, mz, ix, ix, iz, k, u, v, w, pp, q, r)
     # gravity direction (down) in canopy axes
     gx, gy, gz = r1[2, 0], r1[2, 1], r1[2, 2]
     # aerodynamics at O
-    s = np.sqrt(u * u + v * v)
-    qs = 0.5 * rho * (u * u + v * v + w * w) * p[_S]
-    if s.real > 1e-300:
-        fn = cn * qs / s
-    else:
-        fn = 0.0 * s
+    fax, fay, faz = kernel.aero_force(u, v, w, rho, p[_S], cn, ct)
     # bias acceleration of the payload centre, b = w1 x v + w1 x (w1 x c) + R12 (w2 x (w2 x l))
     wcx, wcy = q * lc, -pp * lc  # w1 x c
     bx = (q * w - r * v) + (q * 0.0 - r * wcy)
@@ -234,9 +207,9 @@ def system(x, p, rho, g, cn, ct, mm, f):
     for i in range(6, 9):
         mm[i, i] += ip
     wc = mc * g
-    f[0] = -fn * u + wc * gx - (q * p3 - r * p2_)
-    f[1] = -fn * v + wc * gy - (r * p1 - pp * p3)
-    f[2] = -ct * qs + wc * gz - (pp * p2_ - q * p1)
+    f[0] = fax + wc * gx - (q * p3 - r * p2_)
+    f[1] = fay + wc * gy - (r * p1 - pp * p3)
+    f[2] = faz + wc * gz - (pp * p2_ - q * p1)
     f[3] = -(q * h3 - r * h2) - (v * p3 - w * p2_) + tj1
     f[4] = -(r * h1 - pp * h3) - (w * p1 - u * p3) + tj2
     f[5] = -(pp * h2 - q * h1) - (u * p2_ - v * p1) + tj3
@@ -293,7 +266,7 @@ def rhs(x, p, rho, g, cn, ct, out):
     Notes
     -----
     Accelerations from :func:`system` and :func:`solve`; the canopy's Euler and
-    position kinematics as :func:`parachute.kernel.rhs`; the quaternion rate
+    position kinematics :func:`parachute.kernel.kinematics`; the quaternion rate
     ė = ½ e ⊗ (0, ω2).
     """
     zero = 0.0 * x[0]
@@ -311,19 +284,8 @@ def rhs(x, p, rho, g, cn, ct, out):
     out[I_P2] = acc[6]
     out[I_Q2] = acc[7]
     out[I_R2] = acc[8]
-    u, v, w = x[kernel.I_U], x[kernel.I_V], x[kernel.I_W]
-    pp, q, r = x[kernel.I_P], x[kernel.I_Q], x[kernel.I_R]
-    phi, theta, psi = x[kernel.I_PHI], x[kernel.I_THETA], x[kernel.I_PSI]
-    sf, cf = np.sin(phi), np.cos(phi)
-    st, cth = np.sin(theta), np.cos(theta)
-    sp, cp = np.sin(psi), np.cos(psi)
-    a = q * sf + r * cf
-    out[kernel.I_PHI] = pp + a * st / cth
-    out[kernel.I_THETA] = q * cf - r * sf
-    out[kernel.I_PSI] = a / cth
-    out[kernel.I_NORTH] = cth * cp * u + (sf * st * cp - cf * sp) * v + (cf * st * cp + sf * sp) * w
-    out[kernel.I_EAST] = cth * sp * u + (sf * st * sp + cf * cp) * v + (cf * st * sp - sf * cp) * w
-    out[kernel.I_H] = st * u - sf * cth * v - cf * cth * w
+    kernel.kinematics(x[kernel.I_U], x[kernel.I_V], x[kernel.I_W], x[kernel.I_P], x[kernel.I_Q], x[kernel.I_R],
+                      x[kernel.I_PHI], x[kernel.I_THETA], x[kernel.I_PSI], out)  # fmt: skip
     e0, e1, e2, e3 = x[I_E0], x[I_E1], x[I_E2], x[I_E3]
     p2, q2, r2 = x[I_P2], x[I_Q2], x[I_R2]
     out[I_E0] = -0.5 * (e1 * p2 + e2 * q2 + e3 * r2)

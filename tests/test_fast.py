@@ -7,7 +7,7 @@ import pytest
 
 pytest.importorskip("numba")
 
-from parachute import ensemble, fast  # noqa: E402
+from parachute import ensemble, fast, kernel  # noqa: E402
 from parachute.cli import main  # noqa: E402
 from parachute.dynamics import Model  # noqa: E402
 from parachute.presets import get_preset  # noqa: E402
@@ -104,10 +104,13 @@ def test_compiled_rhs_is_the_kernel():
     from parachute.inertia import mass_matrix
 
     pr, m, x0, p, ap, ep = _vectors()
-    out = np.empty(12)
-    fast._fun(x0, p, ap, ep, out)
     ref = m.rhs(0.0, x0)
-    np.testing.assert_allclose(out, ref, rtol=0, atol=eval_tol(ref, np.linalg.cond(mass_matrix(pr.params))))
+    tol = eval_tol(ref, np.linalg.cond(mass_matrix(pr.params)))
+    # the built-in kernel inlined (None), and the same kernel through the registry's function pointer
+    for rhs in (None, fast.compiled_rhs(p[0])):
+        out = np.empty(12)
+        fast._fun(rhs, x0, p, ap, ep, out)
+        np.testing.assert_allclose(out, ref, rtol=0, atol=tol)
 
 
 def test_ensemble_agrees_with_reference_path():
@@ -261,3 +264,88 @@ def test_warm_fills_the_cache(tmp_path):
     again = subprocess.run([sys.executable, "-c", "from parachute import fast; print(fast.cache_ready())"],
                            env=env, capture_output=True, text=True, check=True)  # fmt: skip
     assert again.stdout.strip() == "True"
+
+
+# ------------------------------------------------------------------ the kernel registry
+_TOY_ID = 41  # far from the built-in ids (0, 1) and from any other test's
+
+
+def _toy_rhs(x, p, rho, g, cn, ct, out):
+    """A third kernel: the 6-DoF kernel (``p[:11]``) plus a point-mass drag ``p[11]`` [kg/m] along w."""
+    kernel.rhs(x, p, rho, g, cn, ct, out)
+    out[kernel.I_W] -= p[11] * x[kernel.I_W] * abs(x[kernel.I_W]) / p[0]
+
+
+def _toy_vectors(drag):
+    pr, m, x0, p, ap, ep = _vectors()
+    fast.register_kernel(_TOY_ID, _toy_rhs)
+    return pr, m, x0, np.concatenate([[_TOY_ID], p[1:], [drag]]), ap, ep
+
+
+def test_a_registered_kernel_flies_without_an_edit_of_fast():
+    """A third kernel reaches solve_one and solve_many by register_kernel alone.
+
+    With no drag it is the 6-DoF kernel through a function pointer, so its run agrees with the
+    built-in kernel's within the global-error bound (``_bounds``: rounding may move the steps,
+    fastmath may contract differently across the call); with drag it is slower to the ground
+    by the drag's work, and its one evaluation is the Python kernel's within ``eval_tol``.
+    """
+    from parachute.inertia import mass_matrix
+
+    pr, m, x0, p, ap, ep = _toy_vectors(0.0)
+    _, x, _, _, status = fast.solve_one(x0, p, ap, ep, 400.0, 0.05)
+    _, x6, _, _, _ = fast.solve_one(x0, np.concatenate([[0.0], p[1:12]]), ap, ep, 400.0, 0.05)
+    _, x12, *_ = fast.solve_one(x0, np.concatenate([[0.0], p[1:12]]), ap, ep, 400.0, 0.05, 1e-12, 1e-12)
+    assert status == fast.STATUS_OK and len(x) == len(x6)
+    assert_within_global_error(x, x6, x12, what="toy kernel, no drag")
+    p_drag = p.copy()
+    p_drag[-1] = 5.0
+    out = np.empty(12)
+    fast._fun(fast.compiled_rhs(_TOY_ID), x0, p_drag, ap, ep, out)
+    py = np.empty(12)
+    h = x0[kernel.I_H]
+    cn, ct = kernel.aero_coefficients(kernel.total_alpha(x0[0], x0[1], x0[2]), ap)
+    _toy_rhs(x0, p_drag[1:], kernel.density(ep, h), kernel.gravity(ep, h), cn, ct, py)
+    np.testing.assert_allclose(out, py, rtol=0, atol=eval_tol(py, np.linalg.cond(mass_matrix(pr.params))))
+    rows = fast.solve_many(np.tile(x0, (2, 1)), np.vstack([p, p_drag]), np.tile(ap, (2, 1)), np.tile(ep, (2, 1)), 400.0, 0.05)
+    t_end = fast.SUMMARY_FIELDS.index("t_end")
+    assert (rows[:, fast.SUMMARY_FIELDS.index("status")] == fast.STATUS_OK).all()
+    assert rows[1, t_end] > rows[0, t_end]  # the drag slows the descent
+
+
+def test_register_kernel_refuses_bad_ids():
+    fast.register_kernel(_TOY_ID, _toy_rhs)
+    fast.register_kernel(_TOY_ID, _toy_rhs)  # the same function again: nothing to do
+    with pytest.raises(ValueError, match="kernel id 41 is taken by"):
+        fast.register_kernel(_TOY_ID, test_register_kernel_refuses_bad_ids)
+    with pytest.raises(ValueError, match="kernel id 0 is taken by parachute.kernel.rhs"):
+        fast.register_kernel(0, _toy_rhs)
+    for bad in (-1, 1.5, True, "2", None):
+        with pytest.raises(ValueError, match="kernel_id must be an integer >= 0"):
+            fast.register_kernel(bad, _toy_rhs)
+
+
+def test_unknown_and_mixed_kernel_ids_are_refused():
+    pr, m, x0, p, ap, ep = _vectors()
+    with pytest.raises(ValueError, match=r"no compiled kernel has id 99 \(registered: \[0, 1"):
+        fast.solve_one(x0, np.concatenate([[99.0], p[1:]]), ap, ep, 1.0, 0.5)
+    with pytest.raises(ValueError, match=r"no compiled kernel has id 0\.5 "):
+        fast.compiled_rhs(0.5)
+    ps = np.vstack([p, np.concatenate([[1.0], p[1:]])])
+    with pytest.raises(ValueError, match=r"the packed rows mix kernels \[0\.0, 1\.0\]"):
+        fast.solve_many(np.tile(x0, (2, 1)), ps, np.tile(ap, (2, 1)), np.tile(ep, (2, 1)), 1.0, 0.5)
+
+
+def test_no_exec_in_the_compiled_path():
+    """The kernels are compiled as they are (numba's register_jitable), not executed again."""
+    import ast
+    import inspect
+
+    from parachute import kernel9
+
+    tree = ast.parse(inspect.getsource(fast))
+    calls = {n.func.id for n in ast.walk(tree) if isinstance(n, ast.Call) and isinstance(n.func, ast.Name)}
+    assert not {"exec", "eval", "compile"} & calls
+    assert "parachute._kernel_jit" not in __import__("sys").modules
+    # the reference path's functions are the plain Python functions
+    assert inspect.isfunction(kernel.rhs) and inspect.isfunction(kernel9.rhs)
