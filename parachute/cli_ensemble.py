@@ -58,29 +58,11 @@ def _check_joint_ranges(params, vary) -> None:
                     raise InputError(f"--vary {name}: {vary[name]}: at {end:g}, {exc}") from None
 
 
-def cmd_montecarlo(args) -> int:
-    """``parachute montecarlo``: draw, fly, and print percentiles, streaming in batches.
-
-    Memory stays bounded whatever ``--n``: :func:`parachute.ensemble.montecarlo` draws
-    and flies batches, keeps exact counters and a bounded sample for the percentiles,
-    and each batch is appended to the ``--out`` Parquet file as it finishes.
-
-    Parameters
-    ----------
-    args : argparse.Namespace
-        The parsed arguments.
-
-    Returns
-    -------
-    int
-        The exit status.
-    """
-    import contextlib
-    import sys
-
-    from .ensemble import RESERVOIR, VaryError, draw, montecarlo, parse_vary, run
+def _montecarlo_inputs(args):
+    """``montecarlo``'s inputs, each checked before any run: ``(params, preset, n, seed, vary,
+    duration)``; the nominal case must glide (exit 3) with results in range."""
+    from .ensemble import VaryError, draw, parse_vary
     from .equilibrium import NoEquilibriumError, find_equilibrium
-    from .io import atomic_path
     from .presets import get_preset
 
     params, _ = resolve_params(args)
@@ -105,6 +87,51 @@ def cmd_montecarlo(args) -> int:
     check_results(args, {"nominal": nominal.to_dict()})
     if args.scheduler is not None:
         _check_scheduler(args.scheduler)
+    return params, preset, n, seed, vary, duration
+
+
+def _raise_first_failure(first_failure: list, n: int) -> None:
+    """Every draw failed: raise the first one's failure, with its own status and reason."""
+    from .ensemble import DrawError
+    from .equilibrium import NoEquilibriumError
+    from .simulate import IntegrationError
+
+    run_id, why = first_failure[0] if first_failure else (0, "")
+    if why.startswith("no equilibrium: "):
+        raise DrawError(run_id, NoEquilibriumError(why[len("no equilibrium: "):]))
+    if why:
+        import numpy as np
+
+        err = IntegrationError(why, 0.0, np.zeros(0))
+        err.args = (why.removeprefix("compiled integration failed: "),)  # the reason alone
+        raise DrawError(run_id, err) from None
+    raise InputError(f"every one of the {n} draws failed")
+
+
+def cmd_montecarlo(args) -> int:
+    """``parachute montecarlo``: draw, fly, and print percentiles, streaming in batches.
+
+    Memory stays bounded whatever ``--n``: :func:`parachute.ensemble.montecarlo` draws
+    and flies batches, keeps exact counters and a bounded sample for the percentiles,
+    and each batch is appended to the ``--out`` Parquet file as it finishes.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed arguments.
+
+    Returns
+    -------
+    int
+        The exit status.
+    """
+    import contextlib
+    import sys
+
+    from .ensemble import RESERVOIR, montecarlo
+    from .io import atomic_path
+
+    params, preset, n, seed, vary, duration = _montecarlo_inputs(args)
     method = "reference" if args.reference else "fast"
     on_error = "record" if args.keep_going else "raise"
     if method == "fast":
@@ -145,19 +172,7 @@ def cmd_montecarlo(args) -> int:
                               on_batch=append, progress=bar, method=method,
                               scheduler=scheduler, duration=duration, on_error=on_error)  # fmt: skip
             if summ.failed == n:  # nothing to summarize: the first failure's own status and reason
-                run_id, why = first_failure[0] if first_failure else (0, "")
-                from .ensemble import DrawError
-                from .simulate import IntegrationError
-
-                if why.startswith("no equilibrium: "):
-                    raise DrawError(run_id, NoEquilibriumError(why[len("no equilibrium: "):]))
-                if why:
-                    import numpy as np
-
-                    err = IntegrationError(why, 0.0, np.zeros(0))
-                    err.args = (why.removeprefix("compiled integration failed: "),)  # the reason alone
-                    raise DrawError(run_id, err) from None
-                raise InputError(f"every one of the {n} draws failed")
+                _raise_first_failure(first_failure, n)
             if writer is not None:
                 writer.close()
                 writer = None

@@ -954,6 +954,32 @@ class MonteCarloSummary:
     sample_size: int
 
 
+class _Reservoir:
+    """A uniform sample of at most ``size`` rows of a stream (Algorithm R, a batch at a time)."""
+
+    def __init__(self, size: int, width: int, rng: np.random.Generator):
+        self.sample = np.empty((size, width))
+        self.rng = rng  # the reservoir's own stream
+        self.seen = 0
+
+    def add(self, vals: np.ndarray) -> None:
+        """Offer the rows ``vals``; the last write to a slot wins."""
+        k = np.arange(self.seen, self.seen + len(vals))
+        self.seen += len(vals)
+        fill = k < len(self.sample)
+        self.sample[k[fill]] = vals[fill]
+        if (~fill).any():
+            j = self.rng.integers(0, k[~fill] + 1)
+            hit = j < len(self.sample)
+            slots, rows = j[hit], vals[~fill][hit]
+            last = len(slots) - 1 - np.unique(slots[::-1], return_index=True)[1]
+            self.sample[slots[last]] = rows[last]
+
+    def rows(self) -> np.ndarray:
+        """The sample so far."""
+        return self.sample[: min(self.seen, len(self.sample))]
+
+
 def montecarlo(
     preset: Preset | str,
     n: int,
@@ -1022,10 +1048,9 @@ def montecarlo(
     preset = as_preset(preset)
     n_batches = -(-int(n) // int(batch))
     children = np.random.SeedSequence(int(seed)).spawn(n_batches + 1)
-    pick = np.random.default_rng(children[-1])  # the reservoir's own stream
     numeric = [c for c in RUN_COLUMNS if c != "ground"]
-    sample = np.empty((min(int(n), RESERVOIR), len(numeric)))
-    ground = stable = failed = seen = ok = 0  # the counters cover the draws that flew
+    reservoir = _Reservoir(min(int(n), RESERVOIR), len(numeric), np.random.default_rng(children[-1]))
+    ground = stable = failed = seen = 0  # the counters cover the draws that flew
     lateral: dict = {}
     for b in range(n_batches):
         size = min(int(batch), int(n) - b * int(batch))
@@ -1043,23 +1068,12 @@ def montecarlo(
         stable += int(flew["long_stable"].sum())
         for k, v in flew["lat_verdict"].value_counts().items():
             lateral[k] = lateral.get(k, 0) + int(v)
-        vals = flew[numeric].to_numpy(float)
-        k = np.arange(ok, ok + len(flew))
-        ok += len(flew)
-        fill = k < len(sample)
-        sample[k[fill]] = vals[fill]
-        if (~fill).any():  # Algorithm R, one batch at a time; the last write to a slot wins
-            ks = k[~fill]
-            j = pick.integers(0, ks + 1)
-            hit = j < len(sample)
-            slots, rows = j[hit], vals[~fill][hit]
-            last = len(slots) - 1 - np.unique(slots[::-1], return_index=True)[1]
-            sample[slots[last]] = rows[last]
+        reservoir.add(flew[numeric].to_numpy(float))
         seen += size
         if on_batch is not None:
             on_batch(out)
-    frame = pd.DataFrame(sample[: min(ok, len(sample))], columns=numeric)
-    flown = max(ok, 1)
+    frame = pd.DataFrame(reservoir.rows(), columns=numeric)
+    flown = max(reservoir.seen, 1)
     return MonteCarloSummary(
         n=int(n), seed=int(seed), ground_fraction=ground / flown, long_stable_fraction=stable / flown,
         lateral=lateral, failed=failed, percentiles=percentiles(frame), sample_size=len(frame),

@@ -167,38 +167,10 @@ def __getattr__(name: str):
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _build() -> dict:
-    #: Table 6 ringsail ellipsoid, used for the K_55 estimates of both presets.
-    _TABLE6 = ellipsoid_estimate(12.3, 16.6)
-    #: K_55 from Lamb's rotational coefficient of the Table 6 spheroid, halved like Kidane's
-    #: K_11 for a canopy open at its base.  An estimate, not a paper value.
-    K55_ESTIMATE = 0.5 * lamb_coefficients(12.3, 16.6).k55
-
-    _BASE_IT, _BASE_IZ = lumped_inertia(
-        _BASE_M, _BASE_Z, BASELINE_CANOPY_MASS, _BASE_D / 2, BASELINE_PAYLOAD_RADIUS
-    )
-
-    BASELINE = Parachute(
-        mass=_BASE_M,  # Table 1
-        diameter=_BASE_D,  # Table 1 (printed unit m^2 is a typo for m)
-        density=1.225,  # Table 1
-        gravity=9.81,  # Table 1
-        k11=0.25,  # Table 1
-        k33=0.4,  # Table 1
-        k55=K55_ESTIMATE,  # gap: Lamb spheroid estimate (module docstring)
-        k15=0.0,  # Eaton and the paper neglect A_15
-        ai_scale=1.0,  # Eq. (23), k = 1
-        cn_alpha=0.4,  # Table 1 [1/deg] (confirmed by Table 2)
-        ct_trim=0.7,  # Table 1 (C_T0)
-        ct_alpha=-0.1,  # Table 1, per degree (confirmed by Table 2)
-        alpha_trim_deg=25.0,  # Table 1
-        z_cg=_BASE_Z,  # Table 1
-        ixx=_BASE_IT,  # gap: lumped_inertia, 10 kg canopy shell + 95.8 kg payload
-        iyy=_BASE_IT,  # gap: as ixx (axisymmetric)
-        izz=_BASE_IZ,  # gap: lumped_inertia
-        first_moment=None,  # gap: K_1 = m z_CG, the rigid-body identity
-    )
+def _baseline(k55: float) -> Parachute:
     """Table 1 baseline (Eaton's subsonic circular parachute), Table 2's equilibrium.
+
+    ``k55`` is the Lamb estimate of :func:`_build`.
 
     Gaps filled (none of these is printed in the paper):
 
@@ -217,32 +189,38 @@ def _build() -> dict:
     Section IV's minimum C_Nα at 1 kg/m^3 (printed 0.012 /deg) is a result of these
     choices; nothing here was fitted to it (see ``book/assumptions.md``).
     """
-
-    _MARS_M = 3354.0
-    _MARS_K1 = 1.575e5
-    _MARS_H0 = 8000.0
-
-    MARS_RINGSAIL = Parachute(
-        mass=_MARS_M,  # Table 4
-        diameter=14.944,  # Table 4 (printed unit m^2 is a typo for m)
-        density=MARS_ATMOSPHERE.density(_MARS_H0),  # at the Table 7 altitude, 8 km
-        gravity=MARS_GRAVITY.acceleration(_MARS_H0),  # inverse-square Mars gravity at 8 km
-        k11=round(_TABLE6.k11, 3),  # Table 6 (0.398)
-        k33=round(_TABLE6.k33, 3),  # Table 6 (0.468)
-        k55=K55_ESTIMATE,  # gap: Lamb spheroid estimate
-        k15=0.0,  # neglected, as in the paper
-        ai_scale=1.0,
-        cn_alpha=0.00483,  # Table 5 [1/deg]
-        ct_trim=0.636,  # Table 5
-        ct_alpha=0.00582,  # Table 5 [1/deg]
-        alpha_trim_deg=8.90,  # Table 5
-        z_cg=_MARS_K1 / _MARS_M,  # erratum: K_1/m = 46.96 m, not the printed -9.186 m
-        ixx=7.470e6,  # gap: = I_yy (axisymmetric)
-        iyy=7.470e6,  # Table 4
-        izz=5040.5,  # Table 4
-        first_moment=_MARS_K1,  # Table 4
+    it, iz = lumped_inertia(_BASE_M, _BASE_Z, BASELINE_CANOPY_MASS, _BASE_D / 2, BASELINE_PAYLOAD_RADIUS)
+    return Parachute(
+        mass=_BASE_M,  # Table 1
+        diameter=_BASE_D,  # Table 1 (printed unit m^2 is a typo for m)
+        density=1.225,  # Table 1
+        gravity=9.81,  # Table 1
+        k11=0.25,  # Table 1
+        k33=0.4,  # Table 1
+        k55=k55,  # gap: Lamb spheroid estimate (module docstring)
+        k15=0.0,  # Eaton and the paper neglect A_15
+        ai_scale=1.0,  # Eq. (23), k = 1
+        cn_alpha=0.4,  # Table 1 [1/deg] (confirmed by Table 2)
+        ct_trim=0.7,  # Table 1 (C_T0)
+        ct_alpha=-0.1,  # Table 1, per degree (confirmed by Table 2)
+        alpha_trim_deg=25.0,  # Table 1
+        z_cg=_BASE_Z,  # Table 1
+        ixx=it,  # gap: lumped_inertia, 10 kg canopy shell + 95.8 kg payload
+        iyy=it,  # gap: as ixx (axisymmetric)
+        izz=iz,  # gap: lumped_inertia
+        first_moment=None,  # gap: K_1 = m z_CG, the rigid-body identity
     )
+
+
+#: Mass [kg] and first moment K_1 [kg m] of Table 4, and the altitude of Table 7 [m].
+_MARS_M, _MARS_K1, _MARS_H0 = 3354.0, 1.575e5, 8000.0
+
+
+def _mars_ringsail(k55: float, table6) -> Parachute:
     """MSL-class ringsail on Mars: Tables 4 (mass), 5 (aerodynamics), 6 (K_11, K_33).
+
+    ``k55`` is the Lamb estimate of :func:`_build`, ``table6`` the Table 6 ellipsoid
+    estimate (:func:`~parachute.inertia.ellipsoid_estimate` of a = 12.3 m, c = 16.6 m).
 
     Table 4 is not consistent with itself: its K_1 = 1.575e5 kg m and m = 3354 kg put
     the centre of mass K_1/m = 46.96 m below the canopy, and its I_yy = 7.470e6 kg m^2
@@ -255,23 +233,49 @@ def _build() -> dict:
     the exponential atmosphere and inverse-square gravity at the Table 7 altitude; the
     simulations take them from the altitude instead.
     """
+    return Parachute(
+        mass=_MARS_M,  # Table 4
+        diameter=14.944,  # Table 4 (printed unit m^2 is a typo for m)
+        density=MARS_ATMOSPHERE.density(_MARS_H0),  # at the Table 7 altitude, 8 km
+        gravity=MARS_GRAVITY.acceleration(_MARS_H0),  # inverse-square Mars gravity at 8 km
+        k11=round(table6.k11, 3),  # Table 6 (0.398)
+        k33=round(table6.k33, 3),  # Table 6 (0.468)
+        k55=k55,  # gap: Lamb spheroid estimate
+        k15=0.0,  # neglected, as in the paper
+        ai_scale=1.0,
+        cn_alpha=0.00483,  # Table 5 [1/deg]
+        ct_trim=0.636,  # Table 5
+        ct_alpha=0.00582,  # Table 5 [1/deg]
+        alpha_trim_deg=8.90,  # Table 5
+        z_cg=_MARS_K1 / _MARS_M,  # erratum: K_1/m = 46.96 m, not the printed -9.186 m
+        ixx=7.470e6,  # gap: = I_yy (axisymmetric)
+        iyy=7.470e6,  # Table 4
+        izz=5040.5,  # Table 4
+        first_moment=_MARS_K1,  # Table 4
+    )
 
+
+def _build() -> dict:
+    """The presets and the values the module exposes lazily (``_LAZY``)."""
     from .twobody import TwoBodyModel, TwoBodyParachute
 
+    # Table 6 ringsail ellipsoid, used for the K_55 estimates of both presets
+    _TABLE6 = ellipsoid_estimate(12.3, 16.6)
+    # K_55 from Lamb's rotational coefficient of the Table 6 spheroid, halved like Kidane's
+    # K_11 for a canopy open at its base: an estimate, not a paper value
+    K55_ESTIMATE = 0.5 * lamb_coefficients(12.3, 16.6).k55
+    BASELINE = _baseline(K55_ESTIMATE)
+    MARS_RINGSAIL = _mars_ringsail(K55_ESTIMATE, _TABLE6)
+    # Table 4's system split (parachute.twobody): a 31.0 kg canopy shell of radius D_P/2 at O and
+    # a 3323 kg payload sphere of radius 1.71 m whose centre is 47.40 m below O, which reproduce
+    # m, K_1, I_yy and I_zz exactly; the confluence is 35 m below O (issue 16), so the payload
+    # hangs 12.40 m below it.  The joint is free (joint_stiffness = joint_damping = 0).
     MARS_RINGSAIL_9DOF = TwoBodyParachute.from_rigid(MARS_RINGSAIL, confluence=35.0)
-    """Table 4's system split (:mod:`parachute.twobody`): a 31.0 kg canopy shell of radius
-    D_P/2 at O and a 3323 kg payload sphere of radius 1.71 m whose centre is 47.40 m below
-    O, which reproduce m, K_1, I_yy and I_zz exactly; the confluence is 35 m below O
-    (issue 16), so the payload hangs 12.40 m below it.  The joint is free
-    (``joint_stiffness = joint_damping = 0``); ``--set`` changes either.
-    """
-
+    # Table 1's system split: the 10 kg canopy shell and the 95.8 kg payload sphere of radius
+    # 0.3 m of lumped_inertia (the split gives them back), the payload's centre 8.38 m below O;
+    # the confluence at one projected diameter, 6.5 m below O (a stated choice: the paper gives
+    # no rigging), 1.88 m above the payload's centre.
     BASELINE_9DOF = TwoBodyParachute.from_rigid(BASELINE, confluence=6.5)
-    """Table 1's system split: the 10 kg canopy shell and the 95.8 kg payload sphere of
-    radius 0.3 m of :func:`lumped_inertia` (the split gives them back), the payload's
-    centre 8.38 m below O; the confluence is set at one projected diameter, 6.5 m below
-    O (a stated choice: the paper gives no rigging), 1.88 m above the payload's centre.
-    """
 
     PRESETS: dict[str, Preset] = {
         "baseline": Preset(
@@ -310,7 +314,7 @@ def _build() -> dict:
             PRESETS[rigid], name=f"{rigid}-9dof", params=params, tables=tables, description=description,
             initial=dict(PRESETS[rigid].initial), model=TwoBodyModel,
         )  # fmt: skip
-    return {"_TABLE6": _TABLE6, "K55_ESTIMATE": K55_ESTIMATE, "_BASE_IT": _BASE_IT, "_BASE_IZ": _BASE_IZ, "BASELINE": BASELINE, "_MARS_M": _MARS_M, "_MARS_K1": _MARS_K1, "_MARS_H0": _MARS_H0, "MARS_RINGSAIL": MARS_RINGSAIL, "PRESETS": PRESETS}
+    return {"K55_ESTIMATE": K55_ESTIMATE, "BASELINE": BASELINE, "MARS_RINGSAIL": MARS_RINGSAIL, "PRESETS": PRESETS}
 
 
 def get_preset(name: str) -> Preset:

@@ -285,6 +285,36 @@ def simulate(
     >>> tr.reason, round(float(tr.V[-1]), 3)
     ('ground', 8.425)
     """
+    x0 = _check_run(model, x0, duration, dt, rtol, atol, ground)
+    progress = _progress(progress)
+    i_h = model.state_names.index("h")
+    fun = _guarded_rhs(model, duration, progress, max_evaluations)
+
+    def hit_ground(t, y):
+        return y[i_h]
+
+    hit_ground.terminal = True
+    hit_ground.direction = -1
+    events = [hit_ground] if ground else None
+    from scipy.integrate import solve_ivp  # loaded on first use: slow to import
+
+    sol = solve_ivp(
+        fun, (0.0, duration), x0, method=method, rtol=rtol, atol=atol,
+        dense_output=True, events=events,
+    )  # fmt: skip
+    if sol.status == -1 or not np.all(np.isfinite(sol.y[:, -1])):
+        raise IntegrationError(sol.message, float(sol.t[-1]), sol.y[:, -1], names=model.state_names)
+    t_end = float(sol.t[-1])
+    reason = "ground" if sol.status == 1 else "duration"
+    t = sample_times(t_end, dt)
+    x = sol.sol(t).T
+    x[0] = x0
+    x[-1] = sol.y[:, -1]
+    return Trajectory(t=t, x=x, reason=reason, label=label, params=model.params, solution=sol)
+
+
+def _check_run(model, x0, duration, dt, rtol, atol, ground) -> np.ndarray:
+    """:func:`simulate`'s arguments checked (its Raises), ``x0`` as a float array."""
     x0 = np.asarray(x0, dtype=float)
     n_state = len(model.state_names)
     if x0.shape != (n_state,):
@@ -308,10 +338,21 @@ def simulate(
     i_h = model.state_names.index("h")
     if ground and not x0[i_h] > 0:
         raise ValueError(f"the start is at or below the ground (h = {x0[i_h]:g} m); start above it")
+    return x0
+
+
+def _progress(progress):
+    """``progress`` as a callable or None (``False`` also means none)."""
     if progress is False:
         progress = None
     if progress is not None and not callable(progress):
         raise ValueError(f"progress must be a callable progress(t, duration) or None, got {progress!r}")
+    return progress
+
+
+def _guarded_rhs(model, duration: float, progress, max_evaluations: int):
+    """``model.rhs`` for ``solve_ivp``: counted against the budget, reporting progress, and
+    stopping with :class:`IntegrationError` on a non-finite derivative."""
     reported = [0.0]
     evaluations = [0]
 
@@ -332,27 +373,7 @@ def simulate(
             raise IntegrationError("non-finite state derivative", float(t), np.asarray(y), names=model.state_names)
         return dy
 
-    def hit_ground(t, y):
-        return y[i_h]
-
-    hit_ground.terminal = True
-    hit_ground.direction = -1
-    events = [hit_ground] if ground else None
-    from scipy.integrate import solve_ivp  # loaded on first use: slow to import
-
-    sol = solve_ivp(
-        fun, (0.0, duration), x0, method=method, rtol=rtol, atol=atol,
-        dense_output=True, events=events,
-    )  # fmt: skip
-    if sol.status == -1 or not np.all(np.isfinite(sol.y[:, -1])):
-        raise IntegrationError(sol.message, float(sol.t[-1]), sol.y[:, -1], names=model.state_names)
-    t_end = float(sol.t[-1])
-    reason = "ground" if sol.status == 1 else "duration"
-    t = sample_times(t_end, dt)
-    x = sol.sol(t).T
-    x[0] = x0
-    x[-1] = sol.y[:, -1]
-    return Trajectory(t=t, x=x, reason=reason, label=label, params=model.params, solution=sol)
+    return fun
 
 
 def sample_times(t_end: float, dt: float) -> np.ndarray:

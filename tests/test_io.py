@@ -282,7 +282,8 @@ def test_two_body_frame_needs_two_body_params(two_body_run):
     import dataclasses
 
     tr = dataclasses.replace(two_body_run, params=two_body_run.params.rigid())
-    with pytest.raises(ValueError, match="19-state .* needs TwoBodyParachute params for the riser, got Parachute"):
+    with pytest.raises(ValueError, match=r"a 19-state trajectory does not fit Parachute params, whose model "
+                                         r"\(rigid \(6-DoF\)\) has 12 states"):
         tr.to_frame()
 
 
