@@ -14,6 +14,7 @@ from .cli_common import (
     check_results,
     check_suffix,
     count,
+    typed,
     check_size,
     emit,
     fmt,
@@ -156,10 +157,9 @@ def cmd_sensitivity(args) -> int:
     if not getattr(args, "preset_given", True) and args.params is None:
         args.preset = OUTPUT_PRESETS[args.output]
     params, _ = resolve_params(args)
-    n = count(args.n, "--n", -(2**63))  # any integer here; a power of 2 below
+    n, seed = args.n, args.seed  # integers by their type= (count)
     if n < 2 or n & (n - 1):
         raise InputError(f"--n must be a power of 2 (Sobol' sampling), got {n}")
-    seed = count(args.seed, "--seed")
     vary = _parse_vary(args.vary)
     from .sensitivity import default_inputs
 
@@ -226,6 +226,8 @@ def register(sub, add_common) -> None:
     sp.add_argument("--vary", action="append", default=[], metavar="NAME=uniform(A,B)|normal(MU,SIGMA)",
                     help="replace or add an input range (names as montecarlo, plus canopy_mass)")
     sp.add_argument("--no-defaults", action="store_true", help="vary only what --vary names")
-    sp.add_argument("--n", default="256", help="base sample size, a power of 2 (default 256)")
-    sp.add_argument("--seed", default="0", help="seed of the sample and the bootstrap (default 0)")
+    sp.add_argument("--n", default="256", type=typed(count, "--n", -(2**63)),  # a power of 2: checked in the command
+                    help="base sample size, a power of 2 (default 256)")  # fmt: skip
+    sp.add_argument("--seed", default="0", type=typed(count, "--seed"),
+                    help="seed of the sample and the bootstrap (default 0)")  # fmt: skip
     sp.set_defaults(func=cmd_sensitivity)

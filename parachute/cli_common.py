@@ -83,6 +83,10 @@ class Parser(argparse.ArgumentParser):
     """An argument parser whose errors are one line and exit status 2."""
 
     def error(self, message):
+        # a type= parser's message names its flag already: "argument --n: --n must be ..." once
+        head, _, rest = message.partition(": ")
+        if head.startswith("argument ") and rest.startswith(head.split()[-1].split("/")[0]):
+            message = rest
         """Raise :class:`~parachute.cli_common.InputError` instead of printing the usage and exiting.
 
         Parameters
@@ -515,6 +519,35 @@ def number(text: str, what: str) -> float:
     if not math.isfinite(val):
         raise InputError(f"{what}: {text!r} must be finite")
     return val
+
+
+def typed(parse, flag: str, *limits):
+    """An argparse ``type=`` that parses a flag's text with ``parse(text, flag, *limits)``.
+
+    Parameters
+    ----------
+    parse : callable
+        :func:`count`, :func:`number` or :func:`positive`: raises :class:`InputError`
+        naming the flag.
+    flag : str
+        The flag, for the message (``"--n"``).
+    *limits
+        Passed on (``count``'s minimum and maximum).
+
+    Returns
+    -------
+    callable
+        ``convert(text)``, raising ``argparse.ArgumentTypeError`` with ``parse``'s message.
+    """
+
+    def convert(text):
+        try:
+            return parse(text, flag, *limits)
+        except InputError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+
+    convert.__name__ = parse.__name__
+    return convert
 
 
 def check_suffix(path: str | None, allowed: tuple[str, ...]) -> None:

@@ -9,6 +9,7 @@ from .cli_common import (
     check_outputs,
     check_suffix,
     count,
+    typed,
     QUANTITIES,
     check_results,
     emit,
@@ -66,8 +67,7 @@ def _montecarlo_inputs(args):
     from .presets import get_preset
 
     params, _ = resolve_params(args)
-    n = count(args.n, "--n", 1, MAX_RUNS)
-    seed = count(args.seed, "--seed")
+    n, seed = args.n, args.seed  # checked by their type= (count)
     check_suffix(args.out, (".parquet",))
     duration = positive(args.duration, "--duration")
     if args.scheduler is not None and args.reference:
@@ -253,8 +253,9 @@ def register(sub, add_common) -> None:
     """
     sp = sub.add_parser("montecarlo", help="Monte Carlo ensemble of descents")
     add_common(sp)
-    sp.add_argument("--n", required=True, help="number of runs")
-    sp.add_argument("--seed", required=True, help="random seed (same seed, same numbers)")
+    sp.add_argument("--n", required=True, type=typed(count, "--n", 1, MAX_RUNS), help="number of runs")
+    sp.add_argument("--seed", required=True, type=typed(count, "--seed"),
+                    help="random seed (same seed, same numbers)")  # fmt: skip
     sp.add_argument("--vary", action="append", default=[], metavar="NAME=uniform(A,B)|normal(MU,SIGMA)",
                     help="draw NAME from a distribution: a --set name, density_scale, or a start value "
                          "(u v w p q r phi_deg theta_deg psi_deg h); repeatable")  # fmt: skip
