@@ -41,7 +41,8 @@ M1 = B1 + ρA) and Euler's for the payload then combine into
     f9 = [F_a + W_c − ω1 × P1;  −ω1 × H1 − v × P1 + T_J;  −R21 T_J] + Jᵀ (W_p − m_p b),
 
 where T_J = (K_j/2) vee(R12 − R12ᵀ) + D_j (R12 ω2 − ω1) is the joint torque on
-the canopy.  M9 is symmetric positive definite and is solved by elimination.
+the canopy.  M9 is symmetric positive definite; :func:`accelerations` solves it by its
+structure (block-diagonal D plus the rank-3 joint term, Woodbury).
 """
 
 from __future__ import annotations
@@ -53,6 +54,7 @@ from . import kernel
 __all__ = [
     "KERNEL_ID", "STATE9", "N_STATE9", "N_DYNAMIC9", "N_PARAMS9", "I_P2", "I_Q2", "I_R2", "I_E0", "I_E1", "I_E2",
     "I_E3", "DYNAMIC9", "euler_dcm", "quaternion_dcm", "relative_dcm", "system", "solve", "rhs",
+    "canopy_inertia", "forcing", "accelerations",
     "energy", "impulse_ned", "joint_angle",
 ]  # fmt: skip
 
@@ -117,8 +119,28 @@ def relative_dcm(x, r1, r2, r12):
             r12[i, j] = r1[0, i] * r2[0, j] + r1[1, i] * r2[1, j] + r1[2, i] * r2[2, j]
 
 
-def system(x, p, rho, g, cn, ct, mm, f):
-    """Fill the mass matrix ``mm`` (9x9) and the forcing ``f`` (9): M9 ν̇ = f9.
+def canopy_inertia(p, rho):
+    """The canopy's generalized inertia with its fluid: ``(mx, mz, ix, iz, k)``.
+
+    Parameters
+    ----------
+    p : array, shape (14,)
+        Parameters (module docstring).
+    rho : float
+        Density at the canopy [kg/m^3].
+
+    Returns
+    -------
+    tuple
+        m_c + ρA11, m_c + ρA33 [kg], I_ct + ρA55, I_cz [kg m^2] and ρA15 [kg m]: the
+        6-DoF kernel's M1 with no own first moment (O is the canopy's centre of mass).
+    """
+    mc = p[_MC]
+    return mc + rho * p[_A11], mc + rho * p[_A33], p[_ICT] + rho * p[_A55], p[_ICZ], rho * p[_A15]
+
+
+def forcing(x, p, rho, g, cn, ct, r1, rr2, r12, jac, f):
+    """Fill the rotations, the payload Jacobian J and the forcing f9 of M9 ν̇ = f9.
 
     Parameters
     ----------
@@ -130,8 +152,10 @@ def system(x, p, rho, g, cn, ct, mm, f):
         Density [kg/m^3] and gravity [m/s^2] at the canopy.
     cn, ct : float
         Aerodynamic coefficients at the canopy's total angle of attack.
-    mm : array, shape (9, 9)
-        Filled with M9 (generalized speeds v, ω1 in canopy axes, ω2 in payload axes).
+    r1, rr2, r12 : array, shape (3, 3)
+        Filled with R1, R2 and R12 (:func:`relative_dcm`).
+    jac : array, shape (3, 9)
+        Filled with J = [1, −[c]×, −R12 [ℓ]×] (module docstring).
     f : array, shape (9,)
         Filled with f9.
 
@@ -144,19 +168,11 @@ def system(x, p, rho, g, cn, ct, mm, f):
     u, v, w = x[kernel.I_U], x[kernel.I_V], x[kernel.I_W]
     pp, q, r = x[kernel.I_P], x[kernel.I_Q], x[kernel.I_R]
     p2, q2, r2 = x[I_P2], x[I_Q2], x[I_R2]
-    zero = 0.0 * u
-    r1 = np.zeros((3, 3)) + zero
-    rr2 = np.zeros((3, 3)) + zero
-    r12 = np.zeros((3, 3)) + zero
     relative_dcm(x, r1, rr2, r12)
-    mc, mp, ip = p[_MC], p[_MP], p[_IP]
+    mc, mp = p[_MC], p[_MP]
     lc, l2, kj, dj = p[_LC], p[_L2], p[_KJ], p[_DJ]
     # canopy + fluid impulse, as the 6-DoF kernel with no own first moment
-    mx = mc + rho * p[_A11]
-    mz = mc + rho * p[_A33]
-    ix = p[_ICT] + rho * p[_A55]
-    iz = p[_ICZ]
-    k = rho * p[_A15]
+    mx, mz, ix, iz, k = canopy_inertia(p, rho)
     p1, p2_, p3, h1, h2, h3 = kernel.impulses(mx, mz, ix, ix, iz, k, u, v, w, pp, q, r)
     # gravity direction (down) in canopy axes
     gx, gy, gz = r1[2, 0], r1[2, 1], r1[2, 2]
@@ -183,7 +199,9 @@ def system(x, p, rho, g, cn, ct, mm, f):
     tj2 = 0.5 * kj * (r12[0, 2] - r12[2, 0]) + dj * wr2
     tj3 = 0.5 * kj * (r12[1, 0] - r12[0, 1]) + dj * wr3
     # J = [1, -[c]x, -R12 [l]x] (3 x 9); [c]x = [[0,-lc,0],[lc,0,0],[0,0,0]]
-    jac = np.zeros((3, 9)) + zero
+    for i in range(3):
+        for j in range(9):
+            jac[i, j] = 0.0
     for i in range(3):
         jac[i, i] = 1.0
     jac[0, 4] = lc  # -[c]x
@@ -191,6 +209,49 @@ def system(x, p, rho, g, cn, ct, mm, f):
     for i in range(3):  # -R12 [l]x, [l]x = [[0,-L2,0],[L2,0,0],[0,0,0]]
         jac[i, 6] = -r12[i, 1] * l2
         jac[i, 7] = r12[i, 0] * l2
+    wc = mc * g
+    f[0] = fax + wc * gx - (q * p3 - r * p2_)
+    f[1] = fay + wc * gy - (r * p1 - pp * p3)
+    f[2] = faz + wc * gz - (pp * p2_ - q * p1)
+    f[3] = -(q * h3 - r * h2) - (v * p3 - w * p2_) + tj1
+    f[4] = -(r * h1 - pp * h3) - (w * p1 - u * p3) + tj2
+    f[5] = -(pp * h2 - q * h1) - (u * p2_ - v * p1) + tj3
+    f[6] = -(r12[0, 0] * tj1 + r12[1, 0] * tj2 + r12[2, 0] * tj3)
+    f[7] = -(r12[0, 1] * tj1 + r12[1, 1] * tj2 + r12[2, 1] * tj3)
+    f[8] = -(r12[0, 2] * tj1 + r12[1, 2] * tj2 + r12[2, 2] * tj3)
+    for i in range(9):
+        f[i] += jac[0, i] * yx + jac[1, i] * yy + jac[2, i] * yz
+
+
+
+
+def system(x, p, rho, g, cn, ct, mm, f):
+    """Fill the mass matrix ``mm`` (9x9) and the forcing ``f`` (9): M9 ν̇ = f9.
+
+    Parameters
+    ----------
+    x : array, shape (19,)
+        State (:data:`STATE9`).
+    p : array, shape (14,)
+        Parameters (module docstring).
+    rho, g : float
+        Density [kg/m^3] and gravity [m/s^2] at the canopy.
+    cn, ct : float
+        Aerodynamic coefficients at the canopy's total angle of attack.
+    mm : array, shape (9, 9)
+        Filled with M9 = diag(M1, I_p 1) + m_p Jᵀ J (generalized speeds v, ω1 in canopy
+        axes, ω2 in payload axes).
+    f : array, shape (9,)
+        Filled with f9 (:func:`forcing`).
+    """
+    zero = 0.0 * x[0]
+    r1 = np.zeros((3, 3)) + zero
+    rr2 = np.zeros((3, 3)) + zero
+    r12 = np.zeros((3, 3)) + zero
+    jac = np.zeros((3, 9)) + zero
+    forcing(x, p, rho, g, cn, ct, r1, rr2, r12, jac, f)
+    mx, mz, ix, iz, k = canopy_inertia(p, rho)
+    mp, ip = p[_MP], p[_IP]
     for i in range(9):
         for j in range(9):
             mm[i, j] = mp * (jac[0, i] * jac[0, j] + jac[1, i] * jac[1, j] + jac[2, i] * jac[2, j])
@@ -206,18 +267,94 @@ def system(x, p, rho, g, cn, ct, mm, f):
     mm[3, 1] -= k
     for i in range(6, 9):
         mm[i, i] += ip
-    wc = mc * g
-    f[0] = fax + wc * gx - (q * p3 - r * p2_)
-    f[1] = fay + wc * gy - (r * p1 - pp * p3)
-    f[2] = faz + wc * gz - (pp * p2_ - q * p1)
-    f[3] = -(q * h3 - r * h2) - (v * p3 - w * p2_) + tj1
-    f[4] = -(r * h1 - pp * h3) - (w * p1 - u * p3) + tj2
-    f[5] = -(pp * h2 - q * h1) - (u * p2_ - v * p1) + tj3
-    f[6] = -(r12[0, 0] * tj1 + r12[1, 0] * tj2 + r12[2, 0] * tj3)
-    f[7] = -(r12[0, 1] * tj1 + r12[1, 1] * tj2 + r12[2, 1] * tj3)
-    f[8] = -(r12[0, 2] * tj1 + r12[1, 2] * tj2 + r12[2, 2] * tj3)
-    for i in range(9):
-        f[i] += jac[0, i] * yx + jac[1, i] * yy + jac[2, i] * yz
+
+
+def _solve_diagonal(mx, mz, ix, iz, k, ip, z, out):
+    """out = D⁻¹ z for D = diag(M1, I_p 1): M1's (u, q) and (v, p) 2x2 blocks, w, r."""
+    det = mx * ix - k * k
+    out[0] = (ix * z[0] - k * z[4]) / det
+    out[4] = (mx * z[4] - k * z[0]) / det
+    out[1] = (ix * z[1] + k * z[3]) / det
+    out[3] = (mx * z[3] + k * z[1]) / det
+    out[2] = z[2] / mz
+    out[5] = z[5] / iz
+    out[6] = z[6] / ip
+    out[7] = z[7] / ip
+    out[8] = z[8] / ip
+
+
+def accelerations(x, p, rho, g, cn, ct, work, out):
+    """Fill ``out`` (9) with ν̇ = M9⁻¹ f9, solved by its structure: no 9x9 elimination.
+
+    M9 = D + m_p Jᵀ J with D = diag(M1, I_p 1) block diagonal (closed form) and J the
+    payload Jacobian (3 x 9), so by the Woodbury identity (the Schur complement of
+    the joint's constraint force)
+
+        ν̇ = D⁻¹ f − Y λ,   Y = D⁻¹ Jᵀ,   (1/m_p + J Y) λ = J D⁻¹ f,
+
+    a 3x3 symmetric positive definite system, solved by LDLᵀ.
+
+    Parameters
+    ----------
+    x : array, shape (19,)
+        State (:data:`STATE9`).
+    p : array, shape (14,)
+        Parameters (module docstring).
+    rho, g : float
+        Density [kg/m^3] and gravity [m/s^2] at the canopy.
+    cn, ct : float
+        Aerodynamic coefficients at the canopy's total angle of attack.
+    work : array, shape (99,)
+        Scratch (rotations, J, f9, D⁻¹ f and Y).
+    out : array, shape (9,)
+        Filled with the accelerations (v̇, ω̇1 in canopy axes, ω̇2 in payload axes).
+    """
+    r1 = work[0:9].reshape((3, 3))
+    rr2 = work[9:18].reshape((3, 3))
+    r12 = work[18:27].reshape((3, 3))
+    jac = work[27:54].reshape((3, 9))
+    f = work[54:63]
+    b = work[63:72]
+    y = work[72:99].reshape((3, 9))  # row i: D^-1 J[i]
+    forcing(x, p, rho, g, cn, ct, r1, rr2, r12, jac, f)
+    mx, mz, ix, iz, k = canopy_inertia(p, rho)
+    ip, mp = p[_IP], p[_MP]
+    _solve_diagonal(mx, mz, ix, iz, k, ip, f, b)
+    for i in range(3):
+        _solve_diagonal(mx, mz, ix, iz, k, ip, jac[i], y[i])
+    # S = 1/m_p + J Y (symmetric) and c = J D^-1 f
+    s00 = 1.0 / mp
+    s11 = 1.0 / mp
+    s22 = 1.0 / mp
+    s10 = 0.0 * s00
+    s20 = 0.0 * s00
+    s21 = 0.0 * s00
+    c0 = 0.0 * s00
+    c1 = 0.0 * s00
+    c2 = 0.0 * s00
+    for j in range(9):
+        s00 += jac[0, j] * y[0, j]
+        s11 += jac[1, j] * y[1, j]
+        s22 += jac[2, j] * y[2, j]
+        s10 += jac[1, j] * y[0, j]
+        s20 += jac[2, j] * y[0, j]
+        s21 += jac[2, j] * y[1, j]
+        c0 += jac[0, j] * b[j]
+        c1 += jac[1, j] * b[j]
+        c2 += jac[2, j] * b[j]
+    # LDL^T of S
+    l10 = s10 / s00
+    l20 = s20 / s00
+    d1 = s11 - l10 * s10
+    l21 = (s21 - l20 * s10) / d1
+    d2 = s22 - l20 * s20 - l21 * (s21 - l20 * s10)
+    z1 = c1 - l10 * c0
+    z2 = c2 - l20 * c0 - l21 * z1
+    lam2 = z2 / d2
+    lam1 = z1 / d1 - l21 * lam2
+    lam0 = c0 / s00 - l10 * lam1 - l20 * lam2
+    for j in range(9):
+        out[j] = b[j] - (y[0, j] * lam0 + y[1, j] * lam1 + y[2, j] * lam2)
 
 
 def solve(mm, f, out):
@@ -265,16 +402,13 @@ def rhs(x, p, rho, g, cn, ct, out):
 
     Notes
     -----
-    Accelerations from :func:`system` and :func:`solve`; the canopy's Euler and
+    Accelerations from :func:`accelerations` (the structured solve); the canopy's Euler and
     position kinematics :func:`parachute.kernel.kinematics`; the quaternion rate
     ė = ½ e ⊗ (0, ω2).
     """
-    zero = 0.0 * x[0]
-    mm = np.zeros((9, 9)) + zero
-    f = np.zeros(9) + zero
-    acc = np.zeros(9) + zero
-    system(x, p, rho, g, cn, ct, mm, f)
-    solve(mm, f, acc)
+    work = np.empty(108, x.dtype)  # every entry is written before it is read
+    acc = work[99:108]
+    accelerations(x, p, rho, g, cn, ct, work[:99], acc)
     out[kernel.I_U] = acc[0]
     out[kernel.I_V] = acc[1]
     out[kernel.I_W] = acc[2]
