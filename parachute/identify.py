@@ -66,7 +66,7 @@ from . import fast, kernel
 from .aero import DEG
 from .dynamics import IDX, STATE, Model
 from .params import FIELD_DOCS, FIELD_RULES, Parachute, with_updates
-from .presets import Preset, get_preset
+from .presets import Preset, as_preset, get_preset
 
 __all__ = [
     "CHANNELS", "STATE_CHANNELS", "Measurement", "MeasurementError", "NotConvergedError",
@@ -569,7 +569,7 @@ def problem(data, preset="baseline", free=("k11", "k33", "cn_alpha"), *, params=
     """
     from .simulate import DISTURBANCES, initial_state
 
-    preset = get_preset(preset) if isinstance(preset, str) else preset
+    preset = as_preset(preset)
     if tuple(preset.model.state_names) != STATE:  # the outputs and the batched packing are the 12 states'
         raise ValueError(f"identify flies 6-DoF presets; {preset.name!r} is a {preset.model.description} model")
     base = preset.params if params is None else params
@@ -1680,7 +1680,7 @@ def twin(preset="eaton-comparison", params: Parachute | None = None, *, duration
     """
     from .simulate import initial_state
 
-    preset = get_preset(preset) if isinstance(preset, str) else preset
+    preset = as_preset(preset)
     if tuple(preset.model.state_names) != STATE:  # the outputs are the 12 states'
         raise ValueError(f"twin flies 6-DoF presets; {preset.name!r} is a {preset.model.description} model")
     params = preset.params if params is None else params

@@ -44,7 +44,7 @@ import pandas as pd
 
 from .ensemble import Distribution, VaryError
 from .params import Parachute
-from .presets import BASELINE_PAYLOAD_RADIUS, Preset, get_preset, lumped_inertia
+from .presets import BASELINE_PAYLOAD_RADIUS, Preset, as_preset, get_preset, lumped_inertia
 from .simulate import SECTION4_DENSITY
 
 __all__ = [
@@ -167,7 +167,7 @@ def default_inputs(output: str, preset: Preset | str, params: Parachute | None =
     montecarlo``).
     """
     _check_output(output)
-    preset = get_preset(preset) if isinstance(preset, str) else preset
+    preset = as_preset(preset)
     p = nominal(output, preset.params if params is None else params, preset)
     u = lambda a, b: Distribution("uniform", float(a), float(b))  # noqa: E731
     cna = p.cn_alpha
