@@ -233,23 +233,24 @@ def _newton_bracket(lo, hi, g_lo, g_hi, at, kappa, xtol, max_iter: int = 200):
     x = np.clip(at * (1.0 - kappa * _h(at)), lo, hi)  # first order in κ
     out = np.full(lo.shape, np.nan)
     active = np.ones(lo.shape, dtype=bool)
-    for _ in range(max_iter):
-        g = _big_g(x, at, kappa)
-        neg = g < 0
-        lo, g_lo = np.where(neg, x, lo), np.where(neg, g, g_lo)
-        hi, g_hi = np.where(neg, hi, x), np.where(neg, g_hi, g)
-        zero = g == 0
-        stop = active & (zero | (np.nextafter(lo, np.inf) >= hi) | (hi - lo <= xtol))
-        out = np.where(stop, np.where(zero, x, np.where(np.abs(g_lo) <= np.abs(g_hi), lo, hi)), out)
-        active &= ~stop
-        if not active.any():
-            break
-        s2, c2 = np.sin(2 * x), np.cos(2 * x)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            step = -g / (1.0 / at + kappa * (2 * x * c2 - s2) / (2 * x * x))
-        tiny = 2.0 * np.spacing(x)
-        xn = x + np.where(np.abs(step) < tiny, np.copysign(tiny, step), step)
-        x = np.where(~np.isfinite(xn) | (xn <= lo) | (xn >= hi), 0.5 * (lo + hi), xn)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for _ in range(max_iter):
+            y = 2.0 * x
+            s2, c2 = np.sin(y), np.cos(y)
+            g = x / at - 1.0 + kappa * (s2 / y)  # _big_g, sharing sin 2α with G'
+            neg = g < 0
+            lo, g_lo = np.where(neg, x, lo), np.where(neg, g, g_lo)
+            hi, g_hi = np.where(neg, hi, x), np.where(neg, g_hi, g)
+            zero = g == 0
+            stop = active & (zero | (np.nextafter(lo, np.inf) >= hi) | (hi - lo <= xtol))
+            out = np.where(stop, np.where(zero, x, np.where(np.abs(g_lo) <= np.abs(g_hi), lo, hi)), out)
+            active &= ~stop
+            if not active.any():
+                break
+            step = -g / (1.0 / at + kappa * (y * c2 - s2) / (y * x))
+            tiny = 2.0 * np.spacing(x)
+            xn = x + np.where(np.abs(step) < tiny, np.copysign(tiny, step), step)
+            x = np.where(~np.isfinite(xn) | (xn <= lo) | (xn >= hi), 0.5 * (lo + hi), xn)
     return out
 
 
