@@ -130,3 +130,32 @@ def test_unknown_model(baseline):
 def test_residual_helper(baseline):
     eq = eaton_equilibrium(baseline)
     assert equilibrium_residual(eq, Model(baseline)) == eq.residual
+
+
+def test_eaton_glides_rows_are_the_one_set_glides_with_any_aero(section4):
+    """One aerodynamics shared by a batch (a table): each row is that set's eaton_equilibrium."""
+    from parachute.aero import PolynomialAero, TabulatedAero
+    from parachute.equilibrium import eaton_glides
+    from parachute.sweep import ParameterBatch
+
+    a = np.linspace(-5.0, 60.0, 27)
+    poly = PolynomialAero.from_params(section4)
+    cn, ct = poly.coefficients(np.radians(a))
+    tab = TabulatedAero(a, cn, ct)
+    ks = np.array([0.3, 0.45, 0.6])
+    u, w, theta, alpha, _ = eaton_glides(ParameterBatch.from_base(section4, k33=ks), tab)
+    for i, k in enumerate(ks):
+        e = eaton_equilibrium(section4.replace(k33=float(k)), tab)
+        # the same elementwise iteration on the same floats; the root is refined to adjacent
+        # floats of the same computed f, so only the table's interpolation rounding could
+        # separate them: 1e-14 rad is ~100 ulp of alpha ~ 0.4 rad
+        assert alpha[i] == pytest.approx(e.alpha, abs=1e-14)
+        assert theta[i] == pytest.approx(e.theta, abs=1e-12)
+        assert u[i] == pytest.approx(e.u, rel=1e-12) and w[i] == pytest.approx(e.w, rel=1e-12)
+
+
+def test_xtol_loosens_the_root_within_its_bound(baseline):
+    tight = eaton_equilibrium(baseline)
+    loose = eaton_equilibrium(baseline, xtol=1e-6)
+    # the loose root lies in a bracket of width <= 1e-6 rad around the tight one
+    assert abs(loose.alpha - tight.alpha) <= 1e-6
