@@ -83,10 +83,6 @@ class Parser(argparse.ArgumentParser):
     """An argument parser whose errors are one line and exit status 2."""
 
     def error(self, message):
-        # a type= parser's message names its flag already: "argument --n: --n must be ..." once
-        head, _, rest = message.partition(": ")
-        if head.startswith("argument ") and rest.startswith(head.split()[-1].split("/")[0]):
-            message = rest
         """Raise :class:`~parachute.cli_common.InputError` instead of printing the usage and exiting.
 
         Parameters
@@ -99,6 +95,10 @@ class Parser(argparse.ArgumentParser):
         InputError
             Always.
         """
+        # a type= parser's message names its flag already: "argument --n: --n must be ..." once
+        head, _, rest = message.partition(": ")
+        if head.startswith("argument ") and rest.startswith(head.split()[-1].split("/")[0]):
+            message = rest
         raise InputError(message)
 
 
