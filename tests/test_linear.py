@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from _bounds import eval_tol
@@ -62,6 +62,12 @@ appendix_st = st.builds(
 @given(appendix_st)
 def test_property_appendix_a_equals_complex_step(params):
     """Eqs. (32)-(40) against the complex-step Jacobian of the nonlinear model, random sets."""
+    from parachute.inertia import mass_matrix
+
+    try:  # K_15 with small K_11, K_55 can make M indefinite: no body has that mass matrix
+        mass_matrix(params)
+    except ValueError:
+        assume(False)
     try:
         eq = eaton_equilibrium(params)
     except NoEquilibriumError:
