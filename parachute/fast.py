@@ -36,6 +36,7 @@ density; constant or inverse-square gravity); a model without one raises a clear
 
 from __future__ import annotations
 
+import functools
 import os
 
 import numpy as np
@@ -284,6 +285,7 @@ def register_kernel(kernel_id: int, rhs) -> None:
         cache = False
     _KERNEL_SOURCES[kernel_id] = rhs
     _KERNEL_CACHE[kernel_id] = cache
+    _INLINING_MODULES.add(rhs.__module__)  # its compiled code may inline parachute.kernel's
     _KERNELS.pop(kernel_id, None)  # compiled (or loaded from numba's cache) on first use
 
 
@@ -337,7 +339,69 @@ def _rhs_arg(kernel_id):
     return compiled_rhs(kernel_id)
 
 
+#: Modules whose cached compiled code holds the built-in kernels inlined (their cache
+#: must go stale when a kernel's file changes), and the kernels' files.
+_INLINING_MODULES = {__name__, f"{__package__}.identify"}
+_KERNEL_FILES = (kernel.__file__, kernel9.__file__)
+
+
+@functools.lru_cache(maxsize=None)
+def _file_hash(path: str, mtime: float, size: int) -> bytes:
+    """sha256 of a file (memoized on its mtime and size, as numba's own source stamp)."""
+    import hashlib
+
+    with open(path, "rb") as fh:
+        return hashlib.sha256(fh.read()).digest()
+
+
+def _kernel_stamp() -> tuple:
+    """The content hashes of the kernels' files."""
+    out = []
+    for path in _KERNEL_FILES:
+        st = os.stat(path)
+        out.append(_file_hash(path, st.st_mtime, st.st_size))
+    return tuple(out)
+
+
+def _install_cache_locators() -> None:
+    """Key numba's cache of the integrators on the kernels' files too.
+
+    numba stamps a cached function with its own file only, but the integrators inline
+    the built-in kernels: an edit of ``kernel.py`` or ``kernel9.py`` alone would load
+    the old kernel's code from the cache.  These locators (numba's own two
+    file-backed ones, asked first for the modules in :data:`_INLINING_MODULES`) add the
+    kernels' content hashes to the stamp.  numba has no public hook for this
+    (``numba.core.caching`` internals); without them the caches stay per file.
+    """
+    try:
+        from numba.core import caching
+
+        impl = getattr(caching, "CacheImpl", None) or caching._CacheImpl
+        bases = [getattr(caching, n, None) or getattr(caching, "_" + n)
+                 for n in ("UserProvidedCacheLocator", "InTreeCacheLocator")]  # fmt: skip
+    except AttributeError:  # pragma: no cover - another numba layout
+        return
+
+    def stamped(base):
+        class KernelStampedLocator(base):
+            @classmethod
+            def from_function(cls, py_func, py_file):
+                if getattr(py_func, "__module__", None) not in _INLINING_MODULES:
+                    return None
+                return super().from_function(py_func, py_file)
+
+            def get_source_stamp(self):
+                return (super().get_source_stamp(), _kernel_stamp())
+
+        KernelStampedLocator.__name__ = f"KernelStamped{base.__name__}"
+        return KernelStampedLocator
+
+    if not any(getattr(c, "__name__", "").startswith("KernelStamped") for c in impl._locator_classes):
+        impl._locator_classes[:0] = [stamped(b) for b in bases]
+
+
 if nb is not None:
+    _install_cache_locators()
     from numba import types as _nt
     from numba.extending import typeof_impl
 
@@ -757,5 +821,3 @@ def warm() -> None:
     ep = np.tile([kernel.ATM_CONSTANT, 1.2, 1.0, kernel.GRAVITY_CONSTANT, 9.8, 1.0], (2, 1))
     solve_many(y0, p, ap, ep, 0.5, 0.25)
     solve_one(y0[0], p[0], ap[0], ep[0], 0.5, 0.25)
-    for kid in _KERNEL_SOURCES:  # every registered kernel's right-hand side
-        compiled_rhs(kid)
