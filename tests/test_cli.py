@@ -273,3 +273,28 @@ def test_no_free_joint_glide_is_exit_3():
 
     code, line = _exit_status(NoFreeJointEquilibriumError("no free-joint glide found: test", 0.5))
     assert code == EXIT["no_equilibrium"] == 3 and line.startswith("parachute: no equilibrium:")
+
+
+def test_a_preset_added_at_run_time_is_in_the_preset_help(capsys):
+    """--preset's help lists PRESETS as it is when the help is shown (issue 21)."""
+    import dataclasses
+
+    from parachute.presets import PRESETS, get_preset
+
+    PRESETS["added-at-run-time"] = dataclasses.replace(get_preset("baseline"), name="added-at-run-time")
+    try:
+        with pytest.raises(SystemExit) as exc:
+            main(["simulate", "--help"])
+        assert exc.value.code == 0
+        assert "added-at-run-time" in " ".join(capsys.readouterr().out.split())
+    finally:
+        del PRESETS["added-at-run-time"]
+
+
+@pytest.mark.parametrize("argv,status,words", [
+    (["stability", "--set", "cn_alpha=0"], 3, "no equilibrium"),
+    (["montecarlo", "--n", "0", "--seed", "1"], 2, "error"),
+])  # fmt: skip
+def test_each_error_carries_its_exit_status(argv, status, words, capsys):
+    assert main(argv) == status
+    assert capsys.readouterr().err.startswith(f"parachute: {words}: ")

@@ -163,3 +163,86 @@ def test_environment_models():
         ExponentialAtmosphere(1.0, 0.0)
     with pytest.raises(ValueError, match="rho must be > 0"):
         ConstantDensity(0.0)
+
+
+# ---------------------------------------------------------------- the model protocol (issue 21)
+_PROTOCOL = ("state_names", "dynamic_states", "rhs", "pack", "initial_state", "equilibrium", "modes",
+             "summary", "frame_columns", "extra_columns", "description", "stability_of", "beside_rigid",
+             "kernel_id", "evaluation_budget", "stiffness_note")  # fmt: skip
+
+
+@pytest.mark.parametrize("name", ["baseline", "mars-ringsail", "eaton-comparison", "baseline-9dof",
+                                  "mars-ringsail-9dof"])  # fmt: skip
+def test_every_preset_names_a_model_class_with_the_protocol(name):
+    from parachute.presets import get_preset
+    from parachute.rigid import model_class
+
+    pr = get_preset(name)
+    assert pr.model is model_class(pr.params)  # the preset's class is the one its parameters register
+    missing = [a for a in _PROTOCOL if not hasattr(pr.model, a)]
+    assert not missing, missing
+    m = pr.model(pr.params)
+    p, ap, ep = m.pack()
+    assert p[0] == m.kernel_id and np.array_equal(p[1:], m._p)  # the kernel id, then the kernel's own vector
+    x0 = m.initial_state(pr.initial)
+    assert x0.shape == (len(m.state_names),) and x0[m.state_names.index("h")] == pr.initial["h"]
+
+
+@pytest.mark.parametrize("name", ["baseline", "baseline-9dof"])
+def test_a_glide_start_is_the_models_equilibrium(name):
+    """The rates of the dynamic states vanish at the start; the modes are of those states."""
+    from parachute.presets import get_preset
+
+    pr = get_preset(name)
+    m = pr.model(pr.params)
+    x0 = m.initial_state(pr.initial)
+    d = m.rhs(0.0, x0)
+    dyn = [m.state_names.index(s) for s in m.dynamic_states]
+    # bound: the looser of the two glide solvers' acceptance, the free joint's 1e-10 g on every
+    # dynamic rate (Eaton's root is refined to adjacent floats, far inside it)
+    assert np.max(np.abs(d[dyn])) <= 1e-10 * pr.params.gravity
+    np.testing.assert_array_equal(x0[dyn], m.equilibrium().state(h=pr.initial["h"])[dyn])
+    assert m.modes().shape == (len(m.dynamic_states),)
+
+
+def test_the_rigid_start_is_eatons_glide_bit_for_bit():
+    from parachute.equilibrium import eaton_equilibrium
+    from parachute.rigid import RigidModel
+
+    x = RigidModel(BASELINE).initial_state({"equilibrium": True, "h": 50.0}, {"theta_deg": 2.0})
+    want = eaton_equilibrium(BASELINE).state(h=50.0)
+    want[IDX["theta"]] += 2.0 * np.pi / 180
+    np.testing.assert_array_equal(x, want)
+
+
+def test_protocol_refuses_bad_input():
+    from parachute.rigid import RigidModel, model_class, register_model_class
+    from parachute.presets import get_preset
+    from parachute.twobody import TwoBodyModel
+
+    with pytest.raises(ValueError, match="unknown disturbance 'bogus'; known: u, v, w"):
+        RigidModel(BASELINE).initial_state({}, {"bogus": 1.0})
+    with pytest.raises(ValueError, match="no form of the aerodynamics NoAero"):
+        Model(BASELINE, aero=NoAero(BASELINE.alpha_trim_deg * np.pi / 180)).pack()
+    with pytest.raises(ValueError, match="the compiled path flies the free joint only"):
+        TwoBodyModel(get_preset("baseline-9dof").params, locked=True).pack()
+    with pytest.raises(TypeError, match="params_class must be a subclass of Parachute, got <class 'dict'>"):
+        register_model_class(dict, RigidModel)
+    with pytest.raises(TypeError, match="params must be a Parachute, got str"):
+        model_class("baseline")
+
+
+def test_an_integration_error_names_the_states_it_is_given():
+    from parachute.simulate import IntegrationError
+
+    nine = get_preset_model("baseline-9dof")
+    err = IntegrationError("failed", 1.0, np.zeros(len(nine.state_names)), names=nine.state_names)
+    assert "e3=0" in str(err) and err.names == nine.state_names
+    assert IntegrationError("failed", 1.0, np.zeros(13)).names[-1] == "x12"  # beyond the 12 named states
+
+
+def get_preset_model(name):
+    from parachute.presets import get_preset
+
+    pr = get_preset(name)
+    return pr.model(pr.params)
