@@ -269,18 +269,18 @@ def system(x, p, rho, g, cn, ct, mm, f):
         mm[i, i] += ip
 
 
-def _solve_diagonal(mx, mz, ix, iz, k, ip, z, out):
-    """out = D⁻¹ z for D = diag(M1, I_p 1): M1's (u, q) and (v, p) 2x2 blocks, w, r."""
-    det = mx * ix - k * k
-    out[0] = (ix * z[0] - k * z[4]) / det
-    out[4] = (mx * z[4] - k * z[0]) / det
-    out[1] = (ix * z[1] + k * z[3]) / det
-    out[3] = (mx * z[3] + k * z[1]) / det
-    out[2] = z[2] / mz
-    out[5] = z[5] / iz
-    out[6] = z[6] / ip
-    out[7] = z[7] / ip
-    out[8] = z[8] / ip
+def _solve_diagonal(mx, ix, k, inv_det, inv_mz, inv_iz, inv_ip, z, out):
+    """out = D⁻¹ z for D = diag(M1, I_p 1): M1's (u, q) and (v, p) 2x2 blocks, w, r
+    (``inv_det`` = 1/(mx ix − k²) and the other reciprocals, formed once per evaluation)."""
+    out[0] = (ix * z[0] - k * z[4]) * inv_det
+    out[4] = (mx * z[4] - k * z[0]) * inv_det
+    out[1] = (ix * z[1] + k * z[3]) * inv_det
+    out[3] = (mx * z[3] + k * z[1]) * inv_det
+    out[2] = z[2] * inv_mz
+    out[5] = z[5] * inv_iz
+    out[6] = z[6] * inv_ip
+    out[7] = z[7] * inv_ip
+    out[8] = z[8] * inv_ip
 
 
 def accelerations(x, p, rho, g, cn, ct, work, out):
@@ -318,10 +318,11 @@ def accelerations(x, p, rho, g, cn, ct, work, out):
     y = work[72:99].reshape((3, 9))  # row i: D^-1 J[i]
     forcing(x, p, rho, g, cn, ct, r1, rr2, r12, jac, f)
     mx, mz, ix, iz, k = canopy_inertia(p, rho)
-    ip, mp = p[_IP], p[_MP]
-    _solve_diagonal(mx, mz, ix, iz, k, ip, f, b)
+    inv = (1.0 / (mx * ix - k * k), 1.0 / mz, 1.0 / iz, 1.0 / p[_IP])
+    mp = p[_MP]
+    _solve_diagonal(mx, ix, k, inv[0], inv[1], inv[2], inv[3], f, b)
     for i in range(3):
-        _solve_diagonal(mx, mz, ix, iz, k, ip, jac[i], y[i])
+        _solve_diagonal(mx, ix, k, inv[0], inv[1], inv[2], inv[3], jac[i], y[i])
     # S = 1/m_p + J Y (symmetric) and c = J D^-1 f
     s00 = 1.0 / mp
     s11 = 1.0 / mp

@@ -349,3 +349,40 @@ def test_no_exec_in_the_compiled_path():
     assert "parachute._kernel_jit" not in __import__("sys").modules
     # the reference path's functions are the plain Python functions
     assert inspect.isfunction(kernel.rhs) and inspect.isfunction(kernel9.rhs)
+
+
+@pytest.mark.slow
+def test_two_body_compiled_against_radau():
+    """The two-body Mars preset at a 5 % damper, compiled, against solve_ivp's Radau (issue 27).
+
+    What a user reads of a run: time to ground, speed at the end, median Ω and the median
+    joint angle.  The two methods differ in their own global errors, so the bound is 10x the
+    larger of the two, each measured against a compiled run at rtol 1e-12 (``_bounds``:
+    ``global_error``, ``GLOBAL_FACTOR``), never below the local tolerance.
+    """
+    from _bounds import GLOBAL_FACTOR, global_error
+
+    from parachute import twobody
+    from parachute.presets import get_preset
+    from parachute.simulate import initial_state, simulate
+
+    pr = get_preset("mars-ringsail-9dof")
+    params = pr.params.replace(joint_damping=0.05 * twobody.critical_damping(pr.params))
+    m = twobody.TwoBodyModel(params, None, pr.environment(params))
+    x0 = initial_state(pr, params)
+    packed = m.pack()
+
+    def compiled(rtol):
+        t, x, _, reason, status = fast.solve_one(x0, *packed, 400.0, 0.05, rtol, rtol)
+        assert status == fast.STATUS_OK and reason == fast.REASON_GROUND
+        om = np.degrees(np.linalg.norm(x[:, 3:6], axis=1))
+        return np.array([t[-1], np.linalg.norm(x[-1, :3]), np.median(om), np.median(np.degrees(twobody.joint_angles(x)))])
+
+    ref = simulate(m, x0, 400.0, 0.05, rtol=1e-10, atol=1e-10, method="Radau")
+    row = twobody.TwoBodyModel.summary(ref)
+    radau = np.array([row["t_end"], row["V_end"], row["omega_deg_s_median"], row["joint_deg_median"]])
+    fast10, truth = compiled(1e-10), compiled(1e-12)
+    floor = 1e-10 * np.maximum(np.abs(truth), 1.0)
+    tol = GLOBAL_FACTOR * np.maximum(np.maximum(global_error(fast10[None], truth[None]),
+                                                global_error(radau[None], truth[None])), floor)  # fmt: skip
+    assert (np.abs(fast10 - radau) <= tol).all(), (fast10, radau, tol)
