@@ -323,7 +323,7 @@ def get_preset(name: str) -> Preset:
     Parameters
     ----------
     name : str
-        A key of :data:`PRESETS` (``parachute presets`` lists them).
+        A key of ``PRESETS`` (``parachute presets`` lists them).
 
     Returns
     -------

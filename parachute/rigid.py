@@ -17,7 +17,7 @@ and the command line call it without asking which model they hold:
 :class:`RigidModel` is Eaton's 6-DoF :class:`~parachute.dynamics.Model` with the three
 analyses, which need :mod:`parachute.equilibrium` and :mod:`parachute.linear` (a layer
 above the equations); :class:`parachute.twobody.TwoBodyModel` is the 9-DoF one.  A
-preset names its model class (:attr:`parachute.presets.Preset.model`); where only the
+preset names its model class (``model`` of :class:`parachute.presets.Preset`); where only the
 parameters are at hand (a :class:`~parachute.simulate.Trajectory`), :func:`model_class`
 finds the class registered for theirs.
 """
@@ -116,7 +116,7 @@ class RigidModel(Model):
     # ------------------------------------------------------------------ batched (ensembles)
     @classmethod
     def pack_batch(cls, batch) -> np.ndarray:
-        """:meth:`pack`'s ``p`` rows of a whole :class:`~parachute.sweep.ParameterBatch`.
+        """:meth:`~parachute.dynamics.Model.pack`'s ``p`` rows of a whole :class:`~parachute.sweep.ParameterBatch`.
 
         Parameters
         ----------

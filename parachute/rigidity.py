@@ -22,7 +22,7 @@ from .twobody import TwoBodyModel, TwoBodyParachute, critical_damping, free_join
 
 __all__ = [
     "DAMPING_FRACTION", "CONFLUENCES", "descent_summary", "mars_runs", "compare", "glide_modes",
-    "confluence_sweep", "PAIRED_ENSEMBLE", "paired_ensemble", "free_joint_report", "DAMPINGS",
+    "confluence_sweep", "PAIRED_ENSEMBLE", "paired_ensemble", "glide_report", "free_joint_report", "DAMPINGS",
     "STIFF_SPRING", "damping_sweep", "RISER", "riser_stiffness_bound", "gravity_stiffness",
     "JOINT_MAP", "joint_map", "map_key",
 ]  # fmt: skip
@@ -202,7 +202,7 @@ def glide_report(model, eq=None) -> dict:
         Any model of the protocol (:mod:`parachute.rigid`), at its parameters' ``density``
         and ``gravity``.
     eq : object, optional
-        Its :meth:`equilibrium`, if already found.
+        Its ``equilibrium()``, if already found.
 
     Returns
     -------

@@ -20,13 +20,12 @@ from typing import Callable
 import numpy as np
 import pandas as pd
 
-from . import kernel
+from . import dynamics, kernel, twobody
 from .aero import DEG, AeroModel
-from .dynamics import DISTURBANCES, IDX, N_STATE, STATE, Model
+from .dynamics import IDX, N_STATE, STATE, Model
 from .params import Parachute
 from .presets import Preset, as_preset
 from .rigid import RigidModel, model_class
-from .twobody import PAYLOAD_COLUMNS
 
 __all__ = [
     "Trajectory",
@@ -47,6 +46,10 @@ __all__ = [
     "MAX_SAMPLES",
     "MAX_DURATION",
 ]
+
+#: Names accepted by ``--disturb`` and :func:`initial_state`, with their units
+#: (:data:`parachute.dynamics.DISTURBANCES`).
+DISTURBANCES = dynamics.DISTURBANCES
 
 #: Columns of :meth:`Trajectory.to_frame`, in order: time ``t`` [s], altitude ``h`` [m],
 #: speed ``V`` [m/s], body velocity ``u v w`` [m/s] and rates ``p q r`` [rad/s] (canopy
@@ -185,6 +188,11 @@ class Trajectory:
         """The run's :func:`summarize` row (the same names as the ensembles' columns)."""
         return summarize(self)
 
+
+#: Columns a two-body run adds to :meth:`Trajectory.to_frame` after :data:`OUTPUT_COLUMNS`
+#: (:data:`parachute.twobody.PAYLOAD_COLUMNS`: the payload's rates and attitude, the joint's
+#: swing, the confluence and the payload's centre).
+PAYLOAD_COLUMNS = twobody.PAYLOAD_COLUMNS
 
 #: The cap of a run "until the ground" [s]: ten times the longest preset descent
 #: (the baseline from 1 km, 137 s; Mars with and without apparent inertia, 60-62 s).
@@ -411,7 +419,7 @@ def initial_state(
     params : Parachute, optional
         Parameters the equilibrium is computed for (default ``preset.params``).
     disturb : dict, optional
-        Additions by name (see :data:`DISTURBANCES`: ``phi_deg`` etc. in degrees,
+        Additions by name (see :data:`~parachute.dynamics.DISTURBANCES`: ``phi_deg`` etc. in degrees,
         rates in rad/s).
 
     Returns
@@ -476,7 +484,7 @@ def run_preset(
     params : Parachute, optional
         Parameters (default the preset's).
     disturb : dict, optional
-        Added to the start (see :data:`DISTURBANCES`).
+        Added to the start (see :data:`~parachute.dynamics.DISTURBANCES`).
     duration : float, optional
         Longest run [s]; the default flies until the ground, at most
         :data:`MAX_DURATION` (every preset lands well within it).
@@ -517,7 +525,7 @@ def equilibrium_start(
     h : float
         Altitude [m].
     disturb : dict, optional
-        Additions by name (see :data:`DISTURBANCES`; ``*_deg`` in degrees).
+        Additions by name (see :data:`~parachute.dynamics.DISTURBANCES`; ``*_deg`` in degrees).
 
     Returns
     -------
