@@ -12,7 +12,7 @@
   file, its model class and a preset, and no edit here); the integrator receives it as a
   first-class function, compiled and cached once for all kernels.  The two built-in
   kernels are called directly instead, so that they inline (through a function pointer
-  the 6-DoF run is about 5 % slower: ``benchmarks/bench_kernels.py``).
+  the 6-DoF run measured 0-8 % slower: ``benchmarks/bench_kernels.py``).
 * The integrator is scipy's ``RK45`` (Dormand-Prince 5(4), its step-size controller,
   initial-step rule and quartic dense output) written in numba.  Its Butcher tables
   and controller constants are copied below from scipy 1.17.1,
@@ -447,7 +447,7 @@ if nb is not None:
         rho, g = kernel.density(ep, h), kernel.gravity(ep, h)
         if rhs is None:
             # the built-in kernels, called directly so that they inline: through a function
-            # pointer the 6-DoF run is about 5 % slower (measured, benchmarks/bench_kernels.py)
+            # pointer the 6-DoF run measured 0-8 % slower (benchmarks/bench_kernels.py)
             if kid == _KERNEL6:
                 kernel.rhs(y, pk, rho, g, cn, ct, out)
             else:
