@@ -57,10 +57,32 @@ class AeroModel(Protocol):
     alpha_trim: float
 
     def coefficients(self, alpha):  # pragma: no cover - protocol
-        """Return ``(cn, ct)`` at ``alpha`` [rad]."""
+        """Return ``(cn, ct)`` at ``alpha`` [rad].
+
+        Parameters
+        ----------
+        alpha : float or array_like
+            Total angle of attack [rad] (complex for the complex step where the model allows).
+
+        Returns
+        -------
+        tuple
+            ``(C_N, C_T)``, dimensionless.
+        """
 
     def derivatives(self, alpha):  # pragma: no cover - protocol
-        """Return ``(dcn/dalpha, dct/dalpha)`` at ``alpha`` [1/rad]."""
+        """Return ``(dcn/dalpha, dct/dalpha)`` at ``alpha`` [1/rad].
+
+        Parameters
+        ----------
+        alpha : float or array_like
+            Total angle of attack [rad] (complex for the complex step where the model allows).
+
+        Returns
+        -------
+        tuple
+            ``(dC_N/dα, dC_T/dα)`` [1/rad].
+        """
 
 
 @dataclass(frozen=True)
@@ -101,11 +123,33 @@ class PolynomialAero:
         )
 
     def coefficients(self, alpha):
-        """C_N and C_T at ``alpha`` [rad], Eqs. (9)-(10)."""
+        """C_N and C_T at ``alpha`` [rad], Eqs. (9)-(10).
+
+        Parameters
+        ----------
+        alpha : float or array_like
+            Total angle of attack [rad] (complex for the complex step where the model allows).
+
+        Returns
+        -------
+        tuple
+            ``(C_N, C_T)``, dimensionless.
+        """
         return polynomial_aero(alpha, self.cn_alpha, self.ct_trim, self.ct_alpha, self.alpha_trim)
 
     def derivatives(self, alpha):
-        """dC_N/dalpha and dC_T/dalpha at ``alpha`` [1/rad]."""
+        """dC_N/dalpha and dC_T/dalpha at ``alpha`` [1/rad].
+
+        Parameters
+        ----------
+        alpha : float or array_like
+            Total angle of attack [rad] (complex for the complex step where the model allows).
+
+        Returns
+        -------
+        tuple
+            ``(dC_N/dα, dC_T/dα)`` [1/rad].
+        """
         at = self.alpha_trim
         return self.cn_alpha * (2.0 * alpha / at - 1.0), self.ct_alpha * alpha / at
 
@@ -180,7 +224,18 @@ class TabulatedAero:
         return brentq(lambda x: float(self._cn(x)), lo, hi, xtol=1e-14)
 
     def coefficients(self, alpha):
-        """C_N and C_T at ``alpha`` [rad] (complex-step aware)."""
+        """C_N and C_T at ``alpha`` [rad] (complex-step aware).
+
+        Parameters
+        ----------
+        alpha : float or array_like
+            Total angle of attack [rad] (complex for the complex step where the model allows).
+
+        Returns
+        -------
+        tuple
+            ``(C_N, C_T)``, dimensionless.
+        """
         if np.iscomplexobj(alpha):
             a = np.real(alpha)
             h = np.imag(alpha)
@@ -191,7 +246,18 @@ class TabulatedAero:
         return self._cn(alpha)[()], self._ct(alpha)[()]
 
     def derivatives(self, alpha):
-        """dC_N/dalpha and dC_T/dalpha at ``alpha`` [1/rad]."""
+        """dC_N/dalpha and dC_T/dalpha at ``alpha`` [1/rad].
+
+        Parameters
+        ----------
+        alpha : float or array_like
+            Total angle of attack [rad].
+
+        Returns
+        -------
+        tuple
+            ``(dC_N/dα, dC_T/dα)`` [1/rad].
+        """
         return self._dcn(alpha)[()], self._dct(alpha)[()]
 
     def packed(self) -> np.ndarray:
@@ -228,9 +294,31 @@ class NoAero:
     alpha_trim: float = 0.0
 
     def coefficients(self, alpha):
-        """Zero C_N and C_T at every angle."""
+        """Zero C_N and C_T at every angle.
+
+        Parameters
+        ----------
+        alpha : float or array_like
+            Total angle of attack [rad] (complex for the complex step where the model allows).
+
+        Returns
+        -------
+        tuple
+            ``(0, 0)``, shaped like ``alpha``.
+        """
         return 0.0 * alpha, 0.0 * alpha
 
     def derivatives(self, alpha):
-        """Zero slopes at every angle."""
+        """Zero slopes at every angle.
+
+        Parameters
+        ----------
+        alpha : float or array_like
+            Total angle of attack [rad] (complex for the complex step where the model allows).
+
+        Returns
+        -------
+        tuple
+            ``(0, 0)``, shaped like ``alpha``.
+        """
         return 0.0 * alpha, 0.0 * alpha

@@ -46,14 +46,36 @@ class Atmosphere(Protocol):
     """Density as a function of altitude."""
 
     def density(self, h: float) -> float:  # pragma: no cover - protocol
-        """Density at altitude ``h`` [m], in kg/m^3."""
+        """Density at altitude ``h`` [m], in kg/m^3.
+
+        Parameters
+        ----------
+        h : float
+            Altitude above the reference surface [m].
+
+        Returns
+        -------
+        float
+            Density [kg/m^3].
+        """
 
 
 class Gravity(Protocol):
     """Gravitational acceleration as a function of altitude."""
 
     def acceleration(self, h: float) -> float:  # pragma: no cover - protocol
-        """Magnitude of gravity at altitude ``h`` [m], in m/s^2."""
+        """Magnitude of gravity at altitude ``h`` [m], in m/s^2.
+
+        Parameters
+        ----------
+        h : float
+            Altitude above the reference surface [m].
+
+        Returns
+        -------
+        float
+            Magnitude of gravity [m/s^2].
+        """
 
 
 @dataclass(frozen=True)
@@ -73,7 +95,18 @@ class ConstantDensity:
             raise ValueError(f"rho must be > 0, got {self.rho!r}")
 
     def density(self, h: float) -> float:
-        """Density [kg/m^3], the same at every altitude."""
+        """Density [kg/m^3], the same at every altitude.
+
+        Parameters
+        ----------
+        h : float
+            Altitude [m] (not used).
+
+        Returns
+        -------
+        float
+            Density [kg/m^3].
+        """
         return self.rho
 
     def packed(self) -> tuple[float, float, float]:
@@ -81,7 +114,18 @@ class ConstantDensity:
         return (kernel.ATM_CONSTANT, self.rho, 1.0)
 
     def scaled(self, factor: float) -> "ConstantDensity":
-        """The same atmosphere with ρ multiplied by ``factor`` (> 0)."""
+        """The same atmosphere with ρ multiplied by ``factor`` (> 0).
+
+        Parameters
+        ----------
+        factor : float
+            Multiplier of the density (> 0).
+
+        Returns
+        -------
+        ConstantDensity
+            The scaled atmosphere.
+        """
         return dataclasses.replace(self, rho=self.rho * factor)
 
 
@@ -110,7 +154,18 @@ class ExponentialAtmosphere:
             raise ValueError(f"scale_height must be > 0, got {self.scale_height!r}")
 
     def density(self, h: float) -> float:
-        """Density at altitude ``h`` [m], in kg/m^3."""
+        """Density at altitude ``h`` [m], in kg/m^3.
+
+        Parameters
+        ----------
+        h : float
+            Altitude above the reference surface [m].
+
+        Returns
+        -------
+        float
+            Density [kg/m^3].
+        """
         return float(kernel.exponential_density(self.rho0, self.scale_height, h))
 
     def packed(self) -> tuple[float, float, float]:
@@ -118,7 +173,18 @@ class ExponentialAtmosphere:
         return (kernel.ATM_EXPONENTIAL, self.rho0, self.scale_height)
 
     def scaled(self, factor: float) -> "ExponentialAtmosphere":
-        """The same atmosphere with ρ0 multiplied by ``factor`` (> 0)."""
+        """The same atmosphere with ρ0 multiplied by ``factor`` (> 0).
+
+        Parameters
+        ----------
+        factor : float
+            Multiplier of the density (> 0).
+
+        Returns
+        -------
+        ExponentialAtmosphere
+            The scaled atmosphere.
+        """
         return dataclasses.replace(self, rho0=self.rho0 * factor)
 
 
@@ -143,7 +209,18 @@ class EarthStandardAtmosphere:
         self._atm = _Atm
 
     def density(self, h: float) -> float:
-        """Density at geometric altitude ``h`` [m], in kg/m^3."""
+        """Density at geometric altitude ``h`` [m], in kg/m^3.
+
+        Parameters
+        ----------
+        h : float
+            Geometric altitude [m], in [-5000, 81020].
+
+        Returns
+        -------
+        float
+            Density [kg/m^3].
+        """
         if not -5000.0 <= h <= 81_020.0:
             raise ValueError(f"altitude {h!r} m is outside the ISA range [-5000, 81020] m")
         return float(self._atm(h).density[0])
@@ -166,7 +243,18 @@ class ConstantGravity:
             raise ValueError(f"g must be >= 0, got {self.g!r}")
 
     def acceleration(self, h: float) -> float:
-        """Gravity [m/s^2], the same at every altitude."""
+        """Gravity [m/s^2], the same at every altitude.
+
+        Parameters
+        ----------
+        h : float
+            Altitude [m] (not used).
+
+        Returns
+        -------
+        float
+            Magnitude of gravity [m/s^2].
+        """
         return self.g
 
     def packed(self) -> tuple[float, float, float]:
@@ -194,7 +282,18 @@ class InverseSquareGravity:
             raise ValueError("gm and radius must be > 0")
 
     def acceleration(self, h: float) -> float:
-        """Gravity at altitude ``h`` [m], in m/s^2."""
+        """Gravity at altitude ``h`` [m], in m/s^2.
+
+        Parameters
+        ----------
+        h : float
+            Altitude above the reference surface [m].
+
+        Returns
+        -------
+        float
+            Magnitude of gravity [m/s^2].
+        """
         return float(kernel.inverse_square_gravity(self.gm, self.radius, h))
 
     def packed(self) -> tuple[float, float, float]:
@@ -232,7 +331,18 @@ class Environment:
         return cls(MARS_ATMOSPHERE, MARS_GRAVITY)
 
     def at(self, h: float) -> tuple[float, float]:
-        """``(density, gravity)`` at altitude ``h`` [m]."""
+        """``(density, gravity)`` at altitude ``h`` [m].
+
+        Parameters
+        ----------
+        h : float
+            Altitude above the reference surface [m].
+
+        Returns
+        -------
+        tuple of float
+            ``(density [kg/m^3], gravity [m/s^2])``.
+        """
         return self.atmosphere.density(h), self.gravity.acceleration(h)
 
     def scaled(self, factor: float) -> "Environment":

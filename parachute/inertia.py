@@ -121,6 +121,11 @@ def apparent_inertia(params: Parachute, density: float | None = None) -> np.ndar
 def rigid_body_inertia(params: Parachute) -> np.ndarray:
     """The 6x6 rigid-body inertia about O for a centre of mass on the z axis.
 
+    Parameters
+    ----------
+    params : Parachute
+        Mass, first moment K_1 (or z_CG) and the inertias I_xx, I_yy, I_zz about O.
+
     Returns
     -------
     numpy.ndarray, shape (6, 6)

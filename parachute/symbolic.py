@@ -111,6 +111,16 @@ def paper_eq7_8(corrected: bool = False) -> sp.Matrix:
     has −(K_1 + A_15)(v̇ − w p − u r); Kirchhoff's equations give + u r in both
     (``corrected=True``).  The printed equations also omit the third moment
     equation, I_zz ṙ + (I_yy − I_xx) p q = N (here zero for I_xx = I_yy).
+
+    Parameters
+    ----------
+    corrected : bool
+        False for the rows as printed, True with the sign of u r corrected.
+
+    Returns
+    -------
+    sympy.Matrix
+        The five left-hand sides, expanded.
     """
     k = K1 + A15
     s = 1 if corrected else -1
