@@ -30,8 +30,17 @@ __all__ = [
 
 
 def _elliprd(x, y, z):
-    """Carlson's R_D (``scipy.special.elliprd``, imported on first use: it is slow to load)."""
-    from scipy.special import elliprd
+    """Carlson's R_D (``scipy.special.elliprd``, imported on first use).
+
+    The ufunc is taken from ``scipy.special._ufuncs``, where scipy defines it: the public
+    ``scipy.special`` namespace also loads its array-API dispatch, which took 0.37 s of a
+    1000-run ``montecarlo`` command whose only special function is this one (issue 27).
+    Another scipy layout falls back to the public name.
+    """
+    try:
+        from scipy.special._ufuncs import elliprd
+    except ImportError:  # pragma: no cover - another scipy layout
+        from scipy.special import elliprd
 
     return elliprd(x, y, z)
 

@@ -15,10 +15,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:  # pandas loads on first use (Trajectory.to_frame)
+    import pandas as pd
 
 from . import dynamics, kernel, twobody
 from .aero import DEG, AeroModel
@@ -182,6 +184,8 @@ class Trajectory:
             "east": self["east"],
         }
         d.update(model.frame_columns(self.x, self.params))
+        import pandas as pd  # on first use: the compiled ensembles and their CLI need no pandas
+
         return pd.DataFrame(d, columns=list(OUTPUT_COLUMNS + model.extra_columns))
 
     def summary(self) -> dict:
