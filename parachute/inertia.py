@@ -29,20 +29,53 @@ __all__ = [
 ]
 
 
-def _elliprd(x, y, z):
-    """Carlson's R_D (``scipy.special.elliprd``, imported on first use).
+def _elliprd(x: float, y: float, z: float) -> float:
+    """Carlson's symmetric integral R_D(x, y, z) = 3/2 ∫₀^∞ dt / ((t+z) √((t+x)(t+y)(t+z))).
 
-    The ufunc is taken from ``scipy.special._ufuncs``, where scipy defines it: the public
-    ``scipy.special`` namespace also loads its array-API dispatch, which took 0.37 s of a
-    1000-run ``montecarlo`` command whose only special function is this one (issue 27).
-    Another scipy layout falls back to the public name.
+    Carlson's duplication algorithm with the fifth-order series of Carlson (1995),
+    "Numerical computation of real or complex elliptic integrals", Numer. Algorithms 10,
+    Eqs. (2.29)-(2.31) and Algorithm 4, as DLMF §19.36(i) gives it; the stopping rule
+    Q = (r/4)^(-1/6) max|A₀ - x|... with r = 2⁻⁵⁴ bounds the series' truncation by
+    3r/(1 - r)^(3/2) < 2e-16 relative.
+
+    Why not ``scipy.special.elliprd``, which computes the same thing the same way:
+    importing ``scipy.special`` takes 0.3-0.7 s (its array-API dispatch), and every
+    preset needs R_D (the baseline's K₅₅ is a Lamb estimate), so every command paid it;
+    ``tests/test_inertia.py`` checks this one against scipy's.
+
+    Parameters
+    ----------
+    x, y : float
+        Arguments >= 0, at most one of them zero [m²].
+    z : float
+        Argument > 0 [m²].
+
+    Returns
+    -------
+    float
+        R_D [m⁻³].
     """
-    try:
-        from scipy.special._ufuncs import elliprd
-    except ImportError:  # pragma: no cover - another scipy layout
-        from scipy.special import elliprd
-
-    return elliprd(x, y, z)
+    r = 2.0**-54
+    a0 = (x + y + 3.0 * z) / 5.0
+    q = (r / 4.0) ** (-1.0 / 6.0) * max(abs(a0 - x), abs(a0 - y), abs(a0 - z))
+    xm, ym, zm, am = x, y, z, a0
+    fac, tail = 1.0, 0.0
+    while fac * q >= abs(am):
+        sx, sy, sz = math.sqrt(xm), math.sqrt(ym), math.sqrt(zm)
+        lam = sx * sy + sx * sz + sy * sz
+        tail += fac / (sz * (zm + lam))
+        fac *= 0.25
+        xm, ym, zm, am = 0.25 * (xm + lam), 0.25 * (ym + lam), 0.25 * (zm + lam), 0.25 * (am + lam)
+    X = (a0 - x) * fac / am
+    Y = (a0 - y) * fac / am
+    Z = -(X + Y) / 3.0
+    e2 = X * Y - 6.0 * Z * Z
+    e3 = (3.0 * X * Y - 8.0 * Z * Z) * Z
+    e4 = 3.0 * (X * Y - Z * Z) * Z * Z
+    e5 = X * Y * Z**3
+    series = (1.0 - 3.0 / 14.0 * e2 + e3 / 6.0 + 9.0 / 88.0 * e2 * e2 - 3.0 / 22.0 * e4
+              - 9.0 / 52.0 * e2 * e3 + 3.0 / 26.0 * e5)  # fmt: skip
+    return fac * am**-1.5 * series + 3.0 * tail
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ from hypothesis import strategies as st
 from scipy.integrate import quad
 
 from parachute.inertia import (
+    _elliprd,
     apparent_inertia,
     apparent_terms,
     ellipsoid_estimate,
@@ -140,3 +141,25 @@ def test_bad_axes(bad):
         ellipsoid_integrals(1.0, 1.0, bad)
     with pytest.raises(ValueError, match="semi-axis a"):
         ellipsoid_estimate(bad, 1.0)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.floats(-6, 6), st.floats(-6, 6), st.floats(-6, 6), st.booleans())
+def test_carlson_rd_equals_scipys(lx, ly, lz, x_zero):
+    """inertia's own R_D (kept off scipy.special for its import time) against scipy's elliprd.
+
+    The bound: Carlson's stopping rule bounds the series' truncation by 2e-16 relative, and
+    the duplication steps (about 20 at these spreads, each a few roundings that later steps
+    contract by 4) add O(10 eps) = 2e-15; scipy's own result carries the same; 1e-14 covers both.
+    """
+    from scipy.special import elliprd
+
+    x, y, z = (0.0 if x_zero else 10.0**lx), 10.0**ly, 10.0**lz
+    assert _elliprd(x, y, z) == pytest.approx(float(elliprd(x, y, z)), rel=1e-14)
+
+
+def test_carlson_rd_closed_forms():
+    """R_D(x, x, x) = x^(-3/2), and R_D(0, y, y) = 3π / (4 y^(3/2)) (DLMF §19.20(iii))."""
+    for v in (1e-3, 1.0, 7.5, 1e4):
+        assert _elliprd(v, v, v) == pytest.approx(v**-1.5, rel=1e-14)  # a few roundings of one series
+        assert _elliprd(0.0, v, v) == pytest.approx(3 * math.pi / (4 * v**1.5), rel=1e-14)
