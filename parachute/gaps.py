@@ -559,7 +559,7 @@ CACHE = Path(__file__).with_name("gap_sweep.json")
 
 #: Modules whose code the measurements run (their docstrings do not enter the key).
 _KEYED = ("gaps", "paper", "kernel", "fast", "dynamics", "inertia", "aero", "environment", "params", "presets",
-          "equilibrium", "linear", "stability", "response", "simulate")  # fmt: skip
+          "equilibrium", "linear", "stability", "sweep", "response", "simulate")  # fmt: skip
 
 
 def _code_only(source: str) -> str:
