@@ -147,11 +147,8 @@ def _mode_lines(modes) -> list[str]:
 
 
 def cmd_stability(args) -> int:
-    import pandas as pd
-
-    from .stability import analyze
-
     from .rigid import model_class
+    from .stability import analyze
 
     params, _ = resolve_params(args)
     model = model_class(params)(params)

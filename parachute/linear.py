@@ -17,9 +17,12 @@ and ``A_lat`` over (v', p', r', φ', ψ') (Eq. 24).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:  # pandas loads on first use: the CLI's --json output needs none
+    import pandas as pd
 
 from .aero import AeroModel, PolynomialAero
 from .dynamics import DYNAMIC_STATES, Model
@@ -98,6 +101,8 @@ class LinearModel:
         names = LONG if which == "long" else LAT
         mat = self.a_long if which == "long" else self.a_lat
         lab = [n + "'" for n in names]
+        import pandas as pd
+
         return pd.DataFrame(mat, index=lab, columns=lab)
 
 

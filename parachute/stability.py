@@ -26,9 +26,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:  # pandas loads on first use: the CLI's --json output needs none
+    import pandas as pd
+
 from .aero import AeroModel
 from .equilibrium import Equilibrium, eaton_equilibrium
 from .linear import LinearModel, Mode, appendix_a, linearize, modes
@@ -254,6 +258,8 @@ def boundary(params: Parachute, vary: str, values) -> pd.DataFrame:
     for v in vals:  # the same check, and message, as one Parachute per value
         params.replace(**{vary: float(v)})
     if vals.size == 0:
+        import pandas as pd
+
         return pd.DataFrame({vary: vals, "cn_alpha_min": vals}, columns=[vary, "cn_alpha_min"])
     cn = min_cn_alpha_many(ParameterBatch.from_base(params, **{vary: vals}))
     if np.isnan(cn).any():
@@ -262,6 +268,8 @@ def boundary(params: Parachute, vary: str, values) -> pd.DataFrame:
             f"max Re(lambda) of A_long does not change sign for C_N_alpha in [0.0001, 1.0] /deg "
             f"at {vary} = {bad!r}"
         )
+    import pandas as pd
+
     return pd.DataFrame({vary: vals, "cn_alpha_min": cn}, columns=[vary, "cn_alpha_min"])
 
 
