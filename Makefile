@@ -110,6 +110,7 @@ bench: venv
 	$(PY) benchmarks/bench_sweeps.py
 	$(PY) benchmarks/bench_simulate.py
 	$(PY) benchmarks/bench_identify.py
+	$(PY) benchmarks/bench_kernels.py
 	$(PY) benchmarks/bench_commands.py
 
 clean:

@@ -210,7 +210,10 @@ def register(sub, add_common) -> None:
 #: What the chapter's cached study depends on: its settings and the source of the code
 #: that computes it (a change in either recomputes it).
 STUDY_SETTINGS = {"seeds": 40, "n_posterior": 10_000}
-_STUDY_SOURCES = ("identify.py", "kernel.py", "dynamics.py", "inertia.py", "aero.py")
+#: The modules the study's numbers depend on (the model, its start and the compiled sampler):
+#: an edit of any of them makes the cached study stale.
+_STUDY_SOURCES = ("identify.py", "kernel.py", "dynamics.py", "inertia.py", "aero.py", "fast.py", "rigid.py",
+                  "equilibrium.py", "sweep.py", "params.py", "presets.py", "environment.py")  # fmt: skip
 
 
 def study_key(settings: dict | None = None) -> str:
