@@ -218,7 +218,8 @@ def test_no_equilibrium_exit_3(capsys):
 
 def test_console_script_and_module():
     r = subprocess.run([sys.executable, "-m", "parachute", "equilibrium", "--json"], capture_output=True, text=True)
-    assert r.returncode == 0 and json.loads(r.stdout)["alpha_deg"] == pytest.approx(24.8356, abs=1e-4)
+    # Table 2 prints α = 24.836 deg: half a unit in its last digit is 5e-4
+    assert r.returncode == 0 and json.loads(r.stdout)["alpha_deg"] == pytest.approx(24.836, abs=5e-4)
     r = subprocess.run([sys.executable, "-m", "parachute", "equilibrium", "--set", "mass=-1"], capture_output=True, text=True)
     assert r.returncode == 2 and r.stderr.strip().startswith("parachute: error: mass must be > 0")
 
@@ -239,12 +240,16 @@ def test_equilibrium_of_a_two_body_preset_is_the_free_joint_glide(capsys, preset
     d = json.loads(out)
     assert rc == 0 and set(d) == {"free_joint", "rigid"}
     free = free_joint_equilibrium(p)
+    # the same solvers on the same inputs in this process, through JSON (repr round-trips
+    # floats): equal in practice; 1e-12 only allows the degrees conversions a rounding each
     assert d["free_joint"] == pytest.approx(free.to_dict(), rel=1e-12, abs=1e-12)
     assert d["rigid"] == pytest.approx(eaton_equilibrium(p.rigid()).to_dict(), rel=1e-12)
     x = free.state(h=0.0)
     x[0], x[2], x[7] = d["free_joint"]["u"], d["free_joint"]["w"], np.radians(d["free_joint"]["theta_deg"])
     model = TwoBodyModel(p)
     dyn = [model.state_names.index(n) for n in model.dynamic_states]
+    # free_joint_equilibrium accepts a residual of 1e-10 g; θ back from degrees moves by an
+    # eps or so, the rhs by ∂f/∂θ (~g) times that: 1e-9 g bounds both
     assert np.max(np.abs(model.rhs(0.0, x)[dyn])) < 1e-9 * p.gravity
 
 

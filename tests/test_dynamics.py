@@ -45,6 +45,10 @@ def test_energy_and_impulse_conserved_without_loads(params):
     tr = simulate(model, x0, duration=200.0, dt=1.0, rtol=1e-11, atol=1e-11, ground=False)
     e = np.array([model.energy(x) for x in tr.x])
     p = np.array([model.impulse_ned(x) for x in tr.x])
+    # DOP853 is not symplectic: invariants drift by its global error, up to rtol = 1e-11 of
+    # the state per step over the few hundred steps of 200 s: ~1e-9, 1e-8 with margin; the
+    # NED impulse also carries the attitude's error (the impulse rotated by the integrated
+    # Euler angles, whose error grows with the rates over the run): 1e-7
     assert np.ptp(e) / e[0] < 1e-8
     assert np.max(np.ptp(p, axis=0)) / np.linalg.norm(p[0]) < 1e-7
 
@@ -124,8 +128,10 @@ def test_euler_rates_linearize_to_eqs38_40():
     th0 = 0.3
     p, r = 1e-3, 2e-3
     rates = euler_rates(p, 0.0, r, 0.0, th0)
-    assert rates[0] == pytest.approx(p + r * np.tan(th0))
-    assert rates[2] == pytest.approx(r / np.cos(th0))
+    # at φ = q = 0 the kinematics reduce exactly to Eqs. (38)-(40): the same few
+    # operations, a few eps apart (1e-14)
+    assert rates[0] == pytest.approx(p + r * np.tan(th0), rel=1e-14)
+    assert rates[2] == pytest.approx(r / np.cos(th0), rel=1e-14)
 
 
 def test_gravity_moment_and_altitude_rate(baseline):
@@ -134,9 +140,10 @@ def test_gravity_moment_and_altitude_rate(baseline):
     x[IDX["theta"]] = 0.2
     x[IDX["w"]] = 5.0
     f, m = model.loads(x, baseline.density, baseline.gravity)
-    assert m[1] == pytest.approx(-baseline.z_cg * baseline.mass * baseline.gravity * np.sin(0.2))
+    # closed forms of one product each, against the kernel's few operations: a few eps (1e-14)
+    assert m[1] == pytest.approx(-baseline.z_cg * baseline.mass * baseline.gravity * np.sin(0.2), rel=1e-14)
     # w along a pitched-forward body axis: h falls at w cos(theta)
-    assert model.rhs(0, x)[IDX["h"]] == pytest.approx(-5.0 * np.cos(0.2))
+    assert model.rhs(0, x)[IDX["h"]] == pytest.approx(-5.0 * np.cos(0.2), rel=1e-14)
 
 
 def test_model_rejects_non_positive_definite(baseline):
@@ -157,7 +164,8 @@ def test_environment_models():
     with pytest.raises(ValueError, match="outside the ISA range"):
         isa.density(1e6)
     assert MARS_ATMOSPHERE.density(0.0) == 0.020
-    assert MARS_ATMOSPHERE.density(11_100.0) == pytest.approx(0.020 / np.e)
+    # one scale height down: exp(-1), a few eps (1e-14)
+    assert MARS_ATMOSPHERE.density(11_100.0) == pytest.approx(0.020 / np.e, rel=1e-14)
     assert MARS_GRAVITY.acceleration(0.0) == pytest.approx(3.728, abs=1e-3)  # fact sheet: 3.71-3.73
     with pytest.raises(ValueError, match="scale_height must be > 0"):
         ExponentialAtmosphere(1.0, 0.0)

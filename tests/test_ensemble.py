@@ -189,6 +189,8 @@ def test_two_body_drawn_start_keeps_the_joint_straight_or_the_payload_hanging():
     y0s, ps, *_ = ensemble.pack_runs(d, mars, stability=False)
     assert y0s.shape == (4, kernel9.N_STATE9) and ps.shape == (4, 1 + kernel9.N_PARAMS9)
     assert (ps[:, 0] == kernel9.KERNEL_ID).all()  # the model's pack(): its kernel's id, then its vector
+    # degrees to radians is one conversion (a few eps: 1e-14); the payload's quaternion is the
+    # canopy's, from the same three angles: components <= 1, a few roundings (1e-15 = 4.5 eps)
     for i, (_, row) in enumerate(d.iterrows()):
         assert y0s[i, kernel.I_THETA] == pytest.approx(row["theta_deg"] * np.pi / 180, rel=1e-14)
         want = euler_to_quaternion(*y0s[i, [kernel.I_PHI, kernel.I_THETA, kernel.I_PSI]])
@@ -199,6 +201,8 @@ def test_two_body_drawn_start_keeps_the_joint_straight_or_the_payload_hanging():
     glide = base9.model(base9.params, None, base9.environment(base9.params)).initial_state(base9.initial)
     for i, (_, row) in enumerate(d.iterrows()):
         assert y0s[i, kernel.I_THETA] == pytest.approx(row["theta_deg"] * np.pi / 180, rel=1e-14)
+        # the payload hangs however the canopy is drawn: unit-quaternion components (<= 1) of
+        # one attitude, a few roundings apart at most (1e-15 is 4.5 eps)
         np.testing.assert_allclose(y0s[i, kernel9.I_E0 :], glide[kernel9.I_E0 :], atol=1e-15)  # hanging
 
 
@@ -232,7 +236,9 @@ def test_two_body_trajectories_have_the_payload():
     y0s, ps, aps, eps, _ = ensemble.pack_runs(d, mars, stability=False)
     t, x, *_ = fast.solve_one(y0s[0], ps[0], aps[0], eps[0], 3.0, 0.5)
     assert x.shape[1] == kernel9.N_STATE9 and len(frames[0]) == len(t)
-    np.testing.assert_allclose(frames[0]["h"], x[:, kernel9.kernel.I_H])
+    # trajectories calls the same compiled solve_one on the same packed inputs in this
+    # process: identical, bit for bit
+    np.testing.assert_array_equal(frames[0]["h"], x[:, kernel9.kernel.I_H])
     assert isinstance(mars.model(mars.params, None, mars.environment(mars.params)), TwoBodyModel)
 
 

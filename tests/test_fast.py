@@ -46,6 +46,7 @@ def test_step_for_step_against_solve_ivp_rk45(name):
     assert status == 0
     assert 20 <= len(steps) <= 400
     assert len(steps) == len(ref.solution.t) - 1
+    # bound (docstring): rounding moves 400 steps by at most 2e-7 relative; 1e-6 is 5x that
     np.testing.assert_allclose(steps, ref.solution.t[1:], rtol=1e-6)
     np.testing.assert_array_equal(t, ref.t)  # the output grid is arithmetic, no rounding path
 
@@ -297,6 +298,7 @@ def test_a_registered_kernel_flies_without_an_edit_of_fast():
     _, x6, _, _, _ = fast.solve_one(x0, np.concatenate([[0.0], p[1:12]]), ap, ep, 400.0, 0.05)
     _, x12, *_ = fast.solve_one(x0, np.concatenate([[0.0], p[1:12]]), ap, ep, 400.0, 0.05, 1e-12, 1e-12)
     assert status == fast.STATUS_OK and len(x) == len(x6)
+    # two integrations of one ODE through two call paths: 10x the global error (_bounds)
     assert_within_global_error(x, x6, x12, what="toy kernel, no drag")
     p_drag = p.copy()
     p_drag[-1] = 5.0
@@ -306,6 +308,7 @@ def test_a_registered_kernel_flies_without_an_edit_of_fast():
     h = x0[kernel.I_H]
     cn, ct = kernel.aero_coefficients(kernel.total_alpha(x0[0], x0[1], x0[2]), ap)
     _toy_rhs(x0, p_drag[1:], kernel.density(ep, h), kernel.gravity(ep, h), cn, ct, py)
+    # one evaluation, compiled vs Python, through the mass matrix's solve: eval_tol with its cond
     np.testing.assert_allclose(out, py, rtol=0, atol=eval_tol(py, np.linalg.cond(mass_matrix(pr.params))))
     rows = fast.solve_many(np.tile(x0, (2, 1)), np.vstack([p, p_drag]), np.tile(ap, (2, 1)), np.tile(ep, (2, 1)), 400.0, 0.05)
     t_end = fast.SUMMARY_FIELDS.index("t_end")
@@ -373,11 +376,13 @@ def test_two_body_compiled_against_radau():
     packed = m.pack()
 
     def compiled(rtol):
+        # the run at the tolerance under test (1e-10) or the truth (1e-12)
         t, x, _, reason, status = fast.solve_one(x0, *packed, 400.0, 0.05, rtol, rtol)
         assert status == fast.STATUS_OK and reason == fast.REASON_GROUND
         om = np.degrees(np.linalg.norm(x[:, 3:6], axis=1))
         return np.array([t[-1], np.linalg.norm(x[-1, :3]), np.median(om), np.median(np.degrees(twobody.joint_angles(x)))])
 
+    # the reference path at the same tolerance (the bound: the docstring, below)
     ref = simulate(m, x0, 400.0, 0.05, rtol=1e-10, atol=1e-10, method="Radau")
     row = twobody.TwoBodyModel.summary(ref)
     radau = np.array([row["t_end"], row["V_end"], row["omega_deg_s_median"], row["joint_deg_median"]])

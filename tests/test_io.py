@@ -239,6 +239,8 @@ def test_two_body_trajectory_round_trips(tmp_path, two_body_run, suffix):
     assert list(want.columns) == list(OUTPUT_COLUMNS + PAYLOAD_COLUMNS)
     back = read_trajectory(write_trajectory(two_body_run, tmp_path / f"r9{suffix}"))
     assert list(back.columns) == list(want.columns) and len(back) == len(want) == len(two_body_run.t)
+    # parquet stores the float64s; CSV writes repr, which pandas' default parser reads back
+    # within an ulp or so (it is not round-trip exact): 1e-12 bounds that with margin
     np.testing.assert_allclose(back.to_numpy(float), want.to_numpy(float), rtol=1e-12, atol=1e-12)
     # the quaternion columns are the integrated state itself
     np.testing.assert_array_equal(back[["e0", "e1", "e2", "e3"]].to_numpy(), two_body_run.x[:, 15:19])
@@ -262,6 +264,9 @@ def test_two_body_frame_columns_are_the_kernels(two_body_run):
         c = o + r1 @ [0.0, 0.0, lc]
         pc = c + r2 @ [0.0, 0.0, hang]
         row = df.iloc[i]
+        # each a sum of o (|h| up to ~1e4 m) and rotated lever arms (<= 50 m), a few roundings
+        # per term however the frame orders them: ~1e-11 m, inside 1e-9 m; the angle is the
+        # same kernel function, only the degrees conversion may round differently (1e-13 deg)
         np.testing.assert_allclose([row.confluence_north, row.confluence_east, -row.confluence_h], c, rtol=0, atol=1e-9)
         np.testing.assert_allclose([row.payload_north, row.payload_east, -row.payload_h], pc, rtol=0, atol=1e-9)
         assert row.joint_deg == pytest.approx(kernel9.joint_angle(x) / DEG, abs=1e-12)

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from _bounds import eval_tol
+from _bounds import eig_tol, eval_tol
 from parachute.aero import TabulatedAero
 from parachute.dynamics import Model
 from parachute.equilibrium import NoEquilibriumError, eaton_equilibrium
@@ -201,17 +201,27 @@ def test_paper_rule_fails_for_steep_glides(baseline):
 def test_lateral_neutral_when_equal(baseline):
     p = baseline.replace(k33=baseline.k11)
     assert lateral_criterion(p) == "neutral"
-    re = max(m.eigenvalue.real for m in analyze(p).lat_modes if m.kind != "zero")
-    assert abs(re) < 1e-10
+    rep = analyze(p)
+    re = max(m.eigenvalue.real for m in rep.lat_modes if m.kind != "zero")
+    # 0 in exact arithmetic; an eigen-solver moves the (simple) oscillatory pair by at most
+    # eig_tol (condition number times its backward error; the double zero is left out)
+    from scipy.linalg import eig
+
+    lam = eig(rep.linear.a_lat)[0]
+    osc = np.flatnonzero(np.abs(lam.imag) > 1e-3)
+    assert abs(re) <= eig_tol(rep.linear.a_lat, np.zeros_like(rep.linear.a_lat), which=osc)
 
 
 def test_modes_records():
     a = np.array([[0.0, 1.0], [-4.0, -0.4]])
     (m,) = modes(a)
-    assert m.wn == pytest.approx(2.0)
-    assert m.zeta == pytest.approx(0.1)
-    assert m.period == pytest.approx(2 * np.pi / np.sqrt(4 - 0.04))
-    assert m.time_to_double_or_half == pytest.approx(np.log(2) / 0.2)
+    # λ = -0.2 ± 1.99i to eig_tol (absolute); each record divides by |λ| = 2, Im λ = 1.99 or
+    # |Re λ| = 0.2 (ζ = -Re λ/|λ| moves by (1 + ζ) tol/2 of 0.1), so 6 tol bounds every one relatively
+    rel = 6 * eig_tol(a, np.zeros_like(a))
+    assert m.wn == pytest.approx(2.0, rel=rel)
+    assert m.zeta == pytest.approx(0.1, rel=rel)
+    assert m.period == pytest.approx(2 * np.pi / np.sqrt(4 - 0.04), rel=rel)
+    assert m.time_to_double_or_half == pytest.approx(np.log(2) / 0.2, rel=rel)
     assert m.stable
 
 

@@ -27,7 +27,9 @@ def test_equilibrium_stays_put(section4):
     eq = eaton_equilibrium(section4)
     tr = simulate(Model(section4), eq.state(h=5000.0), duration=60.0, ground=False, rtol=1e-12, atol=1e-12)
     drift = np.max(np.abs(tr.x[:, :9] - eq.state()[:9]), axis=0)
-    assert np.max(drift) < 1e-8  # the residual is 1e-14; the rest is solver tolerance
+    # the residual is 1e-14; the rest is the integrator's global error at rtol 1e-12 on states
+    # of order 10 (speeds) to 5000 (h): ~1e-12 of them per step, a few hundred steps in 60 s
+    assert np.max(drift) < 1e-8
 
 
 @pytest.mark.parametrize("cna", [0.015, 0.010], ids=["stable", "unstable"])
@@ -46,12 +48,18 @@ def test_small_disturbance_follows_linear_model(cna, section4):
     xl = np.array([expm(lin.a_long * t) @ np.r_[0, 0, 0, d0] for t in tr.t])
     dev = tr.x[:, il] - eq.state()[il]
     scale = np.max(np.abs(xl[:, 3]))
+    # linear vs nonlinear: the neglected second-order term is the disturbance (1.7e-4 rad)
+    # times the first-order one, ~1e-4 relative; the integration error (rtol 1e-11) is far
+    # below: 1e-3 bounds both, while a wrong Jacobian entry misses by order 1
     assert np.max(np.abs(dev[:, 3] - xl[:, 3])) < 1e-3 * scale
     # growth/decay rate of the envelope matches the leading eigenvalue
     lam = max(np.linalg.eigvals(lin.a_long), key=lambda z: z.real)
     env = np.abs(dev[:, 3])
     early, late = env[(tr.t > 2) & (tr.t < 8)].max(), env[(tr.t > 22) & (tr.t < 28)].max()
     rate = np.log(late / early) / 20.0
+    # each window's largest |θ'| may fall up to half a period (T = 2π/1.3 rad/s = 4.7 s) off
+    # the 20 s between the windows: |λ| T/40 <= 0.01 1/s here; the real modes (-0.43 1/s
+    # and faster) have decayed by e^-1 at t = 2 s and add less: 0.02 bounds both
     assert rate == pytest.approx(lam.real, abs=0.02)
     assert np.sign(rate) == np.sign(lam.real)
 
@@ -68,6 +76,8 @@ def test_energy_conserved_long_run():
     x0[11] = 100.0
     tr = simulate(m, x0, duration=600.0, dt=5.0, rtol=1e-11, atol=1e-11, ground=False)
     e = np.array([m.energy(x) for x in tr.x])
+    # RK45 is not symplectic: energy drifts by its global error, up to rtol = 1e-11 of the
+    # state per step; the ~1e3 steps of 600 s (smooth, free motion) drift at most ~1e-8
     assert np.ptp(e) / e[0] < 1e-8
 
 
@@ -95,9 +105,12 @@ def test_coning_run_fig12():
 
 def test_eaton_comparison_standin():
     tr = eaton_comparison(duration=20.0)
-    assert tr["theta"][0] == pytest.approx(30 * DEG)
+    # the start is set from 30 deg by one conversion: a few eps
+    assert tr["theta"][0] == pytest.approx(30 * DEG, rel=1e-15)
     # settles on the mirror glide (u < 0) of Table 2
     eq = eaton_equilibrium(get_preset("baseline").params)
+    # a settling check, not a comparison of two paths: the stand-in ends near the mirror
+    # glide, and 1 % (2 % in θ) is how settled 20 s from θ = 30 deg must be
     assert tr["u"][-1] == pytest.approx(-eq.u, rel=1e-2)
     assert tr["theta"][-1] == pytest.approx(-eq.theta, rel=2e-2)
 
@@ -107,20 +120,24 @@ def test_mars_descent_figs14_17():
     with_ai, without = mars_descent(True), mars_descent(False)
     for tr in (with_ai, without):
         assert tr.reason == "ground"
+        # solve_ivp locates the event by brentq to 4 eps in time; h there is the dense
+        # output's, whose error is the step's local error (rtol 1e-9 of 8000 m ~ 1e-5 m
+        # at worst; at h ~ 0 the atol 1e-9 governs): 1e-6 m
         assert abs(tr["h"][-1]) < 1e-6
         assert 80 < tr.V[-1] < 150  # near terminal speed at the ground
     # Section V.B: apparent inertia makes the rotation rate much higher
     assert np.median(with_ai.omega) > 2.5 * np.median(without.omega)
-    # similar overall velocity
+    # similar overall velocity: Section V.B's "similar", read as within 5 %, a qualitative claim
     assert with_ai.V[-1] == pytest.approx(without.V[-1], rel=0.05)
 
 
 def test_initial_states():
     x = initial_state(get_preset("mars-ringsail"))
-    assert x[IDX["w"]] == 405.0 and x[IDX["theta"]] == pytest.approx(50 * DEG) and x[IDX["h"]] == 8000.0
+    # degrees to radians, one conversion: a few eps (1e-15); the disturbance adds once more
+    assert x[IDX["w"]] == 405.0 and x[IDX["theta"]] == pytest.approx(50 * DEG, rel=1e-15) and x[IDX["h"]] == 8000.0
     x = initial_state(get_preset("baseline"), disturb={"theta_deg": 1.0, "q": 0.1})
     eq = eaton_equilibrium(get_preset("baseline").params)
-    assert x[IDX["theta"]] == pytest.approx(eq.theta + DEG)
+    assert x[IDX["theta"]] == pytest.approx(eq.theta + DEG, rel=1e-15)
     assert x[IDX["q"]] == 0.1
     with pytest.raises(ValueError, match="unknown disturbance 'zz'"):
         initial_state(get_preset("baseline"), disturb={"zz": 1.0})
@@ -159,6 +176,8 @@ def test_trajectory_frame_and_files(tmp_path, section4):
         f = tmp_path / f"t.{suffix}"
         write_trajectory(tr, f)
         back = read_trajectory(f)
+        # parquet stores the float64s; CSV writes repr and pandas' default parser reads it
+        # back within an ulp or so (it is not round-trip exact): 1e-12 bounds both
         pd.testing.assert_frame_equal(back, df, check_exact=False, rtol=1e-12)
     with pytest.raises(ValueError, match="suffix must be"):
         write_trajectory(tr, tmp_path / "t.txt")
@@ -175,7 +194,8 @@ def test_cli_simulate(tmp_path, capsys):
     assert rc == 0
     s = json.loads(o)
     assert list(s) == list(SUMMARY_COLUMNS)
-    assert s["ground"] is False and s["t_end"] == pytest.approx(5.0)
+    # the run ends at its duration: the last output time, 50 steps of 0.1 s (a few eps)
+    assert s["ground"] is False and s["t_end"] == pytest.approx(5.0, rel=1e-14)
     df = pd.read_csv(out)
     assert len(df) == 51 and list(df.columns) == list(OUTPUT_COLUMNS)
 

@@ -13,10 +13,11 @@ The checks of the issue:
 import json
 
 import numpy as np
+import pandas as pd
 import pytest
 from scipy.linalg import expm
 
-from _bounds import assert_within_global_error
+from _bounds import assert_within_global_error, eval_tol
 from parachute import kernel, kernel9
 from parachute.dynamics import Model
 from parachute.environment import Environment
@@ -74,14 +75,19 @@ def test_split_reproduces_the_rigid_system(params):
     iyy = s.canopy_inertia + s.payload_inertia + s.payload_mass * d**2
     assert iyy == pytest.approx(params.iyy, rel=1e-14)
     assert s.canopy_inertia + s.payload_inertia == pytest.approx(params.izz, rel=1e-13)
-    assert s.canopy_inertia == pytest.approx(2 / 3 * s.canopy_mass * r**2)
-    assert s.payload_inertia == pytest.approx(0.4 * s.payload_mass * s.payload_radius**2)
-    assert s.hang == pytest.approx(d - params.confluence)
+    # the split's own definitions (thin shell, solid sphere, hang below the confluence): the
+    # same few operations recomputed, at most a sqrt and a square apart (a few eps): 1e-14
+    assert s.canopy_inertia == pytest.approx(2 / 3 * s.canopy_mass * r**2, rel=1e-14)
+    assert s.payload_inertia == pytest.approx(0.4 * s.payload_mass * s.payload_radius**2, rel=1e-14)
+    assert s.hang == pytest.approx(d - params.confluence, rel=1e-14)
 
 
 def test_baseline_split_gives_back_its_stated_canopy():
     """The baseline's inertia came from a 10 kg shell and a 0.3 m payload: the split returns them."""
     s = split(BASE9)
+    # a round trip through lumped_inertia and the split: m_c = m - m_p cancels a factor 11
+    # (105.8 - 95.8), so m_c carries ~10 eps; I_p = I_zz - I_c cancels a factor 21 more, and
+    # the radius is its square root: ~1e2 eps each, far inside 1e-12 and 1e-10
     assert s.canopy_mass == pytest.approx(10.0, rel=1e-12)
     assert s.payload_radius == pytest.approx(0.3, rel=1e-10)
 
@@ -89,9 +95,11 @@ def test_baseline_split_gives_back_its_stated_canopy():
 def test_mars_split_values():
     s = split(MARS9)
     assert MARS9.confluence == 35.0
-    assert s.canopy_mass == pytest.approx(30.97, abs=0.01)
-    assert s.distance == pytest.approx(47.397, abs=1e-3)
-    assert s.payload_radius == pytest.approx(1.710, abs=1e-3)
+    # Table 4's split to the digits written here (presets.py's comment rounds them further):
+    # half a unit in the last written digit
+    assert s.canopy_mass == pytest.approx(30.97, abs=0.005)
+    assert s.distance == pytest.approx(47.397, abs=5e-4)
+    assert s.payload_radius == pytest.approx(1.710, abs=5e-4)
 
 
 @pytest.mark.parametrize(
@@ -127,6 +135,9 @@ def test_locked_joint_mass_matrix_is_the_rigid_one(params):
         for _ in range(5):
             x = _random_state(model, rng, relative=False)
             gap = np.max(np.abs(m.projected_mass_matrix(x) - rigid)) / np.max(np.abs(rigid))
+            # two formulas for one matrix (issue 16: to 1e-12): each entry a sum of a few dozen
+            # products no larger than max|M| (I_yy = m_p d^2 + ... is the largest), each with a
+            # few roundings: ~1e2 eps of max|M|; 1e-12 (4500 eps) bounds it with margin
             assert gap < 1e-12
 
 
@@ -134,7 +145,9 @@ def test_full_mass_matrix_is_symmetric_positive_definite():
     model = TwoBodyModel(MARS9)
     x = _random_state(model, np.random.default_rng(1))
     mm, _ = model.system(x)
-    assert np.allclose(mm, mm.T, rtol=0, atol=1e-9 * np.abs(mm).max())
+    # symmetric in exact arithmetic; whatever order the assembly sums its terms in, each
+    # entry is off by at most eval_tol (1e3 roundings of max|mm|)
+    assert np.allclose(mm, mm.T, rtol=0, atol=eval_tol(mm))
     assert np.linalg.eigvalsh(mm).min() > 0
 
 
@@ -145,9 +158,14 @@ def test_locked_joint_rhs_is_the_6dof_rhs():
         for _ in range(5):
             x = _random_state(nine, rng, relative=False)
             d6, d9 = six.rhs(0.0, x[: kernel.N_STATE]), nine.rhs(0.0, x)
-            assert np.max(np.abs(d9[: kernel.N_STATE] - d6)) < 1e-11 * max(1.0, np.abs(d6).max())
-            # the payload turns with the canopy
-            assert np.allclose(d9[kernel9.I_P2 : kernel9.I_R2 + 1], d6[3:6], rtol=0, atol=1e-11)
+            # one evaluation of the same mechanics by two formulas, each through a linear solve:
+            # eval_tol with the condition number of the 9-DoF mass matrix (the larger system;
+            # ~1e5 on Mars, where the payload's m_p d^2 dwarfs the canopy's inertia)
+            cond = np.linalg.cond(nine.system(x)[0])
+            assert np.max(np.abs(d9[: kernel.N_STATE] - d6)) <= eval_tol(np.r_[d6, 1.0], cond)
+            # the payload turns with the canopy (the rates' scale, not 1: an absolute 1e-11 was
+            # 3 eps of the baseline's 1.4e4 rad/s^2)
+            assert np.allclose(d9[kernel9.I_P2 : kernel9.I_R2 + 1], d6[3:6], rtol=0, atol=eval_tol(d6[3:6], cond))
 
 
 @pytest.mark.slow
@@ -158,7 +176,16 @@ def test_locked_joint_trajectory_is_the_6dof_trajectory():
     r6 = simulate(Model(p), x6, 10.0, 0.1, **tol)
     nine = TwoBodyModel(BASE9, locked=True)
     r9 = simulate(nine, nine.start(x6), 10.0, 0.1, **tol)
-    assert np.max(np.abs(r9.x[:, : kernel.N_STATE] - r6.x)) < 1e-7
+    # two integrations of one ODE at rtol 1e-11: 10x the global error (tests/_bounds.py) of
+    # the 19-state run, the larger one (its RMS error norm spreads the tolerance over 7 more
+    # states with little error, so the shared states may carry more: measured, not assumed)
+    truth = simulate(nine, nine.start(x6), 10.0, 0.1, rtol=1e-13, atol=1e-13, ground=False)
+    n6 = kernel.N_STATE
+    assert_within_global_error(r6.x, r9.x[:, :n6], truth.x[:, :n6], what="locked joint", rtol=1e-11)
+    # a locked joint integrates the payload's quaternion with the canopy's rates: the angle
+    # between the two attitudes is at most the sum of their global errors, ~1e-10 rad at
+    # rtol 1e-11 (the bound above, on the Euler angles); 1e-7 is loose but still 1e-6 of
+    # the 0.1 rad swing a joint that moved at all would show
     assert np.max(joint_angles(r9.x)) < 1e-7
 
 
@@ -198,6 +225,9 @@ def test_energy_and_impulse_conserved_without_aero_gravity_damping(stiffness):
     tr = simulate(m, x, 10.0, 0.5, ground=False, rtol=1e-12, atol=1e-12)
     e = np.array([m.energy(s) for s in tr.x])
     p = np.array([m.impulse_ned(s) for s in tr.x])
+    # the issue's 1e-9: RK45 (not symplectic) conserves to its global error only, each step
+    # adding up to rtol = 1e-12 relative to the state (energy and impulse are quadratic and
+    # linear in it); a few hundred steps in 10 s drift at most a few 1e-10
     assert np.max(np.abs(e / e[0] - 1)) < 1e-9
     assert np.max(np.abs(p - p[0])) / np.linalg.norm(p[0]) < 1e-9
     assert np.max(joint_angles(tr.x)) > 0.05  # the joint did move
@@ -210,6 +240,8 @@ def test_damping_dissipates():
     x = _random_state(m, np.random.default_rng(8))
     tr = simulate(m, x, 5.0, 0.25, ground=False, rtol=1e-12, atol=1e-12)
     e = np.array([m.energy(s) for s in tr.x])
+    # non-increasing up to the conservation test's integration drift (1e-9 of e[0], above);
+    # and a real loss, 1e5 times that drift
     assert np.all(np.diff(e) < 1e-9 * e[0]) and e[-1] < e[0] * (1 - 1e-4)
 
 
@@ -220,13 +252,19 @@ def test_free_joint_glide(params):
     m = TwoBodyModel(params)
     d = m.rhs(0.0, eq.state(h=100.0))
     dyn = [m.state_names.index(n) for n in m.dynamic_states]
+    # free_joint_equilibrium's own acceptance (tol = 1e-10 of g on the residual; hybr's
+    # xtol 1e-14 on the angles); the payload's pitch is then 0 to the same 1e-10
     assert np.max(np.abs(d[dyn])) < 1e-10 * params.gravity
     assert abs(eq.theta_payload) < 1e-10  # a free joint: the payload hangs vertically
     rigid = Model(params.rigid())
     from parachute.equilibrium import eaton_equilibrium
 
     r = eaton_equilibrium(params.rigid())
+    # the rigid glide's residual: α is refined to adjacent floats (eaton_glides, xtol 0),
+    # so the residual is the rounding of the rhs at speeds ~10-100 m/s and forces ~g
+    # (eval_tol ~1e-11) plus that last float of α times ∂f/∂α; 1e-8 bounds both
     assert np.max(np.abs(rigid.rhs(0.0, r.state(h=100.0))[:9])) < 1e-8
+    # and the two glides differ by far more than either solver's 1e-10
     assert eq.theta != pytest.approx(r.theta, rel=1e-3)  # the canopy tilts differently
 
 
@@ -253,6 +291,9 @@ def test_linearized_modes_predict_a_small_disturbance():
     x[dyn] += dx
     tr = simulate(m, x, t, t, ground=False, rtol=1e-12, atol=1e-14)
     nonlin = tr.x[-1, dyn] - x0[dyn]
+    # linear vs nonlinear: the neglected second-order term is |dx| e^(λt) (a few 1e-6 here)
+    # times the motion's own scale, so ~1e-5 relative; the integration error (atol 1e-14)
+    # is 1e-8 of |dx|: 1e-3 bounds both, while a wrong Jacobian entry misses by order 1
     assert np.max(np.abs(nonlin - lin)) < 1e-3 * np.max(np.abs(lin))
     ev = np.linalg.eigvals(jac)
     assert np.any(ev.real > 1e-3)  # A33 > A11: the coning instability survives the free joint
@@ -314,6 +355,7 @@ def test_compiled_9dof_run_is_the_reference_run():
     want = summarize(ref)
     for col in ("t_end", "V_end", "cone_deg_max", "omega_deg_s_median", "omega_deg_s_max"):
         k = fast.SUMMARY_FIELDS.index(col)
+        # batched vs reference summaries: 10x the batched path's global error (tests/_bounds.py)
         assert_within_global_error(rows[:, k], np.full(3, want[col]), np.full(3, truth[k]), what=col, rtol=1e-10)
     with pytest.raises(ValueError, match="free joint only"):
         fast.pack(TwoBodyModel(p, locked=True))
@@ -333,8 +375,12 @@ def test_viewer_poses_the_payload_on_its_riser(tmp_path):
 
     for i in range(len(tr.t)):
         c = euler_to_dcm(*tr.x[i, 6:9]) @ np.array([0.0, 0.0, MARS9.confluence])
+        # the payload's centre comes from its integrated quaternion, which the integrator
+        # keeps unit only to its global error (rtol 1e-9 of run_preset): a lever arm L2
+        # rotated by it keeps its length to that, 1e-9 relative
         assert np.linalg.norm(conf[i] - c) == pytest.approx(s.hang, rel=1e-9)
-    assert np.allclose(np.linalg.norm(pose["quaternion"], axis=1), 1.0)
+    # _payload_pose normalizes the quaternion: unit to a few eps
+    assert np.allclose(np.linalg.norm(pose["quaternion"], axis=1), 1.0, rtol=0, atol=1e-14)
     path = tmp_path / "two.rrd"
     log_trajectories([tr], path=path)
     assert path.stat().st_size > 0
@@ -352,13 +398,29 @@ def test_paired_ensemble_flies_each_draw_six_ways():
     init = get_preset("mars-ringsail-9dof").initial
     disturb = {k: float(row[k]) - init.get(k, 0.0) for k in ("phi_deg", "theta_deg", "p", "q", "r")}
     p9 = MARS9.replace(confluence=float(row["confluence"]))
+    # the ensemble flies the compiled RK45 at rtol 1e-8, run_preset DOP853 at 1e-9: they
+    # differ by both global errors, bounded by 10x the ensemble's (tests/_bounds.py), which
+    # its own problem at rtol 1e-12 measures (one draw, on the compiled path)
+    from parachute import ensemble
+
+    one = pd.DataFrame([{k: float(row[k]) for k in ("phi_deg", "theta_deg", "p", "q", "r")}])
+    pr9, pr6 = get_preset("mars-ringsail-9dof"), get_preset("mars-ringsail")
+
+    def truth(preset, params, col, **extra):
+        r = ensemble.run(one.assign(**extra), preset, params=params, rtol=1e-12, atol=1e-12, progress=False)
+        return float(r[col].iloc[0])
+
     free = summarize(run_preset("mars-ringsail-9dof", params=p9, disturb=disturb, dt=0.05))
-    assert row["omega_free_ai"] == pytest.approx(free["omega_deg_s_median"], rel=1e-5)
+    t_free = truth(pr9, MARS9, "omega_deg_s_median", confluence=p9.confluence, joint_damping=0.0)
+    assert_within_global_error(free["omega_deg_s_median"], row["omega_free_ai"], t_free, what="free Ω", rtol=1e-8)
     damped = p9.replace(joint_damping=rigidity.DAMPING_FRACTION * critical_damping(p9), ai_scale=0.0)
     ref = summarize(run_preset("mars-ringsail-9dof", params=damped, disturb=disturb, dt=0.05))
-    assert row["t_end_damped_k0"] == pytest.approx(ref["t_end"], rel=1e-6)
+    t_damped = truth(pr9, MARS9.replace(ai_scale=0.0), "t_end", confluence=p9.confluence,
+                     joint_damping=damped.joint_damping)  # fmt: skip
+    assert_within_global_error(ref["t_end"], row["t_end_damped_k0"], t_damped, what="damped t_end", rtol=1e-8)
     rigid = summarize(run_preset("mars-ringsail", params=MARS9.rigid(), disturb=disturb, dt=0.05))
-    assert row["V_end_rigid_ai"] == pytest.approx(rigid["V_end"], rel=1e-6)
+    t_rigid = truth(pr6, MARS9.rigid(), "V_end")
+    assert_within_global_error(rigid["V_end"], row["V_end_rigid_ai"], t_rigid, what="rigid V_end", rtol=1e-8)
 
 
 @pytest.mark.parametrize("angle", [1e-9, 1e-4, 0.3, 2.5, np.pi - 1e-6])
@@ -409,6 +471,8 @@ def test_damping_sweep_limits():
     assert d.attrs["stiff_spring"] == pytest.approx(d.attrs["rigid"], rel=1e-3)
     assert d["growth"].is_monotonic_increasing and d.loc[1.0, "growth"] > 5 * d.attrs["rigid"]
     eq = free_joint_equilibrium(MARS9)
+    # the same solver on the same inputs in this process: the same bend, to a few eps of
+    # the difference (the degrees conversion rounds once more)
     assert d.attrs["bend_deg"] == pytest.approx(np.degrees(eq.theta - eq.theta_payload), rel=1e-12)
     assert d.loc[0.0, "rocking_zeta"] < 0.01 < 0.5 < d.loc[0.05, "rocking_zeta"]
 
