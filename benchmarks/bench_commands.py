@@ -9,7 +9,8 @@ The unavoidable parts of a command, each timed here in this run:
 * **the interpreter and the libraries the work itself needs**: ``python -c "import numpy,
   numba"`` for a command that flies the compiled path, ``python -c "import numpy,
   scipy.integrate"`` for one that integrates on the reference path (``solve_ivp``), and
-  ``python -c "import numpy, scipy.optimize"`` or ``"import numpy"`` for the analyses, as
+  ``python -c "import numpy, scipy.optimize"`` for ``boundary`` (its root search is scipy's
+  ``elementwise.find_root``) and ``python -c "import numpy"`` for the other analyses, as
   :data:`COMMANDS` says for each;
 * **the numba cache load** (compiled commands only): ``fast.warm()`` on a warm cache, timed
   inside a child process after its imports;
@@ -39,8 +40,8 @@ COMMANDS = {
     "montecarlo --n 1000": (["montecarlo", "--preset", "mars-ringsail", "--n", "1000", "--seed", "1", "--json"],
                             "numpy, numba", True, 1.3),
     "simulate (baseline, 60 s)": (["simulate", "--preset", "baseline", "--json"], "numpy, scipy.integrate", False, 1.5),
-    "equilibrium": (["equilibrium", "--json"], "numpy, scipy.optimize", False, 1.5),
-    "stability": (["stability", "--json"], "numpy, scipy.optimize", False, 1.5),
+    "equilibrium": (["equilibrium", "--json"], "numpy", False, 1.5),
+    "stability": (["stability", "--json"], "numpy", False, 1.5),
     "boundary (3 densities)": (["boundary", "--vary", "density", "--values", "0.01,0.1,1", "--json"],
                                "numpy, scipy.optimize", False, 1.5),
 }  # fmt: skip

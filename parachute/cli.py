@@ -175,7 +175,7 @@ def cmd_stability(args) -> int:
 
 
 def cmd_boundary(args) -> int:
-    from .stability import boundary
+    from .stability import boundary_values
 
     params, _ = resolve_params(args)
     values = floats(args.values, "--values")
@@ -185,16 +185,17 @@ def cmd_boundary(args) -> int:
             raise InputError(
                 f"--values: {args.vary} must be {'> 0' if args.vary == 'density' else '>= 0'}, got {v!r}"
             )
-    df = boundary(params, args.vary, values)
-    check_results(args, df.to_dict(orient="records"), {"--values": args.values})
+    vals, cn = boundary_values(params, args.vary, values)
+    records = [{args.vary: float(v), "cn_alpha_min": float(c)} for v, c in zip(vals, cn)]
+    check_results(args, records, {"--values": args.values})
     label = {"density": ("ρ, density", "kg/m^3"), "ai_scale": ("k, apparent-inertia scale", "")}[args.vary]
-    lines = [what_was_run(args, "stability boundary (Figs. 6-7)", f"{len(df)} values of {args.vary}"),
+    lines = [what_was_run(args, "stability boundary (Figs. 6-7)", f"{len(records)} values of {args.vary}"),
              f"  {label[0] + (' [' + label[1] + ']' if label[1] else ''):>28}  minimum C_Nα for stability [1/deg]"]
-    for _, row in df.iterrows():
+    for row in records:
         lines.append(f"  {fmt(row[args.vary]):>28}  {fmt(row['cn_alpha_min']):>10}")
     lines.append(f"verdict: the glide is longitudinally stable where C_Nα exceeds these values "
-                 f"({fmt(df['cn_alpha_min'].min())} to {fmt(df['cn_alpha_min'].max())} 1/deg)")  # fmt: skip
-    emit(args, df.to_dict(orient="records"), "\n".join(lines))
+                 f"({fmt(float(cn.min()))} to {fmt(float(cn.max()))} 1/deg)")  # fmt: skip
+    emit(args, records, "\n".join(lines))
     return 0
 
 

@@ -45,6 +45,7 @@ __all__ = [
     "max_real_long",
     "min_cn_alpha",
     "boundary",
+    "boundary_values",
     "lateral_criterion",
     "lateral_margin",
     "lateral_verdict",
@@ -226,14 +227,58 @@ def min_cn_alpha(
     return c
 
 
+def boundary_values(params: Parachute, vary: str, values) -> tuple[np.ndarray, np.ndarray]:
+    """The values of :func:`boundary` as two arrays (no pandas: the CLI's ``boundary``).
+
+    Parameters
+    ----------
+    params : Parachute
+        The nominal parameter set.
+    vary : {"density", "ai_scale"}
+        The parameter swept.
+    values : sequence of float
+        Its values.
+
+    Returns
+    -------
+    (numpy.ndarray, numpy.ndarray)
+        The values and the minimum C_Nα at each [1/deg].
+
+    Raises
+    ------
+    ValueError
+        For another ``vary`` or an invalid value.
+    BoundaryNotFoundError
+        If some value has no sign change of max Re λ in the search range.
+    """
+    if vary not in ("density", "ai_scale"):
+        raise ValueError(f"vary must be 'density' or 'ai_scale', got {vary!r}")
+    vals = np.array([float(v) for v in values], dtype=float)
+    for v in vals:  # the same check, and message, as one Parachute per value
+        params.replace(**{vary: float(v)})
+    if vals.size == 0:
+        return vals, vals.copy()
+    cn = min_cn_alpha_many(ParameterBatch.from_base(params, **{vary: vals}))
+    if np.isnan(cn).any():
+        bad = float(vals[np.isnan(cn)][0])
+        raise BoundaryNotFoundError(
+            f"max Re(lambda) of A_long does not change sign for C_N_alpha in [0.0001, 1.0] /deg "
+            f"at {vary} = {bad!r}"
+        )
+    return vals, cn
+
+
 def boundary(params: Parachute, vary: str, values) -> pd.DataFrame:
     """Minimum C_Nα against ``density`` (Fig. 6) or ``ai_scale`` (Fig. 7).
 
     Parameters
     ----------
     params : Parachute
+        The nominal parameter set.
     vary : {"density", "ai_scale"}
+        The parameter swept.
     values : sequence of float
+        Its values.
 
     Returns
     -------
@@ -250,26 +295,11 @@ def boundary(params: Parachute, vary: str, values) -> pd.DataFrame:
     Notes
     -----
     All values are solved together by :func:`parachute.sweep.min_cn_alpha_many`, the
-    function :func:`min_cn_alpha` calls for one set.
+    function :func:`min_cn_alpha` calls for one set (:func:`boundary_values`).
     """
-    if vary not in ("density", "ai_scale"):
-        raise ValueError(f"vary must be 'density' or 'ai_scale', got {vary!r}")
-    vals = np.array([float(v) for v in values], dtype=float)
-    for v in vals:  # the same check, and message, as one Parachute per value
-        params.replace(**{vary: float(v)})
-    if vals.size == 0:
-        import pandas as pd
-
-        return pd.DataFrame({vary: vals, "cn_alpha_min": vals}, columns=[vary, "cn_alpha_min"])
-    cn = min_cn_alpha_many(ParameterBatch.from_base(params, **{vary: vals}))
-    if np.isnan(cn).any():
-        bad = float(vals[np.isnan(cn)][0])
-        raise BoundaryNotFoundError(
-            f"max Re(lambda) of A_long does not change sign for C_N_alpha in [0.0001, 1.0] /deg "
-            f"at {vary} = {bad!r}"
-        )
     import pandas as pd
 
+    vals, cn = boundary_values(params, vary, values)
     return pd.DataFrame({vary: vals, "cn_alpha_min": cn}, columns=[vary, "cn_alpha_min"])
 
 
