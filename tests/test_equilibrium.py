@@ -23,6 +23,9 @@ from parachute.presets import BASELINE, MARS_RINGSAIL
 def test_rhs_vanishes_at_equilibrium(params):
     eq = eaton_equilibrium(params)
     xdot = Model(params).rhs(0.0, eq.state())
+    # α is refined to adjacent floats (eaton_glides, xtol 0): what is left is the rounding
+    # of accelerations of order g (eval_tol: 1e3 eps of ~10 m/s^2, 2e-12) plus one ulp of α
+    # (1e-16 rad) times ∂f/∂α of order g/rad: 1e-10 bounds both
     assert np.max(np.abs(xdot[:9])) < 1e-10
     assert eq.residual < 1e-10
 
@@ -42,7 +45,8 @@ def test_eqs_14_to_17_hold(baseline):
     assert cn * qs + mg * math.sin(eq.theta) == pytest.approx(0, abs=1e-9)  # Eq. (14)
     assert -ct * qs + mg * math.cos(eq.theta) == pytest.approx(0, abs=1e-9)  # Eq. (15)
     assert -p.z_cg * mg * math.sin(eq.theta) + (t.a33 - t.a11) * eq.u * eq.w == pytest.approx(0, abs=1e-8)  # (16)
-    assert eq.alpha == pytest.approx(math.atan(eq.u / eq.w))  # Eq. (17)
+    # u = V sin α, w = V cos α from the root: atan of their quotient gives α back to a few eps
+    assert eq.alpha == pytest.approx(math.atan(eq.u / eq.w), rel=1e-14)  # Eq. (17)
 
 
 def test_k33_to_k11_recovers_white_wolf(baseline):
@@ -109,6 +113,9 @@ def test_equilibrium_or_named_error(params):
     except NoEquilibriumError as exc:
         assert "equilibrium" in exc.reason
         return
+    # the same bound as the presets' (the rhs's rounding plus one ulp of α times ∂f/∂α),
+    # scaled for the drawn sets: accelerations grow with V (dynamic pressure), and the
+    # couple's terms stay below ~1e3 over the strategy's ranges, so 1e3 eps of them is 2e-13
     assert eq.residual < 1e-8 * max(1.0, eq.V)
     assert abs(couple_function(params)(eq.alpha)) < 1e-9
     assert 0 < eq.alpha < math.radians(89)

@@ -131,9 +131,25 @@ def test_tabulated_aero_linearizes_like_polynomial(section4):
     eq = eaton_equilibrium(section4, tab)
     e0 = eaton_equilibrium(section4)
     # not rounding: the table samples Eqs. (9)-(10) and PCHIP interpolates them, with an
-    # error set by the table's spacing (the 1e-6 / 1e-4 are the interpolation's size here)
-    assert eq.alpha == pytest.approx(e0.alpha, rel=1e-6)
-    np.testing.assert_allclose(linearize(eq, tab).a_long, linearize(e0).a_long, rtol=1e-4, atol=1e-6)
+    # error set by the table's spacing, which the bounds measure at the glide (not assume).
+    # The root moves by the table's couple error over the couple's slope, to first order
+    # (a factor 2 for the second order and the table's own slope)
+    from parachute.equilibrium import couple_function
+
+    f, f_tab = couple_function(section4), couple_function(section4, tab)
+    h = 1e-6
+    slope = (f(e0.alpha + h) - f(e0.alpha - h)) / (2 * h)
+    assert abs(eq.alpha - e0.alpha) <= 2 * abs(f_tab(e0.alpha) - f(e0.alpha)) / abs(slope)
+    # A_long's entries are first order in C_N, C_T and their slopes at the glide (the complex
+    # step gives the slopes); the table errs on each by at most δ relative, so each term of an
+    # entry by δ; 10 max|A| bounds the terms of an entry (they may cancel), and the glide's
+    # own shift (above, 2e-7 relative) is far smaller than δ
+    z = e0.alpha + 1e-20j
+    (cn0, ct0), (cn1, ct1) = poly.coefficients(z), tab.coefficients(z)
+    delta = max(abs(c1.real - c0.real) / abs(c0.real) for c0, c1 in ((cn0, cn1), (ct0, ct1)))
+    delta = max(delta, *(abs(c1.imag - c0.imag) / abs(c0.imag) for c0, c1 in ((cn0, cn1), (ct0, ct1))))
+    a_poly = linearize(e0).a_long
+    np.testing.assert_allclose(linearize(eq, tab).a_long, a_poly, rtol=0, atol=10 * delta * np.abs(a_poly).max())
 
 
 def test_lateral_zero_modes(section4):

@@ -28,10 +28,12 @@ def test_table2_confirms_slopes_per_degree():
     per_rad = BASELINE.replace(ct_alpha=BASELINE.ct_alpha * DEG)  # -0.1 /rad expressed per deg
     v = eaton_equilibrium(per_rad).V
     assert not matches("table2.eaton.V", v)
-    assert v == pytest.approx(8.521, abs=1e-3)
+    # this code's value as the docstring quotes it (not a paper value): half a unit of 8.521
+    assert v == pytest.approx(8.521, abs=5e-4)
     # and C_N_alpha read per radian (0.4 /rad) misses theta badly: 1.597 deg, printed 5.209
     th = eaton_equilibrium(BASELINE.replace(cn_alpha=0.4 * DEG)).theta_deg
     assert not matches("table2.eaton.theta_deg", th)
+    # this code's value as the comment quotes it (not a paper value): half a unit of 1.597
     assert th == pytest.approx(1.597, abs=5e-4)
 
 
@@ -98,8 +100,10 @@ def test_printed_table4_zcg_diverges():
     from parachute.stability import analyze
 
     rep = analyze(MARS_RINGSAIL.replace(z_cg=-9.186))
-    assert max(rep.long_eigenvalues.real) == pytest.approx(0.7857, abs=1e-4)
-    assert max(rep.lat_eigenvalues.real) == pytest.approx(2.2608, abs=1e-4)
+    # the paper prints no eigenvalue here: these pin this code's values to the digits written
+    # (half a unit in the last digit, 5e-5; simple eigenvalues, rounding moves them ~1e-13)
+    assert max(rep.long_eigenvalues.real) == pytest.approx(0.7857, abs=5e-5)
+    assert max(rep.lat_eigenvalues.real) == pytest.approx(2.2608, abs=5e-5)
     ours = analyze(MARS_RINGSAIL)
     assert max(ours.long_eigenvalues.real) < 0  # with z_CG = K_1/m the pitch motion is stable
 
@@ -120,12 +124,18 @@ def test_mars_growing_lateral_pair_against_a_simulation():
 
     rep = analyze(MARS_RINGSAIL)
     lam = R.dominant_oscillatory(rep.linear.a_lat)
-    assert lam.real == pytest.approx(0.04771, abs=1e-5) and lam.imag == pytest.approx(0.10806, abs=1e-5)
+    # the paper prints no eigenvalue, only "laterally unstable": a growing pair; its value is
+    # checked against the nonlinear run below (not pinned to digits this code printed once)
+    assert lam.real > 0 and lam.imag > 0
     x0 = rep.equilibrium.state(h=8000.0)
     x0[IDX["phi"]] += 1e-3 * DEG
     tr = simulate(Model(MARS_RINGSAIL), x0, 150.0, 0.05, ground=False)
     lin = R.linear_response(rep.linear.a_lat, np.array([0, 0, 0, 1e-3 * DEG, 0]), tr.t)
+    # 1 % for 150 s while φ grows e^(0.05 x 150) ~ 1e3-fold: the real part is held to ~1e-4 1/s
     assert R.linear_regime_exit(tr.t, tr["phi"], lin[:, 3], 0.01) == np.inf
+    # a growing e^(σt) cos(ωt) crosses zero every π/ω exactly; the run's 1 % departure moves a
+    # crossing by at most 0.01/ω, 1.6e-3 of a period, averaged over the ~2.5 periods of 150 s
+    # (6e-4), and the samples' linear interpolation adds (ω dt)^2 ~ 3e-5: 1e-3 bounds both
     assert R.zero_crossing_period(tr.t, tr["p"]) == pytest.approx(2 * np.pi / lam.imag, rel=1e-3)
 
 
@@ -139,6 +149,9 @@ def test_figs_8_to_10_decay_rates_against_the_linear_mode():
     rep = analyze(BASELINE.replace(density=1.0, cn_alpha=0.015))
     re = R.dominant_oscillatory(rep.linear.a_long).real
     f8, f10 = (R.envelope_fit(runs[k].t, runs[k]["theta"] - rep.equilibrium.theta, 10, 45) for k in ("fig8", "fig10"))
+    # the nonlinear rate departs from Re λ as the amplitude squared: Fig. 10's 10 deg start
+    # moves it by half a percent (below), so Fig. 8's 1 deg by ~5e-5; the envelope fit over
+    # 35 s of 0.02 s samples adds less: 1e-3 bounds both
     assert f8.rate == pytest.approx(re, rel=1e-3)
     assert f8.rate < f10.rate < 0.99 * f8.rate  # slower, by less than 1 %
 

@@ -42,9 +42,11 @@ def test_with_updates_errors():
 
 
 def test_first_moment_default_is_m_zcg():
-    assert BASELINE.k1 == pytest.approx(105.8 * 7.587)
+    # Table 1's m and z_CG (Table 4's K_1 and m): one product or quotient on each side, at
+    # most a rounding apart (1e-15 is 4.5 eps)
+    assert BASELINE.k1 == pytest.approx(105.8 * 7.587, rel=1e-15)
     assert MARS_RINGSAIL.k1 == 1.575e5
-    assert MARS_RINGSAIL.z_cg == pytest.approx(1.575e5 / 3354)  # Table 4 erratum, see preset
+    assert MARS_RINGSAIL.z_cg == pytest.approx(1.575e5 / 3354, rel=1e-15)  # Table 4 erratum, see preset
 
 
 def test_toml_round_trip(tmp_path):
@@ -96,7 +98,8 @@ def test_presets_name_their_tables():
 def test_lumped_inertia_puts_cg_at_zcg():
     it, iz = lumped_inertia(105.8, 7.587, 10.0, 3.25, 0.0)
     length = 105.8 * 7.587 / 95.8
-    assert it == pytest.approx(95.8 * length**2 + 2 / 3 * 10 * 3.25**2)
+    # the closed form, a sum of two positive terms of a few roundings each: a few eps (1e-14)
+    assert it == pytest.approx(95.8 * length**2 + 2 / 3 * 10 * 3.25**2, rel=1e-14)
     assert it > 105.8 * 7.587**2  # above the all-mass-at-CG bound
     with pytest.raises(ValueError, match="canopy_mass"):
         lumped_inertia(10.0, 1.0, 10.0, 1.0)

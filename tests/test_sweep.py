@@ -230,7 +230,8 @@ def test_batch_validation_names_the_field(columns, match):
 def test_batch_round_trips_parachute():
     b = sweep.ParameterBatch.from_params([BASELINE, MARS_RINGSAIL])
     assert b.params(0) == BASELINE and b.params(1) == MARS_RINGSAIL
-    assert b.k1[1] == MARS_RINGSAIL.k1 and b.k1[0] == pytest.approx(BASELINE.mass * BASELINE.z_cg)
+    # K_1 = m z_CG, one product on each side (1e-15 is 4.5 eps)
+    assert b.k1[1] == MARS_RINGSAIL.k1 and b.k1[0] == pytest.approx(BASELINE.mass * BASELINE.z_cg, rel=1e-15)
 
 
 from hypothesis import given, settings  # noqa: E402
@@ -275,5 +276,6 @@ def test_property_batched_equals_one_at_a_time(changes):
         ref = stability.max_real_long(p)
         b1 = sweep.ParameterBatch.from_params([p])
         a_ref = appendix_a(eq).a_long
+        # the batched matrix's eigenvalue against the reference's: eig_tol of their difference
         bound = eig_tol(a_ref, sweep.long_matrices(b1, sweep.equilibria(b1))[0] - a_ref, which=_rightmost(a_ref))
         assert abs(res.long_growth[i] - ref) <= bound
