@@ -120,9 +120,9 @@ def test_mars_descent_figs14_17():
     with_ai, without = mars_descent(True), mars_descent(False)
     for tr in (with_ai, without):
         assert tr.reason == "ground"
-        # solve_ivp locates the event by brentq to 4 eps in time; h there is the dense
-        # output's, whose error is the step's local error (rtol 1e-9 of 8000 m ~ 1e-5 m
-        # at worst; at h ~ 0 the atol 1e-9 governs): 1e-6 m
+        # the last state is the dense output at the event's root, which solve_ivp finds by
+        # brentq to 4 eps relative in t (~300 s): h = 0 there to |dh/dt| (<= 150 m/s) times
+        # 3e-13 s, ~4e-11 m; 1e-6 m bounds it with margin
         assert abs(tr["h"][-1]) < 1e-6
         assert 80 < tr.V[-1] < 150  # near terminal speed at the ground
     # Section V.B: apparent inertia makes the rotation rate much higher
