@@ -109,6 +109,8 @@ def test_draws_centre_on_the_given_parameters():
     pr = get_preset("mars-ringsail")
     p = pr.params.replace(k33=2.0, cn_alpha=0.2)
     d = ensemble.draw(pr, 4000, seed=3, params=p)
+    # both defaults spread 10 % (sd 0.2 and 0.02): the mean of 4000 draws has a standard error
+    # of 0.16 %, so 1 % is 6 standard errors (a centre left at the preset's value misses by far more)
     assert d["k33"].mean() == pytest.approx(2.0, rel=0.01)
     assert d["cn_alpha"].mean() == pytest.approx(0.2, rel=0.01)
 
@@ -275,4 +277,6 @@ def test_two_body_trajectories_use_each_draws_geometry():
         drop = first["h"] - first["confluence_h"]
         reach = np.hypot(np.hypot(first["confluence_north"] - first["north"],
                                   first["confluence_east"] - first["east"]), drop)  # fmt: skip
+        # differences of positions up to ~8e3 m for a 28-40 m lever arm: each rounds to eps of
+        # the position, 2e-16 x 8e3 / 28 ~ 6e-14 of the reach: 1e-12 bounds it
         assert reach == pytest.approx(d.loc[run_id, "confluence"], rel=1e-12)
