@@ -241,14 +241,18 @@ def test_dense_trajectories_match_summaries():
     pr = get_preset("mars-ringsail")
     d = ensemble.draw(pr, 3, seed=11)
     s = ensemble.run(d, pr)
+    truth = ensemble.run(d, pr, rtol=1e-12, atol=1e-12)
     frames = ensemble.trajectories(d, pr, runs=[0, 2])
     assert set(frames) == {0, 2}
     for i, f in frames.items():
-        # one compiled run, summarized in numba and from its dense samples in pandas: the
-        # same samples, so only the reduction's rounding differs (a few eps; 1e-12 is 4500 eps)
-        assert f["t"].iloc[-1] == pytest.approx(s.t_end[i], rel=1e-12)
-        assert f["cone_deg"].max() == pytest.approx(s.cone_deg_max[i], rel=1e-12)
-        assert f["omega_deg_s"].median() == pytest.approx(s.omega_deg_s_median[i], rel=1e-12)
+        # one draw flown by solve_one (dense samples, summarized in pandas) and by solve_many
+        # (summarized in numba): two compiled functions, which fastmath contracts and
+        # reassociates each its own way (under PARACHUTE_NUMBA_FASTMATH=1 the Ω medians came
+        # 9e-12, 4e4 eps, apart), so not one set of samples and no few-eps bound; what holds
+        # is 10x the global error at the ensemble's rtol 1e-8 (tests/_bounds.py)
+        for got, col in ((f["t"].iloc[-1], "t_end"), (f["cone_deg"].max(), "cone_deg_max"),
+                         (f["omega_deg_s"].median(), "omega_deg_s_median")):  # fmt: skip
+            assert_within_global_error(got, s.loc[i, col], truth.loc[i, col], what=col, rtol=1e-8)
 
 
 @pytest.mark.slow
