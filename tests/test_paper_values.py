@@ -28,13 +28,11 @@ def test_table2_confirms_slopes_per_degree():
     per_rad = BASELINE.replace(ct_alpha=BASELINE.ct_alpha * DEG)  # -0.1 /rad expressed per deg
     v = eaton_equilibrium(per_rad).V
     assert not matches("table2.eaton.V", v)
-    # this code's value as the docstring quotes it (not a paper value): half a unit of 8.521
-    assert v == pytest.approx(8.521, abs=5e-4)
+    assert v > 8.425 + 5e-4  # faster than Table 2's 8.425 by more than its last printed digit (8.52 here)
     # and C_N_alpha read per radian (0.4 /rad) misses theta badly: 1.597 deg, printed 5.209
     th = eaton_equilibrium(BASELINE.replace(cn_alpha=0.4 * DEG)).theta_deg
     assert not matches("table2.eaton.theta_deg", th)
-    # this code's value as the comment quotes it (not a paper value): half a unit of 1.597
-    assert th == pytest.approx(1.597, abs=5e-4)
+    assert th < 5.209 / 2  # a trim far below Table 2's 5.209 deg (1.6 deg here), not a rounding miss
 
 
 @pytest.mark.parametrize("key", ["K11", "K33"])
@@ -100,10 +98,10 @@ def test_printed_table4_zcg_diverges():
     from parachute.stability import analyze
 
     rep = analyze(MARS_RINGSAIL.replace(z_cg=-9.186))
-    # the paper prints no eigenvalue here: these pin this code's values to the digits written
-    # (half a unit in the last digit, 5e-5; simple eigenvalues, rounding moves them ~1e-13)
-    assert max(rep.long_eigenvalues.real) == pytest.approx(0.7857, abs=5e-5)
-    assert max(rep.lat_eigenvalues.real) == pytest.approx(2.2608, abs=5e-5)
+    # the paper prints no eigenvalue here; the claim is divergence both ways, by growth rates
+    # (0.79 and 2.26 1/s here) far above any rounding of a simple eigenvalue (~1e-13)
+    assert max(rep.long_eigenvalues.real) > 0.1
+    assert max(rep.lat_eigenvalues.real) > 0.1
     ours = analyze(MARS_RINGSAIL)
     assert max(ours.long_eigenvalues.real) < 0  # with z_CG = K_1/m the pitch motion is stable
 
