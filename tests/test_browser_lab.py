@@ -31,6 +31,8 @@ NOTEBOOK = "08_mars_descent.ipynb"
 SHOTS = ROOT / "_build" / "browser"
 REQUIRED = bool(os.environ.get("PARACHUTE_BROWSER_REQUIRED"))
 RUN_TIMEOUT_S = int(os.environ.get("PARACHUTE_LAB_TIMEOUT", "300"))
+#: One screenshot of the page while its viewers play (software WebGL under load) [ms].
+SHOT_TIMEOUT_MS = 180_000
 
 
 def _free_port() -> int:
@@ -123,17 +125,22 @@ def test_run_all_in_jupyterlab(server):
         # the inline viewer (rerun-notebook, an anywidget) draws into a canvas
         canvas = pg.locator(".jp-OutputArea canvas").first
         canvas.wait_for(state="visible", timeout=120_000)
-        canvas.scroll_into_view_if_needed()
+        # scrolled by the DOM, not by Playwright's action, which waits for a still box: the
+        # output area of a playing viewer keeps settling while the widget draws
+        canvas.evaluate("e => e.scrollIntoView({block: 'center'})")
         stats = {"distinct": 0, "nonbg": 0.0}
-        deadline = time.monotonic() + 90
+        deadline = time.monotonic() + 240
         while time.monotonic() < deadline:
             area = pg.locator(".jp-OutputArea-output:has(canvas)").first
-            stats = browser.canvas_stats(area)
+            # the page's pixels clipped to the area: WebGL on the CPU (SwiftShader) under load
+            # can take tens of seconds to composite a frame of the playing viewers, so the
+            # screenshot may wait up to SHOT_TIMEOUT_MS (Playwright's default 30 s timed out)
+            stats = browser.canvas_stats(area, still=False, timeout=SHOT_TIMEOUT_MS)
             if stats["distinct"] >= 8 and stats["nonbg"] > 0.05:
                 break
             time.sleep(2)
-        area.screenshot(path=str(SHOTS / "lab-08-inline-viewer.png"))
-        pg.screenshot(path=str(SHOTS / "lab-08.png"))
+        browser.clip_screenshot(area, path=str(SHOTS / "lab-08-inline-viewer.png"), timeout=SHOT_TIMEOUT_MS)
+        pg.screenshot(path=str(SHOTS / "lab-08.png"), timeout=SHOT_TIMEOUT_MS)
         # save (a scratch copy): the outputs on disk tell what each cell did
         path = root / "notebooks" / NOTEBOOK
         before = path.stat().st_mtime_ns
@@ -153,7 +160,10 @@ def test_run_all_in_jupyterlab(server):
     assert not failed, f"cells raised: {failed}"
     not_run = [i for i, c in enumerate(code) if not c.get("execution_count")]
     assert not not_run, f"code cells {not_run} of {len(code)} did not run"
-    assert "assert" in "".join(code[-1]["source"]), "the last cell holds the notebook's checks"
+    # the last cell holds the notebook's checks (parachute.checks.Checks): it ran, and said they pass
+    assert "check.report()" in "".join(code[-1]["source"]), "the last cell holds the notebook's checks"
+    said = "".join("".join(o.get("text", "")) for o in code[-1].get("outputs", []) if o["output_type"] == "stream")
+    assert said.startswith("✓") and "pass" in said, f"the checks' report: {said!r}"
     assert stats["distinct"] >= 8 and stats["nonbg"] > 0.05, f"inline viewer blank: {stats}"
     assert not errors, f"page errors: {errors}"
     away = sorted({u for u in requests if not browser.is_local(u)})

@@ -91,18 +91,43 @@ def serve(directory: str | Path):
         thread.join(timeout=5)
 
 
-def canvas_stats(target) -> dict:
+def clip_screenshot(locator, **kwargs) -> bytes:
+    """A screenshot of ``locator``'s box taken from the page, without waiting for it to be still.
+
+    Playwright's element screenshot waits until the element's box is the same in two
+    animation frames; JupyterLab's output area holding a playing viewer never is (its
+    layout keeps settling while the widget draws), so that wait timed out under load. The
+    page's screenshot clipped to the box takes the pixels as they are. The element must be
+    in the viewport (scroll it there first).
+    """
+    box = locator.bounding_box()
+    if box is None:
+        raise AssertionError("the element has no box: it is not rendered")
+    view = locator.page.viewport_size or {"width": box["x"] + box["width"], "height": box["y"] + box["height"]}
+    x0, y0 = max(box["x"], 0.0), max(box["y"], 0.0)  # the part of the box inside the viewport
+    x1 = min(box["x"] + box["width"], view["width"])
+    y1 = min(box["y"] + box["height"], view["height"])
+    if x1 <= x0 or y1 <= y0:
+        raise AssertionError(f"the element's box {box} is outside the viewport {view}: scroll it into view")
+    return locator.page.screenshot(clip={"x": x0, "y": y0, "width": x1 - x0, "height": y1 - y0}, **kwargs)
+
+
+def canvas_stats(target, still: bool = True, timeout: float | None = None) -> dict:
     """Pixel statistics of a screenshot of ``target`` (a Playwright locator or element).
 
     Returns ``{"width", "height", "distinct", "nonbg"}``: the number of distinct colours
     (quantized to 64, each covering at least 0.05 % of the pixels) and the fraction of
-    pixels that differ from the most common one.
+    pixels that differ from the most common one.  ``still=False`` takes the page's
+    screenshot clipped to the box (:func:`clip_screenshot`) for an element that never
+    stops moving; ``timeout`` [ms] is the screenshot's (Playwright's default without it).
     """
     import io
 
     from PIL import Image
 
-    img = Image.open(io.BytesIO(target.screenshot())).convert("RGB")
+    kw = {} if timeout is None else {"timeout": timeout}
+    shot = target.screenshot(**kw) if still else clip_screenshot(target, **kw)
+    img = Image.open(io.BytesIO(shot)).convert("RGB")
     q = img.quantize(colors=64, method=Image.Quantize.MEDIANCUT)
     hist = sorted(q.histogram(), reverse=True)
     total = img.width * img.height
