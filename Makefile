@@ -59,12 +59,13 @@ test-fast: venv
 ## libm or numba would: unoptimized numba, numba's fastmath (FMA contraction,
 ## reassociation; tests/_bounds.py says why the tolerances hold), and numba switched off
 ## (pure Python; the tests marked `compiled_speed` need compiled speed and are left out
-## there).  Each setting compiles into its own cache (numba's cache ignores the flags), warmed
+## there; unoptimized numba cannot cache the integrator, so the tests marked `needs_cache`
+## are left out of that run).  Each setting compiles into its own cache (numba's cache ignores the flags), warmed
 ## first as `make venv` warms the default one, and named by an absolute path (tests run the CLI
 ## in temporary folders).
 test-portability: venv
 	NUMBA_OPT=0 NUMBA_CACHE_DIR=$(CURDIR)/_build/.numba-opt0 $(PY) -c "from parachute import fast; fast.warm()"
-	NUMBA_OPT=0 NUMBA_CACHE_DIR=$(CURDIR)/_build/.numba-opt0 $(PY) -m pytest -n $(JOBS) -m "not slow" -q tests $(UNIT_IGNORE)
+	NUMBA_OPT=0 NUMBA_CACHE_DIR=$(CURDIR)/_build/.numba-opt0 $(PY) -m pytest -n $(JOBS) -m "not slow and not needs_cache" -q tests $(UNIT_IGNORE)
 	PARACHUTE_NUMBA_FASTMATH=1 NUMBA_CACHE_DIR=$(CURDIR)/_build/.numba-fastmath $(PY) -c "from parachute import fast; fast.warm()"
 	PARACHUTE_NUMBA_FASTMATH=1 NUMBA_CACHE_DIR=$(CURDIR)/_build/.numba-fastmath $(PY) -m pytest -n $(JOBS) -m "not slow" -q tests $(UNIT_IGNORE)
 	NUMBA_DISABLE_JIT=1 $(PY) -m pytest -n $(JOBS) -m "not slow and not compiled_speed" -q tests $(UNIT_IGNORE)

@@ -38,9 +38,23 @@ COMPILED_SPEED = {
 }  # fmt: skip
 
 
+#: Tests that need the compiled path loaded from numba's cache, not compiled in the run: the
+#: signal tests time the stop from a STARTED line (a compile inside the worker thread holds the
+#: GIL, so the handler waits for it), and the keep-going tests count stderr lines (a compile
+#: prints its notice).  Under ``NUMBA_OPT=0`` numba cannot cache the integrator (it reports
+#: "dynamic globals" for it and warns that it cannot cache it), so every process compiles and
+#: ``make test-portability`` leaves these out of that run (marker ``needs_cache``).
+NEEDS_CACHE = {
+    "test_hostile.py": ("test_keep_going_counts_failed_draws", "test_keep_going_all_failed_names_the_draw",
+                        "test_signal_stops_compiled_ensemble"),
+}  # fmt: skip
+
+
 def pytest_collection_modifyitems(config, items):
-    """Mark the :data:`COMPILED_SPEED` tests ``compiled_speed``."""
+    """Mark the :data:`COMPILED_SPEED` tests ``compiled_speed``, the :data:`NEEDS_CACHE` ones ``needs_cache``."""
     for item in items:
         prefixes = COMPILED_SPEED.get(item.path.name, ())
         if any(item.name.startswith(p) for p in prefixes):
             item.add_marker(pytest.mark.compiled_speed)
+        if any(item.name.startswith(p) for p in NEEDS_CACHE.get(item.path.name, ())):
+            item.add_marker(pytest.mark.needs_cache)

@@ -449,14 +449,16 @@ def test_viewer_once_loaded_shows_the_parachute(site, page):
         # wait for the scene: the canopy drawn in the large following views (upper 60 %)
         deadline, count, size, shot = time.monotonic() + 120, 0, 0, b""
         while time.monotonic() < deadline:
-            shot = frame.locator("#the_canvas_id").screenshot()
+            # software WebGL (SwiftShader) under load can take tens of seconds per frame of
+            # the playing viewer: Playwright's default 30 s screenshot timeout ran out once
+            shot = frame.locator("#the_canvas_id").screenshot(timeout=180_000)
             count, size = canopy_pixels(shot, (0.0, 0.04, 1.0, 0.6))
             if fetched and count > 600 and size >= 25:
                 break
             time.sleep(2)
         canvas = frame.locator("#the_canvas_id").bounding_box()
         _shot_name(page, WIDTHS[0], "viewer").write_bytes(shot)
-        pg.screenshot(path=str(_shot_name(page, WIDTHS[0], "loaded")))
+        pg.screenshot(path=str(_shot_name(page, WIDTHS[0], "loaded")), timeout=180_000)
     finally:
         pg.close()
     assert fetched, f"{recording} was never fetched after the click"
