@@ -12,6 +12,9 @@ ratios (the machine is shared: alternating cancels slow drifts of the load).
    :func:`parachute.kernel9.solve`), and against one 6-DoF evaluation.
 3. A two-body Mars run at a 5 % damper against a rigid Mars run, compiled, per run
    (issue 27's target: at most 5x), with the ratio of their accepted steps.
+4. Stiff joint dampers: a two-body Mars run at ``joint_damping`` 1e8 (``auto`` takes the
+   ROS34PW2 step) against a rigid run, and the sweep over the damping that sets
+   :data:`parachute.fast.STIFF_STEP_BELOW` (one run each way, RK45 against ROS34PW2).
 """
 
 from __future__ import annotations
@@ -51,12 +54,12 @@ def _rows(name: str, n: int, **fixed):
     return tuple(np.ascontiguousarray(a, float) for a in ensemble.pack_runs(d, name)[:4])
 
 
-def _fly(rhs, rows, duration=400.0, dt=0.05):
+def _fly(rhs, rows, duration=400.0, dt=0.05, method="auto"):
     from parachute import fast
 
     y0s, ps, aps, eps = rows
     out = np.empty((len(y0s), len(fast.SUMMARY_FIELDS)))
-    control = np.array([0.0, float(fast.MAX_STEPS)])
+    control = fast._control(fast.MAX_STEPS, method)
     return lambda: fast._many(rhs, y0s, ps, aps, eps, duration, dt, 1e-8, 1e-8, True, out, control)
 
 
@@ -87,9 +90,10 @@ def structured_solve(rounds: int) -> None:
 
     @nb.njit
     def structured(x, p, n, out):
-        work = np.empty(99)
         for _ in range(n):
-            kernel9.accelerations(x, p, 0.01, 3.7, 0.1, 0.6, work, out)
+            acc = kernel9.accelerations(x, p, 0.01, 3.7, 0.1, 0.6)
+            for i in range(9):
+                out[i] = acc[i]
         return out[0]
 
     @nb.njit
@@ -131,6 +135,29 @@ def two_body(n: int, rounds: int) -> None:
     _line("  its accepted steps against the rigid run's (first draw)", f"{steps[1]} / {steps[0]}", steps[1] / steps[0])
 
 
+def stiff(n: int, rounds: int) -> None:
+    from parachute import fast
+
+    rigid, body2 = _rows("mars-ringsail", n), _rows("mars-ringsail-9dof", n, joint_damping=1e8)
+    r, t9, t6 = _alternate(_fly(None, body2), _fly(None, rigid), rounds)
+    steps = [len(fast.solve_one(y0s[0], ps[0], aps[0], eps[0], 400.0, 0.05)[2]) for y0s, ps, aps, eps in (rigid, body2)]
+    _line(f"{n} Mars runs, two-body at joint_damping 1e8 (ROS34PW2)", f"{n / t9:.0f} run/s", r,
+          "per run (RK45 would need > 2e6 steps)")  # fmt: skip
+    _line("  its accepted steps against the rigid run's (first draw)", f"{steps[1]} / {steps[0]}", steps[1] / steps[0])
+    print("  the crossover (one Mars two-body run each, ROS34PW2 time over RK45 time):")
+    for d in (1e5, 3e5, 5e5, 1e6, 2e6):
+        rows = _rows("mars-ringsail-9dof", 1, joint_damping=d)
+        y0, p, ep = rows[0][0], rows[1][0], rows[3][0]
+        g, q, c = np.zeros((3, 9)), np.zeros((9, 3)), np.zeros((3, 3))
+        from parachute import kernel, kernel9
+
+        kernel9.damper_coupling(y0, p[1:], kernel.density(ep, y0[kernel.I_H]), g, q, c)
+        bound = 3.3 / (d * np.trace(c))
+        ratio, _, _ = _alternate(_fly(None, rows, method="ROS34PW2"), _fly(None, rows, method="RK45"), rounds)
+        auto = "ROS34PW2" if fast.stiff_step(y0, p, ep) else "RK45"
+        _line(f"    joint_damping {d:.0e}: RK45 step bound {bound:.1e} s, auto takes {auto}", "", ratio)
+
+
 def main() -> None:
     quick = "--quick" in sys.argv
     rounds = 3 if quick else 7
@@ -138,6 +165,7 @@ def main() -> None:
     function_pointer(50 if quick else 200, rounds)
     structured_solve(rounds)
     two_body(20 if quick else 100, rounds)
+    stiff(10 if quick else 50, rounds)
 
 
 if __name__ == "__main__":

@@ -62,7 +62,7 @@ def _check_joint_ranges(params, vary) -> None:
 def _montecarlo_inputs(args):
     """``montecarlo``'s inputs, each checked before any run: ``(params, preset, n, seed, vary,
     duration)``; the nominal case must glide (exit 3) with results in range."""
-    from .ensemble import VaryError, draw, parse_vary
+    from .ensemble import VaryError, check_vary, parse_vary
     from .equilibrium import NoEquilibriumError, find_equilibrium
     from .presets import get_preset
 
@@ -76,7 +76,7 @@ def _montecarlo_inputs(args):
     preset = get_preset(args.preset)
     try:
         vary = parse_vary(args.vary)
-        draw(preset, 1, seed, vary, params=params, defaults=not args.no_defaults)  # fail fast on bad ranges
+        check_vary(preset, vary, seed=seed, params=params, defaults=not args.no_defaults)  # before any run
     except VaryError as exc:
         raise InputError(f"--vary {exc}") from None
     _check_joint_ranges(params, vary)
@@ -90,13 +90,13 @@ def _montecarlo_inputs(args):
     return params, preset, n, seed, vary, duration
 
 
-def _raise_first_failure(first_failure: list, n: int) -> None:
+def _raise_first_failure(first_failure: tuple | None, n: int) -> None:
     """Every draw failed: raise the first one's failure, with its own status and reason."""
     from .ensemble import DrawError
     from .equilibrium import NoEquilibriumError
     from .simulate import IntegrationError
 
-    run_id, why = first_failure[0] if first_failure else (0, "")
+    run_id, why = first_failure or (0, "")
     if why.startswith("no equilibrium: "):
         raise DrawError(run_id, NoEquilibriumError(why[len("no equilibrium: "):]))
     if why:
@@ -141,16 +141,9 @@ def cmd_montecarlo(args) -> int:
             print("parachute: compiling the fast path with numba (once per install, about 15-30 s; "
                   "make venv does it ahead)", file=sys.stderr)  # fmt: skip
     writer = None
-    first_failure: list = []  # (run, reason) of the first draw that failed, for an all-failed ensemble
 
-    def append(batch):
+    def append(batch):  # --out only: the frames (and pandas, pyarrow) are made for the file
         nonlocal writer
-        if not first_failure:
-            bad = batch.index[batch["failed"] != ""]
-            if len(bad):
-                first_failure.append((int(bad[0]), str(batch.loc[bad[0], "failed"])))
-        if not args.out:
-            return
         import pyarrow as pa
         import pyarrow.parquet as pq
 
@@ -169,17 +162,16 @@ def cmd_montecarlo(args) -> int:
                 scheduler = stack.enter_context(Client(args.scheduler, timeout="10s"))
             bar = stack.enter_context(ProgressBar("montecarlo", "run"))
             summ = montecarlo(preset, n, seed, vary, params=params, defaults=not args.no_defaults,
-                              on_batch=append, progress=bar, method=method,
+                              on_batch=append if args.out else None, progress=bar, method=method,
                               scheduler=scheduler, duration=duration, on_error=on_error)  # fmt: skip
             if summ.failed == n:  # nothing to summarize: the first failure's own status and reason
-                _raise_first_failure(first_failure, n)
+                _raise_first_failure(summ.first_failure, n)
             if writer is not None:
                 writer.close()
                 writer = None
     finally:
         if writer is not None:
             writer.close()
-    pct = summ.percentiles
     data = {
         "n": n,
         "seed": seed,
@@ -192,7 +184,7 @@ def cmd_montecarlo(args) -> int:
         "lateral": summ.lateral,
         "long_stable_fraction": summ.long_stable_fraction,
         "percentiles_over": summ.sample_size,
-        "percentiles": {c: {i: float(v) for i, v in pct[c].items()} for c in pct.columns},
+        "percentiles": summ.table,
     }
     check_results(args, data["percentiles"], {"--duration": args.duration})
     text = _montecarlo_text(args, preset, summ, n, seed, vary, method, duration)
@@ -214,7 +206,7 @@ def _montecarlo_text(args, preset, summ, n: int, seed: int, vary: dict, method: 
 
     varied = {} if args.no_defaults else dict(default_vary(preset))
     varied.update(vary)
-    path = "compiled RK45 path" if method == "fast" else "reference path (solve_ivp RK45)"
+    path = f"compiled path ({preset.model.compiled_step})" if method == "fast" else "reference path (solve_ivp RK45)"
     model = preset.model.description
     lines = [what_was_run(args, "Monte Carlo ensemble", f"{n:,} runs, seed {seed}, {model}, {path}, "
                                                        f"at most {duration:g} s each"),
@@ -226,18 +218,18 @@ def _montecarlo_text(args, preset, summ, n: int, seed: int, vary: dict, method: 
     lines.append(f"  longitudinally stable        {percent(summ.long_stable_fraction):>9} ({stab})")
     counts = ", ".join(f"{k} {v:,}" for k, v in sorted(summ.lateral.items(), key=lambda kv: -kv[1]))
     lines.append(f"  lateral verdicts             {counts}")
-    pct = summ.percentiles
-    names = [c for c in pct.columns if c in QUANTITIES]
+    pct = summ.table  # {column: {"p5": value, ...}}
+    names = [c for c in pct if c in QUANTITIES]
     width = max(len(QUANTITIES[c][0]) for c in names)
-    cols = list(pct.index)
+    cols = list(pct[names[0]])
     lines += ["", f"  {'percentiles over ' + format(summ.sample_size, ',') + ' runs':<{width}}  "
               + "  ".join(f"{c:>8}" for c in cols)]  # fmt: skip
     for c in names:
         label, unit = QUANTITIES[c]
-        lines.append(f"  {label:<{width}}  " + "  ".join(f"{fmt(pct.loc[r, c]):>8}" for r in cols) + f"  {unit}")
+        lines.append(f"  {label:<{width}}  " + "  ".join(f"{fmt(pct[c][r]):>8}" for r in cols) + f"  {unit}")
     lines.append(f"verdict: {percent(summ.ground_fraction)} of the runs that flew reached the ground; the median "
-                 f"run ended at {fmt(pct.loc['p50', 'V_end'])} m/s with the canopy coning up to "
-                 f"{fmt(pct.loc['p50', 'cone_deg_max'], 3)} deg")  # fmt: skip
+                 f"run ended at {fmt(pct['V_end']['p50'])} m/s with the canopy coning up to "
+                 f"{fmt(pct['cone_deg_max']['p50'], 3)} deg")  # fmt: skip
     return "\n".join(lines)
 
 

@@ -123,8 +123,8 @@ def cmd_simulate(args) -> int:
         if "right-hand-side evaluations" in exc.message:  # a model with a joint names what made it stiff
             exc = IntegrationError(exc.message + model.stiffness_note(model(params).pack()[0]), exc.t,
                                    exc.state, names=exc.names)  # fmt: skip
-        if args.method in _IMPLICIT:
-            raise exc from None
+        if args.method in _IMPLICIT or args.method == "compiled" and "joint_damping 0 " not in exc.message:
+            raise exc from None  # an implicit method (a compiled run's damper is implicit) has no better hint
         raise IntegrationError(exc.message, exc.t, exc.state, hint=(
             "if the problem is stiff (a stiff joint spring or damper, say), an implicit "
             "method may fly it: --method LSODA"), names=exc.names) from None  # fmt: skip
@@ -262,9 +262,10 @@ def register(sub, add_common) -> None:
     sp.add_argument("--duration", default=None,
                     help="longest run [s] (default: until the ground, at most 3600 s)")  # fmt: skip
     sp.add_argument("--dt", default="0.05", help="output interval [s] (default 0.05)")
-    sp.add_argument("--method", default="DOP853", choices=("DOP853", "RK45", "LSODA", "Radau", "BDF"),
+    sp.add_argument("--method", default="DOP853", choices=("DOP853", "RK45", "LSODA", "Radau", "BDF", "compiled"),
                     help="scipy solve_ivp method (default DOP853); LSODA, Radau or BDF for a stiff "
-                         "problem such as a very stiff or heavily damped joint")  # fmt: skip
+                         "problem such as a very stiff joint; compiled: the compiled path (numba RK45, an "
+                         "implicit step for a stiff joint damper), the fastest")  # fmt: skip
     sp.add_argument("--out", default=None, metavar="FILE.csv|FILE.parquet")
     sp.add_argument("--rrd", default=None, metavar="FILE.rrd", help="write a rerun recording")
     sp.add_argument("--spawn", action="store_true", help="open the rerun viewer")

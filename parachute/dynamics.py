@@ -188,6 +188,8 @@ class Model:
     # ------------------------------------------------------------------ the model protocol
     #: What the model is, in words (the CLI's summaries).
     description: str = "rigid (6-DoF)"
+    #: The compiled path's step for this model, in words (:func:`parachute.fast.solve_one`).
+    compiled_step: str = "RK45"
     #: Whose small-disturbance stability an ensemble's ``long_stable``/``lat_verdict`` give.
     stability_of: str = "the model flown"
     #: Whether the command line shows its glide and modes beside the same system as one

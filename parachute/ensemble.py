@@ -30,10 +30,9 @@ import dataclasses
 import math
 import re
 from dataclasses import dataclass
-from typing import Callable
+from typing import TYPE_CHECKING, Callable
 
 import numpy as np
-import pandas as pd
 
 from .aero import DEG
 from .dynamics import DISTURBANCES, IDX, Model
@@ -44,6 +43,9 @@ from .simulate import IntegrationError, preset_model, simulate, summarize
 from .simulate import SUMMARY_COLUMNS as RUN_COLUMNS
 from .sweep import ParameterBatch, analyze_many
 
+if TYPE_CHECKING:  # pandas is loaded where a frame is made: a compiled ensemble needs none
+    import pandas as pd
+
 __all__ = [
     "VaryError",
     "DrawError",
@@ -52,6 +54,7 @@ __all__ = [
     "parse_vary",
     "default_vary",
     "draw",
+    "check_vary",
     "run",
     "run_model",
     "pack_runs",
@@ -286,6 +289,48 @@ def default_vary(preset: Preset, params: Parachute | None = None) -> dict[str, D
     }
 
 
+class _Draws:
+    """Drawn runs as columns: ``ids`` (the run labels) and ``{name: array}``.
+
+    The compiled ensemble's own table: :func:`draw` and :func:`run` wrap it in a
+    ``pandas.DataFrame`` for people and notebooks, :func:`montecarlo` streams it
+    without one (pandas alone took longer to import than a 1,000-run ensemble flies).
+    """
+
+    def __init__(self, ids: np.ndarray, cols: dict):
+        self.ids = np.asarray(ids, dtype=np.int64)
+        self.cols = cols
+
+    @classmethod
+    def from_frame(cls, df: pd.DataFrame) -> _Draws:
+        """The table of a :func:`draw` frame (its index the run labels)."""
+        return cls(df.index.to_numpy(), {str(k): df[k].to_numpy() for k in df.columns})
+
+    def __len__(self) -> int:
+        return len(self.ids)
+
+    def __contains__(self, name) -> bool:
+        return name in self.cols
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.cols[name]
+
+    def floats(self, names) -> dict:
+        """``{name: float array}`` of those of ``names`` that were drawn."""
+        return {k: np.asarray(v, float) for k, v in self.cols.items() if k in names}
+
+    def rows(self):
+        """``(run label, {name: value})`` of each run, in order."""
+        for i, run_id in enumerate(self.ids):
+            yield int(run_id), {k: v[i] for k, v in self.cols.items()}
+
+    def frame(self, extra: dict | None = None) -> pd.DataFrame:
+        """A ``pandas.DataFrame`` (index ``run``) of the draws and the ``extra`` columns."""
+        import pandas as pd
+
+        return pd.DataFrame({**self.cols, **(extra or {})}, index=pd.Index(self.ids, name="run"))
+
+
 def draw(
     preset: Preset | str,
     n: int,
@@ -323,6 +368,40 @@ def draw(
         For a distribution that gives invalid parameters (the message names the
         field and the offending value).
     """
+    import pandas as pd
+
+    d = _draw(preset, n, seed, vary, params, defaults)
+    return pd.DataFrame(d.cols, index=pd.RangeIndex(len(d), name="run"))
+
+
+def check_vary(preset: Preset | str, vary: dict[str, Distribution] | None = None, *, seed: int = 0,
+               params: Parachute | None = None, defaults: bool = True) -> None:  # fmt: skip
+    """Refuse, before any run, distributions that give invalid parameters: the checks of
+    :func:`draw` on one draw, without making a frame.
+
+    Parameters
+    ----------
+    preset : Preset or str
+        The case.
+    vary : dict, optional
+        Distributions by name (as :func:`draw`).
+    seed : int
+        Seed of the one checked draw.
+    params : Parachute, optional
+        The nominal parameters (default the preset's).
+    defaults : bool
+        Start from :func:`default_vary`.
+
+    Raises
+    ------
+    VaryError
+        As :func:`draw` raises it.
+    """
+    _draw(preset, 1, seed, vary, params, defaults)
+
+
+def _draw(preset, n, seed, vary=None, params=None, defaults=True) -> _Draws:
+    """:func:`draw` as a :class:`_Draws` table (runs labelled from 0)."""
     preset = as_preset(preset)
     _count(n, "n")
     if not isinstance(seed, np.random.Generator):
@@ -347,22 +426,21 @@ def draw(
         if name == "density_scale" and d.bounds()[0] <= 0 and d.kind == "uniform":
             raise VaryError(name, f"{d}: density_scale must be > 0")
     cols = {name: d.sample(rng, n) for name, d in dists.items()}
-    df = pd.DataFrame(cols, index=pd.RangeIndex(n, name="run"))
-    for name in df.columns:
+    for name, col in cols.items():
         if name in _PARAM_NAMES:  # every draw checked at once, by the batch's validation
             try:
-                ParameterBatch.from_base(base, **{name: df[name].to_numpy()})
+                ParameterBatch.from_base(base, **{name: col})
             except ValueError as exc:
                 raise VaryError(name, f"{dists[name]}: a draw is not a valid {name} ({exc})") from None
         if name in own:
-            for v in df[name].to_numpy():
+            for v in col:
                 if (why := _invalid(base, name, v)) is not None:
                     raise VaryError(name, f"{dists[name]}: a draw is not a valid {name} ({why})")
-        if name == "density_scale" and (df[name] <= 0).any():
+        if name == "density_scale" and (col <= 0).any():
             raise VaryError(name, f"{dists[name]}: draws must be > 0")
-        if name == "h" and (df[name] <= 0).any():
+        if name == "h" and (col <= 0).any():
             raise VaryError(name, f"{dists[name]}: a start at or below the ground (h <= 0) cannot fly")
-    return df
+    return _Draws(np.arange(n), cols)
 
 
 def _invalid(base, name, v) -> str | None:
@@ -374,7 +452,7 @@ def _invalid(base, name, v) -> str | None:
     return None
 
 
-def _setup(preset: Preset, base: Parachute, row: pd.Series):
+def _setup(preset: Preset, base: Parachute, row: dict):
     """The model (``preset.model``), density scale and initial state of one drawn run.
 
     Drawn values replace the preset's: with an explicit start they are part of the start
@@ -418,20 +496,20 @@ def _start_stability(params: Parachute, scale: float) -> tuple[bool, str]:
 _NO_START = "the start is a glide that does not exist for this draw: Eqs. (14)-(17) have no root"
 
 
-def _stability(draws: pd.DataFrame, base: Parachute, out: dict) -> None:
+def _stability(draws: _Draws, base: Parachute, out: dict) -> None:
     """``long_stable`` and ``lat_verdict`` of every draw's start, batched, into ``out``: of the
     same system as one rigid body (:meth:`~parachute.params.Parachute.rigid`)."""
     n = len(draws)
-    drawn = {k: draws[k].to_numpy(float) for k in draws.columns if k in _PARAM_NAMES}
+    drawn = draws.floats(_PARAM_NAMES)
     # n rows even when only start values are drawn (a batch of scalars would be one row)
     batch = ParameterBatch.from_base(base.rigid(), **(drawn or {"mass": np.full(n, base.mass)}))
-    scale = draws["density_scale"].to_numpy(float) if "density_scale" in draws else np.ones(n)
+    scale = np.asarray(draws["density_scale"], float) if "density_scale" in draws else np.ones(n)
     st = analyze_many(batch.replace(density=batch.density * scale))
     out["long_stable"] = st.long_stable
     out["lat_verdict"] = st.lat_verdict
 
 
-def _pack_each(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool) -> dict:
+def _pack_each(draws: _Draws, preset: Preset, base: Parachute, stability: bool) -> dict:
     """:func:`_pack` one draw at a time through the model protocol (``initial_state``,
     ``pack``): any model; a start may need its own glide, a root search."""
     from . import fast
@@ -442,7 +520,7 @@ def _pack_each(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: 
     no_start = np.zeros(n, dtype=bool)
     why = np.full(n, "", dtype=object)
     fallback = None
-    for i, (run_id, row) in enumerate(draws.iterrows()):
+    for i, (run_id, row) in enumerate(draws.rows()):
         try:
             model, scale, x0 = _setup(preset, base, row)
         except NoEquilibriumError as exc:  # the glide this start needs does not exist
@@ -451,7 +529,7 @@ def _pack_each(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: 
                 fallback = preset_model(preset, base).pack()
             p, ap, ep = fallback
         except ValueError as exc:  # a combination the model refuses (the two-body split)
-            raise DrawError(int(run_id), exc) from None
+            raise DrawError(run_id, exc) from None
         else:
             y0s[i] = x0
             p, ap, ep = model.pack()  # the model's environment is already scaled
@@ -465,7 +543,7 @@ def _pack_each(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: 
     return out
 
 
-def _pack(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool) -> dict:
+def _pack(draws: _Draws, preset: Preset, base: Parachute, stability: bool) -> dict:
     """The compiled path's inputs of every draw (``model.pack()`` rows).
 
     Returns a dict of arrays: ``y0s, ps, aps, eps`` (the rows of the model's
@@ -480,16 +558,16 @@ def _pack(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool)
     return _pack_batched(draws, preset, base, stability)
 
 
-def _pack_batched(draws: pd.DataFrame, preset: Preset, base: Parachute, stability: bool) -> dict:
+def _pack_batched(draws: _Draws, preset: Preset, base: Parachute, stability: bool) -> dict:
     """:func:`_pack` vectorized: ``preset.model.pack_batch`` rows, ``preset.model.glides`` starts."""
     from . import fast, kernel
     from .aero import PolynomialAero
 
     n = len(draws)
-    drawn = {k: draws[k].to_numpy(float) for k in draws.columns if k in _PARAM_NAMES}
+    drawn = draws.floats(_PARAM_NAMES)
     # n rows even when only start values are drawn (a batch of scalars would be one row)
     batch = ParameterBatch.from_base(base, **(drawn or {"mass": np.full(n, base.mass)}))  # validated
-    scale = draws["density_scale"].to_numpy(float) if "density_scale" in draws else np.ones(n)
+    scale = np.asarray(draws["density_scale"], float) if "density_scale" in draws else np.ones(n)
     ps = preset.model.pack_batch(batch)
     q = ps[:, 1:]  # the kernel's own vector, after its id
     # the generalized mass matrix must be positive definite (Model checks it one by one)
@@ -500,7 +578,7 @@ def _pack_batched(draws: pd.DataFrame, preset: Preset, base: Parachute, stabilit
             & (q[:, 0] + a33 > 0))  # fmt: skip
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
-        raise DrawError(int(draws.index[i]), ValueError(
+        raise DrawError(int(draws.ids[i]), ValueError(
             "the generalized mass matrix is not positive definite (I_yy or I_xx < K_1^2/m)"))
     if preset.aero is None:
         pa = PolynomialAero.from_params(batch)
@@ -525,7 +603,7 @@ def _pack_batched(draws: pd.DataFrame, preset: Preset, base: Parachute, stabilit
         y0s[:, IDX[name.removesuffix("_deg")]] += val * (DEG if name.endswith("_deg") else 1.0)
     for name in _STATE_NAMES:  # drawn initial values replace the preset's
         if name in draws:
-            y0s[:, IDX[name.removesuffix("_deg")]] = draws[name].to_numpy(float) * (
+            y0s[:, IDX[name.removesuffix("_deg")]] = np.asarray(draws[name], float) * (
                 DEG if name.endswith("_deg") else 1.0)
     why = np.where(no_start, _NO_START, "").astype(object)
     out = {"y0s": y0s, "ps": ps, "aps": aps, "eps": eps, "no_start": no_start, "no_start_why": why}
@@ -568,7 +646,7 @@ def pack_runs(draws: pd.DataFrame, preset: Preset | str, params: Parachute | Non
     """
     preset = as_preset(preset)
     base = preset.params if params is None else params
-    pk = _pack(draws, preset, base, stability)
+    pk = _pack(_Draws.from_frame(draws), preset, base, stability)
     if pk["no_start"].any():
         i = int(np.flatnonzero(pk["no_start"])[0])
         raise DrawError(int(draws.index[i]), NoEquilibriumError(pk["no_start_why"][i]))
@@ -615,9 +693,7 @@ def _callback(progress):
     return progress
 
 
-def _check_run_args(draws, method, duration, dt, rtol, atol, chunk, on_error) -> None:
-    if not isinstance(draws, pd.DataFrame) or len(draws) == 0:
-        raise ValueError("draws must be a non-empty DataFrame from draw()")
+def _check_run_args(method, duration, dt, rtol, atol, chunk, on_error) -> None:
     if method not in ("fast", "reference"):
         raise ValueError(f"method must be 'fast' or 'reference', got {method!r}")
     if on_error not in ("raise", "record"):
@@ -688,21 +764,36 @@ def run(
     ValueError
         For bad arguments, or a model the compiled path cannot fly.
     """
-    _check_run_args(draws, method, duration, dt, rtol, atol, chunk, on_error)
+    import pandas as pd
+
+    if not isinstance(draws, pd.DataFrame) or len(draws) == 0:
+        raise ValueError("draws must be a non-empty DataFrame from draw()")
+    cols = _run(_Draws.from_frame(draws), preset, params=params, duration=duration, dt=dt, rtol=rtol,
+                atol=atol, method=method, scheduler=scheduler, chunk=chunk, progress=progress,
+                on_error=on_error)  # fmt: skip
+    out = draws.copy()
+    for col in SUMMARY_COLUMNS:
+        out[col] = cols[col]
+    return out
+
+
+def _run(draws: _Draws, preset, *, params=None, duration=400.0, dt=0.05, rtol=1e-8, atol=1e-8,
+         method="fast", scheduler=None, chunk=250, progress=None, on_error="raise") -> dict:  # fmt: skip
+    """:func:`run` on a :class:`_Draws` table: ``{column: array}`` of :data:`SUMMARY_COLUMNS`
+    (``ground`` as booleans)."""
+    _check_run_args(method, duration, dt, rtol, atol, chunk, on_error)
     progress = _callback(progress)
     preset = as_preset(preset)
     base = preset.params if params is None else params
     if method == "reference":
         rows = _run_reference(draws, preset, base, duration, dt, rtol, atol, progress, on_error)
-        cols = {c: [r[c] for r in rows] for c in SUMMARY_COLUMNS}
+        cols = {c: np.array([r[c] for r in rows], dtype=object if c in ("lat_verdict", "failed") else None)
+                for c in SUMMARY_COLUMNS}  # fmt: skip
     else:
         cols = _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk,
                          progress, on_error)  # fmt: skip
-    out = draws.copy()
-    for col in SUMMARY_COLUMNS:
-        out[col] = cols[col]
-    out["ground"] = out["ground"] == 1.0
-    return out
+    cols["ground"] = np.asarray(cols["ground"]) == 1.0
+    return cols
 
 
 def _failed_row(why: str) -> dict:
@@ -713,13 +804,13 @@ def _failed_row(why: str) -> dict:
 
 def _run_reference(draws, preset, base, duration, dt, rtol, atol, progress, on_error) -> list:
     rows = []
-    for done, (run_id, row) in enumerate(draws.iterrows(), start=1):
+    for done, (run_id, row) in enumerate(draws.rows(), start=1):
         try:
             model, scale, x0 = _setup(preset, base, row)
             summ = run_model(model, x0, duration, dt, rtol, atol)
         except (NoEquilibriumError, IntegrationError) as exc:
             if on_error == "raise":
-                raise DrawError(int(run_id), exc) from exc
+                raise DrawError(run_id, exc) from exc
             rows.append(_failed_row(str(exc)))
         else:
             long_ok, lat = _start_stability(model.params, scale)
@@ -737,7 +828,7 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     pk = _pack(draws, preset, base, stability=True)
     if pk["no_start"].any() and on_error == "raise":
         first = int(np.flatnonzero(pk["no_start"])[0])
-        raise DrawError(int(draws.index[first]), NoEquilibriumError(pk["no_start_why"][first]))
+        raise DrawError(int(draws.ids[first]), NoEquilibriumError(pk["no_start_why"][first]))
     keep = ~pk["no_start"]
     y0s, ps, aps, eps = (pk[k][keep] for k in ("y0s", "ps", "aps", "eps"))
     n_good = int(keep.sum())
@@ -771,13 +862,13 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     summ = np.vstack(res) if res else np.empty((0, len(fast.SUMMARY_FIELDS)))
     status = summ[:, fast.SUMMARY_FIELDS.index("status")].astype(int)
     bad = np.flatnonzero(status != fast.STATUS_OK)
-    good_ids = draws.index[keep]
+    good_ids = draws.ids[keep]
     if bad.size and on_error == "raise":
         i = int(bad[0])
         msg = _fast_failure(int(status[i]), ps[i], preset.model)
         if preset.model.stiffness_note(ps[i]):  # a model with a joint: say what flies a stiff one
-            msg += (" (the compiled path is explicit, RK45, and a very stiff or heavily damped joint is a "
-                    "stiff problem: fly it alone with simulate(method='LSODA'))")  # fmt: skip
+            msg += (" (the compiled path treats a stiff joint damper implicitly, ROS34PW2, but a stiff "
+                    "spring explicitly, RK45: fly it alone with simulate(method='LSODA'))")  # fmt: skip
         raise DrawError(int(good_ids[i]), IntegrationError(msg, float(summ[i, 0]), y0s[i],
                                                            names=preset.model.state_names))  # fmt: skip
     cols = {c: np.full(len(draws), np.nan) for c in RUN_COLUMNS}
@@ -826,8 +917,26 @@ def percentiles(df: pd.DataFrame, q=(5, 50, 95)) -> pd.DataFrame:
     -------
     pandas.DataFrame
     """
+    import pandas as pd
+
     cols = [c for c in SUMMARY_COLUMNS if c in df.columns and df[c].dtype.kind in "fi"]
-    return df[cols].quantile(np.asarray(q) / 100.0).rename(index=lambda v: f"p{round(v * 100)}")
+    labels, table = _quantiles(df[cols].to_numpy(float), q)
+    return pd.DataFrame(table, index=labels, columns=cols)
+
+
+def _quantiles(values: np.ndarray, q) -> tuple[list, np.ndarray]:
+    """Row labels (``p5``...) and the ``q`` percentiles [%] of each column of ``values``
+    (shape ``(runs, columns)``), NaN left out, linear between order statistics (pandas'
+    ``DataFrame.quantile`` and numpy's default): the one formula of :func:`percentiles`
+    and :func:`montecarlo`."""
+    import warnings
+
+    fractions = np.asarray(q, dtype=float) / 100.0
+    with warnings.catch_warnings():  # a column with no value (every run NaN) is NaN, silently
+        warnings.simplefilter("ignore", RuntimeWarning)
+        table = np.nanquantile(values, fractions, axis=0) if len(values) else np.full(
+            (len(fractions), values.shape[1]), np.nan)  # fmt: skip
+    return [f"p{round(v * 100)}" for v in fractions], np.atleast_2d(table)
 
 
 def trajectories(draws, preset, runs=None, *, duration: float = 400.0, dt: float = 0.05,
@@ -906,6 +1015,8 @@ def omega_envelope(draws, preset, n_runs: int = 100, bin_m: float = 250.0, **kwa
     pandas.DataFrame
         Index altitude bin centre [m]; columns p5, p50, p95 [deg/s].
     """
+    import pandas as pd
+
     frames = trajectories(draws, preset, draws.index[:n_runs], **kwargs)
     h = np.concatenate([f["h"].to_numpy() for f in frames.values()])
     om = np.concatenate([f["omega_deg_s"].to_numpy() for f in frames.values()])
@@ -937,11 +1048,14 @@ class MonteCarloSummary:
         Count of each lateral verdict among them.
     failed : int
         Draws recorded as failed (``on_error="record"``), left out of the rest.
-    percentiles : pandas.DataFrame
-        :func:`percentiles` of the numeric summaries (rows p5, p50, p95).
+    table : dict
+        The percentiles of the numeric summaries as ``{column: {"p5": value, ...}}``
+        (:attr:`percentiles` is the same as a frame).
     sample_size : int
         How many runs the percentiles are taken over (every run that flew, up to
         :data:`RESERVOIR`; a uniform sample of them beyond).
+    first_failure : tuple of (int, str), optional
+        The run label and reason of the first draw that failed, or None.
     """
 
     n: int
@@ -950,8 +1064,16 @@ class MonteCarloSummary:
     long_stable_fraction: float
     lateral: dict
     failed: int
-    percentiles: pd.DataFrame
+    table: dict
     sample_size: int
+    first_failure: tuple | None = None
+
+    @property
+    def percentiles(self) -> pd.DataFrame:
+        """:func:`percentiles` of the numeric summaries (rows p5, p50, p95), as a frame."""
+        import pandas as pd
+
+        return pd.DataFrame(self.table)
 
 
 class _Reservoir:
@@ -1052,29 +1174,36 @@ def montecarlo(
     reservoir = _Reservoir(min(int(n), RESERVOIR), len(numeric), np.random.default_rng(children[-1]))
     ground = stable = failed = seen = 0  # the counters cover the draws that flew
     lateral: dict = {}
+    first_failure = None
     for b in range(n_batches):
         size = min(int(batch), int(n) - b * int(batch))
-        d = draw(preset, size, np.random.default_rng(children[b]), vary, params=params, defaults=defaults)
-        d.index = pd.RangeIndex(seen, seen + size, name="run")
+        d = _draw(preset, size, np.random.default_rng(children[b]), vary, params=params, defaults=defaults)
+        d.ids = np.arange(seen, seen + size)
 
         def part_progress(done, total, _seen=seen):
             if progress is not None:
                 progress(_seen + done, int(n))
 
-        out = run(d, preset, params=params, progress=part_progress, **run_kwargs)
-        flew = out[out["failed"] == ""]
-        failed += size - len(flew)
-        ground += int(flew["ground"].sum())
-        stable += int(flew["long_stable"].sum())
-        for k, v in flew["lat_verdict"].value_counts().items():
-            lateral[k] = lateral.get(k, 0) + int(v)
-        reservoir.add(flew[numeric].to_numpy(float))
+        out = _run(d, preset, params=params, progress=part_progress, **run_kwargs)
+        flew = out["failed"] == ""
+        failed += size - int(flew.sum())
+        if first_failure is None and not flew.all():
+            i = int(np.flatnonzero(~flew)[0])
+            first_failure = (int(d.ids[i]), str(out["failed"][i]))
+        ground += int(out["ground"][flew].sum())
+        stable += int(np.asarray(out["long_stable"], bool)[flew].sum())
+        names, counts = np.unique(out["lat_verdict"][flew].astype(str), return_counts=True)
+        for k, v in sorted(zip(names, counts), key=lambda kv: -kv[1]):  # most frequent first
+            lateral[str(k)] = lateral.get(str(k), 0) + int(v)
+        reservoir.add(np.column_stack([np.asarray(out[c], float)[flew] for c in numeric]))
         seen += size
         if on_batch is not None:
-            on_batch(out)
-    frame = pd.DataFrame(reservoir.rows(), columns=numeric)
+            on_batch(d.frame(out))
+    rows = reservoir.rows()
+    labels, table = _quantiles(rows, (5, 50, 95))
     flown = max(reservoir.seen, 1)
     return MonteCarloSummary(
         n=int(n), seed=int(seed), ground_fraction=ground / flown, long_stable_fraction=stable / flown,
-        lateral=lateral, failed=failed, percentiles=percentiles(frame), sample_size=len(frame),
+        lateral=lateral, failed=failed, sample_size=len(rows), first_failure=first_failure,
+        table={c: {r: float(table[i, j]) for i, r in enumerate(labels)} for j, c in enumerate(numeric)},
     )  # fmt: skip

@@ -47,7 +47,7 @@ __all__ = [
     "available", "pack", "pack_many", "solve_one", "solve_many", "SUMMARY_FIELDS",
     "STATUS_OK", "STATUS_STEP_COLLAPSE", "STATUS_NONFINITE", "STATUS_BUFFER_FULL",
     "REASON_DURATION", "REASON_GROUND", "STATUS_MESSAGES", "threads", "STATUS_STEP_BUDGET", "STATUS_STOPPED",
-    "MAX_STEPS",
+    "MAX_STEPS", "METHODS", "STIFF_STEP_BELOW", "stiff_step",
     "cache_ready", "warm", "register_kernel", "compiled_rhs", "jitable", "KERNEL_SIGNATURE",
 ]  # fmt: skip
 
@@ -117,6 +117,39 @@ _P = np.array([
 ])  # fmt: skip
 _ERROR_ESTIMATOR_ORDER = 4
 _EXPONENT = -1.0 / (_ERROR_ESTIMATOR_ORDER + 1)
+
+# ROS34PW2 (Rang & Angermann 2005, BIT 45:761), a Rosenbrock-W method: order 3 with any
+# matrix T in place of the Jacobian (a W-method), an embedded order-2 solution, L-stable,
+# stiffly accurate.  Form (I - h g T) k_i = h f(y + sum_j a_ij k_j) + h T sum_j c_ij k_j,
+# y1 = y + sum b_i k_i.  tests/test_fast.py measures its orders (3 and 2) with T = J,
+# T = 0 and a random T; the two-body kernel's stiff step uses T = the joint damper's share
+# of the Jacobian (kernel9.damper_coupling), the only stiff term of the model.
+_W_GAMMA = 0.435866521508459
+_WA = np.array([
+    [0.0, 0.0, 0.0],
+    [0.87173304301691801, 0.0, 0.0],
+    [0.84457060015369423, -0.11299064236484185, 0.0],
+    [0.0, 0.0, 1.0],
+])  # fmt: skip
+_WC = np.array([
+    [0.0, 0.0, 0.0],
+    [-0.87173304301691801, 0.0, 0.0],
+    [-0.90338057013044082, 0.054180672388095326, 0.0],
+    [0.24212380706095346, -1.2232505839045147, 0.54526025533510214],
+])  # fmt: skip
+_WB = np.array([0.24212380706095346, -1.2232505839045147, 1.5452602553351020, 0.435866521508459])
+_WE = _WB - np.array([0.37810903145819369, -0.096042292212423178, 0.5, 0.2179332607542295])
+_W_EXPONENT = -1.0 / 3.0  # the embedded solution is of order 2
+#: The generalized speeds of the two-body state (v, ω1, ω2), the rows the damper acts on.
+_NU9 = np.array([0, 1, 2, 3, 4, 5, kernel9.I_P2, kernel9.I_Q2, kernel9.I_R2])
+#: A run takes the stiff step when 3.3 / (D_j tr C) -- RK45's stability bound on the step
+#: for the joint damper's fastest mode (its real-axis limit |h lambda| <= 3.3, lambda <=
+#: D_j tr C) -- is below this step [s]; see :func:`stiff_step`.  A measured crossover, not
+#: a bound: on the Mars two-body preset at rtol 1e-8 ROS34PW2 took 1.4x RK45's time at a
+#: bound of 3.2e-3 s and 0.54x at 1.6e-3 s (benchmarks/bench_kernels.py prints the sweep).
+STIFF_STEP_BELOW = 2e-3
+#: :func:`solve_one`'s ``method``: choose by :data:`STIFF_STEP_BELOW`, RK45, or ROS34PW2.
+METHODS = {"auto": -1.0, "RK45": 0.0, "ROS34PW2": 1.0}
 _SAFETY, _MIN_FACTOR, _MAX_FACTOR = 0.9, 0.2, 10.0
 _I_H = kernel.I_H
 _N_STATE9 = kernel9.N_STATE9
@@ -320,6 +353,7 @@ def compiled_rhs(kernel_id):
 
 
 _KERNEL6 = float(kernel.KERNEL_ID)
+_KERNEL9 = float(kernel9.KERNEL_ID)
 _BUILT_IN = (float(kernel.KERNEL_ID), float(kernel9.KERNEL_ID))
 def _with_kernel(ps):
     """``(what the integrator receives, contiguous rows)`` of parameter rows of one kernel."""
@@ -480,14 +514,90 @@ if nb is not None:
             out[i] = y_old[i] + h * (q[i, 0] * p1 + q[i, 1] * p2 + q[i, 2] * p3 + q[i, 3] * p4)
 
     @nb.njit(**_JIT)
+    def _stiff(rhs, kid, y0, pk, ep, method, gm, qm, cm):
+        """Whether a run takes the stiff step: ``method`` 1 yes, 0 no, and -1 (auto) for a
+        built-in two-body run whose damper's RK45 step bound 3.3 / (D_j tr C) is below
+        :data:`STIFF_STEP_BELOW` (tr C >= the fastest relative mode's rate per D_j)."""
+        if rhs is not None or kid != _KERNEL9 or method == 0.0:
+            return False
+        if method == 1.0:
+            return True
+        dj = pk[kernel9.I_JOINT_DAMPING]
+        if not dj > 0.0:
+            return False
+        kernel9.damper_coupling(y0, pk, kernel.density(ep, y0[_I_H]), gm, qm, cm)
+        rate = dj * (cm[0, 0] + cm[1, 1] + cm[2, 2])
+        return 3.3 < rate * STIFF_STEP_BELOW
+
+    @nb.njit(**_JIT)
+    def _w_solve(hgd, gm, qm, em, r, v3):
+        """r := (I + hgd Q G)^-1 r on the generalized speeds (Woodbury: r - hgd Q E G r,
+        E = (I + hgd C)^-1 given in ``em``), the other states unchanged."""
+        for i in range(3):
+            acc = 0.0
+            for j in range(9):
+                acc += gm[i, j] * r[_NU9[j]]
+            v3[i] = acc
+        e0 = em[0, 0] * v3[0] + em[0, 1] * v3[1] + em[0, 2] * v3[2]
+        e1 = em[1, 0] * v3[0] + em[1, 1] * v3[1] + em[1, 2] * v3[2]
+        e2 = em[2, 0] * v3[0] + em[2, 1] * v3[1] + em[2, 2] * v3[2]
+        for j in range(9):
+            r[_NU9[j]] -= hgd * (qm[j, 0] * e0 + qm[j, 1] * e1 + qm[j, 2] * e2)
+
+    @nb.njit(**_JIT)
+    def _w_step(rhs, kid, y, f, h, pk, ap, ep, dj, gm, qm, cm, em, k, ys, gsum, v3, y_new):
+        """One ROS34PW2 step of size h from (y, f = f(y)) with T = -D_j Q G: the stages k[0:4]
+        (each carries its h) and y_new."""
+        n = y.size
+        hgd = h * _W_GAMMA * dj
+        # E = (I + hgd C)^-1, C symmetric positive definite: the adjugate over the determinant
+        a00, a01, a02 = 1.0 + hgd * cm[0, 0], hgd * cm[0, 1], hgd * cm[0, 2]
+        a11, a12, a22 = 1.0 + hgd * cm[1, 1], hgd * cm[1, 2], 1.0 + hgd * cm[2, 2]
+        c00, c01, c02 = a11 * a22 - a12 * a12, a02 * a12 - a01 * a22, a01 * a12 - a02 * a11
+        c11, c12, c22 = a00 * a22 - a02 * a02, a01 * a02 - a00 * a12, a00 * a11 - a01 * a01
+        inv = 1.0 / (a00 * c00 + a01 * c01 + a02 * c02)
+        em[0, 0], em[0, 1], em[0, 2] = c00 * inv, c01 * inv, c02 * inv
+        em[1, 0], em[1, 1], em[1, 2] = c01 * inv, c11 * inv, c12 * inv
+        em[2, 0], em[2, 1], em[2, 2] = c02 * inv, c12 * inv, c22 * inv
+        for s in range(4):
+            for i in range(n):
+                acc = 0.0
+                gacc = 0.0
+                for j in range(s):
+                    acc += _WA[s, j] * k[j, i]
+                    gacc += _WC[s, j] * k[j, i]
+                ys[i] = y[i] + acc
+                gsum[i] = gacc
+            if s == 0:
+                for i in range(n):
+                    k[0, i] = f[i]
+            else:
+                _eval(rhs, kid, ys, pk, ap, ep, k[s])
+            # r = h f(ys) + h T gsum, T v = -D_j Q (G v) on the generalized speeds
+            for i in range(3):
+                acc = 0.0
+                for j in range(9):
+                    acc += gm[i, j] * gsum[_NU9[j]]
+                v3[i] = acc
+            for i in range(n):
+                k[s, i] *= h
+            for j in range(9):
+                k[s, _NU9[j]] -= h * dj * (qm[j, 0] * v3[0] + qm[j, 1] * v3[1] + qm[j, 2] * v3[2])
+            _w_solve(hgd, gm, qm, em, k[s], v3)
+        for i in range(n):
+            y_new[i] = y[i] + _WB[0] * k[0, i] + _WB[1] * k[1, i] + _WB[2] * k[2, i] + _WB[3] * k[3, i]
+
+    @nb.njit(**_JIT)
     def _integrate(rhs, y0, p, ap, ep, t_bound, dt, rtol, atol, ground, samples, steps, control):
         """RK45 as in scipy, of the compiled right-hand side ``rhs`` (:func:`compiled_rhs`
         of ``p[0]``).  Fills ``samples`` (rows t_k = k dt, then the end state)
         and ``steps`` (accepted step end times).  Returns (n_samples, n_steps, t_end,
         reason, status): see REASON_* and STATUS_*.  The ground event watches the
-        altitude ``y[_I_H]``.  ``control`` is [stop, step budget]: the run ends with
+        altitude ``y[_I_H]``.  ``control`` is [stop, step budget, method]: the run ends with
         STATUS_STOPPED as soon as another thread sets stop, and STATUS_STEP_BUDGET
-        past the budget."""
+        past the budget; method is a value of :data:`METHODS` (``auto``: the stiff
+        ROS34PW2 step for a two-body run whose damper RK45 could not step over,
+        :func:`_stiff`)."""
         n = y0.size
         kid = p[0]
         pk = p[1:]  # the kernel's own parameters (p[0] is its id)
@@ -496,6 +606,12 @@ if nb is not None:
         t = 0.0
         f = np.empty(n)
         _eval(rhs, kid, y, pk, ap, ep, f)
+        gm, qm, cm = np.zeros((3, 9)), np.zeros((9, 3)), np.zeros((3, 3))  # the damper's T = -D_j Q G
+        stiff = _stiff(rhs, kid, y, pk, ep, control[2], gm, qm, cm)
+        dj = pk[kernel9.I_JOINT_DAMPING] if stiff else 0.0
+        em = np.empty((3, 3))
+        gsum = np.empty(n)
+        v3 = np.empty(3)
         # initial step (scipy common.select_initial_step, order 4)
         scale = atol + np.abs(y) * rtol
         d0 = _rms(y / scale)
@@ -529,6 +645,8 @@ if nb is not None:
                 return n_samp, n_steps, t, reason, STATUS_STOPPED
             if n_steps >= control[1]:
                 return n_samp, n_steps, t, reason, STATUS_STEP_BUDGET
+            if stiff:  # the damper's coupling at the step's start (T of the W-method)
+                kernel9.damper_coupling(y, pk, kernel.density(ep, y[_I_H]), gm, qm, cm)
             min_step = 10.0 * np.abs(np.nextafter(t, np.inf) - t)
             if h_abs < min_step:
                 h_abs = min_step
@@ -542,30 +660,41 @@ if nb is not None:
                     t_new = t_bound
                 h = t_new - t
                 h_abs = np.abs(h)
-                # rk_step
-                k[0, :] = f
-                for s in range(1, 6):
+                if stiff:
+                    _w_step(rhs, kid, y, f, h, pk, ap, ep, dj, gm, qm, cm, em, k, ys, gsum, v3, y_new)
+                    _eval(rhs, kid, y_new, pk, ap, ep, f_new)
+                    exponent = _W_EXPONENT
+                else:
+                    # rk_step
+                    k[0, :] = f
+                    for s in range(1, 6):
+                        for i in range(n):
+                            acc = 0.0
+                            for j in range(s):
+                                acc += k[j, i] * _A[s, j]
+                            ys[i] = y[i] + acc * h
+                        _eval(rhs, kid, ys, pk, ap, ep, k[s])
                     for i in range(n):
                         acc = 0.0
-                        for j in range(s):
-                            acc += k[j, i] * _A[s, j]
-                        ys[i] = y[i] + acc * h
-                    _eval(rhs, kid, ys, pk, ap, ep, k[s])
-                for i in range(n):
-                    acc = 0.0
-                    for j in range(6):
-                        acc += k[j, i] * _B[j]
-                    y_new[i] = y[i] + h * acc
-                _eval(rhs, kid, y_new, pk, ap, ep, f_new)
-                k[6, :] = f_new
+                        for j in range(6):
+                            acc += k[j, i] * _B[j]
+                        y_new[i] = y[i] + h * acc
+                    _eval(rhs, kid, y_new, pk, ap, ep, f_new)
+                    k[6, :] = f_new
+                    exponent = _EXPONENT
                 err2 = 0.0
                 finite = True
                 for i in range(n):
                     e = 0.0
-                    for j in range(7):
-                        e += k[j, i] * _E[j]
+                    if stiff:  # the W stages k_i carry their h
+                        for j in range(4):
+                            e += k[j, i] * _WE[j]
+                    else:
+                        for j in range(7):
+                            e += k[j, i] * _E[j]
+                        e *= h
                     sc = atol + max(np.abs(y[i]), np.abs(y_new[i])) * rtol
-                    r_ = e * h / sc
+                    r_ = e / sc
                     err2 += r_ * r_
                     if not np.isfinite(f_new[i]):
                         finite = False
@@ -576,21 +705,29 @@ if nb is not None:
                     if error_norm == 0:
                         factor = _MAX_FACTOR
                     else:
-                        factor = min(_MAX_FACTOR, _SAFETY * error_norm**_EXPONENT)
+                        factor = min(_MAX_FACTOR, _SAFETY * error_norm**exponent)
                     if rejected:
                         factor = min(1.0, factor)
                     h_abs *= factor
                     accepted = True
                 else:
-                    h_abs *= max(_MIN_FACTOR, _SAFETY * error_norm**_EXPONENT)
+                    h_abs *= max(_MIN_FACTOR, _SAFETY * error_norm**exponent)
                     rejected = True
             # dense output of the step
-            for i in range(n):
-                for c in range(4):
-                    acc = 0.0
-                    for j in range(7):
-                        acc += k[j, i] * _P[j, c]
-                    q[i, c] = acc
+            if stiff:  # cubic Hermite of y, f at both ends, in the same [x, x^2, x^3, x^4] form
+                for i in range(n):
+                    dlt = (y_new[i] - y[i]) / h
+                    q[i, 0] = f[i]
+                    q[i, 1] = 3.0 * dlt - 2.0 * f[i] - f_new[i]
+                    q[i, 2] = f[i] + f_new[i] - 2.0 * dlt
+                    q[i, 3] = 0.0
+            else:
+                for i in range(n):
+                    for c in range(4):
+                        acc = 0.0
+                        for j in range(7):
+                            acc += k[j, i] * _P[j, c]
+                        q[i, c] = acc
             t_end_step = t_new
             hit = False
             if ground and y[_I_H] > 0.0 and y_new[_I_H] <= 0.0:
@@ -651,8 +788,41 @@ if nb is not None:
                 break
 
 
+def _control(step_budget, method) -> np.ndarray:
+    """The compiled runs' ``control`` vector: [stop, step budget, method]."""
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
+    return np.array([0.0, float(step_budget), METHODS[method]])
+
+
+def stiff_step(y0, p, ep, method: str = "auto") -> bool:
+    """Whether a compiled run from ``y0`` takes the stiff ROS34PW2 step.
+
+    Parameters
+    ----------
+    y0 : array_like
+        Initial state.
+    p, ep : numpy.ndarray
+        The parameter and environment rows of :func:`pack`.
+    method : {"auto", "RK45", "ROS34PW2"}
+        As :func:`solve_one` takes it.
+
+    Returns
+    -------
+    bool
+        For ``auto``: a two-body run whose joint damper's fastest mode RK45 could not step
+        over, ``3.3 / (D_j tr C) < STIFF_STEP_BELOW`` (:func:`parachute.kernel9.damper_coupling`).
+    """
+    if nb is None:  # pragma: no cover
+        raise ImportError("the fast path needs numba: pip install '.[fast]'")
+    rhs, p = _with_kernel(np.asarray(p, float))
+    control = _control(MAX_STEPS, method)
+    work = (np.zeros((3, 9)), np.zeros((9, 3)), np.zeros((3, 3)))
+    return bool(_stiff(rhs, p[0], np.asarray(y0, float), p[1:], np.ascontiguousarray(ep, float), control[2], *work))
+
+
 def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, max_steps=100_000,
-              step_budget=MAX_STEPS):  # fmt: skip
+              step_budget=MAX_STEPS, method="auto"):  # fmt: skip
     """One compiled run.
 
     Parameters
@@ -674,6 +844,10 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
     step_budget : int
         Most accepted steps the run may take (:data:`MAX_STEPS`); past it the run ends
         with :data:`STATUS_STEP_BUDGET`.
+    method : {"auto", "RK45", "ROS34PW2"}
+        The step: RK45 (scipy's Dormand-Prince), the stiff ROS34PW2 (a two-body run's
+        joint damper implicit), or ``auto``: ROS34PW2 for a two-body run whose damper RK45
+        could not step over (:data:`STIFF_STEP_BELOW`), RK45 for every other.
 
     Returns
     -------
@@ -691,7 +865,7 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
     ns, nst, t_end, reason, status = _integrate(
         rhs, y0, p, np.ascontiguousarray(ap, float),
         np.ascontiguousarray(ep, float), float(duration), float(dt), float(rtol), float(atol),
-        bool(ground), samples, steps, np.array([0.0, float(step_budget)]),
+        bool(ground), samples, steps, _control(step_budget, method),
     )  # fmt: skip
     from .simulate import sample_times
 
@@ -700,7 +874,7 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
 
 
 def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=True,
-               step_budget=MAX_STEPS) -> np.ndarray:  # fmt: skip
+               step_budget=MAX_STEPS, method="auto") -> np.ndarray:  # fmt: skip
     """Summaries of many compiled runs, in parallel threads (blocks of rows, GIL released).
 
     Parameters
@@ -719,6 +893,8 @@ def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=Tru
     step_budget : int
         Most accepted steps each run may take (:data:`MAX_STEPS`); a run past it ends
         with status :data:`STATUS_STEP_BUDGET`.
+    method : {"auto", "RK45", "ROS34PW2"}
+        The step, as in :func:`solve_one` (``auto`` chooses for each run).
 
     Returns
     -------
@@ -740,7 +916,7 @@ def solve_many(y0s, ps, aps, eps, duration, dt, rtol=1e-8, atol=1e-8, ground=Tru
     n = y0s.shape[0]
     workers = max(1, min(threads(), n))
     bounds = np.linspace(0, n, workers + 1).astype(int)
-    control = np.array([0.0, float(step_budget)])  # [stop, step budget], read by every run at each step
+    control = _control(step_budget, method)  # [stop, step budget, method], read by every run at each step
     from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
 
     # The compiled work runs on threads even for one block, so that the main thread stays

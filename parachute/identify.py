@@ -301,7 +301,7 @@ def _fly(y0s, ps, aps, eps, n_t, dt, accel):
     acc = np.zeros((m, n_t, 3))
     status = np.zeros(m, dtype=np.int64)
     args = (float((n_t - 1) * dt), float(dt), _RTOL, _ATOL, bool(accel))
-    control = np.array([0.0, float(getattr(fast, "MAX_STEPS", 10_000_000))])  # [stop, step budget]
+    control = fast._control(getattr(fast, "MAX_STEPS", 10_000_000), "auto")  # [stop, step budget, method]
     workers = max(1, min(fast.threads(), m))
     if workers == 1:
         _sample_many(rhs, y0s, ps, aps, eps, *args, out, acc, status, control)

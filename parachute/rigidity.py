@@ -9,6 +9,8 @@ models.  No printing, no files: the notebook shows the results.
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 
@@ -494,16 +496,24 @@ def map_key(grid: dict | None = None, params: TwoBodyParachute | None = None) ->
     Returns
     -------
     str
-        16 hex digits of the SHA-256 of the grid, the riser data and ``repr(params)``.
+        16 hex digits of the SHA-256 of the grid, the riser data, ``repr(params)`` and the
+        code of the compiled path that flies the descents (:data:`MAP_SOURCES`; which
+        joints fly depends on it).
     """
     import hashlib
     import json
 
     grid = JOINT_MAP if grid is None else grid
     p = get_preset("mars-ringsail-9dof").params if params is None else params
+    here = Path(__file__).parent
+    code = {name: hashlib.sha256((here / name).read_bytes()).hexdigest() for name in MAP_SOURCES}
     text = json.dumps({"grid": {k: [str(v) for v in g] for k, g in grid.items()}, "riser": RISER,
-                       "params": repr(p)}, sort_keys=True)  # fmt: skip
+                       "params": repr(p), "code": code}, sort_keys=True)  # fmt: skip
     return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+#: The modules whose code the map's descents run (the compiled integrator and the two kernels).
+MAP_SOURCES = ("fast.py", "kernel.py", "kernel9.py")
 
 
 def joint_map(grid: dict | None = None, params: TwoBodyParachute | None = None, fly: bool = True,

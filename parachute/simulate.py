@@ -262,7 +262,9 @@ def simulate(
     rtol, atol : float
         ``solve_ivp`` tolerances.
     method : str
-        ``solve_ivp`` method.
+        ``solve_ivp`` method, or ``"compiled"``: the compiled path
+        (:func:`parachute.fast.solve_one`: RK45, and for a two-body model with a stiff
+        joint damper the implicit ROS34PW2 step), for a model that packs (``pack()``).
     ground : bool
         Stop at h = 0.
     label : str
@@ -299,6 +301,8 @@ def simulate(
     """
     x0 = _check_run(model, x0, duration, dt, rtol, atol, ground)
     progress = _progress(progress)
+    if method == "compiled":
+        return _simulate_compiled(model, x0, duration, dt, rtol, atol, ground, label, progress)
     i_h = model.state_names.index("h")
     fun = _guarded_rhs(model, duration, progress, max_evaluations)
 
@@ -323,6 +327,26 @@ def simulate(
     x[0] = x0
     x[-1] = sol.y[:, -1]
     return Trajectory(t=t, x=x, reason=reason, label=label, params=model.params, solution=sol)
+
+
+def _simulate_compiled(model, x0, duration, dt, rtol, atol, ground, label, progress) -> Trajectory:
+    """:func:`simulate` on the compiled path (``method="compiled"``)."""
+    from . import fast
+
+    if not fast.available():
+        raise ValueError("method='compiled' needs numba: pip install '.[fast]'")
+    p, ap, ep = model.pack()
+    t, x, _, reason, status = fast.solve_one(x0, p, ap, ep, duration, dt, rtol, atol, ground=ground)
+    if status != fast.STATUS_OK:
+        why = f"compiled integration failed: {fast.STATUS_MESSAGES.get(status, status)}"
+        if status == fast.STATUS_STEP_BUDGET:
+            why += model.stiffness_note(p)
+        raise IntegrationError(why, float(t[-1]) if len(t) else 0.0, x[-1] if len(x) else x0,
+                               names=model.state_names)  # fmt: skip
+    if progress is not None:
+        progress(float(t[-1]), duration)
+    return Trajectory(t=t, x=x, reason="ground" if reason == fast.REASON_GROUND else "duration", label=label,
+                      params=model.params)  # fmt: skip
 
 
 def _check_run(model, x0, duration, dt, rtol, atol, ground) -> np.ndarray:

@@ -515,6 +515,8 @@ class TwoBodyModel:
     dynamic_states: tuple[str, ...] = kernel9.DYNAMIC9
     #: What the model is, in words (the model protocol, :mod:`parachute.rigid`).
     description: str = "two-body (9-DoF)"
+    #: The compiled path's step for this model, in words (:func:`parachute.fast.solve_one`).
+    compiled_step: str = "RK45, or ROS34PW2 where the joint damper is stiff"
     #: Whose small-disturbance stability an ensemble's ``long_stable``/``lat_verdict`` give.
     stability_of: str = "the same system as one rigid body"
     #: The command line shows its glide and modes beside the rigid body's.

@@ -27,7 +27,8 @@ def section4():
 #: parametrization), in one place, so that a file's owner need not mark them one by one.
 COMPILED_SPEED = {
     "test_fast.py": ("test_ensemble_agrees_with_reference_path", "test_same_seed_same_bits",
-                     "test_cli_montecarlo"),
+                     "test_cli_montecarlo", "test_stiff_step_converges_to_rk45s_truth"),
+    "test_twobody.py": ("test_cli_simulate_stiff_joint",),
     "test_ensemble.py": ("test_two_body_fast_equals_reference", "test_cli_montecarlo_two_body"),
     "test_gaps.py": ("test_recomputed_baseline_points_match_the_cache",),
     "test_params.py": ("test_every_command_flies_a_two_body_file_as_two_body",),

@@ -74,7 +74,7 @@ def test_montecarlo_summary_for_people(capsys):
     lines = out.splitlines()
     assert rc == 0
     assert lines[0] == ("Monte Carlo ensemble of mars-ringsail (Tables 4-7), 6 runs, seed 1, rigid (6-DoF), "
-                        "compiled RK45 path, at most 5 s each")  # fmt: skip
+                        "compiled path (RK45), at most 5 s each")  # fmt: skip
     assert lines[1] == "varied: k33 uniform(0.4,0.5)"
     assert "  runs that flew                       6 of 6" in lines and "  reached the ground                 0 %" in lines
     table = lines[lines.index(next(line for line in lines if "percentiles over 6 runs" in line)):]

@@ -140,20 +140,37 @@ def test_montecarlo_streams_exact_counts_and_percentiles():
 def test_montecarlo_reservoir_is_a_sample_of_the_runs(monkeypatch):
     monkeypatch.setattr(ensemble, "RESERVOIR", 5)
     frames, picked = [], []
-    real = ensemble.percentiles
+    real = ensemble._quantiles  # the one percentile formula; the spy sees the sampled rows
 
-    def spy(df, q=(5, 50, 95)):
-        picked.append(df.copy())
-        return real(df, q)
+    def spy(values, q):
+        picked.append(values.copy())
+        return real(values, q)
 
-    monkeypatch.setattr(ensemble, "percentiles", spy)
+    monkeypatch.setattr(ensemble, "_quantiles", spy)
     s = ensemble.montecarlo("mars-ringsail", 14, seed=2, batch=3, duration=2.0, dt=0.5,
                             on_batch=frames.append)  # fmt: skip
-    assert s.n == 14 and s.sample_size == 5
-    runs = pd.concat(frames)[list(picked[-1].columns)].round(12)
+    assert s.n == 14 and s.sample_size == 5 and picked[-1].shape[0] == 5
+    numeric = list(s.percentiles.columns)  # the summaries, in the sample's column order
+    # rounding to 12 digits: the sample holds the same floats, rounded alike on both sides
+    runs = pd.concat(frames)[numeric].round(12)
     rows = {tuple(r) for r in runs.itertuples(index=False)}
-    sample = [tuple(r) for r in picked[-1].round(12).itertuples(index=False)]
+    sample = [tuple(r) for r in np.round(picked[-1], 12)]
     assert len(set(sample)) == 5 and all(r in rows for r in sample)
+
+
+def test_percentiles_match_pandas_quantile():
+    """The numpy formula of percentiles() and montecarlo() is pandas' linear quantile, NaN left
+    out: the same order statistics and the same interpolation (a few ulp apart at most)."""
+    rng = np.random.default_rng(7)
+    df = pd.DataFrame(rng.normal(size=(57, 3)), columns=["t_end", "V_end", "cone_deg_max"])
+    df.loc[[3, 9, 20], "V_end"] = np.nan
+    df["cone_deg_max"] = np.nan  # a column with no value is NaN
+    got = ensemble.percentiles(df)
+    want = df.quantile([0.05, 0.5, 0.95]).rename(index=lambda v: f"p{round(v * 100)}")
+    assert list(got.index) == ["p5", "p50", "p95"] and list(got.columns) == list(df.columns)
+    # 4 eps relative: a weighted sum of two order statistics, weights from q * (n - 1)
+    np.testing.assert_allclose(got.to_numpy(), want.to_numpy(), rtol=4 * np.finfo(float).eps, atol=0)
+    assert got["cone_deg_max"].isna().all()
 
 
 # --------------------------------------------------------------------------- two-body presets

@@ -395,3 +395,136 @@ def test_two_body_compiled_against_radau():
     tol = GLOBAL_FACTOR * np.maximum(np.maximum(global_error(fast10[None], truth[None]),
                                                 global_error(radau[None], truth[None])), floor)  # fmt: skip
     assert (np.abs(fast10 - radau) <= tol).all(), (fast10, radau, tol)
+
+
+# --------------------------------------------------------------------------- the stiff step
+def _ros34pw2_orders(t_of):
+    """Observed orders of the compiled path's ROS34PW2 tableau (solution, embedded) on a smooth
+    nonlinear problem, with the W-matrix T = t_of(y): halving h four times from 0.1."""
+    def f(y):
+        return np.array([y[0] * (1 - y[1]) + 0.3 * np.sin(y[2]), y[1] * (y[0] - 1) - 0.2 * y[2],
+                         np.cos(y[0]) - y[2] * y[1]])  # fmt: skip
+
+    def step(y, h, tm):
+        k = np.zeros((4, 3))
+        w = np.eye(3) - h * fast._W_GAMMA * tm
+        for i in range(4):
+            rhs = h * f(y + k[:i].T @ fast._WA[i, :i]) + h * tm @ (k[:i].T @ fast._WC[i, :i])
+            k[i] = np.linalg.solve(w, rhs)
+        return y + k.T @ fast._WB, y + k.T @ (fast._WB - fast._WE)
+
+    def run(h, which):
+        y = np.array([1.2, 0.7, 0.1])
+        for _ in range(round(2.0 / h)):
+            y = step(y, h, t_of(y))[which]
+        return y
+
+    truth = [run(0.1 / 64, w) for w in (0, 1)]
+    errs = np.array([[np.abs(run(0.1 / 2**j, w) - truth[w]).max() for w in (0, 1)] for j in range(4)])
+    return np.log2(errs[:-1] / errs[1:])
+
+
+@pytest.mark.parametrize("which", ["exact", "zero", "random"])
+def test_ros34pw2_is_a_w_method_of_order_3(which):
+    """The tableau is ROS34PW2's: order 3 and an embedded order 2 whatever matrix stands in
+    for the Jacobian (that is what lets the two-body step use the damper's share alone).
+    An observed order within 0.3 of the theory: a wrong coefficient drops it by one or more."""
+    rng = np.random.default_rng(0)
+    r = rng.normal(size=(3, 3))
+
+    def jac(y, e=1e-6):
+        return np.array([[(y[0] + e) * (1 - y[1]) - y[0] * (1 - y[1]), -y[0], 0.3 * np.cos(y[2])],
+                         [y[1], y[0] - 1, -0.2], [-np.sin(y[0]), -y[2], -y[1]]])  # fmt: skip
+
+    t_of = {"exact": lambda y: jac(y), "zero": lambda y: np.zeros((3, 3)), "random": lambda y: r}[which]
+    orders = _ros34pw2_orders(t_of)
+    assert np.all(np.abs(orders[1:, 0] - 3.0) < 0.3), orders
+    assert np.all(np.abs(orders[1:, 1] - 2.0) < 0.3), orders
+    # stiffly accurate: the last stage's state is the solution (b = the last row of a + c, b_4 = gamma)
+    # the published coefficients carry 17 digits: the identity holds to their last one (2 eps)
+    np.testing.assert_allclose(fast._WB[:3], fast._WA[3] + fast._WC[3], rtol=2 * np.finfo(float).eps, atol=0)
+    assert fast._WB[3] == fast._W_GAMMA
+
+
+def _two_body_row(**changes):
+    from parachute.presets import get_preset
+    from parachute.simulate import preset_model
+
+    pr = get_preset("mars-ringsail-9dof")
+    params = pr.params.replace(**changes)
+    m = preset_model(pr, params)
+    return m.initial_state(pr.initial), *m.pack()
+
+
+def test_stiff_step_is_chosen_by_the_dampers_time_scale():
+    """``auto`` takes ROS34PW2 exactly when RK45's stability bound for the damper's fastest
+    mode, 3.3 / (D_j tr C), falls below STIFF_STEP_BELOW; never for a rigid run."""
+    from parachute import kernel9
+
+    x0, p, ap, ep = _two_body_row(joint_damping=1.0)
+    g, q, c = np.zeros((3, 9)), np.zeros((9, 3)), np.zeros((3, 3))
+    kernel9.damper_coupling(x0, p[1:], __import__("parachute").kernel.density(ep, x0[11]), g, q, c)
+    per_damping = np.trace(c)  # the mode rates per unit D_j [1/(kg m^2)]
+    switch = 3.3 / (fast.STIFF_STEP_BELOW * per_damping)  # the damping where auto switches
+    for d, stiff in ((0.5 * switch, False), (2.0 * switch, True)):
+        x0, p, ap, ep = _two_body_row(joint_damping=d)
+        assert fast.stiff_step(x0, p, ep) is stiff
+        assert fast.stiff_step(x0, p, ep, "RK45") is False and fast.stiff_step(x0, p, ep, "ROS34PW2") is True
+    _, _, y0, p6, ap6, ep6 = _vectors()
+    assert not fast.stiff_step(y0, p6, ep6, "ROS34PW2")  # the rigid kernel has no joint to treat
+    with pytest.raises(ValueError, match="method must be one of auto, RK45, ROS34PW2"):
+        fast.solve_one(y0, p6, ap6, ep6, 1.0, 0.5, method="BDF")
+
+
+def test_stiff_step_converges_to_rk45s_truth_where_both_fly():
+    """At a 5 % damper both steps fly.  ROS34PW2 converges to the truth (an RK45 run at rtol
+    1e-12): 100x tighter tolerance gives at least a 10x smaller error (an order-3 method
+    controlled by an order-2 estimate: about 100x expected; a wrong coefficient drops the
+    order and the estimate with it), and at rtol 1e-10 its error stays within the sum of the
+    local allowances, steps x rtol x scale (a stable descent does not amplify them over 20 s)."""
+    from parachute import twobody
+
+    from parachute.presets import get_preset
+
+    cd = twobody.critical_damping(get_preset("mars-ringsail-9dof").params)
+    x0, p, ap, ep = _two_body_row(joint_damping=0.05 * cd)
+    truth = fast.solve_one(x0, p, ap, ep, 20.0, 0.05, rtol=1e-12, atol=1e-12, method="RK45")[1]
+    scale = np.maximum(np.abs(truth).max(axis=0), 1.0)
+    err, steps = {}, {}
+    for rtol in (1e-8, 1e-10):
+        _, x, st, _, status = fast.solve_one(x0, p, ap, ep, 20.0, 0.05, rtol, rtol, method="ROS34PW2")
+        assert status == fast.STATUS_OK and x.shape == truth.shape
+        err[rtol], steps[rtol] = np.abs(x - truth).max(axis=0), len(st)
+    above = err[1e-8] > 1e3 * 1e-12 * scale  # columns whose error stands clear of the truth's own
+    assert above.sum() >= 10, err[1e-8] / scale
+    assert (err[1e-10][above] <= 0.1 * err[1e-8][above]).all(), err[1e-10][above] / err[1e-8][above]
+    assert (err[1e-10] <= steps[1e-10] * 1e-10 * scale).all(), err[1e-10] / (steps[1e-10] * 1e-10 * scale)
+
+
+@pytest.mark.slow
+def test_a_1e8_damper_flies_compiled_against_radau():
+    """joint_damping 1e8 on the Mars two-body preset: RK45 would need more than MAX_STEPS (its
+    stability bound for the damper is 3e-5 s a step), ``auto`` takes ROS34PW2 and lands.  What a
+    user reads (time to ground, end speed, median Ω, largest joint angle) agrees with solve_ivp's
+    Radau at the same rtol 1e-10 within the two runs' summed local allowances, (steps of both)
+    x rtol x scale: a median and a maximum move by no more than the samples do."""
+    from parachute import twobody
+    from parachute.simulate import simulate, summarize
+
+    x0, p, ap, ep = _two_body_row(joint_damping=1e8)
+    assert fast.stiff_step(x0, p, ep)
+    t, x, st, reason, status = fast.solve_one(x0, p, ap, ep, 400.0, 0.05, 1e-10, 1e-10)
+    assert status == fast.STATUS_OK and reason == fast.REASON_GROUND
+    om = np.degrees(np.linalg.norm(x[:, 3:6], axis=1))
+    mine = np.array([t[-1], np.linalg.norm(x[-1, :3]), np.median(om), np.degrees(twobody.joint_angles(x)).max()])
+    from parachute.presets import get_preset
+    from parachute.simulate import preset_model
+
+    pr = get_preset("mars-ringsail-9dof")
+    m = preset_model(pr, pr.params.replace(joint_damping=1e8))
+    ref = simulate(m, x0, 400.0, 0.05, rtol=1e-10, atol=1e-10, method="Radau")
+    row = summarize(ref)
+    radau = np.array([row["t_end"], row["V_end"], row["omega_deg_s_median"],
+                      np.degrees(twobody.joint_angles(ref.x)).max()])  # fmt: skip
+    allowance = (len(st) + len(ref.solution.t)) * 1e-10 * np.maximum(np.abs(radau), 1.0)
+    assert (np.abs(mine - radau) <= allowance).all(), (mine, radau, np.abs(mine - radau) / allowance)

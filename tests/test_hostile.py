@@ -738,13 +738,15 @@ _STOP_BOUND_S = 5.0
      ("SIGHUP", 129, "parachute: hung up (SIGHUP)")],
 )  # fmt: skip
 def test_signal_stops_compiled_ensemble(tmp_path, sig, code, line):
-    """The issue's example: 4 stiff two-body runs, each of which would take its whole step budget."""
+    """The issue's example: 4 stiff two-body runs, each of which would take its whole step budget
+    (a stiff joint spring: the compiled path steps it explicitly; a stiff damper it now flies
+    implicitly, test_fast)."""
     import signal
     import subprocess
     import time
 
     argv = ["montecarlo", "--preset", "mars-ringsail-9dof", "--n", "4", "--seed", "1", "--vary",
-            "joint_damping=uniform(1e9,1e10)", "--keep-going", "--out", "mc.parquet"]  # fmt: skip
+            "joint_stiffness=uniform(1e12,1e13)", "--keep-going", "--out", "mc.parquet"]  # fmt: skip
     from _procs import default_sigint
 
     proc = subprocess.Popen([sys.executable, "-c", _SIGNALLED, *argv], cwd=tmp_path, stdout=subprocess.PIPE,
@@ -771,12 +773,13 @@ def test_signal_stops_compiled_ensemble(tmp_path, sig, code, line):
 
 @pytest.mark.slow
 def test_stiff_compiled_run_ends_on_its_step_budget(capsys):
-    """A joint that passes the time-scale floor but is stiff for RK45: exit 4, naming the joint's values."""
+    """A joint spring that passes the time-scale floor but is stiff for RK45 (the compiled path's
+    step for a spring): exit 4, naming the joint's values."""
     from parachute.fast import MAX_STEPS
 
     rc = main(["montecarlo", "--preset", "mars-ringsail-9dof", "--n", "2", "--seed", "1", "--no-defaults",
-               "--vary", "joint_damping=uniform(1e9,1e10)"])  # fmt: skip
+               "--vary", "joint_stiffness=uniform(1e12,1e13)"])  # fmt: skip
     out, err = capsys.readouterr()
     assert rc == EXIT["integration"] == 4 and out == "" and err.count("\n") == 1
     assert err.startswith("parachute: draw 0: integration failed: compiled integration failed: ")
-    assert f"more than {MAX_STEPS:,} steps" in err and "stiff: joint_stiffness 0 N m/rad, joint_damping " in err
+    assert f"more than {MAX_STEPS:,} steps" in err and "stiff: joint_stiffness " in err and "joint_damping 0 N m s/rad" in err

@@ -478,7 +478,8 @@ def test_damping_sweep_limits():
 
 
 def test_cli_simulate_stiff_joint(capsys):
-    """A heavily damped joint: the explicit default fails with a hint, LSODA flies it to the ground."""
+    """A heavily damped joint: the explicit default fails with a hint; LSODA and the compiled path
+    fly it to the ground."""
     from parachute.cli import main
 
     argv = ["simulate", "--preset", "mars-ringsail-9dof", "--set", "joint_damping=1e8", "--json"]
@@ -488,3 +489,9 @@ def test_cli_simulate_stiff_joint(capsys):
     assert main(argv + ["--method", "LSODA"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["ground"] and out["joint_deg_max"] < 0.1  # the damper holds the joint where it starts
+    # the compiled path flies it too (its damper implicit, ROS34PW2), to the same ground: both at
+    # rtol 1e-9, so within the sum of their local allowances (fewer than 5e4 steps together)
+    assert main(argv + ["--method", "compiled"]) == 0
+    comp = json.loads(capsys.readouterr().out)
+    assert comp["ground"] and comp["joint_deg_max"] < 0.1
+    assert comp["t_end"] == pytest.approx(out["t_end"], rel=5e4 * 1e-9)
