@@ -297,3 +297,19 @@ def test_two_body_trajectories_use_each_draws_geometry():
         # differences of positions up to ~8e3 m for a 28-40 m lever arm: each rounds to eps of
         # the position, 2e-16 x 8e3 / 28 ~ 6e-14 of the reach: 1e-12 bounds it
         assert reach == pytest.approx(d.loc[run_id, "confluence"], rel=1e-12)
+
+
+def test_a_1e8_damper_flies_in_a_compiled_ensemble():
+    """Issue 27: joint_damping 1e8 (RK45's stability bound 3e-5 s a step, more than MAX_STEPS to
+    the ground) flies in a compiled ensemble: every draw takes the stiff ROS34PW2 step and lands,
+    its joint held within a tenth of a degree of its start (the damper locks it)."""
+    from parachute import twobody
+
+    d = ensemble.draw("mars-ringsail-9dof", 4, seed=1)
+    d["joint_damping"] = 1e8
+    y0s, ps, aps, eps, _ = ensemble.pack_runs(d, "mars-ringsail-9dof")
+    assert all(fast.stiff_step(y0, p, ep) for y0, p, ep in zip(y0s, ps, eps))
+    runs = ensemble.run(d, "mars-ringsail-9dof")
+    assert (runs["failed"] == "").all() and runs["ground"].all()
+    frame = ensemble.trajectories(d, "mars-ringsail-9dof", [0])[0]
+    assert frame["joint_deg"].max() - frame["joint_deg"].iloc[0] < 0.1
