@@ -867,9 +867,7 @@ def solve_one(y0, p, ap, ep, duration, dt, rtol=1e-8, atol=1e-8, ground=True, ma
         np.ascontiguousarray(ep, float), float(duration), float(dt), float(rtol), float(atol),
         bool(ground), samples, steps, _control(step_budget, method),
     )  # fmt: skip
-    from .simulate import sample_times
-
-    t = sample_times(t_end, dt)
+    t = kernel.sample_times(t_end, dt)
     return t[:ns], samples[:ns].copy(), steps[: min(nst, max_steps)].copy(), int(reason), int(status)
 
 

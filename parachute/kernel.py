@@ -36,7 +36,7 @@ __all__ = [
     "ATM_CONSTANT", "ATM_EXPONENTIAL", "GRAVITY_CONSTANT", "GRAVITY_INVERSE_SQUARE",
     "AERO_POLYNOMIAL", "AERO_TABLE", "SUMMARY_FIELDS",
     "exponential_density", "inverse_square_gravity", "density", "gravity",
-    "polynomial_aero", "table_aero", "aero_coefficients", "total_alpha", "loads", "rhs", "summarize",
+    "polynomial_aero", "table_aero", "aero_coefficients", "total_alpha", "loads", "rhs", "summarize", "sample_times",
     "aero_force", "impulses", "euler_rotation", "euler_dcm", "kinematics",
 ]  # fmt: skip
 
@@ -473,3 +473,25 @@ def summarize(x, n, t_end, reason, status, out):
     out[7] = np.percentile(om, 95.0)
     out[8] = np.max(om)
     out[9] = status
+
+
+def sample_times(t_end, dt):
+    """Output times of a run: 0, dt, 2 dt, ... up to ``t_end``, then ``t_end`` itself.
+
+    The one convention of the reference path (:func:`parachute.simulate.simulate`) and the
+    compiled one (:func:`parachute.fast.solve_one`); called from Python only.
+
+    Parameters
+    ----------
+    t_end : float
+        End of the run [s].
+    dt : float
+        Output interval [s].
+
+    Returns
+    -------
+    numpy.ndarray
+    """
+    n = int(np.floor(t_end / dt + 1e-9))
+    t = np.arange(n + 1) * dt
+    return np.append(t, t_end) if t_end - t[-1] > 1e-9 else t

@@ -23,6 +23,7 @@ if TYPE_CHECKING:  # pandas loads on first use (Trajectory.to_frame)
     import pandas as pd
 
 from . import dynamics, kernel, twobody
+from .kernel import sample_times
 from .aero import DEG, AeroModel
 from .dynamics import IDX, N_STATE, STATE, Model
 from .params import Parachute
@@ -410,25 +411,6 @@ def _guarded_rhs(model, duration: float, progress, max_evaluations: int):
         return dy
 
     return fun
-
-
-def sample_times(t_end: float, dt: float) -> np.ndarray:
-    """Output times of a run: 0, dt, 2 dt, ... up to ``t_end``, then ``t_end`` itself.
-
-    Parameters
-    ----------
-    t_end : float
-        End of the run [s].
-    dt : float
-        Output interval [s].
-
-    Returns
-    -------
-    numpy.ndarray
-    """
-    n = int(math.floor(t_end / dt + 1e-9))
-    t = np.arange(n + 1) * dt
-    return np.append(t, t_end) if t_end - t[-1] > 1e-9 else t
 
 
 def initial_state(
