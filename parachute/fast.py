@@ -145,8 +145,9 @@ _NU9 = np.array([0, 1, 2, 3, 4, 5, kernel9.I_P2, kernel9.I_Q2, kernel9.I_R2])
 #: A run takes the stiff step when 3.3 / (D_j tr C) -- RK45's stability bound on the step
 #: for the joint damper's fastest mode (its real-axis limit |h lambda| <= 3.3, lambda <=
 #: D_j tr C) -- is below this step [s]; see :func:`stiff_step`.  A measured crossover, not
-#: a bound: on the Mars two-body preset at rtol 1e-8 ROS34PW2 took 1.4x RK45's time at a
-#: bound of 3.2e-3 s and 0.54x at 1.6e-3 s (benchmarks/bench_kernels.py prints the sweep).
+#: a bound: on the Mars two-body preset at rtol 1e-8 ROS34PW2 took 0.86-1.4x RK45's time at
+#: a bound of 3.2e-3 s (two runs under load) and 0.44-0.54x at 1.6e-3 s, so below 2e-3 s it
+#: is faster in every run measured (benchmarks/bench_kernels.py prints the sweep).
 STIFF_STEP_BELOW = 2e-3
 #: :func:`solve_one`'s ``method``: choose by :data:`STIFF_STEP_BELOW`, RK45, or ROS34PW2.
 METHODS = {"auto": -1.0, "RK45": 0.0, "ROS34PW2": 1.0}

@@ -506,7 +506,11 @@ def map_key(grid: dict | None = None, params: TwoBodyParachute | None = None) ->
     grid = JOINT_MAP if grid is None else grid
     p = get_preset("mars-ringsail-9dof").params if params is None else params
     here = Path(__file__).parent
-    code = {name: hashlib.sha256((here / name).read_bytes()).hexdigest() for name in MAP_SOURCES}
+    import ast
+
+    # the code as parsed: comments and layout do not change which joints fly
+    code = {name: hashlib.sha256(ast.dump(ast.parse((here / name).read_text(encoding="utf-8"))).encode()).hexdigest()
+            for name in MAP_SOURCES}  # fmt: skip
     text = json.dumps({"grid": {k: [str(v) for v in g] for k, g in grid.items()}, "riser": RISER,
                        "params": repr(p), "code": code}, sort_keys=True)  # fmt: skip
     return hashlib.sha256(text.encode()).hexdigest()[:16]
