@@ -546,12 +546,10 @@ if nb is not None:
             r[_NU9[j]] -= hgd * (qm[j, 0] * e0 + qm[j, 1] * e1 + qm[j, 2] * e2)
 
     @nb.njit(**_JIT)
-    def _w_step(rhs, kid, y, f, h, pk, ap, ep, dj, gm, qm, cm, em, k, ys, gsum, v3, y_new):
-        """One ROS34PW2 step of size h from (y, f = f(y)) with T = -D_j Q G: the stages k[0:4]
-        (each carries its h) and y_new."""
-        n = y.size
+    def _w_matrix(h, dj, cm, em):
+        """Fill ``em`` with E = (I + h g D_j C)^-1 (C symmetric positive definite: the adjugate
+        over the determinant) and return h g D_j, for the ROS34PW2 stages of a step of size h."""
         hgd = h * _W_GAMMA * dj
-        # E = (I + hgd C)^-1, C symmetric positive definite: the adjugate over the determinant
         a00, a01, a02 = 1.0 + hgd * cm[0, 0], hgd * cm[0, 1], hgd * cm[0, 2]
         a11, a12, a22 = 1.0 + hgd * cm[1, 1], hgd * cm[1, 2], 1.0 + hgd * cm[2, 2]
         c00, c01, c02 = a11 * a22 - a12 * a12, a02 * a12 - a01 * a22, a01 * a12 - a02 * a11
@@ -560,33 +558,34 @@ if nb is not None:
         em[0, 0], em[0, 1], em[0, 2] = c00 * inv, c01 * inv, c02 * inv
         em[1, 0], em[1, 1], em[1, 2] = c01 * inv, c11 * inv, c12 * inv
         em[2, 0], em[2, 1], em[2, 2] = c02 * inv, c12 * inv, c22 * inv
-        for s in range(4):
-            for i in range(n):
-                acc = 0.0
-                gacc = 0.0
-                for j in range(s):
-                    acc += _WA[s, j] * k[j, i]
-                    gacc += _WC[s, j] * k[j, i]
-                ys[i] = y[i] + acc
-                gsum[i] = gacc
-            if s == 0:
-                for i in range(n):
-                    k[0, i] = f[i]
-            else:
-                _eval(rhs, kid, ys, pk, ap, ep, k[s])
-            # r = h f(ys) + h T gsum, T v = -D_j Q (G v) on the generalized speeds
-            for i in range(3):
-                acc = 0.0
-                for j in range(9):
-                    acc += gm[i, j] * gsum[_NU9[j]]
-                v3[i] = acc
-            for i in range(n):
-                k[s, i] *= h
+        return hgd
+
+    @nb.njit(**_JIT)
+    def _w_stage_state(s, y, k, ys, gsum):
+        """The state of ROS34PW2's stage s, y + sum_j a_sj k_j, and sum_j c_sj k_j (j < s)."""
+        for i in range(y.size):
+            acc = 0.0
+            gacc = 0.0
+            for j in range(s):
+                acc += _WA[s, j] * k[j, i]
+                gacc += _WC[s, j] * k[j, i]
+            ys[i] = y[i] + acc
+            gsum[i] = gacc
+
+    @nb.njit(**_JIT)
+    def _w_stage_finish(h, dj, hgd, gm, qm, em, gsum, ks, v3):
+        """Stage k_s of ROS34PW2 from ``ks`` = f(stage state): (I - h g T)^-1 (h f + h T gsum),
+        T v = -D_j Q (G v) on the generalized speeds (Woodbury, :func:`_w_solve`)."""
+        for i in range(3):
+            acc = 0.0
             for j in range(9):
-                k[s, _NU9[j]] -= h * dj * (qm[j, 0] * v3[0] + qm[j, 1] * v3[1] + qm[j, 2] * v3[2])
-            _w_solve(hgd, gm, qm, em, k[s], v3)
-        for i in range(n):
-            y_new[i] = y[i] + _WB[0] * k[0, i] + _WB[1] * k[1, i] + _WB[2] * k[2, i] + _WB[3] * k[3, i]
+                acc += gm[i, j] * gsum[_NU9[j]]
+            v3[i] = acc
+        for i in range(ks.size):
+            ks[i] *= h
+        for j in range(9):
+            ks[_NU9[j]] -= h * dj * (qm[j, 0] * v3[0] + qm[j, 1] * v3[1] + qm[j, 2] * v3[2])
+        _w_solve(hgd, gm, qm, em, ks, v3)
 
     @nb.njit(**_JIT)
     def _integrate(rhs, y0, p, ap, ep, t_bound, dt, rtol, atol, ground, samples, steps, control):
@@ -610,6 +609,7 @@ if nb is not None:
         gm, qm, cm = np.zeros((3, 9)), np.zeros((9, 3)), np.zeros((3, 3))  # the damper's T = -D_j Q G
         stiff = _stiff(rhs, kid, y, pk, ep, control[2], gm, qm, cm)
         dj = pk[kernel9.I_JOINT_DAMPING] if stiff else 0.0
+        hgd = 0.0  # h gamma D_j of the trial step (the stiff step's)
         em = np.empty((3, 3))
         gsum = np.empty(n)
         v3 = np.empty(3)
@@ -661,28 +661,39 @@ if nb is not None:
                     t_new = t_bound
                 h = t_new - t
                 h_abs = np.abs(h)
+                # rk_step, or ROS34PW2's: one call site of the right-hand side for the stages
+                # and one for f(y_new), so that the compiled kernels are inlined no more often
+                # than RK45 alone needs (each site is a copy: a second one doubled the compile)
+                k[0, :] = f
                 if stiff:
-                    _w_step(rhs, kid, y, f, h, pk, ap, ep, dj, gm, qm, cm, em, k, ys, gsum, v3, y_new)
-                    _eval(rhs, kid, y_new, pk, ap, ep, f_new)
-                    exponent = _W_EXPONENT
-                else:
-                    # rk_step
-                    k[0, :] = f
-                    for s in range(1, 6):
+                    hgd = _w_matrix(h, dj, cm, em)
+                    _w_stage_state(0, y, k, ys, gsum)
+                    _w_stage_finish(h, dj, hgd, gm, qm, em, gsum, k[0], v3)
+                n_stages = 4 if stiff else 6
+                for s in range(1, n_stages):
+                    if stiff:
+                        _w_stage_state(s, y, k, ys, gsum)
+                    else:
                         for i in range(n):
                             acc = 0.0
                             for j in range(s):
                                 acc += k[j, i] * _A[s, j]
                             ys[i] = y[i] + acc * h
-                        _eval(rhs, kid, ys, pk, ap, ep, k[s])
-                    for i in range(n):
+                    _eval(rhs, kid, ys, pk, ap, ep, k[s])
+                    if stiff:
+                        _w_stage_finish(h, dj, hgd, gm, qm, em, gsum, k[s], v3)
+                for i in range(n):
+                    if stiff:
+                        y_new[i] = y[i] + _WB[0] * k[0, i] + _WB[1] * k[1, i] + _WB[2] * k[2, i] + _WB[3] * k[3, i]
+                    else:
                         acc = 0.0
                         for j in range(6):
                             acc += k[j, i] * _B[j]
                         y_new[i] = y[i] + h * acc
-                    _eval(rhs, kid, y_new, pk, ap, ep, f_new)
+                _eval(rhs, kid, y_new, pk, ap, ep, f_new)
+                if not stiff:
                     k[6, :] = f_new
-                    exponent = _EXPONENT
+                exponent = _W_EXPONENT if stiff else _EXPONENT
                 err2 = 0.0
                 finite = True
                 for i in range(n):
