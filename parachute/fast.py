@@ -143,7 +143,7 @@ _W_EXPONENT = -1.0 / 3.0  # the embedded solution is of order 2
 #: The generalized speeds of the two-body state (v, ω1, ω2), the rows the damper acts on.
 _NU9 = np.array([0, 1, 2, 3, 4, 5, kernel9.I_P2, kernel9.I_Q2, kernel9.I_R2])
 #: A run takes the stiff step when 3.3 / (D_j tr C) -- RK45's stability bound on the step
-#: for the joint damper's fastest mode (its real-axis limit |h lambda| <= 3.3, lambda <=
+#: for the joint damper's fastest mode (its real-axis limit: h lambda <= 3.3, with lambda <=
 #: D_j tr C) -- is below this step [s]; see :func:`stiff_step`.  A measured crossover, not
 #: a bound: on the Mars two-body preset at rtol 1e-8 ROS34PW2 took 0.86-1.4x RK45's time at
 #: a bound of 3.2e-3 s (two runs under load) and 0.44-0.54x at 1.6e-3 s, so below 2e-3 s it

@@ -497,7 +497,7 @@ def map_key(grid: dict | None = None, params: TwoBodyParachute | None = None) ->
     -------
     str
         16 hex digits of the SHA-256 of the grid, the riser data, ``repr(params)`` and the
-        code of the compiled path that flies the descents (:data:`MAP_SOURCES`; which
+        code of the compiled path that flies the descents (``MAP_SOURCES``; which
         joints fly depends on it).
     """
     import hashlib
