@@ -463,7 +463,7 @@ def test_stiff_step_is_chosen_by_the_dampers_time_scale():
 
     x0, p, ap, ep = _two_body_row(joint_damping=1.0)
     g, q, c = np.zeros((3, 9)), np.zeros((9, 3)), np.zeros((3, 3))
-    kernel9.damper_coupling(x0, p[1:], __import__("parachute").kernel.density(ep, x0[11]), g, q, c)
+    kernel9.damper_coupling(x0, p[1:], kernel.density(ep, x0[kernel.I_H]), g, q, c)
     per_damping = np.trace(c)  # the mode rates per unit D_j [1/(kg m^2)]
     switch = 3.3 / (fast.STIFF_STEP_BELOW * per_damping)  # the damping where auto switches
     for d, stiff in ((0.5 * switch, False), (2.0 * switch, True)):
