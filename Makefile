@@ -18,6 +18,9 @@ LAB_PORT ?= 8888
 REPRODUCE_DIR ?= _build/reproduce
 # static runs (book, nbval): notebooks write recordings but do not open a live viewer
 export PARACHUTE_STATIC := 1
+# a study recomputed here (its committed record stale, parachute.cache) goes to _build, never
+# over a tracked file
+export PARACHUTE_CACHE_DIR ?= $(CURDIR)/_build/cache
 
 .PHONY: venv test test-fast test-portability test-browser book book-full book-clean webviewer serve lab reproduce bench clean
 

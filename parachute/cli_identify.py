@@ -207,112 +207,29 @@ def register(sub, add_common) -> None:
     sp.set_defaults(func=cmd_identify)
 
 
-#: What the chapter's cached study depends on: its settings and the source of the code
-#: that computes it (a change in either recomputes it).
-STUDY_SETTINGS = {"seeds": 40, "n_posterior": 10_000}
-#: The modules the study's numbers depend on (the model, its start and the compiled sampler):
-#: an edit of any of them makes the cached study stale.
-_STUDY_SOURCES = ("identify.py", "kernel.py", "dynamics.py", "inertia.py", "aero.py", "fast.py", "rigid.py",
-                  "equilibrium.py", "sweep.py", "params.py", "presets.py", "environment.py")  # fmt: skip
-
-
-def study_key(settings: dict | None = None) -> str:
-    """The cache key of the chapter's study: its settings, the package version and code.
+def cached_study(recompute: bool = True) -> dict:
+    """The chapter's study: its committed record when current, else cached or computed.
 
     Parameters
     ----------
-    settings : dict, optional
-        Arguments of :func:`parachute.identify.study` (default :data:`STUDY_SETTINGS`).
-
-    Returns
-    -------
-    str
-        A SHA-256 hex digest.
-    """
-    import hashlib
-    import json
-    from pathlib import Path
-
-    from . import __version__
-
-    h = hashlib.sha256(json.dumps({"settings": settings or STUDY_SETTINGS, "version": __version__},
-                                  sort_keys=True).encode())  # fmt: skip
-    import ast
-
-    here = Path(__file__).parent
-    for name in _STUDY_SOURCES:
-        # the code only: docstrings and comments do not change what the study computes
-        tree = ast.parse((here / name).read_text(encoding="utf-8"))
-        for node in ast.walk(tree):
-            body = getattr(node, "body", None)
-            if (isinstance(body, list) and body and isinstance(body[0], ast.Expr)
-                    and isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str)):
-                node.body = body[1:] or [ast.Pass()]
-        h.update(ast.dump(tree).encode())
-    return h.hexdigest()
-
-
-def cached_study(path, recompute: bool = False, progress=None) -> dict:
-    """The chapter's study, from ``path`` when its key matches, else computed and saved.
-
-    Parameters
-    ----------
-    path : str or os.PathLike
-        The cache (``.npz``), committed beside the chapter.
     recompute : bool
-        Compute even when the cache matches.
-    progress : callable, optional
-        Passed to :func:`parachute.identify.study`.
+        When no record matches, compute it (several minutes; into the cache folder,
+        :func:`parachute.cache.cache_dir`); else raise.
 
     Returns
     -------
     dict
-        As :func:`parachute.identify.study` returns it, plus ``key`` and ``cached``
-        (whether it came from the file).
+        As :func:`parachute.identify.study` returns it, plus ``key``, ``cost_s`` and
+        ``cached`` (whether it came from a record).
+
+    Raises
+    ------
+    parachute.cache.StaleStudyError
+        When no record matches and ``recompute`` is False.
     """
-    import json
-    from pathlib import Path
+    from . import cache
 
-    import numpy as np
+    from .identify import study_result
 
-    from .identify import study
-    from .io import atomic_path
-
-    path = Path(path)
-    key = study_key()
-    if path.exists() and not recompute:
-        with np.load(path, allow_pickle=False) as z:
-            meta = json.loads(str(z["meta"]))
-            if meta.get("key") == key:
-                out: dict = {"free": meta["free"], "design": [tuple(r) for r in meta["design"]], "key": key,
-                             "cached": True, "profile": {}}  # fmt: skip
-                for k in z.files:
-                    if "." in k:
-                        sec, name = k.split(".", 1)
-                        out.setdefault(sec, {})[name] = z[k]
-                out["truth"] = z["truth"]
-                out["earth"]["channels"] = meta["channels"]
-                out["profile"].update(meta["profile"])
-                return out
-    res = study(**STUDY_SETTINGS, progress=progress)
-    arrays, meta = {"truth": np.asarray(res["truth"])}, {"key": key, "free": res["free"], "design": [
-        [r[0], r[1], *(float(x) for x in r[2:])] for r in res["design"]]}  # fmt: skip
-    meta["channels"] = res["earth"].pop("channels")
-    meta["profile"] = {k: res["profile"].pop(k) for k in ("name", "other")}
-    meta["profile"]["corr"] = float(res["profile"].pop("corr"))
-    for sec in ("earth", "short", "profile", "posterior", "coverage", "mars", "line", "coning"):
-        for name, v in res[sec].items():
-            arrays[f"{sec}.{name}"] = np.asarray(v)
-    with atomic_path(path) as tmp:
-        with open(tmp, "wb") as fh:
-            np.savez_compressed(fh, meta=np.array(json.dumps(meta)), **arrays)
-    return cached_study(path)
-
-
-if __name__ == "__main__":  # pragma: no cover - python -m parachute.cli_identify: refresh the chapter's cache
-    from pathlib import Path
-
-    target = Path(__file__).resolve().parents[1] / "notebooks" / "_data" / "identify_study.npz"
-    target.parent.mkdir(exist_ok=True)
-    cached_study(target, recompute="--force" in sys.argv, progress=lambda s: print(s, file=sys.stderr, flush=True))
-    print(target)
+    rec = cache.load("identify_study", compute=recompute)
+    return {**study_result(rec.data), "key": rec.key, "cost_s": rec.cost_s, "cached": rec.source != "computed"}

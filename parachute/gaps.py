@@ -9,31 +9,25 @@ sample.  :func:`measure_baseline` and :func:`measure_mars` turn one point into t
 numbers the scorecard judges (flights on the compiled path, :mod:`parachute.fast`), and
 :func:`sweep` runs them all.
 
-The sweep takes minutes, so its result is cached in ``gap_sweep.json`` beside this file,
-keyed by a hash of the gap definitions and of the code the measurements run
-(:func:`cache_key`); :func:`load` recomputes it only when the key changes.  Run
-``python -m parachute.gaps`` to refresh it.
-
-An edge module: it reads and writes the cache file.
+The sweep takes minutes, so its record is committed as ``gap_sweep.json`` beside this file
+(read-only) and kept by :mod:`parachute.cache`, keyed by :func:`study_spec` and the code the
+measurements import; :func:`load` reads it, or recomputes into the user's cache folder when
+the key has changed.  ``python -m parachute.cache refresh gap_sweep`` rewrites the committed
+record.
 """
 
 from __future__ import annotations
 
-import ast
-import hashlib
-import os
 import itertools
 import json
-import time
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
 __all__ = [
     "Gap", "GAPS", "CASES", "START_SPREAD", "SAMPLE", "gaps_of", "gap_points", "params_at",
-    "fly", "measure_baseline", "measure_mars", "sweep", "cache_key", "load", "CACHE",
+    "fly", "measure_baseline", "measure_mars", "sweep", "study_spec", "study_compute", "frames", "load",
     "gaps_table",
 ]  # fmt: skip
 
@@ -554,88 +548,81 @@ def sweep(cases=CASES, points: dict | None = None, ensemble_n: int | None = None
     return out
 
 
-#: The cache file (committed; :func:`load` refreshes it when :func:`cache_key` changes).
-CACHE = Path(__file__).with_name("gap_sweep.json")
-
-#: Modules whose code the measurements run (their docstrings do not enter the key).
-_KEYED = ("gaps", "paper", "kernel", "fast", "dynamics", "inertia", "aero", "environment", "params", "presets",
-          "equilibrium", "linear", "stability", "sweep", "response", "simulate")  # fmt: skip
-
-
-def _code_only(source: str) -> str:
-    tree = ast.parse(source)
-    for node in ast.walk(tree):
-        body = getattr(node, "body", None)
-        if isinstance(body, list) and body and isinstance(body[0], ast.Expr) \
-                and isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str):
-            node.body = body[1:] or [ast.Pass()]
-    return ast.dump(tree)
-
-
-def cache_key() -> str:
-    """Hash of the gap definitions, the sample and the code the measurements run.
-
-    Returns
-    -------
-    str
-        Hex SHA-256.
-    """
-    h = hashlib.sha256()
-    h.update(repr(_gaps()).encode())
-    h.update(repr((SAMPLE, START_SPREAD)).encode())
-    here = Path(__file__).parent
-    for mod in _KEYED:
-        h.update(_code_only((here / f"{mod}.py").read_text(encoding="utf-8")).encode())
-    return h.hexdigest()
-
-
-def _write(result: dict, key: str, cost: float, path: Path) -> None:
-    doc = {"key": key, "cost_s": round(cost, 1),
-           "cases": {c: json.loads(df.to_json(orient="split", double_precision=15)) for c, df in result.items()}}
-    # atomic: notebooks run in parallel (nbval -n 2) may recompute and read it at once
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(doc, indent=0) + "\n", encoding="utf-8")
-    os.replace(tmp, path)
-
-
-def load(path=None, recompute: bool = True) -> dict:
-    """The sweep's result, from the cache when its key is current.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path, optional
-        The cache file (default :data:`CACHE`).
-    recompute : bool
-        When the cache is missing or stale, recompute and rewrite it (else raise).
+def study_spec() -> dict:
+    """The sweep's specification as written in code: the gaps, the sample, the start spread.
 
     Returns
     -------
     dict
-        ``{"cases": {case: DataFrame}, "cost_s": seconds the sweep took,
-        "cached": whether it came from the file}``.
+        ``gaps`` (every :class:`Gap`), ``sample`` (:data:`SAMPLE`), ``start_spread``
+        (:data:`START_SPREAD`) and ``points`` (``None``: every point of
+        :func:`gap_points`; a reduced specification names ``{case: [point, ...]}``).
+        :mod:`parachute.cache` keys the record on it.
+    """
+    return {"gaps": list(_gaps()), "sample": SAMPLE, "start_spread": START_SPREAD, "points": None}
+
+
+def study_compute(spec: dict) -> dict:
+    """Run the sweep a specification names (:func:`study_spec`).
+
+    Parameters
+    ----------
+    spec : dict
+        From :func:`study_spec`, possibly with ``points`` reduced.
+
+    Returns
+    -------
+    dict
+        JSON-ready ``{"cases": {case: DataFrame as pandas' "split" orientation}}``.
+    """
+    chosen = spec.get("points")
+    cases = CASES if chosen is None else tuple(c for c in CASES if c in chosen)
+    pts = None if chosen is None else {c: gap_points(c).loc[list(chosen[c])] for c in cases}
+    result = sweep(cases, pts)
+    return {"cases": {c: json.loads(df.to_json(orient="split", double_precision=15)) for c, df in result.items()}}
+
+
+def frames(data: dict) -> dict[str, pd.DataFrame]:
+    """The sweep's DataFrames from a record's payload (:func:`study_compute`).
+
+    Parameters
+    ----------
+    data : dict
+        The payload.
+
+    Returns
+    -------
+    dict
+        ``{case: DataFrame}`` indexed by ``point``.
+    """
+    return {c: pd.DataFrame(d["data"], columns=d["columns"], index=pd.Index(d["index"], name="point"))
+            for c, d in data["cases"].items()}  # fmt: skip
+
+
+def load(recompute: bool = True) -> dict:
+    """The sweep's result: the committed record when current, else cached or computed.
+
+    Parameters
+    ----------
+    recompute : bool
+        When no record matches, compute it (into the cache folder,
+        :func:`parachute.cache.cache_dir`); else raise.
+
+    Returns
+    -------
+    dict
+        ``{"cases": {case: DataFrame}, "cost_s": seconds the sweep took (measured when it
+        ran), "cached": whether it came from a record, "key": its key}``.
 
     Raises
     ------
-    FileNotFoundError
-        When the cache is missing or stale and ``recompute`` is False.
+    parachute.cache.StaleStudyError
+        When no record matches and ``recompute`` is False.
     """
-    path = CACHE if path is None else Path(path)
-    key = cache_key()
-    if path.exists():
-        doc = json.loads(path.read_text(encoding="utf-8"))
-        if doc.get("key") == key:
-            cases = {}
-            for c, d in doc["cases"].items():
-                df = pd.DataFrame(d["data"], columns=d["columns"], index=pd.Index(d["index"], name="point"))
-                cases[c] = df
-            return {"cases": cases, "cost_s": doc["cost_s"], "cached": True}
-    if not recompute:
-        raise FileNotFoundError(f"{path}: no gap sweep for key {key[:12]}; run python -m parachute.gaps")
-    t0 = time.perf_counter()
-    result = sweep()
-    cost = time.perf_counter() - t0
-    _write(result, key, cost, path)
-    return {"cases": result, "cost_s": cost, "cached": False}
+    from . import cache
+
+    rec = cache.load("gap_sweep", compute=recompute)
+    return {"cases": frames(rec.data), "cost_s": rec.cost_s, "cached": rec.source != "computed", "key": rec.key}
 
 
 def gaps_table() -> pd.DataFrame:
@@ -649,6 +636,3 @@ def gaps_table() -> pd.DataFrame:
                           "high": g.hi, "sets": g.sets, "source of the range": g.source} for g in _gaps()])
 
 
-if __name__ == "__main__":  # pragma: no cover - refresh the cache
-    res = load()
-    print(f"gap sweep: {'cached' if res['cached'] else 'recomputed'}; cost {res['cost_s']:.1f} s; key {cache_key()[:12]}")

@@ -73,7 +73,8 @@ __all__ = [
     "UnidentifiableError", "Identification", "Problem", "measurement", "problem", "identify",
     "profile", "Posterior", "posterior", "twin", "information", "PRIOR_K", "IMU_NOISE",
     "RELEASE", "SHORT_CASE", "SENSOR_SETS", "study", "design", "ShootingIdentification",
-    "identify_shooting", "SHOOTING_STAGES", "CONING_START", "CONING_OFF",
+    "identify_shooting", "SHOOTING_STAGES", "CONING_START", "CONING_OFF", "STUDY_SETTINGS", "study_spec",
+    "study_compute", "study_result",
 ]  # fmt: skip
 
 #: Channels a measured descent may hold, with their units (the trajectory file's
@@ -1896,4 +1897,73 @@ def study(seeds: int = 40, n_posterior: int = 10_000, progress: Callable[[str], 
         d = design(free, densities=dens)
         rows.append(("density", " + ".join(f"{x:g}" for x in dens), *[d["sd_rel"][n] for n in free], d["corr"][0, 1]))
     out["design"] = rows
+    return out
+
+
+#: The chapter's study as written in code: the arguments of :func:`parachute.identify.study`.
+STUDY_SETTINGS = {"seeds": 40, "n_posterior": 10_000}
+
+
+def study_spec() -> dict:
+    """The specification of the chapter's study (:data:`STUDY_SETTINGS`).
+
+    Returns
+    -------
+    dict
+        A copy of :data:`STUDY_SETTINGS`; :mod:`parachute.cache` keys the record on it and
+        on the code this module imports.
+    """
+    return dict(STUDY_SETTINGS)
+
+
+def study_compute(spec: dict, progress=None) -> tuple[dict, dict]:
+    """Compute the study a specification names, as a record's ``(meta, arrays)``.
+
+    Parameters
+    ----------
+    spec : dict
+        From :func:`study_spec` (``seeds``, ``n_posterior``).
+    progress : callable, optional
+        Passed to :func:`parachute.identify.study`.
+
+    Returns
+    -------
+    tuple
+        ``(meta, arrays)``: JSON-ready labels and ``{"<part>.<name>": array}``.
+    """
+    import numpy as np
+
+    res = study(seeds=int(spec["seeds"]), n_posterior=int(spec["n_posterior"]), progress=progress)
+    arrays, meta = {"truth": np.asarray(res["truth"])}, {"free": res["free"], "design": [
+        [r[0], r[1], *(float(x) for x in r[2:])] for r in res["design"]]}  # fmt: skip
+    meta["channels"] = res["earth"].pop("channels")
+    meta["profile"] = {k: res["profile"].pop(k) for k in ("name", "other")}
+    meta["profile"]["corr"] = float(res["profile"].pop("corr"))
+    for sec in ("earth", "short", "profile", "posterior", "coverage", "mars", "line", "coning"):
+        for name, v in res[sec].items():
+            arrays[f"{sec}.{name}"] = np.asarray(v)
+    return meta, arrays
+
+
+def study_result(data) -> dict:
+    """The study as :func:`parachute.identify.study` returns it, from a record's payload.
+
+    Parameters
+    ----------
+    data : tuple
+        ``(meta, arrays)`` (:func:`study_compute`).
+
+    Returns
+    -------
+    dict
+    """
+    meta, arrays = data
+    out: dict = {"free": meta["free"], "design": [tuple(r) for r in meta["design"]], "profile": {}}
+    for k, v in arrays.items():
+        if "." in k:
+            sec, name = k.split(".", 1)
+            out.setdefault(sec, {})[name] = v
+    out["truth"] = arrays["truth"]
+    out["earth"]["channels"] = meta["channels"]
+    out["profile"].update(meta["profile"])
     return out

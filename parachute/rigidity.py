@@ -9,8 +9,6 @@ models.  No printing, no files: the notebook shows the results.
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pandas as pd
 
@@ -26,7 +24,7 @@ __all__ = [
     "DAMPING_FRACTION", "CONFLUENCES", "descent_summary", "mars_runs", "compare", "glide_modes",
     "confluence_sweep", "PAIRED_ENSEMBLE", "paired_ensemble", "glide_report", "free_joint_report", "DAMPINGS",
     "STIFF_SPRING", "damping_sweep", "RISER", "riser_stiffness_bound", "gravity_stiffness",
-    "JOINT_MAP", "joint_map", "map_key",
+    "JOINT_MAP", "joint_map", "map_spec", "map_compute",
 ]  # fmt: skip
 
 #: The damped joint of the comparison: 5 % of the payload pendulum's critical damping.
@@ -483,41 +481,46 @@ def gravity_stiffness(params: TwoBodyParachute) -> float:
 JOINT_MAP = {"stiffness": (0.0, "riser", 0.1, 1.0, 10.0), "damping": (0.0, 0.05, 0.3, 1.0, 10.0)}
 
 
-def map_key(grid: dict | None = None, params: TwoBodyParachute | None = None) -> str:
-    """The key of a :func:`joint_map`: a hash of its grid and parameters.
+def map_spec(grid: dict | None = None) -> dict:
+    """The specification of the book's :func:`joint_map`, as written in code.
 
     Parameters
     ----------
     grid : dict, optional
         Default :data:`JOINT_MAP`.
-    params : TwoBodyParachute, optional
-        Default the ``mars-ringsail-9dof`` preset's.
 
     Returns
     -------
-    str
-        16 hex digits of the SHA-256 of the grid, the riser data, ``repr(params)`` and the
-        code of the compiled path that flies the descents (``MAP_SOURCES``; which
-        joints fly depends on it).
+    dict
+        ``grid``, ``riser`` (:data:`RISER`) and ``preset`` (``"mars-ringsail-9dof"``):
+        :mod:`parachute.cache` keys the record on it and on the code it imports.
     """
-    import hashlib
-    import json
-
     grid = JOINT_MAP if grid is None else grid
-    p = get_preset("mars-ringsail-9dof").params if params is None else params
-    here = Path(__file__).parent
-    import ast
-
-    # the code as parsed: comments and layout do not change which joints fly
-    code = {name: hashlib.sha256(ast.dump(ast.parse((here / name).read_text(encoding="utf-8"))).encode()).hexdigest()
-            for name in MAP_SOURCES}  # fmt: skip
-    text = json.dumps({"grid": {k: [str(v) for v in g] for k, g in grid.items()}, "riser": RISER,
-                       "params": repr(p), "code": code}, sort_keys=True)  # fmt: skip
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+    return {"grid": {k: list(v) for k, v in grid.items()}, "riser": dict(RISER), "preset": "mars-ringsail-9dof"}
 
 
-#: The modules whose code the map's descents run (the compiled integrator and the two kernels).
-MAP_SOURCES = ("fast.py", "kernel.py", "kernel9.py")
+def map_compute(spec: dict) -> dict:
+    """Compute the map a specification names (:func:`map_spec`).
+
+    Parameters
+    ----------
+    spec : dict
+        From :func:`map_spec`.
+
+    Returns
+    -------
+    dict
+        JSON-ready ``{"attrs": the map's attrs, "rows": {column: list}}``.
+
+    Raises
+    ------
+    ValueError
+        For a specification whose riser or preset is not this module's (they are code).
+    """
+    if spec["preset"] != "mars-ringsail-9dof" or spec["riser"] != dict(RISER):
+        raise ValueError("the map's riser and preset are this module's RISER and mars-ringsail-9dof")
+    jm = joint_map({k: tuple(v) for k, v in spec["grid"].items()})
+    return {"attrs": dict(jm.attrs), "rows": jm.to_dict(orient="list")}
 
 
 def joint_map(grid: dict | None = None, params: TwoBodyParachute | None = None, fly: bool = True,
@@ -547,8 +550,7 @@ def joint_map(grid: dict | None = None, params: TwoBodyParachute | None = None, 
         ``cone_deg_max`` (:func:`parachute.ensemble.run`; O's ground event) and
         ``flown`` (False, and the descent's columns NaN, where the compiled explicit
         RK45 path could not fly the stiff joint).  ``attrs``: ``rigid`` (the rigid
-        body's coning growth), ``gravity_stiffness``, ``riser_bound`` and ``key``
-        (:func:`map_key`).
+        body's coning growth), ``gravity_stiffness`` and ``riser_bound``.
     """
     from . import ensemble
 
@@ -577,5 +579,5 @@ def joint_map(grid: dict | None = None, params: TwoBodyParachute | None = None, 
             out[col] = runs[col].to_numpy(float)
         out["flown"] = (runs["failed"] == "").to_numpy()
     out.attrs.update(rigid=float(glide_modes(p.rigid())["coning"].real), gravity_stiffness=kg,
-                     riser_bound=riser, key=map_key(grid, p))  # fmt: skip
+                     riser_bound=riser)  # fmt: skip
     return out

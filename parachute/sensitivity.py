@@ -59,7 +59,7 @@ __all__ = [
     "sobol",
     "K_RANGE",
     "STUDY",
-    "study_key",
+    "study_spec", "study_compute",
     "study",
     "study_frame",
     "resolved",
@@ -579,23 +579,9 @@ STUDY = {"cn_alpha_min": 4096, "limit_cycle_deg": 512, "omega_median": 512, "t_g
 STUDY_SEED = 1
 
 
-def _spec(sizes: dict, seed: int, num_resamples: int, conf_level: float) -> dict:
-    spec = {"seed": int(seed), "num_resamples": int(num_resamples), "conf_level": float(conf_level), "outputs": {}}
-    for out, n in sizes.items():
-        _check_output(out)
-        preset = get_preset(OUTPUT_PRESETS[out])
-        inputs = default_inputs(out, preset)
-        spec["outputs"][out] = {
-            "preset": preset.name, "n": int(n),
-            "inputs": {k: [d.kind, float(d.a), float(d.b)] for k, d in inputs.items()},
-            "params": repr(nominal(out, preset.params, preset)),
-        }  # fmt: skip
-    return spec
-
-
-def study_key(sizes: dict | None = None, seed: int = STUDY_SEED, num_resamples: int = 200,
-              conf_level: float = 0.95) -> str:  # fmt: skip
-    """The key of a :func:`study`: a hash of everything its numbers depend on.
+def study_spec(sizes: dict | None = None, seed: int = STUDY_SEED, num_resamples: int = 200,
+               conf_level: float = 0.95) -> dict:  # fmt: skip
+    """The specification of a :func:`study`, as written in code.
 
     Parameters
     ----------
@@ -610,16 +596,42 @@ def study_key(sizes: dict | None = None, seed: int = STUDY_SEED, num_resamples: 
 
     Returns
     -------
-    str
-        16 hex digits of the SHA-256 of the outputs, their presets' nominal
-        parameters, the input ranges (:func:`default_inputs`), N, the seed and the
-        bootstrap settings: a cached study is current while its key is.
-    """
-    import hashlib
-    import json
+    dict
+        ``sizes``, ``seed``, ``num_resamples``, ``conf_level`` and, per output, its
+        preset's name and its inputs as declared (:func:`default_inputs`: kind and the
+        two numbers of each distribution).  No derived parameter enters: the presets'
+        values are the presets' code, which :mod:`parachute.cache` hashes.
 
-    spec = _spec(STUDY if sizes is None else sizes, seed, num_resamples, conf_level)
-    return hashlib.sha256(json.dumps(spec, sort_keys=True).encode()).hexdigest()[:16]
+    Raises
+    ------
+    ValueError
+        For an unknown output.
+    """
+    sizes = dict(STUDY if sizes is None else sizes)
+    spec = {"sizes": {k: int(v) for k, v in sizes.items()}, "seed": int(seed), "num_resamples": int(num_resamples),
+            "conf_level": float(conf_level), "outputs": {}}  # fmt: skip
+    for out in sizes:
+        _check_output(out)
+        preset = get_preset(OUTPUT_PRESETS[out])
+        spec["outputs"][out] = {"preset": preset.name,
+                                "inputs": {k: [d.kind, d.a, d.b] for k, d in default_inputs(out, preset).items()}}
+    return spec
+
+
+def study_compute(spec: dict) -> dict:
+    """Run the study a specification names (:func:`study_spec`).
+
+    Parameters
+    ----------
+    spec : dict
+        From :func:`study_spec`.
+
+    Returns
+    -------
+    dict
+        :func:`study`'s record.
+    """
+    return study(spec["sizes"], spec["seed"], spec["num_resamples"], spec["conf_level"])
 
 
 def _indices(prob, y, num_resamples, conf_level, seed) -> dict:
@@ -665,7 +677,7 @@ def study(sizes: dict | None = None, seed: int = STUDY_SEED, num_resamples: int 
     Returns
     -------
     dict
-        JSON-ready: ``key`` (:func:`study_key`), ``spec`` and ``outputs``:
+        JSON-ready ``{"outputs": ...}``:
         ``{output: {"names", "n" (2N), "n_half" (N), "full", "half", "summary"}}``,
         ``full`` and ``half`` each ``{"S1", "S1_conf", "ST", "ST_conf"}`` (lists in
         the order of ``names``); ``summary`` the output's range and, where K_11 and
@@ -674,11 +686,10 @@ def study(sizes: dict | None = None, seed: int = STUDY_SEED, num_resamples: int 
 
     Notes
     -----
-    The Mars outputs share their descents when they share N.  Caching is the
-    caller's (an edge writes the record; ``key`` says when it is stale).
+    The Mars outputs share their descents when they share N.  Caching is
+    :mod:`parachute.cache`'s (study ``"sensitivity_study"``, :func:`study_spec`).
     """
     sizes = STUDY if sizes is None else sizes
-    spec = _spec(sizes, seed, num_resamples, conf_level)
     outputs, flown = {}, {}
     for out, n in sizes.items():
         preset = get_preset(OUTPUT_PRESETS[out])
@@ -703,7 +714,7 @@ def study(sizes: dict | None = None, seed: int = STUDY_SEED, num_resamples: int 
             "half": _indices(prob, y[:half], num_resamples, conf_level, seed),
             "summary": _summary(x, y, out),
         }  # fmt: skip
-    return {"key": study_key(sizes, seed, num_resamples, conf_level), "spec": spec, "outputs": outputs}
+    return {"outputs": outputs}
 
 
 def resolved(value, conf):

@@ -59,29 +59,30 @@ def test_every_point_keeps_the_rigid_body_identities(case):
             assert env.atmosphere.rho0 == row["rho0"] and env.atmosphere.scale_height == row["scale_height"]
 
 
-def test_the_cache_key_follows_the_gap_definitions(monkeypatch):
-    key = G.cache_key()
-    assert key == G.cache_key()
+def test_the_study_key_follows_the_gap_definitions(monkeypatch):
+    from parachute import cache
+
+    study = cache.get_study("gap_sweep")
+    key = study.key()
+    assert key == study.key()
     gaps = G._gaps()
     monkeypatch.setattr(G, "_gaps", lambda: gaps[:-1])
-    assert G.cache_key() != key
+    assert study.key() != key
 
 
-def test_the_cache_key_ignores_docstrings():
-    src = 'def f(x):\n    """Doc."""\n    return x\n'
-    assert G._code_only(src) == G._code_only(src.replace("Doc.", "Another doc."))
-    assert G._code_only(src) != G._code_only(src.replace("return x", "return -x"))
+def test_a_stale_record_is_not_used(tmp_path, monkeypatch):
+    from parachute import cache
 
-
-def test_a_stale_cache_is_not_used(tmp_path):
-    path = tmp_path / "sweep.json"
-    path.write_text('{"key": "stale", "cost_s": 0, "cases": {}}')
-    with pytest.raises(FileNotFoundError, match="no gap sweep"):
-        G.load(path, recompute=False)
+    monkeypatch.setenv("PARACHUTE_CACHE_DIR", str(tmp_path))
+    study = cache.get_study("gap_sweep")
+    (tmp_path / "parachute").mkdir()
+    (tmp_path / study.stored).write_text('{"key": "stale", "cost_s": 0, "data": {}}')
+    with pytest.raises(cache.StaleStudyError, match="no record of study 'gap_sweep'"):
+        cache.load(study, compute=False, root=tmp_path)
 
 
 def test_the_committed_cache_is_current():
-    """The book reads the cache; a stale one would be recomputed at every build."""
+    """The book reads the committed record; a stale one would be recomputed at every build."""
     res = G.load(recompute=False)
     assert set(res["cases"]) == set(G.CASES)
     for case, df in res["cases"].items():

@@ -65,8 +65,10 @@ def test_joint_map_free_corner_is_the_free_joint():
     free = rigidity.glide_modes(MARS9)["coning"]
     assert len(m) == 1 and m.loc[0, "coning_re"] == free.real and m.loc[0, "joint_stiffness"] == 0.0
     assert m.attrs["rigid"] == rigidity.glide_modes(MARS9.rigid())["coning"].real
-    assert m.attrs["key"] == rigidity.map_key({"stiffness": (0.0,), "damping": (0.0,)})
-    assert rigidity.map_key() != m.attrs["key"]
+    from parachute import cache
+
+    study = cache.get_study("twobody_map")
+    assert study.key(rigidity.map_spec({"stiffness": (0.0,), "damping": (0.0,)})) != study.key()
 
 
 def test_payload_still_aloft_has_no_ground_event():

@@ -129,7 +129,7 @@ def test_study_halves_are_the_sobol_runs_of_n_and_2n():
     so its two analyses are sobol(n=N) and sobol(n=2N) exactly (same seed, same bootstrap)."""
     rec = se.study({"cn_alpha_min": 8}, seed=5, num_resamples=50)
     r = rec["outputs"]["cn_alpha_min"]
-    assert r["n"] == 16 and r["n_half"] == 8 and rec["key"] == se.study_key({"cn_alpha_min": 8}, 5, 50)
+    assert r["n"] == 16 and r["n_half"] == 8
     for which, n in (("half", 8), ("full", 16)):
         ref = se.sobol("cn_alpha_min", n=n, seed=5, num_resamples=50)
         f = se.study_frame(rec, "cn_alpha_min", which)
@@ -141,11 +141,15 @@ def test_study_halves_are_the_sobol_runs_of_n_and_2n():
 
 
 def test_study_key_follows_its_inputs():
-    key = se.study_key()
-    assert key == se.study_key() and len(key) == 16
-    assert se.study_key(seed=2) != key
-    assert se.study_key(dict(se.STUDY, cn_alpha_min=8)) != key
-    assert se.study_key(conf_level=0.9) != key
+    from parachute import cache
+
+    study = cache.get_study("sensitivity_study")
+    key = study.key()
+    assert key == study.key() and len(key) == 64
+    assert study.key(se.study_spec(seed=2)) != key
+    assert study.key(se.study_spec(dict(se.STUDY, cn_alpha_min=8))) != key
+    assert study.key(se.study_spec(conf_level=0.9)) != key
+    assert study.key(se.study_spec()) == key
 
 
 def test_resolved_means_an_interval_narrower_than_half_the_value():

@@ -89,9 +89,9 @@ def _scorecard(out_dir: str) -> tuple[float, str | None, dict]:
         from parachute import gaps
         from parachute.scorecard import scorecard, status_counts
 
-        sweep = gaps.load()  # the gap sweep: from its cache, or recomputed (and cached) when its key changed
-        print(f"gap sweep: {'cached' if sweep['cached'] else 'recomputed'} "
-              f"({sweep['cost_s']:.0f} s to compute, key {gaps.cache_key()[:12]})")
+        sweep = gaps.load()  # the committed record, or recomputed into the cache folder when its key changed
+        print(f"gap sweep: {'from its record' if sweep['cached'] else 'recomputed'} "
+              f"({sweep['cost_s']:.0f} s to compute, key {sweep['key'][:12]})")
         card = scorecard()
         card.to_csv(Path(out_dir) / "scorecard.csv", index=False)
         counts = {str(k): int(v) for k, v in status_counts(card).items()}
