@@ -57,7 +57,7 @@ _PKG = Path(__file__).resolve().parent
 _NAME = __package__ or "parachute"
 #: This module: a study reaches it through its loader, but it computes nothing, so it is
 #: neither hashed nor followed (its record layout is :data:`FORMAT`).
-_SELF = __name__.rsplit(".", 1)[-1]
+_SELF = Path(__file__).stem
 #: The record layout's version (it enters every key).
 FORMAT = 1
 

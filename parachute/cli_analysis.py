@@ -150,16 +150,22 @@ def cmd_sensitivity(args) -> int:
         The exit status.
     """
     from .ensemble import VaryError
-    from .sensitivity import OUTPUT_PRESETS, OUTPUTS, sobol
+    from .sensitivity import NEGLIGIBLE, OUTPUT_PRESETS, OUTPUTS, sobol
 
     if args.output not in OUTPUTS:
         raise InputError(f"--output: unknown output {args.output!r}; known: {', '.join(OUTPUTS)}")
     if not getattr(args, "preset_given", True) and args.params is None:
         args.preset = OUTPUT_PRESETS[args.output]
     params, _ = resolve_params(args)
-    n, seed = args.n, args.seed  # integers by their type= (count)
-    if n < 2 or n & (n - 1):
-        raise InputError(f"--n must be a power of 2 (Sobol' sampling), got {n}")
+    auto = args.n == "auto"
+    n = 256 if auto else count(args.n, "--n", -(2**63))
+    seed = args.seed  # an integer by its type= (count)
+    max_n = args.max_n
+    for what, v in (("--n", n), ("--max-n", max_n)):
+        if v < 2 or v & (v - 1):
+            raise InputError(f"{what} must be a power of 2 (Sobol' sampling), got {v}")
+    if auto and max_n < n:
+        raise InputError(f"--max-n {max_n} is below --n auto's first size {n}")
     vary = _parse_vary(args.vary)
     from .sensitivity import default_inputs
 
@@ -170,34 +176,55 @@ def cmd_sensitivity(args) -> int:
     inputs.update(vary)
     d = max(len(inputs), 1)
     # Saltelli's sample (n (2d + 2) rows of d values), the outputs, and the bootstrap's resample indices
-    estimate = 8.0 * n * ((2 * d + 2) * (d + 1) + 2 * SOBOL_RESAMPLES)
-    check_size("--n", f"a Sobol' sample of n = {n:,} ({n * (d + 2):,} evaluations of {d} inputs)", estimate)
+    top_n = max_n if auto else n
+    estimate = 8.0 * top_n * ((2 * d + 2) * (d + 1) + 2 * SOBOL_RESAMPLES)
+    check_size("--max-n" if auto else "--n",
+               f"a Sobol' sample of n = {top_n:,} ({top_n * (d + 2):,} evaluations of {d} inputs)", estimate)
     if ("ixx" in inputs) != ("iyy" in inputs) and _tied(params, "ixx"):
         alone = "ixx" if "ixx" in inputs else "iyy"
         given = "--vary gives it" if alone in vary else "it is among the default inputs"
         raise InputError(f"sensitivity --preset {args.preset}: the input {alone} cannot vary alone on a two-body "
                          f"model, whose split needs ixx = iyy ({given}); vary the other inputs with --no-defaults "
                          "and --vary")  # fmt: skip
-    try:
-        with ProgressBar(f"sensitivity {args.output}", "eval") as bar:
-            res = sobol(args.output, args.preset, vary=vary, defaults=not args.no_defaults, n=n, seed=seed,
-                        params=params, progress=bar)  # fmt: skip
-    except VaryError as exc:  # a varied input's own problem is the --vary flag's
-        raise InputError(f"--vary {exc}") from None
-    check_results(args, res.to_dict()["indices"])
+    tried = []
+    while True:
+        try:
+            with ProgressBar(f"sensitivity {args.output} (n = {n:,})", "eval") as bar:
+                res = sobol(args.output, args.preset, vary=vary, defaults=not args.no_defaults, n=n, seed=seed,
+                            params=params, progress=bar)  # fmt: skip
+        except VaryError as exc:  # a varied input's own problem is the --vary flag's
+            raise InputError(f"--vary {exc}") from None
+        record = res.to_dict()
+        check_results(args, {k: {c: v[c] for c in ("S1", "S1_conf", "ST", "ST_conf")}
+                             for k, v in record["indices"].items()})  # fmt: skip
+        tried.append(n)
+        if not auto or record["verdict"]["decided"] or 2 * n > max_n:
+            break
+        n *= 2
     frame = res.to_frame()
-    top = frame["ST"].idxmax() if len(frame) else None
+    frame["ST status"] = [record["indices"][k]["ST_status"] for k in frame.index]
+    record["n_tried"] = tried
+    budget = ""
+    if auto:
+        budget = (f"--n auto: n = {', '.join(f'{t:,}' for t in tried)}; "
+                  + ("every total index resolved or negligible" if record["verdict"]["decided"]
+                     else f"stopped at --max-n {max_n:,} with indices unresolved"))  # fmt: skip
+    unresolved = [k for k, v in record["indices"].items() if v["ST_status"] == "unresolved"]
     text = "\n".join([
         what_was_run(args, f"Sobol' indices of {res.output}",
                      f"n = {res.n:,} ({len(res.values):,} evaluations), seed {res.seed}, "
                      f"{round(100 * res.conf_level)} % intervals"),
+        *([budget] if budget else []),
         "varied: " + ", ".join(f"{k} {v}" for k, v in inputs.items()),
         "  S1: first-order index (the input alone); ST: total index (with its interactions); *_conf: half-width",
+        "  ST status: resolved (interval narrower than half the index), negligible (interval below "
+        f"{NEGLIGIBLE}), unresolved",
         frame.to_string(float_format="%.3f"),
-        (f"verdict: {top} matters most (total index {frame.loc[top, 'ST']:.2f} ± {frame.loc[top, 'ST_conf']:.2f})"
-         if top is not None else "verdict: no inputs"),
+        f"unresolved: {', '.join(unresolved)} (a larger --n, or --n auto, narrows them)" if unresolved else
+        "every total index is resolved or negligible",
+        f"verdict: {record['verdict']['reason']}",
     ])  # fmt: skip
-    emit(args, res.to_dict(), text)
+    emit(args, record, text)
     return 0
 
 
@@ -226,8 +253,11 @@ def register(sub, add_common) -> None:
     sp.add_argument("--vary", action="append", default=[], metavar="NAME=uniform(A,B)|normal(MU,SIGMA)",
                     help="replace or add an input range (names as montecarlo, plus canopy_mass)")
     sp.add_argument("--no-defaults", action="store_true", help="vary only what --vary names")
-    sp.add_argument("--n", default="256", type=typed(count, "--n", -(2**63)),  # a power of 2: checked in the command
-                    help="base sample size, a power of 2 (default 256)")  # fmt: skip
+    sp.add_argument("--n", default="256", metavar="N|auto",  # a power of 2 or auto: checked in the command
+                    help="base sample size, a power of 2 (default 256), or auto: double it from 256 until "
+                         "every total index is resolved or negligible, up to --max-n")  # fmt: skip
+    sp.add_argument("--max-n", default="4096", type=typed(count, "--max-n", -(2**63)),
+                    help="the budget of --n auto: the largest N it tries (default 4096)")  # fmt: skip
     sp.add_argument("--seed", default="0", type=typed(count, "--seed"),
                     help="seed of the sample and the bootstrap (default 0)")  # fmt: skip
     sp.set_defaults(func=cmd_sensitivity)

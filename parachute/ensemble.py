@@ -227,7 +227,7 @@ def parse_vary(items, *, check_names: bool = True) -> dict[str, Distribution]:
     Raises
     ------
     VaryError
-        For a malformed item, an unknown name or a bad distribution.
+        For a malformed item, an unknown name, a name given twice or a bad distribution.
     """
     out = {}
     for item in items or []:
@@ -237,6 +237,9 @@ def parse_vary(items, *, check_names: bool = True) -> dict[str, Distribution]:
         known = _PARAM_NAMES + _JOINT_NAMES + ("density_scale",) + _STATE_NAMES
         if check_names and name not in known:
             raise VaryError("", f"unknown name {name!r}; known: {', '.join(known)}")
+        if name in out:
+            first = f"{out[name].kind}({out[name].a:g},{out[name].b:g})"
+            raise VaryError(name, f"{name} is given twice ({item!r} after {first}); give each input once")
         out[name] = parse_distribution(spec, name)
     return out
 

@@ -365,6 +365,11 @@ def white_wolf_equilibrium(params: Parachute, aero: AeroModel | None = None) -> 
     Equilibrium
         θ = 0, α = α_t, V = √(2 m g / (ρ π D²/4 C_T(α_t))).
 
+    Raises
+    ------
+    NoEquilibriumError
+        If C_T(α_t) ≤ 0, or if the glide speed overflows a double.
+
     Notes
     -----
     Eq. (13) writes C_T0 for what Eq. (10) and Table 5 call C_Tt (C_T at trim).
@@ -375,6 +380,9 @@ def white_wolf_equilibrium(params: Parachute, aero: AeroModel | None = None) -> 
     if not ct > 0:
         raise NoEquilibriumError(f"no gliding equilibrium: C_T at trim is {ct!r}; a glide needs C_T > 0")
     v = math.sqrt(2.0 * params.mass * params.gravity / (params.density * params.area * ct))
+    if not math.isfinite(v):
+        raise NoEquilibriumError(f"no finite glide: V = {v:.4g} m/s overflows a double (m = {params.mass:.4g} kg, "
+                                 f"rho = {params.density:.4g} kg/m^3)")  # fmt: skip
     return Equilibrium(
         u=v * math.sin(at), w=v * math.cos(at), theta=0.0, alpha=at,
         model="white-wolf", residual=0.0, params=params,
@@ -404,8 +412,9 @@ def eaton_equilibrium(
     NoEquilibriumError
         If f(α) has no root in (0°, 89°) other than vertical descent (for the
         quadratic fit: when C_Nα is too small for the couple, z_CG C_Nα ≤
-        2 (A_33 − A_11)/(ρ S) in radians, and no second root exists), or if the
-        root found has C_T ≤ 0.
+        2 (A_33 − A_11)/(ρ S) in radians, and no second root exists), if the
+        root found has C_T ≤ 0, or if the glide speed overflows a double
+        (a mass near 1e308 kg).
 
     Examples
     --------
@@ -430,6 +439,11 @@ def eaton_equilibrium(
         raise NoEquilibriumError(
             f"no gliding equilibrium: the glide root at alpha = {alpha / DEG:.3f} deg has "
             f"C_T = {ct:.3g} <= 0 (the aerodynamic fit pushes instead of drags there)"
+        )
+    if not (math.isfinite(u) and math.isfinite(w) and math.isfinite(theta)):
+        raise NoEquilibriumError(
+            f"no finite glide: u = {u:.4g}, w = {w:.4g} m/s overflow a double (the glide speed "
+            f"sqrt(2 m g / (rho S C_T)) with m = {params.mass:.4g} kg, rho = {params.density:.4g} kg/m^3)"
         )
     eq = Equilibrium(u=u, w=w, theta=theta, alpha=alpha, model="eaton", residual=0.0, params=params)
     res = equilibrium_residual(eq, Model(params, aero))

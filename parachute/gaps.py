@@ -27,7 +27,7 @@ import pandas as pd
 
 __all__ = [
     "Gap", "GAPS", "CASES", "START_SPREAD", "SAMPLE", "gaps_of", "gap_points", "params_at",
-    "fly", "measure_baseline", "measure_mars", "sweep", "study_spec", "study_compute", "frames", "load",
+    "fly", "measure_baseline", "measure_lateral", "LATERAL_CHECK", "measure_mars", "inertia_margin", "sweep", "study_spec", "study_compute", "frames", "load",
     "gaps_table",
 ]  # fmt: skip
 
@@ -99,10 +99,11 @@ def _gaps() -> tuple[Gap, ...]:
         Gap("mars.scale_height", "H", "m", 10_000.0, 12_000.0, MARS_ATMOSPHERE.scale_height,
             "H = R T / g over T = 193-232 K (the fact sheet's 11.1 km is T = 215 K)",
             "the exponential atmosphere's H"),
-        Gap("mars.ixx_ratio", "I_xx / I_yy,printed", "-", 0.995, 1.1, 1.0,
-            "I_xx is not printed; axisymmetry makes I_xx = I_yy, so both move together, from "
-            "halfway between m z_CG² (the rigid bound, 1 % below Table 4's I_yy) and I_yy to 10 % above",
-            "ixx = iyy = ratio × 7.470e6 kg m² (axisymmetric)"),
+        Gap("mars.iyy", "I_yy (= I_xx)", "kg m²", 7.4695e6, 7.4705e6, mars.iyy,
+            "Table 4's printed I_yy = 7.470e6 kg m² over the rounding of its 4 digits (±0.007 %); I_xx is not "
+            "printed and axisymmetry makes it I_yy. Both stay within the printed digits: I_yy − m z_CG² is only "
+            "1 % of I_yy, so a wider range would move a printed input (chapter 08 shows that dependence)",
+            "ixx = iyy (axisymmetric)"),
         Gap("mars.k55", "K₅₅", "-", 0.0, 1.0, k55,
             "as the baseline's: 0 to the top of the paper's K_ij range",
             "k55"),
@@ -217,7 +218,7 @@ def params_at(case: str, point) -> tuple:
     atm = ExponentialAtmosphere(rho0=float(point["rho0"]), scale_height=float(point["scale_height"]),
                                 source="gap point")  # fmt: skip
     z = float(point["z_cg"])
-    i_t = float(point["ixx_ratio"]) * 7.470e6
+    i_t = float(point["iyy"])
     p = mars.replace(z_cg=z, first_moment=mars.mass * z, ixx=i_t, iyy=i_t, k55=float(point["k55"]),
                      density=atm.density(8000.0))  # fmt: skip
     return p, Environment(atm, MARS_GRAVITY)
@@ -431,6 +432,65 @@ def _path_angle_deg(tr, i: int) -> float:
     return float(np.degrees(np.arctan2(np.hypot(dn, de), -dh)))
 
 
+#: The lateral check's window and its linear regime: three periods of the pair, at least
+#: 150 s, started small enough that the linear envelope ends at 0.1 deg (an O(phi^2)
+#: nonlinearity is then 3e-6 of the motion, far inside the 1 % band) and never above 0.001 deg.
+LATERAL_CHECK = {"periods": 3, "min_duration": 150.0, "end_deg": 0.1, "max_start_deg": 1e-3, "band": 0.01}
+
+
+def measure_lateral(p) -> dict:
+    """Section V.B's lateral pair at the 8 km glide, against a small-disturbance flight.
+
+    Parameters
+    ----------
+    p : Parachute
+        The ringsail at one gap point (constant density: ``p.density``).
+
+    Returns
+    -------
+    dict
+        ``lat_re``, ``lat_im`` (the growing pair [1/s]), ``lat_duration`` [s], ``lat_start_deg``
+        and ``lat_end_deg`` (φ' at the start and the linear envelope at the end), ``lat_exit``
+        (first time the flight leaves the 1 % band, ``inf`` if never), ``sim_period`` [s] and
+        ``lat_ok``: the pair grows, the flight follows e^{A_lat t} x'_0 within 1 % for the
+        whole window and its period is the pair's within 1 %.
+
+    Notes
+    -----
+    The window is :data:`LATERAL_CHECK`'s: at the preset the old fixed start (0.001°, flown
+    for 174 s) grew to 3.8° and left the band at 154.7 s, so the check failed at the
+    paper's own inputs (issue 33).  The lateral states start at zero apart from φ', and
+    the symmetric glide does not force them, so the start can be small; the absolute
+    tolerance is scaled with it (1e-6 φ'_0) so that the integrator resolves it.
+    """
+    from . import response as R
+    from .aero import DEG
+    from .dynamics import IDX
+    from .stability import analyze
+
+    c = LATERAL_CHECK
+    rm = analyze(p)
+    lam = R.dominant_oscillatory(rm.linear.a_lat)
+    period = 2 * np.pi / abs(lam.imag)
+    duration = max(c["min_duration"], c["periods"] * period)
+    growth = float(np.exp(max(lam.real, 0.0) * duration))
+    start = min(c["max_start_deg"], c["end_deg"] / growth) * DEG
+    x0 = rm.equilibrium.state(h=8000.0)
+    x0[IDX["phi"]] += start
+    small = fly(p, x0, duration, 0.05, atol=1e-6 * start)
+    lin = R.linear_response(rm.linear.a_lat, np.array([0.0, 0.0, 0.0, start, 0.0]), small.t)
+    out = {"lat_re": float(lam.real), "lat_im": float(lam.imag), "lat_duration": float(duration),
+           "lat_start_deg": float(start / DEG), "lat_end_deg": float(np.max(np.abs(lin[:, 3])) / DEG),
+           "lat_exit": R.linear_regime_exit(small.t, small["phi"], lin[:, 3], c["band"])}
+    try:
+        out["sim_period"] = R.zero_crossing_period(small.t, small["p"])
+    except ValueError:  # fewer than two upward crossings: no period to compare
+        out["sim_period"] = np.nan
+    out["lat_ok"] = bool(lam.real > 0 and out["lat_exit"] == np.inf
+                         and abs(out["sim_period"] / period - 1) < c["band"])  # fmt: skip
+    return out
+
+
 def measure_mars(p, environment, ensemble_n: int | None = None) -> dict:
     """The scorecard's measurements of the Mars descent at one gap point.
 
@@ -455,23 +515,7 @@ def measure_mars(p, environment, ensemble_n: int | None = None) -> dict:
     from .dynamics import IDX
     from .stability import analyze
 
-    m: dict = {}
-    rm = analyze(p)
-    lam = R.dominant_oscillatory(rm.linear.a_lat)
-    m["mars.lat_re"], m["mars.lat_im"] = float(lam.real), float(lam.imag)
-    x0 = rm.equilibrium.state(h=8000.0)
-    x0[IDX["phi"]] += 1e-3 * DEG
-    # 150 s, or long enough for three periods of the pair
-    small = fly(p, x0, max(150.0, 3 * 2 * np.pi / abs(lam.imag)), 0.05)
-    lin = R.linear_response(rm.linear.a_lat, np.array([0.0, 0.0, 0.0, 1e-3 * DEG, 0.0]), small.t)
-    exit_t = R.linear_regime_exit(small.t, small["phi"], lin[:, 3], 0.01)
-    try:
-        m["mars.sim_period"] = R.zero_crossing_period(small.t, small["p"])
-    except ValueError:  # fewer than two upward crossings: no period to compare
-        m["mars.sim_period"] = np.nan
-    # grows, and a 0.001 deg run follows the linear pair within 1 % throughout, period within 1 %
-    m["mars.lat_ok"] = bool(lam.real > 0 and exit_t == np.inf
-                            and abs(m["mars.sim_period"] * lam.imag / (2 * np.pi) - 1) < 0.01)  # fmt: skip
+    m: dict = {f"mars.{k}": v for k, v in measure_lateral(p).items()}
     runs = {}
     for tag, k in (("with", 1.0), ("without", 0.0)):
         q = p.replace(ai_scale=k)
@@ -516,6 +560,45 @@ def measure_mars(p, environment, ensemble_n: int | None = None) -> dict:
     # "much higher": higher in every paired run, and the medians at least twice
     m["ens.ok"] = bool(m["ens.paired_pct"] == 100 and m["ens.ratio"] > 2)
     return m
+
+
+def inertia_margin(iyy_values, point=None) -> pd.DataFrame:
+    """The Mars descent's median Ω against I_yy − m z_CG², the margin Table 4 leaves.
+
+    Parameters
+    ----------
+    iyy_values : array_like
+        I_yy (= I_xx) values to fly [kg m²].
+    point : mapping, optional
+        The other Mars gap values (default the preset's point).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per value: ``iyy``, ``margin`` ((I_yy − m z_CG²)/I_yy), and the Table 7
+        descent's median Ω with and without apparent inertia [deg/s]
+        (``omega_with``, ``omega_without``).
+
+    Notes
+    -----
+    Table 4 prints I_yy to 4 digits (±0.007 %) and K_1 to 4 (so z_CG = K_1/m to ±0.03 %);
+    the margin m z_CG² leaves is only 1 % of I_yy, so those roundings move it by ±0.7 % and
+    ±6 %.  Issue 33 found that a gap moving I_yy by +2 % changed the median Ω with apparent
+    inertia from 5.5 to 1.8 deg/s; this is that dependence.
+    """
+    from .aero import DEG
+
+    row = gap_points("mars").loc[0] if point is None else point
+    rows = []
+    for iyy in np.asarray(iyy_values, dtype=float):
+        p, env = params_at("mars", {**dict(row), "iyy": float(iyy)})
+        out = {"iyy": float(iyy), "margin": float((p.iyy - p.mass * p.z_cg**2) / p.iyy)}
+        for tag, k in (("with", 1.0), ("without", 0.0)):
+            q = p.replace(ai_scale=k)
+            tr = fly(q, _mars_start(q), 400.0, 0.05, env, ground=True)
+            out[f"omega_{tag}"] = float(np.median(tr.omega) / DEG)
+        rows.append(out)
+    return pd.DataFrame(rows)
 
 
 def sweep(cases=CASES, points: dict | None = None, ensemble_n: int | None = None) -> dict[str, pd.DataFrame]:

@@ -11,7 +11,7 @@ from typing import Sequence
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["atlas_plot", "paper_cases", "indices_plot", "AXIS_LABELS", "axis_label"]
+__all__ = ["atlas_plot", "paper_cases", "indices_plot", "margin_plot", "AXIS_LABELS", "axis_label"]
 
 #: Axis labels, symbol and unit, of the parameters an atlas or a sweep can vary.
 AXIS_LABELS = {
@@ -248,3 +248,32 @@ def joint_map_plot(frame, rigid_growth: float, rigid_omega: float):
     axes[0].set_yticks(range(len(ks)), ["riser bound" if 0 < k < 1e-3 else f"{k:g}" for k in ks], fontsize=9)
     axes[0].set_ylabel("joint stiffness K_j / (m_p g L₂)", fontsize=9)
     return fig
+
+
+def margin_plot(df, band: tuple[float, float], preset: float):
+    """The Mars descent's median Ω against the inertia margin (I_yy − m z_CG²)/I_yy.
+
+    Parameters
+    ----------
+    df : pandas.DataFrame
+        From :func:`parachute.gaps.inertia_margin`.
+    band : tuple of float
+        The margin's range over the rounding of Table 4's printed digits (shaded).
+    preset : float
+        The preset's margin (marked).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig, ax = plt.subplots(figsize=(6.4, 3.6), constrained_layout=True)
+    ax.axvspan(100 * band[0], 100 * band[1], color="0.85", label="Table 4's printed digits")
+    ax.plot(100 * df["margin"], df["omega_with"], "o-", label="with apparent inertia")
+    ax.plot(100 * df["margin"], df["omega_without"], "s--", label="without (k = 0)")
+    ax.axvline(100 * preset, color="0.3", lw=0.8, ls=":")
+    ax.annotate("preset", (100 * preset, ax.get_ylim()[1]), xytext=(3, -12), textcoords="offset points", fontsize=9)
+    ax.set_xlabel(r"inertia margin $(I_{yy} - m z_{CG}^2)/I_{yy}$ [%]")
+    ax.set_ylabel(r"median $\Omega$ of the descent [deg/s]")
+    ax.legend(fontsize=9)
+    return fig
+

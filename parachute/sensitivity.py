@@ -63,6 +63,8 @@ __all__ = [
     "study",
     "study_frame",
     "resolved",
+    "NEGLIGIBLE",
+    "verdict",
 ]
 
 #: Output name: what it is (units).
@@ -479,16 +481,24 @@ class SobolResult:
         Returns
         -------
         dict
-            ``{"output", "n", "seed", "indices": {name: {"S1", "S1_conf", "ST", "ST_conf"}}}``.
+            ``output``, ``n``, ``seed``, ``conf_level``, ``ranges`` (each input's
+        distribution: ``kind``, ``a``, ``b``), ``indices`` (``{name: {"S1", "S1_conf",
+        "ST", "ST_conf", "ST_status"}}``, the status of :func:`verdict`) and
+        ``verdict`` (``winner``, ``decided``, ``reason``).
         """
+        frame = self.to_frame()
+        v = verdict(frame)
         return {
             "output": self.output,
             "n": self.n,
             "seed": self.seed,
+            "conf_level": self.conf_level,
+            "ranges": {name: {"kind": d.kind, "a": float(d.a), "b": float(d.b)} for name, d in self.inputs.items()},
             "indices": {
-                name: {k: float(row[k]) for k in ("S1", "S1_conf", "ST", "ST_conf")}
-                for name, row in self.to_frame().iterrows()
+                name: {**{k: float(row[k]) for k in ("S1", "S1_conf", "ST", "ST_conf")}, "ST_status": v["status"][name]}
+                for name, row in frame.iterrows()
             },
+            "verdict": {"winner": v["winner"], "decided": v["decided"], "reason": v["reason"]},
         }
 
 
@@ -690,6 +700,8 @@ def study(sizes: dict | None = None, seed: int = STUDY_SEED, num_resamples: int 
     :mod:`parachute.cache`'s (study ``"sensitivity_study"``, :func:`study_spec`).
     """
     sizes = STUDY if sizes is None else sizes
+    for out in sizes:
+        _check_output(out)
     outputs, flown = {}, {}
     for out, n in sizes.items():
         preset = get_preset(OUTPUT_PRESETS[out])
@@ -733,6 +745,50 @@ def resolved(value, conf):
         ``2 conf < value / 2`` (and so value > 0).
     """
     return 2.0 * np.asarray(conf) < 0.5 * np.asarray(value)
+
+
+#: A total index whose whole interval lies below this does not matter (it cannot be
+#: resolved: its value is near 0 and its interval is not narrower than half of it).
+NEGLIGIBLE = 0.05
+
+
+def verdict(frame: pd.DataFrame) -> dict:
+    """Which input matters most, named only where the intervals separate it from the next.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        Indexed by input, with columns ``ST`` and ``ST_conf`` (:meth:`SobolResult.to_frame`).
+
+    Returns
+    -------
+    dict
+        ``status``: ``{name: "resolved" | "negligible" | "unresolved"}`` (:func:`resolved`;
+        negligible: ``ST + ST_conf`` below :data:`NEGLIGIBLE`); ``winner``: the input with
+        the largest total index when its interval lies wholly above every other's, else
+        ``None``; ``decided``: whether no index is unresolved; ``reason``: one sentence.
+    """
+    st, conf = frame["ST"].to_numpy(float), frame["ST_conf"].to_numpy(float)
+    names = list(frame.index)
+    status = {}
+    for name, x, c in zip(names, st, conf):
+        status[name] = "resolved" if resolved(x, c) else ("negligible" if x + c < NEGLIGIBLE else "unresolved")
+    decided = "unresolved" not in status.values()
+    if not names:
+        return {"status": status, "winner": None, "decided": decided, "reason": "no inputs"}
+    order = np.argsort(-st, kind="stable")
+    top = order[0]
+    if len(names) == 1:
+        return {"status": status, "winner": names[top], "decided": decided, "reason": "the only input"}
+    nxt = order[1]
+    lo, hi = st[top] - conf[top], st[nxt] + conf[nxt]
+    if lo > hi:
+        reason = (f"{names[top]} matters most: its total index {st[top]:.2f} ± {conf[top]:.2f} lies above "
+                  f"the next, {names[nxt]} {st[nxt]:.2f} ± {conf[nxt]:.2f}")  # fmt: skip
+        return {"status": status, "winner": names[top], "decided": decided, "reason": reason}
+    reason = (f"no input can be named first: {names[top]} {st[top]:.2f} ± {conf[top]:.2f} and {names[nxt]} "
+              f"{st[nxt]:.2f} ± {conf[nxt]:.2f} overlap; a larger N narrows the intervals")  # fmt: skip
+    return {"status": status, "winner": None, "decided": decided, "reason": reason}
 
 
 def study_frame(record: dict, output: str, which: str = "full") -> pd.DataFrame:

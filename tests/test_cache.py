@@ -183,7 +183,8 @@ def test_load_writes_only_into_the_cache_folder(tmp_path, monkeypatch):
     calls = []
     study = cache.Study("toy", "parachute.aero", lambda: {"n": 3, "x": 0.1}, lambda s: calls.append(s) or {"y": s["n"] * 2},
                         stored=__import__("pathlib").Path("nowhere/toy.json"))  # fmt: skip
-    before = {p: p.stat().st_mtime_ns for p in (tmp_path.parent).glob("*")}
+    tracked = [*cache._PKG.rglob("*.py"), *cache._PKG.glob("*.json"), *(cache._ROOT / "notebooks" / "_data").glob("*")]
+    before = {p: p.stat().st_mtime_ns for p in tracked}
     first = cache.load(study, root=tmp_path)
     assert first.source == "computed" and first.data == {"y": 6} and len(calls) == 1
     assert first.path.parent == tmp_path / "c" and not (tmp_path / "nowhere").exists()
@@ -191,7 +192,7 @@ def test_load_writes_only_into_the_cache_folder(tmp_path, monkeypatch):
     assert again.source == "cache" and again.data == first.data and len(calls) == 1
     assert set(json.loads(first.path.read_text())) == FIELDS
     assert again.cost_s == first.cost_s >= 0
-    assert {p: p.stat().st_mtime_ns for p in (tmp_path.parent).glob("*") if p in before} == before
+    assert {p: p.stat().st_mtime_ns for p in tracked} == before  # nothing in the package or the records
     with pytest.raises(cache.StaleStudyError, match="refresh toy"):
         cache.load(study, {"n": 4, "x": 0.1}, compute=False, root=tmp_path)
 
@@ -225,6 +226,8 @@ def test_a_reduced_gap_sweep_reproduces_the_stored_points(tmp_path, monkeypatch)
     """The same points measured again: every column, at bounds from the measurements' own tolerances
     (the booleans exactly; the numbers within 1e-6 relative: the glide roots and the boundaries'
     1e-10 /deg xtol, the flown runs' rtol 1e-8 over a few hundred steps)."""
+    from pandas.api.types import is_bool_dtype, is_numeric_dtype
+
     from parachute import gaps
 
     fresh = gaps.frames(_reduced("gap_sweep", tmp_path, monkeypatch).data)
@@ -234,7 +237,7 @@ def test_a_reduced_gap_sweep_reproduces_the_stored_points(tmp_path, monkeypatch)
         assert list(df.columns) == list(old.columns), case
         for col in df.columns:
             a, b = df[col], old[col]
-            if a.dtype == object or a.dtype == bool:
+            if is_bool_dtype(a) or not is_numeric_dtype(a):
                 assert list(a) == list(b), f"{case}.{col}"
             else:
                 np.testing.assert_allclose(a.to_numpy(float), b.to_numpy(float), rtol=1e-6, atol=1e-9,
@@ -275,3 +278,27 @@ def test_a_reduced_sensitivity_study_reproduces_the_stored_half(tmp_path, monkey
     assert fresh["n"] == stored["n_half"]
     for k in ("S1", "S1_conf", "ST", "ST_conf"):
         np.testing.assert_allclose(fresh["full"][k], stored["half"][k], atol=1e-6, err_msg=k)
+
+
+@pytest.mark.slow
+def test_a_reduced_identify_study_reproduces_the_stored_fits(tmp_path, monkeypatch):
+    """Two twins and a short chain instead of 40 and 10,000: the fits that do not depend on those
+    (the Earth drop, the short case, the Mars fit) are the stored ones to within 1 % of their
+    standard deviation.  least_squares stops at ftol = 1e-9 of the cost C, which leaves a parameter
+    within sd * sqrt(2 ftol C) of its optimum, 3e-3 sd for C near 5e3; the coverage and the chain
+    are compared by shape (their size is what was reduced).  The coning output-error fit is left out:
+    it stalls in a narrow valley (chapter 13) and where it stops moves with the last bits."""
+    from parachute.identify import study_result
+
+    fresh = study_result(_reduced("identify_study", tmp_path, monkeypatch).data)
+    stored = study_result(_stored("identify_study").data)
+    assert set(fresh) == set(stored)
+    for part in ("earth", "short", "mars"):
+        assert set(fresh[part]) == set(stored[part]), part
+    for part, sd in (("earth", stored["earth"]["sd"]), ("mars", stored["mars"]["sd"])):
+        np.testing.assert_allclose(fresh[part]["values"], stored[part]["values"], rtol=0, atol=0.01 * np.max(sd),
+                                   err_msg=part)  # fmt: skip
+    sd_short = np.sqrt(np.diag(stored["short"]["cov"]))
+    np.testing.assert_array_less(np.abs(fresh["short"]["values"] - stored["short"]["values"]), 0.01 * sd_short)
+    assert fresh["coverage"]["z"].shape[1:] == stored["coverage"]["z"].shape[1:]
+    assert fresh["posterior"]["samples"].shape[1:] == stored["posterior"]["samples"].shape[1:]

@@ -166,3 +166,13 @@ def test_xtol_loosens_the_root_within_its_bound(baseline):
     loose = eaton_equilibrium(baseline, xtol=1e-6)
     # the loose root lies in a bracket of width <= 1e-6 rad around the tight one
     assert abs(loose.alpha - tight.alpha) <= 1e-6
+
+
+@pytest.mark.parametrize("solver", ["eaton_equilibrium", "white_wolf_equilibrium"])
+def test_a_glide_that_overflows_a_double_is_refused(solver):
+    """Issue 33: mass = 1e308 kg returned u, w, V = inf with no error."""
+    from parachute import equilibrium as E
+    from parachute.presets import BASELINE
+
+    with pytest.raises(E.NoEquilibriumError, match="overflow"):
+        getattr(E, solver)(BASELINE.replace(mass=1e308))

@@ -20,7 +20,7 @@ def test_every_gap_is_named_once_with_a_range_that_holds_its_preset_and_a_source
 def test_the_issue_s_gaps_are_all_there():
     names = {g.name for g in G.GAPS}
     assert {"baseline.canopy_mass", "baseline.k55", "baseline.k15", "mars.rho0", "mars.scale_height",
-            "mars.ixx_ratio", "mars.k55", "mars.z_cg"} <= names  # fmt: skip
+            "mars.iyy", "mars.k55", "mars.z_cg"} <= names  # fmt: skip
     # K_55 spans the top of the paper's K_ij range (Section I.A, 0.2-1)
     assert all(g.hi == 1.0 for g in G.GAPS if g.name.endswith(".k55"))
 
@@ -137,3 +137,34 @@ def test_the_ensemble_s_default_draws_use_the_gap_ranges():
         assert (v[name].kind, v[name].a, v[name].b) == (kind, pr.initial.get(name, 0.0), sigma), name
     # nothing that moves an inertia or z_CG without its identity
     assert not {"ixx", "iyy", "izz", "z_cg", "first_moment"} & set(v)
+
+
+def _half_unit(printed: str) -> float:
+    """Half a unit in the last digit of a number as printed ("7.470e6" -> 500)."""
+    mant, _, exp = printed.lower().partition("e")
+    decimals = len(mant.split(".")[1]) if "." in mant else 0
+    return 0.5 * 10.0 ** (int(exp or 0) - decimals)
+
+
+#: Table 4 as printed (the strings keep the printed digits; z_CG is the documented departure,
+#: held through K_1 = m z_CG instead).
+TABLE4_PRINTED = {"mass": "3354", "iyy": "7.470e6", "izz": "5040.5", "first_moment": "1.575e5", "diameter": "14.944"}
+
+
+@pytest.mark.parametrize("case", G.CASES)
+def test_every_gap_point_keeps_every_printed_input_within_its_printed_digits(case):
+    """A gap is an input the paper does not print; no gap point may move one it does (issue 33:
+    the old I_xx/I_yy ratio moved Table 4's 4-digit I_yy by -0.5 % to +10 %)."""
+    from parachute.paper import INPUT_ERRATA, INPUTS
+
+    preset = {"baseline": "baseline", "mars": "mars-ringsail"}[case]
+    for _, row in G.gap_points(case).iterrows():
+        p, _ = G.params_at(case, row)
+        for key, (value, _, name, fld) in INPUTS.items():
+            if name != preset or fld.startswith("initial.") or key in INPUT_ERRATA:
+                continue
+            ours = getattr(p, fld)
+            printed = TABLE4_PRINTED.get(fld, repr(value)) if case == "mars" else repr(value)
+            assert abs(ours - value) <= _half_unit(printed) * (1 + 1e-12), f"{case} point {row.name}: {key} = {ours}"
+        if case == "mars":
+            assert p.ixx == p.iyy  # axisymmetric

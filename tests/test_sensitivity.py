@@ -5,6 +5,8 @@ import json
 import numpy as np
 import pandas as pd
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from parachute import sensitivity as se
 from parachute.cli import main
@@ -194,7 +196,12 @@ def test_cli_sensitivity_json(capsys):
     out = json.loads(capsys.readouterr().out)
     assert rc == 0 and out["output"] == "cn_alpha_min" and out["n"] == 16 and out["seed"] == 3
     assert set(out["indices"]) == {"k33", "ixx"}
-    assert set(out["indices"]["k33"]) == {"S1", "S1_conf", "ST", "ST_conf"}
+    assert set(out["indices"]["k33"]) == {"S1", "S1_conf", "ST", "ST_conf", "ST_status"}
+    # the sampled ranges are in the record, as given
+    assert out["ranges"] == {"k33": {"kind": "uniform", "a": 0.35, "b": 0.6},
+                             "ixx": {"kind": "uniform", "a": 6100.0, "b": 8500.0}}  # fmt: skip
+    assert out["indices"]["ixx"]["ST_status"] == "negligible"
+    assert set(out["verdict"]) == {"winner", "decided", "reason"}
     # I_xx does not enter C_Nα,min (a longitudinal quantity): its outputs are identical, so the
     # Sobol' total index is 0 up to the rounding of sums of exact zeros' differences
     assert out["indices"]["ixx"]["ST"] == pytest.approx(0.0, abs=1e-12)
@@ -208,8 +215,55 @@ def test_cli_sensitivity_json(capsys):
         (["sensitivity", "--output", "cn_alpha_min", "--vary", "k33=uniform(1,0)"], "--vary k33"),
         (["sensitivity", "--output", "cn_alpha_min", "--vary", "zz=uniform(0,1)"], "unknown name 'zz'"),
         (["sensitivity", "--output", "cn_alpha_min", "--seed", "x"], "--seed"),
+        (["sensitivity", "--output", "limit_cycle_deg", "--vary", "k33=uniform(0.3,0.6)", "--vary",
+          "k33=uniform(0.4,0.5)"], "--vary k33: k33 is given twice"),
+        (["sensitivity", "--output", "cn_alpha_min", "--n", "often"], "--n"),
+        (["sensitivity", "--output", "cn_alpha_min", "--n", "auto", "--max-n", "100"], "--max-n must be a power of 2"),
+        (["sensitivity", "--output", "cn_alpha_min", "--n", "auto", "--max-n", "128"], "--max-n 128 is below"),
     ],
 )
 def test_cli_sensitivity_bad_input_exits_2(argv, match, capsys):
     assert main(argv) == 2
     assert match in capsys.readouterr().err
+
+
+def _frame(st, conf):
+    return pd.DataFrame({"ST": st, "ST_conf": conf}, index=pd.Index([f"x{i}" for i in range(len(st))], name="input"))
+
+
+def test_the_verdict_names_a_winner_only_when_the_intervals_separate():
+    """Issue 33: 'k33 matters most (0.68 ± 0.25)' beside I_yy 0.65 ± 0.31 named a winner the
+    intervals did not separate."""
+    tied = se.verdict(_frame([0.68, 0.65, 0.01], [0.25, 0.31, 0.005]))
+    assert tied["winner"] is None and "overlap" in tied["reason"]
+    assert tied["status"] == {"x0": "unresolved", "x1": "unresolved", "x2": "negligible"} and not tied["decided"]
+    clear = se.verdict(_frame([0.9, 0.2, 0.01], [0.05, 0.04, 0.01]))
+    assert clear["winner"] == "x0" and clear["decided"] and "lies above" in clear["reason"]
+    assert clear["status"]["x1"] == "resolved"
+    # the winner's lower end must clear the runner-up's upper end, not its value
+    assert se.verdict(_frame([0.5, 0.4], [0.06, 0.05]))["winner"] is None
+    assert se.verdict(_frame([0.5, 0.38], [0.06, 0.05]))["winner"] == "x0"
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.floats(0, 1), st.floats(0, 0.5)), min_size=2, max_size=8))
+def test_a_named_winner_is_always_separated(rows):
+    f = _frame([r[0] for r in rows], [r[1] for r in rows])
+    v = se.verdict(f)
+    if v["winner"] is not None:
+        w = f.loc[v["winner"]]
+        others = f.drop(v["winner"])
+        assert (w.ST - w.ST_conf > others.ST + others.ST_conf).all()
+    for name, status in v["status"].items():
+        x, c = f.loc[name, "ST"], f.loc[name, "ST_conf"]
+        assert (status == "resolved") == bool(se.resolved(x, c))
+
+
+def test_cli_sensitivity_n_auto_doubles_until_decided_or_the_budget(capsys):
+    rc = main(["sensitivity", "--output", "cn_alpha_min", "--n", "auto", "--max-n", "512", "--seed", "3",
+               "--no-defaults", "--vary", "k33=uniform(0.35,0.6)", "--vary", "k11=uniform(0.2,0.3)", "--json"])  # fmt: skip
+    out = json.loads(capsys.readouterr().out)
+    assert rc == 0 and out["n_tried"][0] == 256 and out["n_tried"][-1] == out["n"] <= 512
+    assert all(b == 2 * a for a, b in zip(out["n_tried"], out["n_tried"][1:]))
+    assert out["verdict"]["decided"] or out["n"] == 512
+
