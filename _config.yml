@@ -13,6 +13,13 @@ execute:
   allow_errors: false          # a notebook that raises fails the build
   run_in_temp: false
 
+# Jupyter Book's default MyST extensions less linkify, which turned scorecard item keys such as
+# sec4.cn_alpha_min into links to real domains (issue 34)
+parse:
+  myst_enable_extensions: [colon_fence, dollarmath, substitution, tasklist]
+  myst_url_schemes: [mailto, http, https]
+  myst_dmath_double_inline: true
+
 bibtex_bibfiles:
   - book/references.bib
 

@@ -1,4 +1,4 @@
-"""One cache for every stored study: the gap sweep, the sensitivity study, the joint map, the identify study.
+"""One cache mechanism for every stored study (the package's own are in :mod:`parachute.studies`).
 
 A study is a pure function of a *specification* written in code (preset names, the inputs
 as declared, ranges, N, seeds) and of the package's code that computes it.  Its key is the
@@ -15,8 +15,9 @@ SHA-256 of both:
 :func:`load` reads a study's committed record (a read-only input, shipped with the
 project), else a record in the user's cache folder (:func:`cache_dir`), else computes it,
 measures what that cost and writes the record to the cache folder.  It never writes into
-the package or a tracked file; ``python -m parachute.cache refresh NAME`` is the
-maintainer's way to write a committed record.
+the package or a tracked file; ``python -m parachute.studies refresh NAME`` is the
+maintainer's way to write a committed record; :mod:`parachute.studies` holds the package's
+studies.
 
 Every record has the same fields, whether it was committed or just computed:
 ``study``, ``key``, ``spec``, ``cost_s`` (seconds the computation took, measured) and
@@ -40,8 +41,8 @@ from pathlib import Path
 import numpy as np
 
 __all__ = [
-    "SIGNIFICANT", "Study", "Record", "canonical", "closure", "study_key", "cache_dir", "load", "STUDIES",
-    "get_study", "StaleStudyError",
+    "SIGNIFICANT", "TINY", "FORMAT", "Study", "Record", "canonical", "closure", "study_key", "cache_dir", "load",
+    "refresh", "read_record", "ROOT", "StaleStudyError",
 ]  # fmt: skip
 
 #: Significant digits a float keeps in a key: far above any input's printed digits, far
@@ -55,9 +56,9 @@ TINY = 1e-200
 
 _PKG = Path(__file__).resolve().parent
 _NAME = __package__ or "parachute"
-#: This module: a study reaches it through its loader, but it computes nothing, so it is
-#: neither hashed nor followed (its record layout is :data:`FORMAT`).
-_SELF = Path(__file__).stem
+#: This module and the registry of studies: a study reaches them through its loader, but they
+#: compute nothing, so they are neither hashed nor followed (the record layout is :data:`FORMAT`).
+_SKIP = {Path(__file__).stem, "studies"}
 #: The record layout's version (it enters every key).
 FORMAT = 1
 
@@ -185,8 +186,8 @@ def closure(entries) -> dict[str, str]:
     -------
     dict
         ``{module: SHA-256 of its code without docstrings}``, sorted by name (``""`` is the
-        package's ``__init__``).  This module is left out: a study's loader reaches it,
-        and through its registry every other study, but it computes nothing.
+        package's ``__init__``).  This module and :mod:`parachute.studies` are left out:
+        a study's loader reaches them, but they compute nothing.
 
     Raises
     ------
@@ -206,7 +207,7 @@ def closure(entries) -> dict[str, str]:
         if mod in seen:
             continue
         tree = ast.parse(_module_file(mod).read_text(encoding="utf-8"))
-        todo.extend(_imported(mod, tree) - set(seen) - {_SELF})
+        todo.extend(_imported(mod, tree) - set(seen) - _SKIP)
         seen[mod] = hashlib.sha256(_code_only(tree).encode()).hexdigest()
     return dict(sorted(seen.items()))
 
@@ -330,10 +331,25 @@ class Record:
     path: Path | None = None
 
 
-_ROOT = _PKG.parent
+#: The project's root: committed records are paths under it.
+ROOT = _PKG.parent
 
 
-def _read(path: Path, fmt: str) -> dict | None:
+def read_record(path: Path, fmt: str) -> dict | None:
+    """A record file as stored (``None`` when there is none).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file.
+    fmt : {"json", "npz"}
+        How it is kept.
+
+    Returns
+    -------
+    dict or None
+        The record's fields (an ``npz`` record's ``data`` as ``(meta, arrays)``).
+    """
     if not path.is_file():
         return None
     if fmt == "json":
@@ -361,13 +377,13 @@ def _record(study: Study, doc: dict, source: str, path: Path) -> Record:
     return Record(study.name, doc["key"], doc["spec"], float(doc["cost_s"]), doc["data"], source, path)
 
 
-def load(study: Study | str, spec: dict | None = None, *, compute: bool = True, root: Path | None = None) -> Record:
+def load(study: Study, spec: dict | None = None, *, compute: bool = True, root: Path | None = None) -> Record:
     """A study's record: the committed one, a cached one, or computed now (and cached).
 
     Parameters
     ----------
-    study : Study or str
-        The study, or its name in :data:`STUDIES`.
+    study : Study
+        The study (:data:`parachute.studies.STUDIES` has the package's own).
     spec : dict, optional
         Its specification (default ``study.spec()``; a reduced one for tests).
     compute : bool
@@ -385,38 +401,37 @@ def load(study: Study | str, spec: dict | None = None, *, compute: bool = True, 
     StaleStudyError
         When no record matches and ``compute`` is False.
     """
-    study = get_study(study) if isinstance(study, str) else study
     spec = study.spec() if spec is None else spec
     key = study.key(spec)
-    root = _ROOT if root is None else Path(root)
+    root = ROOT if root is None else Path(root)
     candidates = []
     if study.stored is not None:
         candidates.append(("stored", root / study.stored))
     cached = cache_dir() / f"{study.name}-{key[:16]}{study.suffix}"
     candidates.append(("cache", cached))
     for source, path in candidates:
-        doc = _read(path, study.fmt)
+        doc = read_record(path, study.fmt)
         if doc is not None and doc.get("key") == key:
             return _record(study, doc, source, path)
     if not compute:
         where = " or ".join(str(p) for _, p in candidates)
         raise StaleStudyError(f"no record of study {study.name!r} for key {key[:16]} in {where}; "
-                              f"run python -m parachute.cache refresh {study.name}")  # fmt: skip
+                              f"run python -m parachute.studies refresh {study.name}")  # fmt: skip
     t0 = time.perf_counter()
     data = study.compute(spec)
     cost = time.perf_counter() - t0
     head = {"study": study.name, "key": key, "spec": canonical(spec), "cost_s": round(cost, 1)}
     _write(cached, study.fmt, head, data)
-    return _record(study, _read(cached, study.fmt), "computed", cached)
+    return _record(study, read_record(cached, study.fmt), "computed", cached)
 
 
-def refresh(study: Study | str, root: Path | None = None) -> Record:
+def refresh(study: Study, root: Path | None = None) -> Record:
     """Recompute a study and write its committed record (the maintainer's command).
 
     Parameters
     ----------
-    study : Study or str
-        The study, or its name.
+    study : Study
+        The study.
     root : pathlib.Path, optional
         The project's root (default this checkout's).
 
@@ -429,7 +444,6 @@ def refresh(study: Study | str, root: Path | None = None) -> Record:
     ValueError
         For a study with no committed record.
     """
-    study = get_study(study) if isinstance(study, str) else study
     if study.stored is None:
         raise ValueError(f"study {study.name!r} has no committed record")
     spec = study.spec()
@@ -437,142 +451,6 @@ def refresh(study: Study | str, root: Path | None = None) -> Record:
     t0 = time.perf_counter()
     data = study.compute(spec)
     cost = time.perf_counter() - t0
-    path = (_ROOT if root is None else Path(root)) / study.stored
+    path = (ROOT if root is None else Path(root)) / study.stored
     _write(path, study.fmt, {"study": study.name, "key": key, "spec": canonical(spec), "cost_s": round(cost, 1)}, data)
-    return _record(study, _read(path, study.fmt), "stored", path)
-
-
-# -- the studies -------------------------------------------------------------------------------
-
-
-def _gap_spec() -> dict:
-    from . import gaps
-
-    return gaps.study_spec()
-
-
-def _gap_compute(spec: dict):
-    from . import gaps
-
-    return gaps.study_compute(spec)
-
-
-def _gap_reduced(spec: dict) -> dict:
-    return {**spec, "points": {"baseline": [0, 1], "mars": [0]}}
-
-
-def _sens_spec() -> dict:
-    from . import sensitivity
-
-    return sensitivity.study_spec()
-
-
-def _sens_compute(spec: dict):
-    from . import sensitivity
-
-    return sensitivity.study_compute(spec)
-
-
-def _sens_reduced(spec: dict) -> dict:
-    # N halved for one cheap output: its 'full' indices are the stored record's 'half'
-    # (the Saltelli sample of N is the first N rows of the sample of 2N)
-    n = spec["sizes"]["cn_alpha_min"]
-    return {**spec, "sizes": {"cn_alpha_min": n // 2}}
-
-
-def _map_spec() -> dict:
-    from . import rigidity
-
-    return rigidity.map_spec()
-
-
-def _map_compute(spec: dict):
-    from . import rigidity
-
-    return rigidity.map_compute(spec)
-
-
-def _map_reduced(spec: dict) -> dict:
-    return {**spec, "grid": {"stiffness": [0.0, 1.0], "damping": [0.0, 0.3]}}
-
-
-def _ident_spec() -> dict:
-    from . import identify
-
-    return identify.study_spec()
-
-
-def _ident_compute(spec: dict):
-    from . import identify
-
-    return identify.study_compute(spec)
-
-
-def _ident_reduced(spec: dict) -> dict:
-    return {**spec, "seeds": 2, "n_posterior": 400}
-
-
-#: Every stored study, by name.
-STUDIES: dict[str, Study] = {
-    s.name: s
-    for s in (
-        Study("gap_sweep", "parachute.gaps", _gap_spec, _gap_compute, Path("parachute/gap_sweep.json"), "json",
-              _gap_reduced),
-        Study("sensitivity_study", "parachute.sensitivity", _sens_spec, _sens_compute,
-              Path("notebooks/_data/sensitivity_study.json"), "json", _sens_reduced),
-        Study("twobody_map", "parachute.rigidity", _map_spec, _map_compute, Path("notebooks/_data/twobody_map.json"),
-              "json", _map_reduced),
-        Study("identify_study", "parachute.identify", _ident_spec, _ident_compute,
-              Path("notebooks/_data/identify_study.npz"), "npz", _ident_reduced),
-    )
-}  # fmt: skip
-
-
-def get_study(name: str) -> Study:
-    """A stored study by name.
-
-    Parameters
-    ----------
-    name : str
-        One of :data:`STUDIES`.
-
-    Returns
-    -------
-    Study
-
-    Raises
-    ------
-    ValueError
-        For an unknown name, listing the known ones.
-    """
-    try:
-        return STUDIES[name]
-    except KeyError:
-        raise ValueError(f"no study {name!r}; the studies are {', '.join(STUDIES)}") from None
-
-
-def main(argv=None) -> int:  # pragma: no cover - the maintainer's command
-    """``python -m parachute.cache [status|refresh NAME...]``."""
-    import sys
-
-    args = sys.argv[1:] if argv is None else list(argv)
-    cmd = args[0] if args else "status"
-    if cmd == "status":
-        for s in STUDIES.values():
-            doc = _read(_ROOT / s.stored, s.fmt) if s.stored else None
-            key = s.key()
-            state = "missing" if doc is None else ("current" if doc.get("key") == key else "stale")
-            cost = "" if doc is None else f", cost {doc.get('cost_s')} s"
-            print(f"{s.name}: {state} ({key[:16]}{cost})")
-        return 0
-    if cmd == "refresh":
-        for name in args[1:] or list(STUDIES):
-            rec = refresh(name)
-            print(f"{name}: wrote {rec.path} in {rec.cost_s:.1f} s (key {rec.key[:16]})", flush=True)
-        return 0
-    print("usage: python -m parachute.cache [status | refresh [NAME ...]]", file=sys.stderr)
-    return 2
-
-
-if __name__ == "__main__":  # pragma: no cover
-    raise SystemExit(main())
+    return _record(study, read_record(path, study.fmt), "stored", path)

@@ -227,9 +227,8 @@ def cached_study(recompute: bool = True) -> dict:
     parachute.cache.StaleStudyError
         When no record matches and ``recompute`` is False.
     """
-    from . import cache
-
+    from . import studies
     from .identify import study_result
 
-    rec = cache.load("identify_study", compute=recompute)
+    rec = studies.load("identify_study", compute=recompute)
     return {**study_result(rec.data), "key": rec.key, "cost_s": rec.cost_s, "cached": rec.source != "computed"}

@@ -12,7 +12,7 @@ numbers the scorecard judges (flights on the compiled path, :mod:`parachute.fast
 The sweep takes minutes, so its record is committed as ``gap_sweep.json`` beside this file
 (read-only) and kept by :mod:`parachute.cache`, keyed by :func:`study_spec` and the code the
 measurements import; :func:`load` reads it, or recomputes into the user's cache folder when
-the key has changed.  ``python -m parachute.cache refresh gap_sweep`` rewrites the committed
+the key has changed.  ``python -m parachute.studies refresh gap_sweep`` rewrites the committed
 record.
 """
 
@@ -21,13 +21,17 @@ from __future__ import annotations
 import itertools
 import json
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 
+from .cache import Study
+from .cache import load as load_record
+
 __all__ = [
     "Gap", "GAPS", "CASES", "START_SPREAD", "SAMPLE", "gaps_of", "gap_points", "params_at",
-    "fly", "measure_baseline", "measure_lateral", "LATERAL_CHECK", "measure_mars", "inertia_margin", "sweep", "study_spec", "study_compute", "frames", "load",
+    "STUDY", "fly", "measure_baseline", "measure_lateral", "LATERAL_CHECK", "measure_mars", "inertia_margin", "sweep", "study_spec", "study_compute", "frames", "load",
     "gaps_table",
 ]  # fmt: skip
 
@@ -682,6 +686,14 @@ def frames(data: dict) -> dict[str, pd.DataFrame]:
             for c, d in data["cases"].items()}  # fmt: skip
 
 
+def _reduced(spec: dict) -> dict:
+    return {**spec, "points": {"baseline": [0, 1], "mars": [0]}}
+
+
+#: The sweep as a stored study (:mod:`parachute.cache`): its record is committed beside this file.
+STUDY = Study("gap_sweep", __name__, study_spec, study_compute, Path("parachute/gap_sweep.json"), "json", _reduced)
+
+
 def load(recompute: bool = True) -> dict:
     """The sweep's result: the committed record when current, else cached or computed.
 
@@ -702,9 +714,7 @@ def load(recompute: bool = True) -> dict:
     parachute.cache.StaleStudyError
         When no record matches and ``recompute`` is False.
     """
-    from . import cache
-
-    rec = cache.load("gap_sweep", compute=recompute)
+    rec = load_record(STUDY, compute=recompute)
     return {"cases": frames(rec.data), "cost_s": rec.cost_s, "cached": rec.source != "computed", "key": rec.key}
 
 

@@ -187,7 +187,7 @@ CLAIMS = {
         "the sign of the live pair's real part does; the c2 > 0 condition also involves m g z_CG cos theta0 and w0"),
     "text.ringsail_unstable": Claim(
         _M, "mars.lat_ok", ("mars.lat_re",),
-        "growing pair {mars.lat_re:.4f} +- {mars.lat_im:.4f}i /s; a run started at {mars.lat_start_deg:.1e} deg "
+        "growing pair {mars.lat_re:.4f} +- {mars.lat_im:.4f}i /s; a run started at {mars.lat_start_deg:eng} deg "
         "follows it within 1 % for three periods ({mars.lat_duration:.0f} s, growing to {mars.lat_end_deg:.2f} deg), "
         "period {mars.sim_period:.2f} s", "mars-lateral"),
     "text.k11_halved": Claim(_0, "table6.ok", ("table6.K11",),

@@ -766,7 +766,8 @@ def verdict(frame: pd.DataFrame) -> dict:
         ``status``: ``{name: "resolved" | "negligible" | "unresolved"}`` (:func:`resolved`;
         negligible: ``ST + ST_conf`` below :data:`NEGLIGIBLE`); ``winner``: the input with
         the largest total index when its interval lies wholly above every other's, else
-        ``None``; ``decided``: whether no index is unresolved; ``reason``: one sentence.
+        ``None`` (the runner-up it is compared with is the input whose interval reaches
+        highest); ``decided``: whether no index is unresolved; ``reason``: one sentence.
     """
     st, conf = frame["ST"].to_numpy(float), frame["ST_conf"].to_numpy(float)
     names = list(frame.index)
@@ -780,7 +781,9 @@ def verdict(frame: pd.DataFrame) -> dict:
     top = order[0]
     if len(names) == 1:
         return {"status": status, "winner": names[top], "decided": decided, "reason": "the only input"}
-    nxt = order[1]
+    # the runner-up is the other input whose interval reaches highest, not the second-largest value
+    others = order[1:]
+    nxt = others[np.argmax(st[others] + conf[others])]
     lo, hi = st[top] - conf[top], st[nxt] + conf[nxt]
     if lo > hi:
         reason = (f"{names[top]} matters most: its total index {st[top]:.2f} ± {conf[top]:.2f} lies above "

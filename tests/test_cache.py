@@ -11,9 +11,9 @@ import sys
 import numpy as np
 import pytest
 
-from parachute import cache
+from parachute import cache, studies
 
-STUDIES = sorted(cache.STUDIES)
+STUDIES = sorted(studies.STUDIES)
 #: The fields every record has, committed or computed (issue 31).
 FIELDS = {"study", "key", "spec", "cost_s", "data"}
 
@@ -76,7 +76,7 @@ def test_canonical_refuses_what_it_would_hash_by_repr(bad):
 @pytest.mark.parametrize("name", STUDIES)
 def test_a_one_ulp_change_of_any_float_leaves_the_key(name):
     """Another CPU's exp or FMA moves a derived float by an ulp: the key must not see it."""
-    spec = cache.get_study(name).spec()
+    spec = studies.get_study(name).spec()
     found = list(_floats(spec))
     ref = cache.canonical(spec)
     for direction in (math.inf, -math.inf):
@@ -88,7 +88,7 @@ def test_a_one_ulp_change_of_any_float_leaves_the_key(name):
 
 def test_the_gap_sweep_spec_holds_derived_floats_and_they_are_rounded():
     """Table 4's z_CG range is K_1/m (a quotient): it is in the key only to 12 digits."""
-    spec = cache.get_study("gap_sweep").spec()
+    spec = studies.get_study("gap_sweep").spec()
     z = next(g for g in spec["gaps"] if g.name == "mars.z_cg")
     assert cache.canonical(z.lo) == float(f"{1.5745e5 / 3354:.12g}")
 
@@ -103,7 +103,7 @@ def _ast_imports(mod):
 
 @pytest.mark.parametrize("name", STUDIES)
 def test_the_closure_is_closed_and_leaves_out_the_cache(name):
-    code = cache.closure(cache.get_study(name).entry)
+    code = cache.closure(studies.get_study(name).entry)
     assert "cache" not in code
     for mod in code:
         missing = _ast_imports(mod) - set(code) - {"cache"}
@@ -132,16 +132,16 @@ def test_an_unknown_entry_or_study_is_refused():
     with pytest.raises(ValueError, match="not a module of parachute"):
         cache.closure("nosuchmodule")
     with pytest.raises(ValueError, match="no study 'nope'; the studies are gap_sweep"):
-        cache.get_study("nope")
+        studies.get_study("nope")
 
 
 # -- keys under numpy's other SIMD paths ----------------------------------------------------------
 
 
 def _keys_script():
-    return ("import json\nfrom parachute import cache\n"
+    return ("import json\nfrom parachute import studies\n"
             "import numpy._core._multiarray_umath as m\n"
-            "print(json.dumps({'keys': {n: s.key() for n, s in cache.STUDIES.items()},"
+            "print(json.dumps({'keys': {n: s.key() for n, s in studies.STUDIES.items()},"
             " 'features': {k: bool(v) for k, v in m.__cpu_features__.items()},"
             " 'mars_rho': float(__import__('numpy').exp(-8000 / 11100.0) * 0.02)}))")  # fmt: skip
 
@@ -159,7 +159,7 @@ def test_keys_are_the_same_with_numpys_simd_dispatch_switched_off():
     out = subprocess.run([sys.executable, "-c", _keys_script()], env=env, capture_output=True, text=True, check=True)
     other = json.loads(out.stdout)
     assert other["features"][group] is False, f"{group} was not switched off: {other['features']}"
-    assert other["keys"] == {n: s.key() for n, s in cache.STUDIES.items()}
+    assert other["keys"] == {n: s.key() for n, s in studies.STUDIES.items()}
 
 
 # -- records ------------------------------------------------------------------------------------
@@ -168,11 +168,11 @@ def test_keys_are_the_same_with_numpys_simd_dispatch_switched_off():
 @pytest.mark.parametrize("name", STUDIES)
 def test_the_committed_record_is_current_and_whole(name):
     """The book reads each committed record: a stale one would be recomputed at every build
-    (python -m parachute.cache refresh NAME rewrites it)."""
-    study = cache.get_study(name)
+    (python -m parachute.studies refresh NAME rewrites it)."""
+    study = studies.get_study(name)
     rec = cache.load(study, compute=False)
     assert rec.source == "stored", f"{name}: the committed record is stale; refresh it"
-    doc = cache._read(rec.path, study.fmt)
+    doc = cache.read_record(rec.path, study.fmt)
     assert set(doc) == FIELDS
     assert doc["study"] == name and doc["spec"] == cache.canonical(study.spec())
     assert math.isfinite(rec.cost_s) and rec.cost_s > 0, f"{name}: the record's cost was not measured"
@@ -183,7 +183,7 @@ def test_load_writes_only_into_the_cache_folder(tmp_path, monkeypatch):
     calls = []
     study = cache.Study("toy", "parachute.aero", lambda: {"n": 3, "x": 0.1}, lambda s: calls.append(s) or {"y": s["n"] * 2},
                         stored=__import__("pathlib").Path("nowhere/toy.json"))  # fmt: skip
-    tracked = [*cache._PKG.rglob("*.py"), *cache._PKG.glob("*.json"), *(cache._ROOT / "notebooks" / "_data").glob("*")]
+    tracked = [*cache._PKG.rglob("*.py"), *cache._PKG.glob("*.json"), *(cache.ROOT / "notebooks" / "_data").glob("*")]
     before = {p: p.stat().st_mtime_ns for p in tracked}
     first = cache.load(study, root=tmp_path)
     assert first.source == "computed" and first.data == {"y": 6} and len(calls) == 1
@@ -209,15 +209,15 @@ def test_the_cache_folder_follows_the_environment(monkeypatch, tmp_path):
 
 
 def _stored(name):
-    return cache.load(name, compute=False)
+    return studies.load(name, compute=False)
 
 
 def _reduced(name, tmp_path, monkeypatch):
     monkeypatch.setenv("PARACHUTE_CACHE_DIR", str(tmp_path))
-    study = cache.get_study(name)
+    study = studies.get_study(name)
     rec = cache.load(study, study.reduced(study.spec()))
     assert rec.source == "computed" and rec.path.parent == tmp_path.resolve()
-    assert set(cache._read(rec.path, study.fmt)) == FIELDS and math.isfinite(rec.cost_s)
+    assert set(cache.read_record(rec.path, study.fmt)) == FIELDS and math.isfinite(rec.cost_s)
     return rec
 
 

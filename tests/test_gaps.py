@@ -60,9 +60,9 @@ def test_every_point_keeps_the_rigid_body_identities(case):
 
 
 def test_the_study_key_follows_the_gap_definitions(monkeypatch):
-    from parachute import cache
+    from parachute import cache, studies
 
-    study = cache.get_study("gap_sweep")
+    study = studies.get_study("gap_sweep")
     key = study.key()
     assert key == study.key()
     gaps = G._gaps()
@@ -71,10 +71,10 @@ def test_the_study_key_follows_the_gap_definitions(monkeypatch):
 
 
 def test_a_stale_record_is_not_used(tmp_path, monkeypatch):
-    from parachute import cache
+    from parachute import cache, studies
 
     monkeypatch.setenv("PARACHUTE_CACHE_DIR", str(tmp_path))
-    study = cache.get_study("gap_sweep")
+    study = studies.get_study("gap_sweep")
     (tmp_path / "parachute").mkdir()
     (tmp_path / study.stored).write_text('{"key": "stale", "cost_s": 0, "data": {}}')
     with pytest.raises(cache.StaleStudyError, match="no record of study 'gap_sweep'"):

@@ -386,11 +386,12 @@ def test_outputs_written_together(tmp_path, monkeypatch, capsys):
 
 
 def test_warnings_only_with_debug(capsys):
-    """Overflow warnings from numpy are not a second stderr line (the result check names the cause)."""
+    """Overflow warnings from numpy are not a second stderr line (the solver refuses the overflow and
+    the CLI names the flag)."""
     rc = main(["equilibrium", "--set", "mass=1e308"])
     _, err = capsys.readouterr()
     assert rc == 2 and err.count("\n") == 1 and "RuntimeWarning" not in err
-    assert "the result u = inf is not finite" in err and "--set mass=1e308" in err
+    assert "overflows" in err and "--set mass=1e308" in err
     rc = main(["--debug", "equilibrium", "--set", "mass=-1"])
     _, err = capsys.readouterr()
     assert rc == 2 and "Traceback" in err and err.endswith("parachute: error: mass must be > 0, got -1.0\n")

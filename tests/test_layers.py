@@ -29,7 +29,7 @@ LAYERS = {
     **dict.fromkeys(
         ["cli", "cli_common", "cli_sim", "cli_ensemble", "cli_analysis", "plots", "plots_analysis",
          "viewer", "webviewer", "io", "runs", "scorecard", "paper", "__main__", "_entry", "checks",
-         "gaps", "cli_identify", "plots_identify", "cache"], 3,
+         "gaps", "cli_identify", "plots_identify", "cache", "studies"], 3,
     ),  # fmt: skip
 }
 NAMES = {0: "kernel", 1: "model", 2: "analysis", 3: "edge"}

@@ -65,9 +65,9 @@ def test_joint_map_free_corner_is_the_free_joint():
     free = rigidity.glide_modes(MARS9)["coning"]
     assert len(m) == 1 and m.loc[0, "coning_re"] == free.real and m.loc[0, "joint_stiffness"] == 0.0
     assert m.attrs["rigid"] == rigidity.glide_modes(MARS9.rigid())["coning"].real
-    from parachute import cache
+    from parachute import cache, studies
 
-    study = cache.get_study("twobody_map")
+    study = studies.get_study("twobody_map")
     assert study.key(rigidity.map_spec({"stiffness": (0.0,), "damping": (0.0,)})) != study.key()
 
 

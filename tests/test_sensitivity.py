@@ -143,9 +143,9 @@ def test_study_halves_are_the_sobol_runs_of_n_and_2n():
 
 
 def test_study_key_follows_its_inputs():
-    from parachute import cache
+    from parachute import cache, studies
 
-    study = cache.get_study("sensitivity_study")
+    study = studies.get_study("sensitivity_study")
     key = study.key()
     assert key == study.key() and len(key) == 64
     assert study.key(se.study_spec(seed=2)) != key
