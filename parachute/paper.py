@@ -225,4 +225,10 @@ NOT_CHECKABLE = {
               "construction)",
     "eq23": "the definition of the scale k; the model applies it as written",
     "eq31": "the definition of Omega; the model computes it as written",
+    "eq1-6": "the definition of the 6x6 inertia tensor and of K_ij; the model adopts it (its mass matrix is "
+             "symmetric positive definite by construction, which tests check, but that is a property of the "
+             "definition, not a result of the paper)",
+    "fig04": "the paper does not print Fig. 4's range of C_N_alpha, and 'only slightly' depends on it: over "
+             "0.1-1 /deg V and theta move only slightly, over 0.01-1 /deg (Section IV's 0.010-0.015 included) "
+             "they do not (chapter 02 measures both)",
 }

@@ -428,7 +428,7 @@ RISER = {"modulus": 70e9, "width": 0.05, "thickness": 0.003}
 
 
 def riser_stiffness_bound(length: float, modulus: float = RISER["modulus"], width: float = RISER["width"],
-                          thickness: float = RISER["thickness"]) -> float:  # fmt: skip
+                          thickness: float = RISER["thickness"], tension: float = 0.0) -> float:  # fmt: skip
     """Upper bound of the joint stiffness a riser's bending gives [N m/rad].
 
     Parameters
@@ -439,24 +439,41 @@ def riser_stiffness_bound(length: float, modulus: float = RISER["modulus"], widt
         Young's modulus of the material [Pa].
     width, thickness : float
         Cross-section of the webbing [m].
+    tension : float
+        The riser's tension [N] (the payload's weight in a steady descent); 0 for a slack strip.
 
     Returns
     -------
     float
-        E I / L with I = w t³ / 12, the end rotation stiffness of a beam of the
-        riser's length taken as a solid strip (a bound: the fibres of a textile
-        slip and its bending stiffness is far lower; a line or a rope has
-        practically none, and its torsion is as weak).
+        The end rotation stiffness of the riser taken as a solid strip, I = w t³ / 12:
+        E I / L when slack, and under tension T the stiffer √(E I T) coth(L/ℓ) with the
+        bending boundary layer ℓ = √(E I / T) (T → 0 gives E I / L; L ≫ ℓ gives √(E I T)).
+        A bound: the fibres of a textile slip, so its bending stiffness is far lower.
 
     Raises
     ------
     ValueError
-        For a non-positive length, modulus or section.
+        For a non-positive length, modulus or section, or a negative tension.
+
+    Notes
+    -----
+    Issue 33: the slack E I / L is not an upper bound for a riser under load: the
+    tension straightens the strip within ℓ of the end, which multiplies its end stiffness
+    by L/ℓ coth(L/ℓ) (about 500 at the Mars glide).  The conclusion that the joint is
+    nearly free rests instead on the pivot: tensioned lines carry no moment at the
+    confluence, and the payload hangs from its own bridle, a second pivot the model does
+    not have.
     """
     for name, v in (("length", length), ("modulus", modulus), ("width", width), ("thickness", thickness)):
         if not (np.isfinite(v) and v > 0):
             raise ValueError(f"{name} must be a positive finite number, got {v!r}")
-    return modulus * width * thickness**3 / 12.0 / length
+    if not (np.isfinite(tension) and tension >= 0):
+        raise ValueError(f"tension must be a finite number >= 0, got {tension!r}")
+    ei = modulus * width * thickness**3 / 12.0
+    if tension == 0.0:
+        return ei / length
+    ell = float(np.sqrt(ei / tension))
+    return float(np.sqrt(ei * tension) / np.tanh(length / ell))
 
 
 def gravity_stiffness(params: TwoBodyParachute) -> float:
@@ -558,7 +575,8 @@ def joint_map(grid: dict | None = None, params: TwoBodyParachute | None = None, 
     pr9 = get_preset("mars-ringsail-9dof")
     p = pr9.params if params is None else params
     kg = gravity_stiffness(p)
-    riser = riser_stiffness_bound(split(p).hang)
+    s = split(p)
+    riser = riser_stiffness_bound(s.hang, tension=s.payload_mass * p.gravity)
     rows = []
     points = [(k, f) for k in grid["stiffness"] for f in grid["damping"]]
     for j, (k, f) in enumerate(points):

@@ -16,6 +16,11 @@ status that contradicts its rule fails the build (and ``tests/test_scorecard.py`
     its case (the items that share its gap inputs) at once; that point is reported.
     The items of a case are taken in the scorecard's order, each narrowing the common
     set of points; an item that would empty it is not a match.
+``holds in the model's range``
+    As printed it does not hold everywhere (a counterexample exists), but its claim
+    :attr:`Claim.in_range` holds: the statement holds over the range where the model's
+    fits mean anything, and every counterexample lies outside it.  It carries the
+    counterexample, the range and the note; it is not counted as a match.
 ``differs, explained``
     It holds at no gap point (the printed value lies outside our range), or only at
     points incompatible with the items before it.  It carries the measurement (its
@@ -44,9 +49,11 @@ __all__ = [
     "to_markdown", "book_labels", "inputs_table",
 ]  # fmt: skip
 
-STATUSES = ("match", "match under gap values", "differs, explained", "not reproducible", "not checkable")
+STATUSES = ("match", "match under gap values", "holds in the model's range", "differs, explained",
+            "not reproducible", "not checkable")  # fmt: skip
+MATCH, GAP, IN_RANGE, DIFFERS, NOT_REPRODUCIBLE, NOT_CHECKABLE_STATUS = STATUSES
 #: The statuses that count as reproducing the paper.
-COUNTED_AS_MATCH = STATUSES[:2]
+COUNTED_AS_MATCH = (MATCH, GAP)
 
 
 class ScorecardError(ValueError):
@@ -74,6 +81,10 @@ class Claim:
         MyST label of the page section that shows it.
     note : str
         The explanation, shown where the statement does not hold everywhere.
+    in_range : str
+        Name of the boolean measurement that says whether the statement holds over the
+        model's range (a search inside its fits' validity), for a statement whose
+        counterexamples all lie outside it; empty when there is none.
     """
 
     case: str | None
@@ -82,6 +93,7 @@ class Claim:
     ours: str = ""
     evidence: str = ""
     note: str = ""
+    in_range: str = ""
 
 
 _B, _M, _0 = "baseline", "mars", None
@@ -118,11 +130,6 @@ CLAIMS = {
     "fig03": Claim(_0, "fig03.ok", ("fig03.theta_span", "fig03.V_span_pct"),
                    "theta spans {fig03.theta_span:.1f} deg, V {fig03.V_span_pct:.1f} %, alpha {fig03.alpha_span_pct:.1f} %; "
                    "theta = {fig03.theta_at_k11:eng} deg at K33 = K11", "fig3-claims"),
-    "fig04": Claim(_0, "fig04.ok", ("fig04.V_span_pct_wide", "fig04.theta_span_wide"),
-                   "over 0.01-1 /deg V spans {fig04.V_span_pct_wide:.0f} % and theta {fig04.theta_span_wide:.1f} deg; "
-                   "over 0.1-1 /deg {fig04.V_span_pct_narrow:.1f} % and {fig04.theta_span_narrow:.2f} deg", "fig4-range",
-                   "'only slightly' (V within 10 %, theta within 1 deg) holds only above about 0.1 /deg; below it "
-                   "(Section IV's 0.010-0.015 /deg included) the glide moves a lot; per radian is worse"),
     "fig05": Claim(_0, "fig05.ok", ("fig05.ptp",), "alpha, theta vary by {fig05.ptp:eng} deg over the sweep", "equilibrium"),
     "fig06": Claim(_B, "fig06.ok", ("fig06.rise",), "rises monotonically, x{fig06.rise:.2f} from rho = 0.05 to 1.5",
                    "fig6-fig7-claims"),
@@ -167,7 +174,9 @@ CLAIMS = {
         _B, "couple.w_reduced", ("couple.qdot",),
         "at the White-Wolf glide the couple gives dq/dt = {couple.qdot:.4f} rad/s^2: u falls, |w| grows; alpha "
         "drops by {couple.alpha_drop:.3f} deg", "couple-direction",
-        "the couple turns the axis toward the velocity: it reduces |u| and alpha, not |w| (which grows relative to V)"),
+        "holds as an equilibrium shift, wrong as a mechanism: Table 2's own glides do have the smaller |w| with "
+        "the couple (7.741 to 7.646 m/s), but the couple itself turns the axis toward the velocity, reducing |u| "
+        "and alpha; |w| falls only with the speed V, and relative to V it grows"),
     "text.stable_0015": Claim(_B, "sec4.stable_ok", ("sec4.re_0015",), "max Re lambda = {sec4.re_0015:.4f} /s",
                               "longitudinal"),
     "text.unstable_0010": Claim(_B, "sec4.unstable_ok", ("sec4.re_0010",), "max Re lambda = +{sec4.re_0010:.4f} /s",
@@ -176,15 +185,20 @@ CLAIMS = {
                                "live lateral pair Re = +{lateral.re_0015:.4f} /s at A33 > A11; neutral at A33 = A11",
                                "lateral"),
     "text.lateral_rule_stable": Claim(
-        _0, "lateral.stable_side_ok", ("lateral.counter_re",),
+        _0, "lateral.stable_side_ok", ("lateral.counter_re", "lateral.in_range_found"),
         "A33 < A11 ({lateral.counter_k33:.3f} < {lateral.counter_k11:.3f}) and yet Re lambda = "
-        "+{lateral.counter_re:.3f} /s (theta0 = {lateral.counter_theta0:.0f} deg)", "lateral-proof",
-        "also needs c2 > 0; the counterexample is a steep glide outside the range of the Eq. (10) fit "
-        "(C_T far below C_T0); chapter 04 searches inside it"),
+        "+{lateral.counter_re:.3f} /s (theta0 = {lateral.counter_theta0:.0f} deg), outside the Eq. (10) fit; inside "
+        "it {lateral.in_range_found:.0f} of {lateral.in_range_n:.0f} seeded sets diverge (smallest c2 "
+        "+{lateral.in_range_c2_min:.3f})", "lateral-proof",
+        "incomplete algebraically: stability also needs c2 > 0, which the rule does not state; the only "
+        "counterexample is a steep glide outside the range of the Eq. (10) fit (C_T far below C_T0), and the "
+        "search inside that range finds none", in_range="lateral.in_range_ok"),
     "text.lateral_depends_only": Claim(
-        _0, "lateral.stable_side_ok", ("lateral.counter_re",),
-        "the same A11, A33 signs give opposite verdicts: c2 = {lateral.counter_c2:.3f}", "lateral-proof",
-        "the sign of the live pair's real part does; the c2 > 0 condition also involves m g z_CG cos theta0 and w0"),
+        _0, "lateral.stable_side_ok", ("lateral.counter_re", "lateral.in_range_found"),
+        "the same A11, A33 signs give opposite verdicts outside the Eq. (10) fit: c2 = {lateral.counter_c2:.3f}; "
+        "inside it the sign of A33 - A11 decides in all {lateral.in_range_n:.0f} seeded sets", "lateral-proof",
+        "incomplete algebraically: the c2 > 0 condition also involves m g z_CG cos theta0 and w0; over the "
+        "model's range it never binds", in_range="lateral.in_range_ok"),
     "text.ringsail_unstable": Claim(
         _M, "mars.lat_ok", ("mars.lat_re",),
         "growing pair {mars.lat_re:.4f} +- {mars.lat_im:.4f}i /s; a run started at {mars.lat_start_deg:eng} deg "
@@ -194,8 +208,6 @@ CLAIMS = {
                              "halving gives Table 6; unhalved K11 = {k11.unhalved:.3f}", "ringsail"),
     "text.scaling": Claim(_0, "scaling.ok", ("scaling.change",), "K11, K33 change by {scaling.change:eng} at 10x size",
                           "ringsail"),
-    "eq1-6": Claim(_B, "eq16.ok", ("eq16.min_eig",), "M symmetric positive definite, smallest eigenvalue "
-                   "{eq16.min_eig:.2f}", "model"),
     "eq7-8": Claim(_0, "eq78.ok", ("eq78.rows",), "derived minus printed is nonzero in {eq78.rows:.0f} rows "
                    "({eq78.names})", "model-errata",
                    "two sign errors in the u r terms and a missing yaw equation; sympy derivation of Kirchhoff's "
@@ -236,7 +248,7 @@ def gap_free_measurements() -> dict:
     from .inertia import apparent_terms, ellipsoid_estimate
     from .linear import linearize
     from .presets import BASELINE, MARS_RINGSAIL
-    from .stability import analyze, lateral_criterion, lateral_margin, lateral_verdict
+    from .stability import analyze, lateral_criterion, lateral_margin, lateral_search, lateral_verdict
     from .symbolic import eq7_8_errata
 
     m: dict = {}
@@ -289,6 +301,12 @@ def gap_free_measurements() -> dict:
     m["lateral.counter_c2"] = float(lateral_margin(rb.equilibrium))
     m["lateral.stable_side_ok"] = bool(not (lateral_criterion(bad) == "stable" and m["lateral.counter_re"] > 0))
     m["lateral.counter_verdict"] = lateral_verdict(rb.equilibrium)
+    # ... and inside the model's range (stability.LATERAL_RANGE): the seeded search of chapter 04
+    search = lateral_search(BASELINE)
+    m["lateral.in_range_n"], m["lateral.in_range_found"] = float(search["inside"]), float(len(search["found"]))
+    m["lateral.in_range_c2_min"] = search["c2_min"]
+    # none found, over more than a hundred sets inside the range
+    m["lateral.in_range_ok"] = bool(not search["found"] and search["inside"] > 100)
     # Eqs. (7)-(8): rows where the sympy derivation differs from the print
     err = eq7_8_errata()
     m["eq78.rows"], m["eq78.names"] = float(len(err)), ", ".join(err)
@@ -301,7 +319,8 @@ def gap_free_measurements() -> dict:
     return m
 
 
-def judge(key: str, claim: Claim, holds: np.ndarray, common: np.ndarray) -> tuple[str, int | None, np.ndarray]:
+def judge(key: str, claim: Claim, holds: np.ndarray, common: np.ndarray,
+          in_range: np.ndarray | None = None) -> tuple[str, int | None, np.ndarray]:  # fmt: skip
     """The status of one measured item, by the rules of the module docstring.
 
     Parameters
@@ -314,6 +333,8 @@ def judge(key: str, claim: Claim, holds: np.ndarray, common: np.ndarray) -> tupl
         Whether it holds at each point of its case (one point when ``claim.case`` is None).
     common : numpy.ndarray of bool
         The points of its case where every earlier item counted as a match holds.
+    in_range : numpy.ndarray of bool, optional
+        Whether :attr:`Claim.in_range` holds at each point (for a claim that has one).
 
     Returns
     -------
@@ -323,11 +344,13 @@ def judge(key: str, claim: Claim, holds: np.ndarray, common: np.ndarray) -> tupl
     """
     holds = np.asarray(holds, dtype=bool)
     if holds.all():
-        return STATUSES[0], None, common & holds
+        return MATCH, None, common & holds
+    if in_range is not None and np.asarray(in_range, dtype=bool).all():
+        return IN_RANGE, None, common
     joint = common & holds
     if claim.case is not None and joint.any():
-        return STATUSES[1], int(np.flatnonzero(joint)[0]), joint
-    return STATUSES[2], None, common
+        return GAP, int(np.flatnonzero(joint)[0]), joint
+    return DIFFERS, None, common
 
 
 def _items():
@@ -374,23 +397,25 @@ def judge_all(sweep: dict | None = None, free: dict | None = None) -> pd.DataFra
     judged = {}
     for key in sorted(measured, key=lambda k: -measured[k][2].mean()):
         claim, _, holds = measured[key]
-        judged[key] = judge(key, claim, holds, common.get(claim.case, np.ones(1, dtype=bool)))
+        data = measured[key][1]
+        in_range = data[claim.in_range].to_numpy(bool) if claim.in_range else None
+        judged[key] = judge(key, claim, holds, common.get(claim.case, np.ones(1, dtype=bool)), in_range)
         if claim.case is not None:
             common[claim.case] = judged[key][2]
     rows = []
     for key in _items():
         row = {"item": key, "case": "", "status": "", "point": None, "holds_at": 0, "n_points": 0, "range": "",
-               "ours": "", "note": "", "reason": "", "evidence": ""}  # fmt: skip
+               "ours": "", "ours_at_point": "", "note": "", "reason": "", "evidence": ""}  # fmt: skip
         if key not in measured:
             if key not in NOTHING_PRINTED and key not in NOT_CHECKABLE:
                 raise ScorecardError(f"scorecard item {key!r} has no claim")
             reasons = NOTHING_PRINTED if key in NOTHING_PRINTED else NOT_CHECKABLE
-            row.update(status=STATUSES[3] if key in NOTHING_PRINTED else STATUSES[4], reason=reasons[key])
+            row.update(status=NOT_REPRODUCIBLE if key in NOTHING_PRINTED else NOT_CHECKABLE_STATUS, reason=reasons[key])
             rows.append(row)
             continue
         claim, data, holds = measured[key]
         status, point, _ = judged[key]
-        if status == STATUSES[1]:  # report the point every item of the case shares
+        if status == GAP:  # report the point every item of the case shares
             point = int(np.flatnonzero(common[claim.case])[0])
         ns = _nest(data.iloc[0].to_dict())
         ranges = []
@@ -405,9 +430,17 @@ def judge_all(sweep: dict | None = None, free: dict | None = None) -> pd.DataFra
         row.update(case=claim.case or "none", status=status, point=point, holds_at=int(holds.sum()),
                    n_points=len(holds), range="; ".join(ranges), evidence=claim.evidence,
                    ours=claim.ours.format(**ns) if claim.ours else _fmt(data[claim.holds].iloc[0], key),
-                   note=claim.note if status != STATUSES[0] else "")  # fmt: skip
+                   ours_at_point="" if point is None else _ours_at(key, claim, data, point),
+                   note=claim.note if status != MATCH else "")  # fmt: skip
         rows.append(row)
     return pd.DataFrame(rows)
+
+
+def _ours_at(key: str, claim: Claim, data: pd.DataFrame, point: int) -> str:
+    """What we find at one gap point (the reported point of a ``match under gap values``)."""
+    if claim.ours:
+        return claim.ours.format(**_nest(data.iloc[point].to_dict()))
+    return _fmt(data[claim.holds].iloc[point], key)
 
 
 def _fmt(x, key: str | None = None) -> str:
@@ -491,7 +524,7 @@ def check(row: dict, card: pd.DataFrame | None = None, sweep: dict | None = None
 
     if status not in STATUSES:
         fail(f"unknown status; use one of {STATUSES}")
-    if status in STATUSES[3:]:
+    if status in (NOT_REPRODUCIBLE, NOT_CHECKABLE_STATUS):
         if not r.get("reason"):
             fail("needs the reason")
         return
@@ -500,9 +533,9 @@ def check(row: dict, card: pd.DataFrame | None = None, sweep: dict | None = None
     if not r.get("range"):
         fail("needs its range over the gaps")
     n, k = int(r["n_points"]), int(r["holds_at"])
-    if status == STATUSES[0] and k != n:
+    if status == MATCH and k != n:
         fail(f"holds at {k} of {n} gap points: not a match")
-    if status == STATUSES[1]:
+    if status == GAP:
         if r.get("point") is None or not 0 < k < n:
             fail("needs the gap point that reproduces it (and must not hold everywhere)")
         if card is not None and sweep is not None:
@@ -512,7 +545,13 @@ def check(row: dict, card: pd.DataFrame | None = None, sweep: dict | None = None
                 c = CLAIMS[other["item"]]
                 if not _holds(other["item"], c, sweep[r["case"]][c.holds].iloc[[pt]])[0]:
                     fail(f"{other['item']!r} does not hold at its point {pt}: the items of a case need one point")
-    if status == STATUSES[2]:
+    if status == IN_RANGE:
+        claim = CLAIMS[key]
+        if not claim.in_range:
+            fail("needs a claim that says where it holds (Claim.in_range)")
+        if not r.get("note") or not any(ch.isdigit() for ch in str(r.get("ours", ""))):
+            fail("needs the explanation and the measured counterexample and search")
+    if status in (DIFFERS, IN_RANGE):
         if not r.get("note"):
             fail("needs the explanation")
         if not any(ch.isdigit() for ch in str(r.get("ours", ""))):
@@ -620,7 +659,7 @@ def to_markdown(card: pd.DataFrame) -> str:
     """The scorecard as MyST: one boxed entry per item, the non-matches first.
 
     Each entry is a ``{container}`` with the classes ``sc-item`` and the status's
-    class (``sc-match``, ``sc-gap``, ``sc-differs``, ``sc-nr``, ``sc-nc``), a badge,
+    class (``sc-match``, ``sc-gap``, ``sc-range``, ``sc-differs``, ``sc-nr``, ``sc-nc``), a badge,
     what the paper says, what we find, the range over the gaps, the reported gap
     point, and the note in a ``sc-note`` container, so it wraps at any width.
 
@@ -635,8 +674,8 @@ def to_markdown(card: pd.DataFrame) -> str:
         MyST markdown; the evidence becomes a ``{ref}`` role, so a broken link fails a
         ``-n -W`` build.
     """
-    cls = dict(zip(STATUSES, ("sc-match", "sc-gap", "sc-differs", "sc-nr", "sc-nc")))
-    order = {s: i for i, s in enumerate((STATUSES[2], STATUSES[1], STATUSES[3], STATUSES[4], STATUSES[0]))}
+    cls = dict(zip(STATUSES, ("sc-match", "sc-gap", "sc-range", "sc-differs", "sc-nr", "sc-nc")))
+    order = {s: i for i, s in enumerate((DIFFERS, IN_RANGE, GAP, NOT_REPRODUCIBLE, NOT_CHECKABLE_STATUS, MATCH))}
     card = card.assign(_o=card.status.map(order)).sort_values("_o", kind="stable")
     out = []
     for _, r in card.iterrows():
@@ -644,7 +683,10 @@ def to_markdown(card: pd.DataFrame) -> str:
                  f"**{r['status']}** `{r['item']}` · {r['source']}", ""]  # fmt: skip
         paper = r["paper"] if r["kind"] == "number" else r["paper"]
         lines += [f"*Paper:* {_md(paper)}", ""]
-        if r["ours"]:
+        if r["ours"] and r.get("ours_at_point"):
+            lines += [f"*Ours at the preset:* {_md(r['ours'])}", "",
+                      f"*Ours at gap point {int(r['point'])}, which reproduces the case:* {_md(r['ours_at_point'])}", ""]
+        elif r["ours"]:
             lines += [f"*Ours:* {_md(r['ours'])}", ""]
         if r["range"]:
             lines += [f"*Over the gaps:* {_md(r['range'])}", ""]

@@ -482,9 +482,9 @@ class SobolResult:
         -------
         dict
             ``output``, ``n``, ``seed``, ``conf_level``, ``ranges`` (each input's
-        distribution: ``kind``, ``a``, ``b``), ``indices`` (``{name: {"S1", "S1_conf",
-        "ST", "ST_conf", "ST_status"}}``, the status of :func:`verdict`) and
-        ``verdict`` (``winner``, ``decided``, ``reason``).
+        distribution: ``kind``, ``a``, ``b``), ``indices`` (per input: ``S1``,
+        ``S1_conf``, ``ST``, ``ST_conf`` and ``ST_status``, the status of
+        :func:`verdict`) and ``verdict`` (``winner``, ``decided``, ``reason``).
         """
         frame = self.to_frame()
         v = verdict(frame)

@@ -49,6 +49,8 @@ __all__ = [
     "lateral_criterion",
     "lateral_margin",
     "lateral_verdict",
+    "LATERAL_RANGE",
+    "lateral_search",
     "BoundaryNotFoundError",
 ]
 
@@ -360,3 +362,62 @@ def lateral_verdict(eq: Equilibrium) -> str:
     if rule == "stable" and lateral_margin(eq) < 0:
         return "divergent"
     return rule
+
+
+#: The model's range for the lateral rule's stable side (chapter 04): every K_ij in the
+#: paper's 0.2-1 (Section I.A), A_33 < A_11, C_Nα and ρ over the atlas's ranges, I_xx = I_yy
+#: from the all-mass-at-the-centre-of-mass bound m z_CG² to 1.4 times it, and a glide the
+#: Eq. (10) fit describes: C_T(α₀) at least half of C_T0 (near its fitted trim) and |θ₀| ≤ 45°.
+LATERAL_RANGE = {"k11": (0.2, 1.0), "cn_alpha": (0.01, 0.5), "density": (0.05, 2.0), "inertia": (1.0, 1.4),
+                 "ct_ratio_min": 0.5, "theta_max_deg": 45.0}  # fmt: skip
+
+
+def lateral_search(base: Parachute, n: int = 1500, seed: int = 404) -> dict:
+    """A seeded search for sets on the rule's stable side (A_33 < A_11) whose lateral pair grows.
+
+    Parameters
+    ----------
+    base : Parachute
+        The set the draws vary (mass, z_CG, D and the aerodynamics stay).
+    n : int
+        Draws (K_11, K_33 < K_11, C_Nα, ρ and I_xx = I_yy uniform over :data:`LATERAL_RANGE`).
+    seed : int
+        Seed of the draws.
+
+    Returns
+    -------
+    dict
+        ``inside`` (draws with a glide inside the fit's range), ``found`` (the sets among
+        them whose live lateral pair has Re λ > 0), ``c2_min`` (the smallest c₂ met inside,
+        :func:`lateral_margin`) and ``outside`` (draws with no glide or a glide outside
+        the range).
+    """
+    from .aero import PolynomialAero
+    from .equilibrium import NoEquilibriumError
+
+    r = LATERAL_RANGE
+    rng = np.random.default_rng(seed)
+    i0 = base.mass * base.z_cg**2
+    inside, outside, found, margins = 0, 0, [], []
+    for _ in range(int(n)):
+        k11 = rng.uniform(*r["k11"])
+        i_t = rng.uniform(r["inertia"][0] * i0, r["inertia"][1] * i0)
+        q = base.replace(k11=k11, k33=rng.uniform(r["k11"][0], k11), cn_alpha=rng.uniform(*r["cn_alpha"]),
+                         density=rng.uniform(*r["density"]), ixx=i_t, iyy=i_t)  # fmt: skip
+        try:
+            rep = analyze(q)
+        except NoEquilibriumError:  # no glide for these values: nothing to judge
+            outside += 1
+            continue
+        eq = rep.equilibrium
+        ct = float(PolynomialAero.from_params(q).coefficients(eq.alpha)[1])
+        if ct < r["ct_ratio_min"] * q.ct_trim or abs(eq.theta_deg) > r["theta_max_deg"] or \
+                lateral_criterion(q) != "stable":  # fmt: skip
+            outside += 1
+            continue
+        inside += 1
+        margins.append(lateral_margin(eq))
+        if max(m.eigenvalue.real for m in rep.lat_modes if m.kind != "zero") > 0:
+            found.append(q)
+    return {"inside": inside, "outside": outside, "found": found, "c2_min": float(min(margins)) if margins else np.nan}
+

@@ -16,14 +16,23 @@ def test_riser_bound_is_a_beams_end_stiffness():
     assert rigidity.riser_stiffness_bound(1.0, modulus=12.0, width=1.0, thickness=1.0) == 1.0
     k = rigidity.riser_stiffness_bound(10.0)
     assert rigidity.riser_stiffness_bound(20.0) == pytest.approx(k / 2, rel=1e-15)  # 1/L
-    # the riser's bound is a tiny fraction of the pendulum's own m_p g L2: nearly a free joint
-    assert rigidity.riser_stiffness_bound(split(MARS9).hang) < 1e-4 * rigidity.gravity_stiffness(MARS9)
+    # under tension T the strip's end stiffness is sqrt(E I T) coth(L / l), l = sqrt(E I / T): its two limits
+    ei = 70e9 * 0.05 * 0.003**3 / 12
+    assert rigidity.riser_stiffness_bound(10.0, tension=1e-9) == pytest.approx(ei / 10.0, rel=1e-9)
+    assert rigidity.riser_stiffness_bound(1e3, tension=1e4) == pytest.approx(np.sqrt(ei * 1e4), rel=1e-12)
+    # issue 33: at the Mars glide (T = m_p g) it is sqrt(7.875 x 12,330) = 312 N m/rad, about 490 times
+    # the slack E I / L, and still 0.2 % of the pendulum's own m_p g L2
+    s = split(MARS9)
+    tense = rigidity.riser_stiffness_bound(s.hang, tension=s.payload_mass * MARS9.gravity)
+    assert tense == pytest.approx(312, abs=1) and tense / rigidity.riser_stiffness_bound(s.hang) > 400
+    assert tense < 3e-3 * rigidity.gravity_stiffness(MARS9)
 
 
 @pytest.mark.parametrize("kwargs, match", [
     (dict(length=0.0), "length must be a positive"),
     (dict(length=1.0, modulus=-1.0), "modulus must be a positive"),
     (dict(length=1.0, thickness=float("nan")), "thickness must be a positive"),
+    (dict(length=1.0, tension=-1.0), "tension must be a finite number >= 0"),
 ])  # fmt: skip
 def test_riser_bound_bad_input(kwargs, match):
     with pytest.raises(ValueError, match=match):

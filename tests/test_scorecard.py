@@ -11,7 +11,7 @@ from parachute import scorecard as S
 from parachute.paper import FIGURES, ITEMS, NOT_CHECKABLE, NOTHING_PRINTED, PAPER, TABLES
 
 ROOT = Path(__file__).resolve().parents[1]
-MATCH, GAP, DIFFERS, NR, NC = S.STATUSES
+MATCH, GAP, IN_RANGE, DIFFERS, NR, NC = S.STATUSES
 
 
 def test_no_status_is_typed_in_scorecard_py():
@@ -82,6 +82,17 @@ def test_judge_nowhere_differs():
     assert status == DIFFERS
 
 
+def test_judge_in_range_needs_its_range_claim_to_hold_everywhere():
+    """Issue 33: the lateral rule's stable side is incomplete algebraically, yet holds over the
+    model's range; a claim with an in-range measurement that holds gets its own status."""
+    claim = S.Claim("baseline", "x.ok", in_range="x.in_range")
+    holds, common = np.array([False, False]), np.ones(2, bool)
+    assert S.judge("x", claim, holds, common, np.array([True, True]))[0] == IN_RANGE
+    assert S.judge("x", claim, holds, common, np.array([True, False]))[0] == DIFFERS
+    assert S.judge("x", claim, np.array([True, True]), common, np.array([False, False]))[0] == MATCH
+    assert IN_RANGE not in S.COUNTED_AS_MATCH
+
+
 def test_a_gap_free_item_that_fails_differs():
     free = S.Claim(None, "x.ok", ("x.v",))
     assert S.judge("x", free, np.array([False]), np.ones(1, bool))[0] == DIFFERS
@@ -113,7 +124,7 @@ def test_judge_all_on_a_constructed_sweep(monkeypatch):
     sweep = _sweep(**base)
     mars = {k: [1.0] * 3 for c in claims.values() if c.case == "mars" for k in (c.holds, *c.shows)}
     sweep["mars"] = pd.DataFrame({**mars, "x.v": [1.0] * 3})
-    free = {k: 1.0 for c in claims.values() if c.case is None for k in (c.holds, *c.shows)}
+    free = {k: 1.0 for c in claims.values() if c.case is None for k in (c.holds, *c.shows, *filter(None, [c.in_range]))}
     free.update({"x.v": 1.0, "table4.ok": False, **{k: PAPER[k][0] for k in ("table6.K11", "table6.K33")}})
     card = S.judge_all(sweep, free)
     st = dict(zip(card.item, card.status))
@@ -140,6 +151,7 @@ ROW = {"item": "fig08", "case": "baseline", "status": MATCH, "point": None, "hol
         ({"status": GAP, "point": 1, "holds_at": 4}, "gap point"),
         ({"status": DIFFERS, "holds_at": 0}, "explanation"),
         ({"status": DIFFERS, "holds_at": 0, "note": "why", "ours": "a label"}, "computed evidence"),
+        ({"status": IN_RANGE, "holds_at": 0, "note": "why"}, "Claim.in_range"),
         ({"status": NR}, "reason"),
         ({"status": NC}, "reason"),
         ({"evidence": ""}, "evidence"),
@@ -176,7 +188,18 @@ def test_the_scorecard_builds_from_the_cache_and_counts_every_status():
     # the verdicts the evidence gives (issue 22)
     st = dict(zip(card.item, card.status))
     assert st["fig11.theta_amplitude_deg"] == DIFFERS  # no one point gives 0.012 and 35.7 together
-    for k in ("text.k_range", "text.sec4_density", "text.mars_environment", "text.k_ratio", "eq9-10"):
+    for k in ("text.k_range", "text.sec4_density", "text.mars_environment", "text.k_ratio", "eq9-10", "eq1-6",
+              "fig04"):
         assert st[k] == NC
+    # issue 33: incomplete algebraically, but no counterexample inside the model's range
+    assert st["text.lateral_rule_stable"] == st["text.lateral_depends_only"] == IN_RANGE
+    # issue 33: with I_yy held to its printed digits the lateral check holds at the preset and
+    # Figs. 15-17 hold at every Mars point
+    for k in ("fig15", "fig16", "fig17", "text.ringsail_unstable"):
+        assert st[k] == MATCH, k
+    at = card.set_index("item")
+    # a match under gap values shows what we find at its point beside the preset's
+    gap_rows = at[at.status == GAP]
+    assert len(gap_rows) and (gap_rows.ours_at_point.str.len() > 0).all()
     md = S.to_markdown(card)
     assert md.count("sc-item") == len(card) and "{ref}`" in md
