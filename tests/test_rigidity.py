@@ -18,7 +18,8 @@ def test_riser_bound_is_a_beams_end_stiffness():
     assert rigidity.riser_stiffness_bound(20.0) == pytest.approx(k / 2, rel=1e-15)  # 1/L
     # under tension T the strip's end stiffness is sqrt(E I T) coth(L / l), l = sqrt(E I / T): its two limits
     ei = 70e9 * 0.05 * 0.003**3 / 12
-    assert rigidity.riser_stiffness_bound(10.0, tension=1e-9) == pytest.approx(ei / 10.0, rel=1e-9)
+    # coth x = 1/x + x/3 + ...: the slack limit to within (L/l)^2 / 3 = L^2 T / (3 E I), 4e-12 here
+    assert rigidity.riser_stiffness_bound(10.0, tension=1e-12) == pytest.approx(ei / 10.0, rel=1e-10)
     assert rigidity.riser_stiffness_bound(1e3, tension=1e4) == pytest.approx(np.sqrt(ei * 1e4), rel=1e-12)
     # issue 33: at the Mars glide (T = m_p g) it is sqrt(7.875 x 12,330) = 312 N m/rad, about 490 times
     # the slack E I / L, and still 0.2 % of the pendulum's own m_p g L2
