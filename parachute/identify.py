@@ -1795,7 +1795,11 @@ def _coning(free, mp: Parachute, mtruth: np.ndarray) -> dict:
             "ms": identify_shooting(cprob)}  # fmt: skip
     res = {"t": cdf.t.to_numpy(), "cost_truth": at_truth, "start": cprob.start[:3],
            "segments": fits["ms"].segments, "defect": fits["ms"].defect,
-           "converged": np.array([f.converged for f in fits.values()])}  # fmt: skip
+           "converged": np.array([f.converged for f in fits.values()]),
+           # how least_squares stopped each fit: its status (1 gtol, 2 ftol, 3 xtol, 4 both) and its
+           # first-order optimality (the scaled gradient's infinity norm) where it stopped
+           "stop_status": np.array([f.solution.status for f in fits.values()]),
+           "optimality": np.array([f.solution.optimality for f in fits.values()])}  # fmt: skip
     for c in ("phi_deg", "theta_deg"):
         res[f"{c}_meas"] = cdf[c].to_numpy()
     for key, f in fits.items():

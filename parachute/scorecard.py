@@ -18,7 +18,7 @@ status that contradicts its rule fails the build (and ``tests/test_scorecard.py`
     set of points; an item that would empty it is not a match.
 ``holds in the model's range``
     As printed it does not hold everywhere (a counterexample exists), but its claim
-    :attr:`Claim.in_range` holds: the statement holds over the range where the model's
+    ``Claim.in_range`` holds: the statement holds over the range where the model's
     fits mean anything, and every counterexample lies outside it.  It carries the
     counterexample, the range and the note; it is not counted as a match.
 ``differs, explained``
@@ -121,8 +121,9 @@ CLAIMS = {
                     "printed z_CG = {table4.zcg_printed:.3f} m against K_1/m = {table4.zcg_k1:.4f} m; with the printed "
                     "value the glide diverges (long +{table4.long_re:.3f} /s, lat +{table4.lat_re:.3f} /s)",
                     "printed-zcg",
-                    "Table 4 contradicts itself: K_1/m and I_yy put the centre of mass 47 m below the canopy, "
-                    "z_CG = -9.186 m 9.2 m above it; the preset uses K_1/m"),
+                    "Table 4 contradicts itself: K_1/m and I_yy put the centre of mass 47 m below O, the canopy's "
+                    "centre of pressure, while the printed z_CG = -9.186 m would put it 9.2 m above O; the preset "
+                    "uses K_1/m"),
     "table6": Claim(_0, "table6.ok", ("table6.K11", "table6.K33"), "K11 = {table6.K11:.4f}, K33 = {table6.K33:.4f}",
                     "ringsail"),
     "fig01": Claim(_0, "fig01.ok", ("fig01.diff",), "3-2-1 angles linearize to Eqs. (38)-(40) (largest difference {fig01.diff:eng})",
@@ -334,7 +335,7 @@ def judge(key: str, claim: Claim, holds: np.ndarray, common: np.ndarray,
     common : numpy.ndarray of bool
         The points of its case where every earlier item counted as a match holds.
     in_range : numpy.ndarray of bool, optional
-        Whether :attr:`Claim.in_range` holds at each point (for a claim that has one).
+        Whether ``Claim.in_range`` holds at each point (for a claim that has one).
 
     Returns
     -------

@@ -367,7 +367,7 @@ def lateral_verdict(eq: Equilibrium) -> str:
 #: The model's range for the lateral rule's stable side (chapter 04): every K_ij in the
 #: paper's 0.2-1 (Section I.A), A_33 < A_11, C_Nα and ρ over the atlas's ranges, I_xx = I_yy
 #: from the all-mass-at-the-centre-of-mass bound m z_CG² to 1.4 times it, and a glide the
-#: Eq. (10) fit describes: C_T(α₀) at least half of C_T0 (near its fitted trim) and |θ₀| ≤ 45°.
+#: Eq. (10) fit describes: C_T(α₀) at least half of C_T0 (near its fitted trim) and a pitch θ₀ within 45°.
 LATERAL_RANGE = {"k11": (0.2, 1.0), "cn_alpha": (0.01, 0.5), "density": (0.05, 2.0), "inertia": (1.0, 1.4),
                  "ct_ratio_min": 0.5, "theta_max_deg": 45.0}  # fmt: skip
 
