@@ -456,7 +456,7 @@ def measure_lateral(p) -> dict:
         ``lat_re``, ``lat_im`` (the growing pair [1/s]), ``lat_duration`` [s], ``lat_start_deg``
         and ``lat_end_deg`` (φ' at the start and the linear envelope at the end), ``lat_exit``
         (first time the flight leaves the 1 % band, ``inf`` if never), ``sim_period`` [s] and
-        ``lat_ok``: the pair grows, the flight follows e^{A_lat t} x'_0 within 1 % for the
+        ``lat_ok``: the pair grows, the flight follows exp(A_lat t) x'_0 within 1 % for the
         whole window and its period is the pair's within 1 %.
 
     Notes

@@ -73,6 +73,9 @@ REPR = re.compile(r"<matplotlib\.|\bText\(-?\d|<Figure size|\bat 0x[0-9a-f]{6,}>
 RAW_TEX = re.compile(r"\\\(|\\\)|\\\[|\\\]|\$[^$\s][^$]*\$|\\(?:alpha|mathrm|frac|lambda|rho|theta|phi)\b|"
                      r"[A-Za-z]_\{|\^\{|\b[A-Z] \{\d+\}")  # fmt: skip
 NAN = re.compile(r"(?<![\w.])(?:NaN|nan)(?![\w(])")
+# notebook noise a reader should not see (issue 34): a pandas Series' dtype line, a negative zero,
+# an infinity in a table, and a zero written in scientific notation
+NOISE = re.compile(r"\bdtype: \w+|(?<![\w.])[-−]0\.0+(?![\d])|(?<![\w.])[-−]?(?:inf|∞)(?![\w])|(?<![\d.])0\.0 × 10")
 E_NOTATION = re.compile(r"(?<![\w.])[-+−]?\d+(?:\.\d+)?[eE][-+−]?\d+\b")
 
 # In the page: the text a reader reads, by region.  Code (cell inputs, literal blocks and
@@ -251,6 +254,10 @@ def measure(site, page: str, width: int) -> dict:
             "posters": pg.locator(".rerun-poster").count(),
             "buttons": pg.locator("button.rerun-load").all_inner_texts(),
             "iframes": pg.locator("iframe.rerun-viewer").count(),
+            # MathJax writes what it cannot typeset as <mjx-merror> (issue 34: \tag inside split)
+            "math_errors": pg.locator("article mjx-merror").all_inner_texts(),
+            "links": pg.evaluate("() => Array.from(document.querySelectorAll('article a[href^=\"http\"]'))"
+                                 ".map((a) => ({href: a.getAttribute('href'), text: a.innerText.trim()}))"),
         }
         # the whole page at the desktop width; the first screen on a phone
         pg.screenshot(path=str(_shot_name(page, width)), full_page=width == WIDTHS[0], timeout=120_000)
@@ -282,6 +289,10 @@ def _image_key(src: str) -> str:
     (NAN, "nano and NaNo", "value NaN here"),
     (E_NOTATION, "Eq. 3e and 2.5 m/s, 1e", "-6.0707e-16"),
     (E_NOTATION, "table 1 entry", "0e+00"),
+    (NOISE, "K₁₁ = -0.0412 and 0.05 × 10⁻³; informal", "Name: x, dtype: float64"),
+    (NOISE, "the infinite-mass limit", "-0.0000"),
+    (NOISE, "an inflow", "left the band at inf s"),
+    (NOISE, "10.0 × 10⁻¹²", "0.0 × 10⁻¹² /deg"),
 ])  # fmt: skip
 def test_patterns_catch_their_defect(pattern, good, bad):
     assert not pattern.search(good), good
@@ -384,6 +395,29 @@ def test_no_nan_or_e_notation(site, page):
     text = measure(site, page, WIDTHS[0])["text"]["outputs"]
     found = sorted({m.group(0) for m in NAN.finditer(text)} | {m.group(0) for m in E_NOTATION.finditer(text)})
     assert not found, f"{page}: NaN or e-notation in outputs, tables or glued numbers: {found[:12]}"
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_no_notebook_noise(site, page):
+    text = measure(site, page, WIDTHS[0])["text"]["outputs"]
+    found = sorted({m.group(0) for m in NOISE.finditer(text)})
+    assert not found, f"{page}: dtype lines, negative zeros, infinities or 0.0 x 10^n in outputs: {found[:12]}"
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_every_equation_renders(site, page):
+    errors = measure(site, page, WIDTHS[0])["math_errors"]
+    assert not errors, f"{page}: MathJax could not typeset: {errors[:3]}"
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_no_link_made_from_a_word(site, page):
+    """Linkify turned item keys such as sec4.cn_alpha_min into links to sec4.cn (issue 34): an
+    external link must be one the source wrote, not a word that looks like a domain."""
+    bogus = [a for a in measure(site, page, WIDTHS[0])["links"]
+             if a["text"] and a["href"].rstrip("/") in (f"http://{a['text']}", f"https://{a['text']}")
+             and "://" not in a["text"] and not a["text"].startswith("www.")]
+    assert not bogus, f"{page}: links made from words: {bogus[:5]}"
 
 
 @pytest.mark.parametrize("width", WIDTHS)
