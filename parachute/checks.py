@@ -9,7 +9,9 @@ so nbval and the book build fail, and otherwise returns one line for the page, s
 
 from __future__ import annotations
 
-__all__ = ["Checks", "ChecksFailed", "sci"]
+import math
+
+__all__ = ["Checks", "ChecksFailed", "sci", "shown"]
 
 
 class ChecksFailed(AssertionError):
@@ -116,3 +118,36 @@ def sci(x: float, digits: int = 1) -> str:
     if e == 0:
         return _Text(mantissa)
     return _Text(f"{mantissa} × 10{str(e).translate(_SUPERSCRIPT)}")
+
+
+def shown(x, digits: int = 4, thousands: bool = False) -> str:
+    """A table cell for a reader: ``digits`` decimals, no negative zero, "—" where undefined.
+
+    A rounding residue (``-1e-17``) prints as ``0.0000``, not ``-0.0000``; an infinite or
+    undefined value (the doubling time of a decaying mode, a damping ratio of a zero root)
+    prints as "—".
+
+    Parameters
+    ----------
+    x : float
+        The value.
+    digits : int, optional
+        Decimals.
+    thousands : bool, optional
+        Group the integer part with commas.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> shown(-1e-17), shown(float("inf")), shown(56087879.5273, 0, thousands=True)
+    ('0.0000', '—', '56,087,880')
+    """
+    x = float(x)
+    if not math.isfinite(x):
+        return "—"
+    r = round(x, digits) + 0.0  # + 0.0 turns -0.0 into 0.0
+    return f"{r:,.{digits}f}" if thousands else f"{r:.{digits}f}"
+
