@@ -448,6 +448,50 @@ def test_scorecard_notes_visible(site, width):
                                  f"notes cut off or hidden: {notes['hidden'][:5]}")  # fmt: skip
 
 
+_CONTRAST_JS = """
+() => Array.from(document.querySelectorAll("article .sc-note, article .sc-counts")).map((el) => {
+  const st = getComputedStyle(el);
+  let bg = st.backgroundColor, a = el;
+  while (bg === "rgba(0, 0, 0, 0)" && a.parentElement) { a = a.parentElement; bg = getComputedStyle(a).backgroundColor; }
+  return {fg: st.color, bg: bg, text: el.innerText.trim().slice(0, 40)};
+})
+"""
+
+
+def _luminance(rgb: str) -> float:
+    """WCAG relative luminance of a CSS ``rgb(...)``/``rgba(...)`` colour."""
+    r, g, b = (float(v) / 255 for v in re.findall(r"[\d.]+", rgb)[:3])
+    lin = [c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4 for c in (r, g, b)]
+    return 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2]
+
+
+def _contrast(fg: str, bg: str) -> float:
+    hi, lo = sorted((_luminance(fg), _luminance(bg)), reverse=True)
+    return (hi + 0.05) / (lo + 0.05)
+
+
+def test_contrast_helper():
+    assert _contrast("rgb(0, 0, 0)", "rgb(255, 255, 255)") == pytest.approx(21.0)
+    assert _contrast("rgb(200, 200, 200)", "rgb(255, 248, 225)") < 2
+
+
+@pytest.mark.parametrize("theme", ["light", "dark"])
+def test_scorecard_boxes_are_readable_in_both_themes(site, theme):
+    """Issue 34: in dark mode the note boxes were light grey on cream.  WCAG AA asks 4.5:1."""
+    base, ctx, _ = site
+    pg = ctx.new_page()
+    try:
+        pg.add_init_script(f"localStorage.setItem('theme', '{theme}'); localStorage.setItem('mode', '{theme}');")
+        pg.goto(f"{base}/book/scorecard.html", wait_until="load")
+        pg.evaluate(f"() => document.documentElement.setAttribute('data-theme', '{theme}')")
+        boxes = pg.evaluate(_CONTRAST_JS)
+    finally:
+        pg.close()
+    assert boxes, "the scorecard has no note or count boxes"
+    poor = [(b["text"], round(_contrast(b["fg"], b["bg"]), 2)) for b in boxes if _contrast(b["fg"], b["bg"]) < 4.5]
+    assert not poor, f"{theme} theme: {len(poor)} of {len(boxes)} boxes below 4.5:1 contrast: {poor[:4]}"
+
+
 # ---------------------------------------------------------------- the embedded viewer
 
 
