@@ -1811,7 +1811,8 @@ def _coning(free, mp: Parachute, mtruth: np.ndarray) -> dict:
     return res
 
 
-def study(seeds: int = 40, n_posterior: int = 10_000, progress: Callable[[str], None] | None = None) -> dict:
+def study(seeds: int = 40, n_posterior: int = 10_000, progress: Callable[[str], None] | None = None,
+          headline_seeds: int = 0) -> dict:  # fmt: skip
     """Everything the chapter "Can the apparent inertia be measured?" shows.
 
     Parameters
@@ -1822,6 +1823,10 @@ def study(seeds: int = 40, n_posterior: int = 10_000, progress: Callable[[str], 
         Posterior samples after burn-in.
     progress : callable, optional
         Called with the name of each part as it starts.
+    headline_seeds : int
+        Twins of the coverage study of the headline case (the 20 s Earth drop, start
+        velocities known, the rest estimated), on seeds none of the other parts uses; 0
+        leaves it out.
 
     Returns
     -------
@@ -1866,6 +1871,15 @@ def study(seeds: int = 40, n_posterior: int = 10_000, progress: Callable[[str], 
         zs.append((f.values - truth) / f.sd)
         hits += np.abs(zs[-1]) <= 1.959964
     out["coverage"] = {"seeds": seeds, "hits": hits, "z": np.array(zs)}
+    if headline_seeds:
+        say("coverage of the headline case")
+        zs, hits = [], np.zeros(3, int)
+        for s in range(headline_seeds):
+            d = twin("baseline", start=RELEASE, rng=20_000 + s)
+            f = identify(d, "baseline", free, start={k: RELEASE[k] for k in ("u", "v", "w")}, restarts=0)
+            zs.append((f.values[:3] - truth) / f.sd[:3])
+            hits += np.abs(zs[-1]) <= 1.959964
+        out["coverage_headline"] = {"seeds": headline_seeds, "hits": hits, "z": np.array(zs)}
     say("mars")
     mp = get_preset("mars-ringsail").params
     mtruth = np.array([_value(mp, n) for n in free])
@@ -1905,7 +1919,7 @@ def study(seeds: int = 40, n_posterior: int = 10_000, progress: Callable[[str], 
 
 
 #: The chapter's study as written in code: the arguments of :func:`parachute.identify.study`.
-STUDY_SETTINGS = {"seeds": 40, "n_posterior": 10_000}
+STUDY_SETTINGS = {"seeds": 40, "n_posterior": 10_000, "headline_seeds": 200}
 
 
 def study_spec() -> dict:
@@ -1937,13 +1951,16 @@ def study_compute(spec: dict, progress=None) -> tuple[dict, dict]:
     """
     import numpy as np
 
-    res = study(seeds=int(spec["seeds"]), n_posterior=int(spec["n_posterior"]), progress=progress)
+    res = study(seeds=int(spec["seeds"]), n_posterior=int(spec["n_posterior"]), progress=progress,
+                headline_seeds=int(spec.get("headline_seeds", 0)))  # fmt: skip
     arrays, meta = {"truth": np.asarray(res["truth"])}, {"free": res["free"], "design": [
         [r[0], r[1], *(float(x) for x in r[2:])] for r in res["design"]]}  # fmt: skip
     meta["channels"] = res["earth"].pop("channels")
     meta["profile"] = {k: res["profile"].pop(k) for k in ("name", "other")}
     meta["profile"]["corr"] = float(res["profile"].pop("corr"))
-    for sec in ("earth", "short", "profile", "posterior", "coverage", "mars", "line", "coning"):
+    for sec in ("earth", "short", "profile", "posterior", "coverage", "coverage_headline", "mars", "line", "coning"):
+        if sec not in res:
+            continue
         for name, v in res[sec].items():
             arrays[f"{sec}.{name}"] = np.asarray(v)
     return meta, arrays

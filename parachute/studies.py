@@ -70,7 +70,7 @@ def _ident_compute(spec: dict):
 
 
 def _ident_reduced(spec: dict) -> dict:
-    return {**spec, "seeds": 2, "n_posterior": 400}
+    return {**spec, "seeds": 2, "n_posterior": 400, "headline_seeds": 2}
 
 
 #: Every stored study, by name.

@@ -301,4 +301,5 @@ def test_a_reduced_identify_study_reproduces_the_stored_fits(tmp_path, monkeypat
     sd_short = np.sqrt(np.diag(stored["short"]["cov"]))
     np.testing.assert_array_less(np.abs(fresh["short"]["values"] - stored["short"]["values"]), 0.01 * sd_short)
     assert fresh["coverage"]["z"].shape[1:] == stored["coverage"]["z"].shape[1:]
+    assert fresh["coverage_headline"]["z"].shape == (2, 3) and stored["coverage_headline"]["z"].shape[1:] == (3,)
     assert fresh["posterior"]["samples"].shape[1:] == stored["posterior"]["samples"].shape[1:]
