@@ -41,6 +41,8 @@ sphinx:
     rerun_web: book/_ext
     # inline math in titles, rubrics and table headers as Unicode (sidebars, links)
     plain_titles: book/_ext
+    # the bibliography labelled as the text cites it ("Eaton, 1983")
+    author_year: book/_ext
   config:
     # MathJax 3 from the npm registry, copied into _build/.mathjax at build time (Makefile);
     # rerun's web viewer, extracted from the installed rerun-sdk into _build/.rerun-web
@@ -62,6 +64,7 @@ sphinx:
     autodoc_member_order: bysource
     autodoc_typehints: none
     bibtex_reference_style: author_year
+    bibtex_default_style: author_year_labels
     suppress_warnings: ["mystnb.unknown_mime_type"]
     # -n checks every cross-reference; numpydoc type phrases ("array_like, shape (12,)",
     # "optional", third-party classes) are not targets, so only py:class targets outside
