@@ -46,7 +46,7 @@ from .paper import FIGURES, INPUT_ERRATA, INPUTS, ITEMS, NOT_CHECKABLE, NOTHING_
 __all__ = [
     "STATUSES", "COUNTED_AS_MATCH", "ScorecardError", "Claim", "CLAIMS", "MARS_ENSEMBLE", "mars_ensemble",
     "gap_free_measurements", "judge", "judge_all", "check", "check_coverage", "scorecard", "status_counts",
-    "to_markdown", "book_labels", "inputs_table",
+    "to_markdown", "book_labels", "inputs_table", "notebook_labels", "result_box",
 ]  # fmt: skip
 
 STATUSES = ("match", "match under gap values", "holds in the model's range", "differs, explained",
@@ -777,6 +777,68 @@ def book_labels(root) -> set[str]:
     for nb in (root / "notebooks").glob("*.ipynb"):
         texts += ["".join(c["source"]) for c in json.loads(nb.read_text())["cells"] if c["cell_type"] == "markdown"]
     return {m for t in texts for m in label.findall(t)}
+
+
+def notebook_labels(path) -> set[str]:
+    """MyST labels ``(name)=`` defined in one notebook's markdown cells.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The notebook.
+
+    Returns
+    -------
+    set of str
+    """
+    import json
+    import re
+    from pathlib import Path
+
+    label = re.compile(r"^\(([\w-]+)\)=\s*$", re.M)
+    cells = json.loads(Path(path).read_text(encoding="utf-8"))["cells"]
+    return {m for c in cells if c["cell_type"] == "markdown" for m in label.findall("".join(c["source"]))}
+
+
+def result_box(card: pd.DataFrame, labels) -> str:
+    """A chapter's verdict box: the scorecard's items whose evidence the chapter holds.
+
+    Parameters
+    ----------
+    card : pandas.DataFrame
+        From :func:`scorecard`.
+    labels : set of str
+        The chapter's labels (:func:`notebook_labels`).
+
+    Returns
+    -------
+    str
+        MyST markdown: an admonition with the counts per status and one line per printed
+        source (table, figure, text), its items' statuses and what we find.
+
+    Raises
+    ------
+    ValueError
+        When no item of the scorecard has its evidence in ``labels``.
+    """
+    rows = card[card.evidence.isin(set(labels))]
+    if rows.empty:
+        raise ValueError("no scorecard item has its evidence in these labels")
+    counts = rows.status.value_counts().reindex(list(STATUSES)).dropna().astype(int)
+    head = ", ".join(f"{n} {s}" for s, n in counts.items())
+    lines = [":::{admonition} The verdict, from the scorecard", ":class: tip result-box", "",
+             f"**{len(rows)} items of the paper are measured in this chapter:** {head}.", ""]  # fmt: skip
+    for source, g in rows.groupby("source", sort=False):
+        st = g.status.value_counts()
+        verdict = (f"all {st.index[0]}" if len(st) == 1 and len(g) > 1 else
+                   " · ".join(f"{n} {s}" if len(g) > 1 else s for s, n in st.items()))  # fmt: skip
+        one = g.iloc[0]
+        at = one.get("ours_at_point", "")
+        what = "" if len(g) > 1 else (f"at gap point {int(one.point)}: {_md(at)}" if at else _md(one.ours or ""))
+        lines.append(f"* **{source}**{f' ({len(g)} items)' if len(g) > 1 else ''}: {verdict}"
+                     + (f"; {what}" if what else ""))
+    lines += ["", "Every item, its range over the unprinted inputs and its note: {ref}`scorecard`.", ":::"]
+    return "\n".join(lines)
 
 
 def inputs_table() -> pd.DataFrame:

@@ -492,6 +492,33 @@ def test_scorecard_boxes_are_readable_in_both_themes(site, theme):
     assert not poor, f"{theme} theme: {len(poor)} of {len(boxes)} boxes below 4.5:1 contrast: {poor[:4]}"
 
 
+#: The paper's chapters that measure scorecard items (chapter 06 measures none of its own).
+VERDICT_PAGES = [f"notebooks/{n}.html" for n in ("01_model", "02_equilibrium", "03_longitudinal", "04_lateral",
+                                                   "05_large_disturbances", "07_ringsail_inertia", "08_mars_descent")]
+
+
+@pytest.mark.parametrize("page", VERDICT_PAGES)
+def test_a_paper_chapter_opens_with_its_verdict(site, page):
+    """Issue 34: each paper chapter opens with a result box built from the scorecard, before its
+    overview and its first section."""
+    base, ctx, _ = site
+    pg = ctx.new_page()
+    try:
+        pg.goto(f"{base}/{page}", wait_until="load")
+        order = pg.evaluate("""() => {
+          const art = document.querySelector("article.bd-article");
+          const box = art.querySelector(".result-box");
+          const h2 = art.querySelector("section section h2, h2");
+          const overview = Array.from(art.querySelectorAll("p")).find((p) => /^Overview\./.test(p.innerText));
+          const before = (a, b) => !b || !!(a.compareDocumentPosition(b) & Node.DOCUMENT_POSITION_FOLLOWING);
+          return {box: !!box, text: box ? box.innerText : "", first: box ? before(box, h2) && before(box, overview) : false};
+        }""")
+    finally:
+        pg.close()
+    assert order["box"], f"{page}: no result box"
+    assert order["first"], f"{page}: the result box does not come before the overview and the first section"
+    assert "items of the paper are measured in this chapter" in order["text"] and any(ch.isdigit() for ch in order["text"])
+
 # ---------------------------------------------------------------- the embedded viewer
 
 
