@@ -203,3 +203,19 @@ def test_the_scorecard_builds_from_the_cache_and_counts_every_status():
     assert len(gap_rows) and (gap_rows.ours_at_point.str.len() > 0).all()
     md = S.to_markdown(card)
     assert md.count("sc-item") == len(card) and "{ref}`" in md
+
+
+def test_a_chapter_verdict_box_lists_its_items_with_their_statuses():
+    """Issue 34: the verdict box of chapter 08 names the Mars figures, their statuses and counts."""
+    card = S.scorecard()
+    labels = S.notebook_labels(ROOT / "notebooks" / "08_mars_descent.ipynb")
+    box = S.result_box(card, labels)
+    mine = card[card.evidence.isin(labels)]
+    assert box.startswith(":::{admonition}") and box.rstrip().endswith(":::")
+    assert f"**{len(mine)} items of the paper are measured in this chapter:**" in box
+    for source in mine.source.unique():
+        assert f"**{source}**" in box
+    for status, n in mine.status.value_counts().items():
+        assert f"{n} {status}" in box
+    with pytest.raises(ValueError, match="no scorecard item"):
+        S.result_box(card, {"no-such-label"})
