@@ -442,20 +442,23 @@ def _path_angle_deg(tr, i: int) -> float:
 LATERAL_CHECK = {"periods": 3, "min_duration": 150.0, "end_deg": 0.1, "max_start_deg": 1e-3, "band": 0.01}
 
 
-def measure_lateral(p) -> dict:
+def measure_lateral(p, start_deg: float | None = None) -> dict:
     """Section V.B's lateral pair at the 8 km glide, against a small-disturbance flight.
 
     Parameters
     ----------
     p : Parachute
         The ringsail at one gap point (constant density: ``p.density``).
+    start_deg : float, optional
+        φ'_0 [deg] instead of :data:`LATERAL_CHECK`'s (the old check's 0.001°, say).
 
     Returns
     -------
     dict
         ``lat_re``, ``lat_im`` (the growing pair [1/s]), ``lat_duration`` [s], ``lat_start_deg``
         and ``lat_end_deg`` (φ' at the start and the linear envelope at the end), ``lat_exit``
-        (first time the flight leaves the 1 % band, ``inf`` if never), ``sim_period`` [s] and
+        (first time the flight leaves the 1 % band, ``inf`` if never), ``lat_exit_deg`` (the
+        linear envelope of φ' there, NaN if never), ``sim_period`` [s] and
         ``lat_ok``: the pair grows, the flight follows exp(A_lat t) x'_0 within 1 % for the
         whole window and its period is the pair's within 1 %.
 
@@ -478,7 +481,7 @@ def measure_lateral(p) -> dict:
     period = 2 * np.pi / abs(lam.imag)
     duration = max(c["min_duration"], c["periods"] * period)
     growth = float(np.exp(max(lam.real, 0.0) * duration))
-    start = min(c["max_start_deg"], c["end_deg"] / growth) * DEG
+    start = (min(c["max_start_deg"], c["end_deg"] / growth) if start_deg is None else float(start_deg)) * DEG
     x0 = rm.equilibrium.state(h=8000.0)
     x0[IDX["phi"]] += start
     small = fly(p, x0, duration, 0.05, atol=1e-6 * start)
@@ -486,6 +489,8 @@ def measure_lateral(p) -> dict:
     out = {"lat_re": float(lam.real), "lat_im": float(lam.imag), "lat_duration": float(duration),
            "lat_start_deg": float(start / DEG), "lat_end_deg": float(np.max(np.abs(lin[:, 3])) / DEG),
            "lat_exit": R.linear_regime_exit(small.t, small["phi"], lin[:, 3], c["band"])}
+    env = np.maximum.accumulate(np.abs(lin[:, 3]))
+    out["lat_exit_deg"] = float(np.interp(out["lat_exit"], small.t, env) / DEG) if np.isfinite(out["lat_exit"]) else np.nan
     try:
         out["sim_period"] = R.zero_crossing_period(small.t, small["p"])
     except ValueError:  # fewer than two upward crossings: no period to compare
