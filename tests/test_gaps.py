@@ -170,3 +170,30 @@ def test_every_gap_point_keeps_every_printed_input_within_its_printed_digits(cas
             assert abs(ours - value) <= _half_unit(printed) * (1 + 1e-12), f"{case} point {row.name}: {key} = {ours}"
         if case == "mars":
             assert p.ixx == p.iyy  # axisymmetric
+
+
+def test_the_k0_requirement_is_nonzero_below_the_old_search_floor():
+    # Fig. 7's "nonzero" is an eigenvalue at a vanishing slope, not a search floor: with no
+    # canopy mass the k = 0 requirement is ~1e-5 /deg, below the boundary search's default
+    # 1e-4 floor, and it is a true boundary (unstable just below, stable just above)
+    from parachute.analysis.stability import max_real_long, min_cn_alpha
+
+    pts = G.gap_points("baseline")
+    row = pts[(pts.kind == "corner") & (pts.canopy_mass == pts.canopy_mass.min())].iloc[0]
+    p0 = G.params_at("baseline", row)[0].replace(density=1.0, ai_scale=0.0)
+    assert max_real_long(p0.replace(cn_alpha=G.VANISHING_CN_ALPHA)) > 0
+    c0 = min_cn_alpha(p0, lo=G.VANISHING_CN_ALPHA)
+    assert 1e-6 < c0 < 1e-4
+    assert max_real_long(p0.replace(cn_alpha=0.99 * c0)) > 0 > max_real_long(p0.replace(cn_alpha=1.01 * c0))
+    assert G.fig07_small_but_nonzero(max_real_long(p0.replace(cn_alpha=G.VANISHING_CN_ALPHA)), c0, 0.012)
+    assert not G.fig07_small_but_nonzero(-1e-3, c0, 0.012)  # stable at a vanishing slope: zero requirement
+    assert not G.fig07_small_but_nonzero(1e-3, 0.007, 0.012)  # more than half: not small
+
+
+def test_fig10_holds_needs_a_stable_case_that_still_decays():
+    assert G.fig10_holds(-0.08, -0.07, 6.5, 0.1)
+    assert not G.fig10_holds(0.01, -0.07, 6.5, 0.1)  # not the stable case
+    assert not G.fig10_holds(-0.08, 0.01, 6.5, 0.1)  # the 10 deg run grows
+    assert not G.fig10_holds(-0.08, -0.07, 0.5, 0.1)  # not slower
+    assert not G.fig10_holds(-0.08, -0.07, 30.0, 0.1)  # more than 'somewhat'
+    assert not G.fig10_holds(-0.08, -0.07, 6.5, 6.0)  # period not 'very similar'

@@ -159,3 +159,39 @@ def test_paper_table_is_complete():
         assert isinstance(decimals, int) and decimals >= 0
         assert source
         assert math.isfinite(value)
+
+
+def test_a_linear_system_shows_no_slowdown_at_any_amplitude():
+    # the difference of two fitted rates over one window cancels the modes' mix exactly when
+    # the response is linear: ten times the start gives ten times every extremum
+    import numpy as np
+
+    from parachute.analysis import response as R
+    from parachute.analysis.stability import analyze
+
+    rep = analyze(BASELINE.replace(density=1.0, cn_alpha=0.015))
+    t = np.arange(0.0, 30.0, 0.02)
+    lam = R.dominant_oscillatory(rep.linear.a_long).real
+    fits = []
+    for amp in (1.0, 10.0):
+        y = R.linear_response(rep.linear.a_long, np.array([0.0, 0.0, 0.0, np.radians(amp)]), t)[:, 3]
+        fits.append(R.envelope_fit(t, y, 2.5, 12.0))
+    s = R.slowdown(*fits, lam)
+    assert abs(s.rate) < 1e-12 and abs(s.period_change) < 1e-12
+    with pytest.raises(ValueError, match="different windows"):
+        R.slowdown(fits[0], R.envelope_fit(t, y, 12.0, 25.0), lam)
+    assert np.isnan(R.slowdown(*fits, 0.01).relative)  # no decay to compare with
+
+
+def test_fig10_decays_more_slowly_while_large():
+    from parachute.analysis import response as R
+    from parachute.analysis.stability import analyze
+    from parachute.repro.runs import pitching_runs
+
+    runs = pitching_runs(duration=60.0, dt=0.02)
+    rep = analyze(BASELINE.replace(density=1.0, cn_alpha=0.015))
+    lam = R.dominant_oscillatory(rep.linear.a_long).real
+    f8, f10 = (R.envelope_fit(runs[k].t, runs[k]["theta"] - rep.equilibrium.theta, 2.5, 12.0)
+               for k in ("fig08", "fig10"))  # fmt: skip
+    s = R.slowdown(f8, f10, lam)
+    assert s.rate > 0 and 0.01 < s.relative < 0.25

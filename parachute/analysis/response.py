@@ -20,6 +20,8 @@ __all__ = [
     "EnvelopeFit",
     "extrema",
     "envelope_fit",
+    "Slowdown",
+    "slowdown",
     "zero_crossings",
     "zero_crossing_period",
     "linear_response",
@@ -128,6 +130,72 @@ def envelope_fit(
     period = float(2.0 * np.mean(np.diff(tp)))
     rms = float(np.sqrt(res[0] / len(tp))) if len(res) else 0.0
     return EnvelopeFit(rate, period, -rate * period, int(len(tp)), rms, float(tp[0]), float(tp[-1]))
+
+
+@dataclass(frozen=True)
+class Slowdown:
+    """How much more slowly a large disturbance decays than a small one, over one window.
+
+    Attributes
+    ----------
+    rate : float
+        σ_large − σ_small [1/s]: positive when the large disturbance decays more slowly.
+    relative : float
+        ``rate / |Re λ|`` [-], against the linear mode's exact rate (NaN when Re λ ≥ 0:
+        no decay to compare with).
+    period_change : float
+        period_large / period_small − 1 [-].
+    """
+
+    rate: float
+    relative: float
+    period_change: float
+
+
+def slowdown(small: EnvelopeFit, large: EnvelopeFit, re_lambda: float) -> Slowdown:
+    """Compare two envelope fits of one system, a small and a large disturbance.
+
+    Both fits should cover the same window.  There the modes that have not died out
+    yet are mixed into both runs alike (to first order in the small run's amplitude),
+    so the *difference* of the two rates measures the large run's own slowdown; the
+    ratio of the two fitted rates does not, since the small run's fitted rate is not
+    its mode's rate while the modes mix, and passes through zero near the stability
+    boundary.  The difference is therefore scaled by the linear mode's exact rate.
+
+    Parameters
+    ----------
+    small, large : EnvelopeFit
+        Fits of the small and the large disturbance over the same window.
+    re_lambda : float
+        Re λ of the linear oscillatory mode [1/s].
+
+    Returns
+    -------
+    Slowdown
+
+    Raises
+    ------
+    ValueError
+        If the two fits cover different windows.
+
+    Examples
+    --------
+    >>> a = EnvelopeFit(-0.10, 5.0, 0.5, 5, 0.0, 2.5, 12.0)
+    >>> b = EnvelopeFit(-0.09, 5.1, 0.46, 5, 0.0, 2.5, 12.0)
+    >>> s = slowdown(a, b, -0.1)
+    >>> round(s.rate, 6), round(s.relative, 6), round(s.period_change, 6)
+    (0.01, 0.1, 0.02)
+    """
+    if abs(small.t_from - large.t_from) > 0.5 * max(small.period, large.period) or abs(
+        small.t_to - large.t_to
+    ) > 0.5 * max(small.period, large.period):
+        raise ValueError(
+            f"slowdown: the fits cover different windows ({small.t_from:.3g}-{small.t_to:.3g} s "
+            f"and {large.t_from:.3g}-{large.t_to:.3g} s)"
+        )
+    rate = large.rate - small.rate
+    relative = rate / abs(re_lambda) if re_lambda < 0 else float("nan")
+    return Slowdown(float(rate), float(relative), float(large.period / small.period - 1.0))
 
 
 def zero_crossings(t: np.ndarray, y: np.ndarray) -> np.ndarray:

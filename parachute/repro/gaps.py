@@ -33,7 +33,7 @@ from ..io.cache import load as load_record
 __all__ = [
     "Gap", "GAPS", "CASES", "START_SPREAD", "SAMPLE", "gaps_of", "gap_points", "params_at",
     "STUDY", "fly", "measure_baseline", "measure_lateral", "LATERAL_CHECK", "measure_mars", "inertia_margin", "sweep", "study_spec", "study_compute", "frames", "load",
-    "gaps_table",
+    "gaps_table", "FIG10_WINDOW", "fig10_holds", "VANISHING_CN_ALPHA", "fig07_small_but_nonzero",
 ]  # fmt: skip
 
 
@@ -327,9 +327,36 @@ def _measure_fig11(p, m: dict) -> None:
     m["fig11.ok"] = m["fig11.cycle_change_pct"] < 1.0  # a limit cycle: amplitude steady to 1 % over 20 s
 
 
+#: A vanishing normal-force slope [1/deg]: where a requirement that is "nonzero" must be unstable.
+VANISHING_CN_ALPHA = 1e-6
+
+
+def fig07_small_but_nonzero(re_vanishing: float, at_k0: float, at_k1: float) -> bool:
+    """Fig. 7's words at k = 0 as a test: the requirement is "small but nonzero".
+
+    *Nonzero*: without apparent inertia the glide is unstable at a vanishing
+    C_Nα (:data:`VANISHING_CN_ALPHA`), so some positive slope is required; this is an
+    eigenvalue, not a boundary search's floor.  *Small*: less than half the k = 1
+    requirement, so the apparent inertia supplies most of it (the paper: it "greatly"
+    increases the requirement).
+
+    Parameters
+    ----------
+    re_vanishing : float
+        max Re λ of A_long at k = 0 and C_Nα = :data:`VANISHING_CN_ALPHA` [1/s].
+    at_k0, at_k1 : float
+        The minimum C_Nα at k = 0 and k = 1 [1/deg].
+
+    Returns
+    -------
+    bool
+    """
+    return bool(re_vanishing > 0 and 0 < at_k0 < 0.5 * at_k1)
+
+
 def _measure_figs6_7(p1, m: dict) -> None:
     """Figs. 6-7: the boundary against density and against the apparent-inertia scale."""
-    from ..analysis.stability import BoundaryNotFoundError, boundary, min_cn_alpha
+    from ..analysis.stability import BoundaryNotFoundError, boundary, max_real_long, min_cn_alpha
 
     # Figs. 6-7
     d = boundary(p1, "density", np.linspace(0.05, 1.5, 8))
@@ -338,14 +365,44 @@ def _measure_figs6_7(p1, m: dict) -> None:
     k = boundary(p1, "ai_scale", np.linspace(0.25, 2.0, 8))
     fit = np.polyval(np.polyfit(k.ai_scale, k.cn_alpha_min, 1), k.ai_scale)
     m["fig07.residual_pct"] = float(100 * np.max(np.abs(fit - k.cn_alpha_min)) / np.ptp(k.cn_alpha_min))
+    p0 = p1.replace(ai_scale=0.0)
+    m["fig07.re_vanishing"] = max_real_long(p0.replace(cn_alpha=VANISHING_CN_ALPHA))
     try:
-        m["fig07.at_k0"] = min_cn_alpha(p1.replace(ai_scale=0.0))
+        m["fig07.at_k0"] = min_cn_alpha(p0, lo=VANISHING_CN_ALPHA)
     except BoundaryNotFoundError:  # stable for every C_N_alpha: no requirement at k = 0
         m["fig07.at_k0"] = 0.0
     m["fig07.at_k1"] = m["sec4.cn_alpha_min"]
-    # "nearly linear": the straight line misses no point by more than 5 % of the range;
-    # "small but nonzero": above the 1e-4 /deg floor of the boundary search, below half the k = 1 value
-    m["fig07.ok"] = bool(m["fig07.residual_pct"] < 5 and 1e-4 < m["fig07.at_k0"] < 0.5 * m["fig07.at_k1"])
+    # "nearly linear": the straight line misses no point by more than 5 % of the range
+    m["fig07.ok"] = bool(m["fig07.residual_pct"] < 5
+                         and fig07_small_but_nonzero(m["fig07.re_vanishing"], m["fig07.at_k0"], m["fig07.at_k1"]))
+
+
+#: The window of Fig. 10's comparison [s]: after the first extremum, while the 10° run is large.
+FIG10_WINDOW = (2.5, 12.0)
+
+
+def fig10_holds(re_lambda: float, rate_large: float, slower_pct: float, period_change_pct: float) -> bool:
+    """Fig. 10's words as a test: "very similar ... the damping somewhat slower ... still stable".
+
+    The stable case (Re λ < 0) whose 10° run still decays, more slowly than the 1° run by
+    1-25 % of |Re λ| ("somewhat"), with the period within 5 % ("very similar").
+
+    Parameters
+    ----------
+    re_lambda : float
+        Re λ of the oscillatory longitudinal mode [1/s].
+    rate_large : float
+        The 10° run's fitted envelope rate [1/s].
+    slower_pct : float
+        :func:`parachute.analysis.response.slowdown`'s ``relative``, in per cent.
+    period_change_pct : float
+        The period's change, in per cent.
+
+    Returns
+    -------
+    bool
+    """
+    return bool(re_lambda < 0 and rate_large < 0 and 1 < slower_pct < 25 and abs(period_change_pct) < 5)
 
 
 def _measure_figs8_10(p, p15, p10, rep15, rep10, m: dict) -> None:
@@ -368,15 +425,19 @@ def _measure_figs8_10(p, p15, p10, rep15, rep10, m: dict) -> None:
         lam = R.dominant_oscillatory(rep.linear.a_long)
         m[f"{key}.rate"], m[f"{key}.re"] = f.rate, lam.real
     m["fig08.ok"] = bool(m["fig08.rate"] < 0 and abs(m["fig08.rate"] / m["fig08.re"] - 1) < 0.01)
-    # Fig. 10 against Fig. 8 while the 10 deg run is large: the first 12 s, after the first extremum
+    # Fig. 10 against Fig. 8 while the 10 deg run is large: the first 12 s, after the first extremum.
+    # The two rates' difference over the same window, against the exact linear rate (response.slowdown)
+    early = {}
     for key in ("fig08", "fig10"):
         tr = runs[key]
-        f = R.envelope_fit(tr.t, tr["theta"] - rep15.equilibrium.theta, 2.5, 12.0)
-        m[f"{key}.rate_early"], m[f"{key}.period_early"] = f.rate, f.period
-    m["fig10.slower_pct"] = float(100 * (1 - m["fig10.rate_early"] / m["fig08.rate_early"]))
-    m["fig10.period_change_pct"] = float(100 * (m["fig10.period_early"] / m["fig08.period_early"] - 1))
-    # "very similar, damping somewhat slower": slower by 1-25 %, period within 5 %
-    m["fig10.ok"] = bool(1 < m["fig10.slower_pct"] < 25 and abs(m["fig10.period_change_pct"]) < 5)
+        early[key] = R.envelope_fit(tr.t, tr["theta"] - rep15.equilibrium.theta, *FIG10_WINDOW)
+        m[f"{key}.rate_early"], m[f"{key}.period_early"] = early[key].rate, early[key].period
+    slow = R.slowdown(early["fig08"], early["fig10"], m["fig08.re"])
+    m["fig10.slowdown"] = slow.rate
+    m["fig10.slower_pct"] = 100 * slow.relative
+    m["fig10.period_change_pct"] = 100 * slow.period_change
+    m["fig10.ok"] = fig10_holds(m["fig08.re"], m["fig10.rate_early"], m["fig10.slower_pct"],
+                                m["fig10.period_change_pct"])  # fmt: skip
     tr9 = runs["fig09"]
     lin = R.linear_response(rep10.linear.a_long, np.array([0.0, 0.0, 0.0, 1.0 * DEG]), tr9.t)
     dev9 = tr9["theta"] - rep10.equilibrium.theta

@@ -137,20 +137,23 @@ CLAIMS = {
     "fig06": Claim(_B, "fig06.ok", ("fig06.rise",), "rises monotonically, x{fig06.rise:.2f} from rho = 0.05 to 1.5",
                    "fig6-fig7-claims"),
     "fig07": Claim(_B, "fig07.ok", ("fig07.residual_pct", "fig07.at_k0"),
-                   "straight-line residual {fig07.residual_pct:.1f} % of the range; {fig07.at_k0:.4f} /deg at k = 0 "
+                   "straight-line residual {fig07.residual_pct:.1f} % of the range; {fig07.at_k0:.2e} /deg at k = 0 "
                    "(k = 1: {fig07.at_k1:.4f})", "fig6-fig7-claims",
-                   "the k = 0 value needs inertia beyond m z_CG^2: with all mass at the centre of mass the "
-                   "point mass is stable for any C_N_alpha"),
+                   "'nonzero': without apparent inertia the glide is unstable at a vanishing C_N_alpha (an "
+                   "eigenvalue, no search floor); 'small': under half the k = 1 requirement. With no canopy mass "
+                   "the k = 0 requirement falls to about 1e-5 /deg, still nonzero"),
     "fig08": Claim(_B, "fig08.ok", ("fig08.rate",), "envelope {fig08.rate:.4f} /s vs Re lambda {fig08.re:.4f} /s",
                    "decay-rates"),
     "fig09": Claim(_B, "fig09.ok", ("fig09.rate", "fig09.exit"),
                    "grows at {fig09.rate:.4f} /s (Re lambda {fig09.re:.4f}); leaves the linear regime at "
                    "t = {fig09.exit:.1f} s", "fig9-linear-exit", "run longer, it joins the Fig. 11 limit cycle"),
-    "fig10": Claim(_B, "fig10.ok", ("fig10.slower_pct", "fig10.period_change_pct"),
-                   "over 2.5-12 s the envelope decays {fig10.slower_pct:.1f} % slower than Fig. 8's; period "
-                   "{fig10.period_change_pct:.2f} % longer", "decay-rates",
-                   "'somewhat slower' read as 1-25 % slower with the period within 5 %, measured while the 10 deg "
-                   "run is still large"),
+    "fig10": Claim(_B, "fig10.ok", ("fig10.slowdown", "fig10.slower_pct", "fig10.period_change_pct"),
+                   "over 2.5-12 s the envelope decays {fig10.slowdown:.4f} /s slower than Fig. 8's "
+                   "({fig10.slower_pct:.1f} % of |Re lambda|); period {fig10.period_change_pct:.2f} % longer",
+                   "decay-rates",
+                   "'somewhat slower' read as 1-25 % of the linear |Re lambda| slower, with the period within 5 %, "
+                   "measured while the 10 deg run is still large: the two rates' difference over the same window "
+                   "(where the decaying modes mix into both runs alike), not their ratio"),
     "fig11": Claim(_B, "fig11.ok", ("sec4.theta_amplitude_deg", "fig11.cycle_change_pct"),
                    "limit cycle +-{sec4.theta_amplitude_deg:.1f} deg, amplitude steady to {fig11.cycle_change_pct:eng} %",
                    "sensitivity-gaps"),
