@@ -1,10 +1,11 @@
 # Two commands do all the set-up on a fresh machine:
 #   make book   build the executable book into _build/html (warnings are errors)
 #   make test   create or update .venv and run every test (unit tests + nbval + browser)
-# and four more to read and re-run it:
+# and five more to read and re-run it:
 #   make serve      serve _build/html on 127.0.0.1 (the embedded 3D viewer needs HTTP)
 #   make lab        JupyterLab on 127.0.0.1 with the live rerun viewer, offline
 #   make reproduce  execute every notebook; figures (PNG + SVG) and the scorecard CSV
+#   make pdf        the whole book as one PDF (_build/pdf/parachute.pdf), offline
 PYTHON ?= python3
 VENV   ?= .venv
 PY     := $(VENV)/bin/python
@@ -22,7 +23,7 @@ export PARACHUTE_STATIC := 1
 # over a tracked file
 export PARACHUTE_CACHE_DIR ?= $(CURDIR)/_build/cache
 
-.PHONY: venv test test-fast test-portability test-browser book book-full book-clean webviewer serve lab reproduce bench clean
+.PHONY: venv test test-fast test-portability test-browser book book-full book-clean pdf webviewer serve lab reproduce bench clean
 
 $(STAMP): pyproject.toml requirements-lock.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -88,6 +89,12 @@ webviewer: venv
 ## build the book; notebooks re-execute only when changed (jupyter-cache)
 book: venv $(MATHJAX_DIR)/mathjax/tex-chtml.js webviewer
 	$(VENV)/bin/jupyter-book build . --builder html -W -n --keep-going
+
+## the whole book as one PDF, offline: one HTML page (notebooks from the execution cache) printed
+## by headless Chromium (tools/pdf.py); no LaTeX needed
+pdf: venv $(MATHJAX_DIR)/mathjax/tex-chtml.js webviewer
+	$(VENV)/bin/jupyter-book build . --builder singlehtml -W -n --keep-going
+	$(PY) tools/pdf.py --html _build/singlehtml --out _build/pdf/parachute.pdf
 
 ## serve the built book on 127.0.0.1 (browsers refuse the viewer's wasm from file://)
 serve:

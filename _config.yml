@@ -27,6 +27,12 @@ html:
   use_issues_button: false
   use_repository_button: false
   home_page_in_navbar: true
+  favicon: book/_static/favicon.png
+  # every chapter can be re-run: its notebook from the download button, in `make lab`
+  extra_footer: |
+    <p class="run-this-page">Run any chapter yourself: the download button (⤓, top right) gives its
+    notebook; in a clone of the project, <code>make lab</code> opens JupyterLab with the package, offline,
+    and <code>make reproduce</code> re-executes every chapter.</p>
 
 launch_buttons:
   notebook_interface: classic
@@ -51,6 +57,8 @@ sphinx:
     # book/_static: the book's own CSS (wide math and tables scroll, check cells, viewer poster)
     html_static_path: ["_build/.mathjax", "_build/.rerun-web", "book/_static"]
     html_css_files: ["parachute.css", "scorecard.css"]
+    # marks tables wider than the column (a fade and a hint where columns are hidden)
+    html_js_files: ["parachute.js"]
     rerun_web_recordings: notebooks/_recordings
     # figures carry their own numbers in their captions: "Fig. 11" where a figure
     # reproduces the paper's, "Figure 10.2" (chapter.n) for the book's own; Sphinx's

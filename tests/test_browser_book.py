@@ -75,7 +75,11 @@ RAW_TEX = re.compile(r"\\\(|\\\)|\\\[|\\\]|\$[^$\s][^$]*\$|\\(?:alpha|mathrm|fra
 NAN = re.compile(r"(?<![\w.])(?:NaN|nan)(?![\w(])")
 # notebook noise a reader should not see (issue 34): a pandas Series' dtype line, a negative zero,
 # an infinity in a table, and a zero written in scientific notation
-NOISE = re.compile(r"\bdtype: \w+|(?<![\w.])[-−]0\.0+(?![\d])|(?<![\w.])[-−]?(?:inf|∞)(?![\w])|(?<![\d.])0\.0 × 10")
+# a count printed as a float ("40.0 paired runs"), and a range whose two ends are one number
+# ("descent 61.68-61.68 s")
+NOISE = re.compile(r"\bdtype: \w+|(?<![\w.])[-−]0\.0+(?![\d])|(?<![\w.])[-−]?(?:inf|∞)(?![\w])|(?<![\d.])0\.0 × 10|"
+                   r"(?<![\d.])\d+\.0 (?:paired |base |seeded )?(?:runs|points|sets|items|samples|draws|seeds|windows)\b|"
+                   r"(?<![\d.])(\d+\.\d+)[-–]\1(?![\d])")
 E_NOTATION = re.compile(r"(?<![\w.])[-+−]?\d+(?:\.\d+)?[eE][-+−]?\d+\b")
 
 # In the page: the text a reader reads, by region.  Code (cell inputs, literal blocks and
@@ -191,6 +195,41 @@ _NOTES_JS = """
 """
 
 
+# Table cells that hold a word yet are under 40 px wide (issue 34: at 400 px the nomenclature's
+# names ran one letter to a line); scroll containers whose table is wider than they are, without
+# the cue parachute.js gives (a fade and a hint); visible code that glues or asserts.
+_LAYOUT_JS = """
+() => {
+  const col = document.querySelector("article.bd-article");
+  if (!col) return {narrow: [], uncued: [], code: []};
+  const narrow = [];
+  for (const c of col.querySelectorAll("td, th")) {
+    const r = c.getBoundingClientRect();
+    const t = (c.innerText || "").trim();
+    if (r.width > 0 && r.width < 40 && /[A-Za-z]{4,}/.test(t)) narrow.push(t.slice(0, 30));
+  }
+  const uncued = [];
+  for (const t of col.querySelectorAll("table")) {
+    let a = t.parentElement;
+    while (a && a !== col && getComputedStyle(a).overflowX === "visible") a = a.parentElement;
+    if (!a || a === col) continue;
+    if (a.scrollWidth > a.clientWidth + 1 && !a.classList.contains("pc-wide")) {
+      uncued.push((t.innerText || "").trim().slice(0, 40).replace(/\\s+/g, " "));
+    }
+  }
+  const code = [];
+  for (const c of col.querySelectorAll(".cell_input")) {
+    const r = c.getBoundingClientRect();
+    if (r.width === 0 || r.height === 0) continue;
+    for (const line of (c.innerText || "").split("\\n")) {
+      if (/\\bglue\\(|^\\s*assert\\b/.test(line)) code.push(line.trim().slice(0, 60));
+    }
+  }
+  return {narrow, uncued, code};
+}
+"""
+
+
 def _missing(reason: str):
     if REQUIRED:
         pytest.fail(reason)
@@ -249,6 +288,7 @@ def measure(site, page: str, width: int) -> dict:
         result = {
             "text": pg.evaluate(_TEXT_JS),
             "overflow": pg.evaluate(_OVERFLOW_JS),
+            "layout": pg.evaluate(_LAYOUT_JS),
             "images": pg.evaluate(_IMAGES_JS),
             "notes": pg.evaluate(_NOTES_JS) if page == "book/scorecard.html" else None,
             "posters": pg.locator(".rerun-poster").count(),
@@ -293,6 +333,8 @@ def _image_key(src: str) -> str:
     (NOISE, "the infinite-mass limit", "-0.0000"),
     (NOISE, "an inflow", "left the band at inf s"),
     (NOISE, "10.0 × 10⁻¹²", "0.0 × 10⁻¹² /deg"),
+    (NOISE, "40 paired runs over 0.5-0.6 s", "40.0 paired runs"),
+    (NOISE, "descent 61.68-61.69 s", "descent 61.68-61.68 s"),
 ])  # fmt: skip
 def test_patterns_catch_their_defect(pattern, good, bad):
     assert not pattern.search(good), good
@@ -431,6 +473,32 @@ def test_nothing_wider_than_the_column(site, page, width):
     assert ov["page"] <= 1, f"{page} at {width} px: the page scrolls sideways by {ov['page']} px"
 
 
+@pytest.mark.parametrize("width", WIDTHS)
+@pytest.mark.parametrize("page", PAGES)
+def test_table_cells_keep_their_words(site, page, width):
+    """Issue 34: at 400 px a table's columns shrank to one letter a line; a cell that holds a word
+    is at least 40 px wide (its table scrolls instead)."""
+    narrow = measure(site, page, width)["layout"]["narrow"]
+    assert not narrow, f"{page} at {width} px: {len(narrow)} cells under 40 px hold words: {narrow[:6]}"
+
+
+@pytest.mark.parametrize("width", WIDTHS)
+@pytest.mark.parametrize("page", PAGES)
+def test_a_wide_table_shows_that_it_scrolls(site, page, width):
+    """Issue 34: wide tables hid columns off-screen with no cue.  Every table wider than its scroll
+    container carries parachute.js's cue (a fade over the hidden side and a hint)."""
+    uncued = measure(site, page, width)["layout"]["uncued"]
+    assert not uncued, f"{page} at {width} px: {len(uncued)} wide tables without a scroll cue: {uncued[:4]}"
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_no_visible_glue_or_assert(site, page):
+    """Issue 34: the reader's code shows the computation, not the book's plumbing: no visible
+    ``glue(...)`` call and no bare ``assert`` (checks go through Checks, in a collapsed cell)."""
+    code = measure(site, page, WIDTHS[0])["layout"]["code"]
+    assert not code, f"{page}: visible glue or assert lines: {code[:6]}"
+
+
 @pytest.mark.parametrize("page", PAGES)
 def test_page_loads_cleanly(site, page):
     m = measure(site, page, WIDTHS[0])
@@ -490,6 +558,39 @@ def test_scorecard_boxes_are_readable_in_both_themes(site, theme):
     assert boxes, "the scorecard has no note or count boxes"
     poor = [(b["text"], round(_contrast(b["fg"], b["bg"]), 2)) for b in boxes if _contrast(b["fg"], b["bg"]) < 4.5]
     assert not poor, f"{theme} theme: {len(poor)} of {len(boxes)} boxes below 4.5:1 contrast: {poor[:4]}"
+
+
+# Every element the book colours itself (its CSS, not the theme's): scorecard boxes and tiles, the
+# green check lines, the verdict boxes, the footer's run line
+_OWN_COLOURS = (".sc-note, .sc-counts, .sc-tile, .sc-grid-label, .cell.tag_hide-input .cell_output pre, "
+                ".result-box p, .run-this-page")
+_PAGE_CONTRAST_JS = """
+(sel) => Array.from(document.querySelectorAll(sel)).filter((el) => el.innerText.trim()).map((el) => {
+  const st = getComputedStyle(el);
+  let bg = st.backgroundColor, a = el;
+  while ((bg === "rgba(0, 0, 0, 0)" || bg === "transparent") && a.parentElement) {
+    a = a.parentElement; bg = getComputedStyle(a).backgroundColor;
+  }
+  return {fg: st.color, bg: bg, text: el.innerText.trim().slice(0, 40)};
+})
+"""
+
+
+@pytest.mark.parametrize("page", PAGES)
+def test_the_book_s_own_colours_are_readable_in_the_dark_theme(site, page):
+    """Issue 34: the theme's default is "auto", so a reader may get the dark theme.  Every box the
+    book colours itself keeps WCAG AA's 4.5:1 there."""
+    base, ctx, _ = site
+    pg = ctx.new_page()
+    try:
+        pg.add_init_script("localStorage.setItem('theme', 'dark'); localStorage.setItem('mode', 'dark');")
+        pg.goto(f"{base}/{page}", wait_until="load")
+        pg.evaluate("() => document.documentElement.setAttribute('data-theme', 'dark')")
+        boxes = pg.evaluate(_PAGE_CONTRAST_JS, _OWN_COLOURS)
+    finally:
+        pg.close()
+    poor = [(b["text"], round(_contrast(b["fg"], b["bg"]), 2)) for b in boxes if _contrast(b["fg"], b["bg"]) < 4.5]
+    assert not poor, f"{page}, dark theme: {len(poor)} of {len(boxes)} boxes below 4.5:1: {poor[:4]}"
 
 
 #: The paper's chapters that measure scorecard items (chapter 06 measures none of its own).

@@ -11,7 +11,7 @@ from typing import Sequence
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["atlas_plot", "paper_cases", "indices_plot", "margin_plot", "AXIS_LABELS", "axis_label"]
+__all__ = ["atlas_plot", "paper_cases", "indices_plot", "margin_plot", "AXIS_LABELS", "axis_label", "INPUT_SYMBOLS"]
 
 #: Axis labels, symbol and unit, of the parameters an atlas or a sweep can vary.
 AXIS_LABELS = {
@@ -24,6 +24,14 @@ AXIS_LABELS = {
     "alpha_trim_deg": r"trim angle $\alpha_t$ [deg]", "z_cg": "centre of mass $z_{CG}$ [m]",
     "ixx": r"$I_{xx}$ [kg m²]", "iyy": r"$I_{yy}$ [kg m²]", "izz": r"$I_{zz}$ [kg m²]",
     "first_moment": "first moment $K_1$ [kg m]",
+}  # fmt: skip
+
+
+#: Short labels of the inputs a Sobol' study varies (a bar chart's rows), symbol and unit.
+INPUT_SYMBOLS = {
+    "k11": "$K_{11}$", "k33": "$K_{33}$", "k55": "$K_{55}$", "k15": "$K_{15}$", "iyy": "$I_{yy}$ [kg m²]",
+    "ixx": "$I_{xx}$ [kg m²]", "cn_alpha": r"$C_{N_\alpha}$ [1/deg]", "canopy_mass": "canopy mass [kg]",
+    "density_scale": r"density scale $\rho/\rho_0$", "z_cg": "$z_{CG}$ [m]", "ct_trim": "$C_{T_t}$",
 }  # fmt: skip
 
 
@@ -146,7 +154,7 @@ def indices_plot(results: Sequence, titles: Sequence[str] | None = None, mark: S
         pos = np.arange(len(names))
         ax.barh(pos - 0.2, res.S1, 0.4, xerr=res.S1_conf, label="first order $S_1$", color="tab:blue")
         ax.barh(pos + 0.2, res.ST, 0.4, xerr=res.ST_conf, label="total $S_T$", color="tab:orange")
-        ax.set_yticks(pos, [f"{n} *" if n in mark else n for n in names], fontsize=9)
+        ax.set_yticks(pos, [INPUT_SYMBOLS.get(n, n) + (" *" if n in mark else "") for n in names], fontsize=9)
         for lab, name in zip(ax.get_yticklabels(), names):
             if name in mark:
                 lab.set_color("tab:red")
@@ -190,7 +198,7 @@ def convergence_plot(pairs: Sequence, titles: Sequence[str]):
         pos = np.arange(len(full))
         ax.errorbar(half["ST"], pos - 0.15, xerr=half["ST_conf"], fmt="o", ms=4, color="tab:gray", label="N")
         ax.errorbar(full["ST"], pos + 0.15, xerr=full["ST_conf"], fmt="s", ms=4, color="tab:orange", label="2N")
-        ax.set_yticks(pos, list(full.index), fontsize=9)
+        ax.set_yticks(pos, [INPUT_SYMBOLS.get(n, n) for n in full.index], fontsize=9)
         ax.invert_yaxis()
         ax.axvline(0, color="0.5", lw=0.8)
         ax.set_xlim(-0.05, 1.05)
@@ -221,12 +229,13 @@ def joint_map_plot(frame, rigid_growth: float, rigid_omega: float):
     Returns
     -------
     matplotlib.figure.Figure
-        Two panels, each cell annotated with its ratio to the rigid body; blank
-        where the descent was not flown.
+        Two panels, one above the other, each cell annotated with its ratio to the
+        rigid body; "not flown" where the descent was not flown.
     """
     ks = sorted(frame["stiffness_ratio"].unique())
     fs = sorted(frame["damping_fraction"].unique())
-    fig, axes = plt.subplots(1, 2, figsize=(7.2, 3.4), constrained_layout=True, sharey=True)
+    # one panel above the other, each the column's width: the cells' labels stay readable at phone width
+    fig, axes = plt.subplots(2, 1, figsize=(7.2, 6.6), constrained_layout=True, sharex=True)
     panels = (("growth", rigid_growth, "fastest growth / rigid (8 km glide)"), ("omega_deg_s_median", rigid_omega,
               "median Ω / rigid (descent)"))  # fmt: skip
     for ax, (col, ref, title) in zip(axes, panels):
@@ -237,16 +246,16 @@ def joint_map_plot(frame, rigid_growth: float, rigid_omega: float):
         for i in range(len(ks)):
             for j in range(len(fs)):
                 if np.isfinite(z[i, j]):
-                    ax.text(j, i, f"{z[i, j]:.2f}", ha="center", va="center", fontsize=8,
+                    ax.text(j, i, f"{z[i, j]:.2f}", ha="center", va="center", fontsize=11,
                             color="w" if z[i, j] < np.nanmean(z) else "k")  # fmt: skip
                 else:
-                    ax.text(j, i, "not flown", ha="center", va="center", fontsize=7, color="0.4")
-        ax.set_xticks(range(len(fs)), [f"{f:g}" for f in fs], fontsize=9)
-        ax.set_xlabel("joint damping D_j / critical", fontsize=9)
-        ax.set_title(title, fontsize=10)
-        fig.colorbar(im, ax=ax, shrink=0.8).ax.tick_params(labelsize=8)
-    axes[0].set_yticks(range(len(ks)), ["riser bound" if 0 < k < 1e-3 else f"{k:g}" for k in ks], fontsize=9)
-    axes[0].set_ylabel("joint stiffness K_j / (m_p g L₂)", fontsize=9)
+                    ax.text(j, i, "not flown", ha="center", va="center", fontsize=10, color="0.4")
+        ax.set_xticks(range(len(fs)), [f"{f:g}" for f in fs], fontsize=10)
+        ax.set_title(title, fontsize=11)
+        fig.colorbar(im, ax=ax, shrink=0.9).ax.tick_params(labelsize=9)
+        ax.set_yticks(range(len(ks)), ["riser bound" if 0 < k < 1e-3 else f"{k:g}" for k in ks], fontsize=10)
+        ax.set_ylabel("K_j / (m_p g L₂)", fontsize=10)
+    axes[-1].set_xlabel("joint damping D_j / critical", fontsize=10)
     return fig
 
 

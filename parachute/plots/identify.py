@@ -46,6 +46,7 @@ def corner(samples: np.ndarray, names, mean: np.ndarray, cov: np.ndarray, truth:
     matplotlib.figure.Figure
     """
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import MaxNLocator
 
     k = len(names)
     fig, axes = plt.subplots(k, k, figsize=(7, 7), squeeze=False)
@@ -71,10 +72,15 @@ def corner(samples: np.ndarray, names, mean: np.ndarray, cov: np.ndarray, truth:
                     _ellipse(ax, mean[[j, i]], sub, lev, color="C0", ls=ls, lw=1)
                 if truth is not None:
                     ax.plot(truth[j], truth[i], "x", color="C3", ms=7)
+            # three ticks at most, rotated: the samples' values carry four or more digits
+            ax.xaxis.set_major_locator(MaxNLocator(3))
             if i == k - 1:
                 ax.set_xlabel(LABELS.get(names[j], names[j]), fontsize=9)
+                ax.tick_params(axis="x", labelrotation=35)
             else:
                 ax.set_xticklabels([])
+            if 0 < i and j < i:
+                ax.yaxis.set_major_locator(MaxNLocator(3))
             if j == 0 and i > 0:
                 ax.set_ylabel(LABELS.get(names[i], names[i]), fontsize=9)
             ax.tick_params(labelsize=8)

@@ -385,7 +385,7 @@ def fig10_holds(re_lambda: float, rate_large: float, slower_pct: float, period_c
     """Fig. 10's words as a test: "very similar ... the damping somewhat slower ... still stable".
 
     The stable case (Re λ < 0) whose 10° run still decays, more slowly than the 1° run by
-    1-25 % of |Re λ| ("somewhat"), with the period within 5 % ("very similar").
+    1-25 % of abs(Re λ) ("somewhat"), with the period within 5 % ("very similar").
 
     Parameters
     ----------

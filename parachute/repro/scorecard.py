@@ -137,7 +137,7 @@ CLAIMS = {
     "fig06": Claim(_B, "fig06.ok", ("fig06.rise",), "rises monotonically, x{fig06.rise:.2f} from rho = 0.05 to 1.5",
                    "fig6-fig7-claims"),
     "fig07": Claim(_B, "fig07.ok", ("fig07.residual_pct", "fig07.at_k0"),
-                   "straight-line residual {fig07.residual_pct:.1f} % of the range; {fig07.at_k0:.2e} /deg at k = 0 "
+                   "straight-line residual {fig07.residual_pct:.1f} % of the range; {fig07.at_k0:.5f} /deg at k = 0 "
                    "(k = 1: {fig07.at_k1:.4f})", "fig6-fig7-claims",
                    "'nonzero': without apparent inertia the glide is unstable at a vanishing C_N_alpha (an "
                    "eigenvalue, no search floor); 'small': under half the k = 1 requirement. With no canopy mass "
