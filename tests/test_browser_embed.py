@@ -81,6 +81,31 @@ def test_viewer_loads_on_demand():
     assert "(43 MB)" not in webviewer.iframe_html("mars-web.rrd")  # no size, no number
 
 
+def test_the_poster_shows_a_still_inline():
+    """Issue 34: the poster was an empty dark block; a still of the runs sits behind the button,
+    inline (a data URI), so the page still fetches nothing of the viewer before the click."""
+    import base64
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(2, 1))
+    ax.plot([0, 1], [0, 1])
+    import io
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png")
+    plt.close(fig)
+    png = buf.getvalue()
+    html = webviewer.iframe_html("mars-web.rrd", still=png)
+    assert "url(data:image/png;base64," + base64.b64encode(png).decode() + ")" in html
+    assert "background-image" not in webviewer.iframe_html("mars-web.rrd")
+    with pytest.raises(ValueError, match="PNG"):
+        webviewer.iframe_html("mars-web.rrd", still=b"GIF89a not a png")
+
+
 def test_reader_blueprint_rejects_bad_input():
     with pytest.raises(ValueError, match="follow"):
         webviewer.reader_blueprint(["a", "b"], follow=["c"])

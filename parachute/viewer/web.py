@@ -26,7 +26,9 @@ viewer (N MB)" and a link to the full-page viewer; the ``<iframe>`` is created o
 
 from __future__ import annotations
 
+import base64
 import html
+import io
 import os
 from pathlib import Path
 from typing import Mapping, Sequence
@@ -126,11 +128,11 @@ def reader_blueprint(names: Sequence[str], follow: Sequence[str] | None = None, 
         ))  # fmt: skip
     series = [
         rrb.TimeSeriesView(origin="plots", name=READER_PLOTS[c], contents=[f"plots/{entity_path(n)}/{c}" for n in names],
-                           plot_legend=rrb.PlotLegend(corner="LeftTop", visible=True))  # fmt: skip
+                           plot_legend=rrb.PlotLegend(visible=False))  # fmt: skip  (the legend hid curves)
         for c in plots
     ]
     paths = [f"runs/{entity_path(n)}/{part}" for n in names for part in ("trail", "label")]
-    world = rrb.Spatial3DView(origin="runs", name="paths (north-east-down)", contents=paths)
+    world = rrb.Spatial3DView(origin="runs", name="paths (NED)", contents=paths)
     speed = 1.0 if duration is None else _speed(duration)
     return rrb.Blueprint(
         rrb.Vertical(rrb.Horizontal(*views), rrb.Horizontal(world, *series), row_shares=[3, 2]),
@@ -150,7 +152,9 @@ def _label_runs(rec, frames: Mapping[str, pd.DataFrame], plots: Sequence[str]) -
         # the same path parachute.viewer.rerun draws (NED, the start's altitude as zero), coloured
         pos = np.column_stack([df["north"], df["east"], -(df["h"] - df["h"].iloc[0])]).astype(float)
         rec.log(f"runs/{e}/trail", rr.LineStrips3D([pos], colors=[color]), static=True)
-        rec.log(f"runs/{e}/label", rr.Points3D([pos[-1]], colors=[color], radii=[0.5], labels=[name]),
+        # each run's name at its own point along its path (runs that end together would stack at the end)
+        at = pos[int((0.35 + 0.5 * (i + 1) / (len(frames) + 1)) * (len(pos) - 1))]
+        rec.log(f"runs/{e}/label", rr.Points3D([at], colors=[color], radii=[0.5], labels=[name]),
                 static=True)  # fmt: skip
         for col in PLOT_COLUMNS:
             if col in df.columns:
@@ -239,7 +243,7 @@ def write_recording(runs, name: str, *, shape: tuple[float, float] | None = None
 
 
 def iframe_html(recording: str, *, height: int = 620, title: str = "rerun viewer",
-                caption: str = "", size_mb: float | None = None) -> str:
+                caption: str = "", size_mb: float | None = None, still: bytes | None = None) -> str:
     """HTML of the book's web viewer on ``recording``, loaded when the reader asks.
 
     Parameters
@@ -254,11 +258,14 @@ def iframe_html(recording: str, *, height: int = 620, title: str = "rerun viewer
         A sentence shown above the frame (plain text).
     size_mb : float, optional
         What loading the viewer downloads [MB], shown on the button.
+    still : bytes, optional
+        A PNG of the same runs, shown on the poster behind the button (inline, so
+        nothing is fetched for it).
 
     Returns
     -------
     str
-        A poster of the frame's size with a button that creates the ``<iframe>`` (so
+        A poster of the frame's size (on the still, if given) with a button that creates the ``<iframe>`` (so
         nothing of the viewer is fetched before the click), a link to the full-page
         viewer, and a script that replaces both by a note on ``file://`` (browsers
         refuse WebAssembly there).
@@ -280,9 +287,17 @@ def iframe_html(recording: str, *, height: int = 620, title: str = "rerun viewer
     src_a, title_a = html.escape(src, quote=True), html.escape(title, quote=True)
     lead = f"<p>{html.escape(caption)}</p>\n" if caption else ""
     size = f" ({float(size_mb):.0f} MB)" if size_mb is not None else ""
+    if still is not None and not bytes(still[:8]) == b"\x89PNG\r\n\x1a\n":
+        raise ValueError("still must be PNG bytes")
+    backdrop = ""
+    if still is not None:
+        data = base64.b64encode(bytes(still)).decode("ascii")
+        backdrop = (f"background-image: linear-gradient(rgba(20, 22, 28, 0.35), rgba(20, 22, 28, 0.55)), "
+                    f"url(data:image/png;base64,{data}); background-size: contain; background-repeat: no-repeat; "
+                    f"background-position: center; background-color: #fff;")  # fmt: skip
     return f"""<div class="rerun-embed" id="{fid}-box">
 {lead}<div class="rerun-poster" id="{fid}-poster" data-src="{src_a}" data-title="{title_a}"
- data-height="{int(height)}" style="height:{int(height)}px">
+ data-height="{int(height)}" style="height:{int(height)}px;{backdrop}">
 <button type="button" class="rerun-load" id="{fid}-load">&#9654; Load the interactive 3D viewer{size}</button>
 <p class="rerun-poster-note">Nothing is downloaded until you click. Then drag to orbit, scroll to
 zoom; the motion plays on its own, and the timeline at the bottom pauses or scrubs it.</p>
@@ -318,7 +333,7 @@ zoom; the motion plays on its own, and the timeline at the bottom pauses or scru
 
 
 def embed(recording: str | Path, *, height: int = 680, title: str = "rerun viewer",
-          caption: str = "", size_mb: float | None = None):
+          caption: str = "", size_mb: float | None = None, still=None):
     """The web viewer showing ``recording``, for a notebook cell of the static book.
 
     Parameters
@@ -334,6 +349,8 @@ def embed(recording: str | Path, *, height: int = 680, title: str = "rerun viewe
     size_mb : float, optional
         The download shown on the load button [MB] (default: the recording plus the
         built viewer's WebAssembly, when the viewer has been extracted).
+    still : matplotlib.figure.Figure, optional
+        A still of the same runs for the poster (drawn once to PNG).
 
     Returns
     -------
@@ -357,4 +374,9 @@ def embed(recording: str | Path, *, height: int = 680, title: str = "rerun viewe
                         f"`{path}` with `rerun`, or see the inline viewer above.*")  # fmt: skip
     if size_mb is None and _WASM.is_file():
         size_mb = (path.stat().st_size + _WASM.stat().st_size) / 1e6
-    return HTML(iframe_html(path.name, height=height, title=title, caption=caption, size_mb=size_mb))
+    png = None
+    if still is not None:
+        buf = io.BytesIO()
+        still.savefig(buf, format="png", dpi=110)
+        png = buf.getvalue()
+    return HTML(iframe_html(path.name, height=height, title=title, caption=caption, size_mb=size_mb, still=png))
