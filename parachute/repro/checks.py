@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["Checks", "ChecksFailed", "sci", "shown"]
+__all__ = ["Checks", "ChecksFailed", "sci", "shown", "SUMMARY_LABELS", "summary_table"]
 
 
 class ChecksFailed(AssertionError):
@@ -150,4 +150,51 @@ def shown(x, digits: int = 4, thousands: bool = False) -> str:
         return "—"
     r = round(x, digits) + 0.0  # + 0.0 turns -0.0 into 0.0
     return f"{r:,.{digits}f}" if thousands else f"{r:.{digits}f}"
+
+
+#: A descent summary's fields as a reader's rows: symbol and unit.  ``ground`` (a flag) and
+#: ``omega_deg_s_min`` (0 at a start from rest, whatever the run) are left out.
+SUMMARY_LABELS = {
+    "t_end": "descent time [s]",
+    "V_end": "speed at the end [m/s]",
+    "cone_deg_max": "largest cone angle, the start included [deg]",
+    "omega_deg_s_p5": "Ω, 5th percentile of the run [deg/s]",
+    "omega_deg_s_median": "median Ω [deg/s]",
+    "omega_deg_s_p95": "Ω, 95th percentile of the run [deg/s]",
+    "omega_deg_s_max": "largest Ω [deg/s]",
+}
+
+
+def summary_table(columns) -> "pandas.DataFrame":
+    """Descent summaries side by side, one row per quantity, labelled for a reader.
+
+    Parameters
+    ----------
+    columns : mapping of str to mapping
+        ``{column title: summary}``, each summary a mapping of
+        :data:`SUMMARY_LABELS`' fields (a Trajectory's ``summary()``, a row of percentiles);
+        fields outside :data:`SUMMARY_LABELS` are dropped.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Rows in :data:`SUMMARY_LABELS`' order (those present), one column per entry.
+
+    Raises
+    ------
+    ValueError
+        If no entry holds any of :data:`SUMMARY_LABELS`' fields.
+
+    Examples
+    --------
+    >>> summary_table({"with": {"t_end": 60.0, "ground": True}}).index.tolist()
+    ['descent time [s]']
+    """
+    import pandas as pd
+
+    frame = pd.DataFrame({k: dict(v) for k, v in dict(columns).items()})
+    rows = [f for f in SUMMARY_LABELS if f in frame.index]
+    if not rows:
+        raise ValueError(f"no summary field among {sorted(frame.index)}; expected some of {list(SUMMARY_LABELS)}")
+    return frame.loc[rows].rename(index=SUMMARY_LABELS).astype(float)
 
