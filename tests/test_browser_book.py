@@ -289,6 +289,10 @@ def measure(site, page: str, width: int) -> dict:
             "text": pg.evaluate(_TEXT_JS),
             "overflow": pg.evaluate(_OVERFLOW_JS),
             "layout": pg.evaluate(_LAYOUT_JS),
+            # the search controls a reader sees (the sidebar's field, the header's magnifier)
+            "searches": pg.evaluate("() => Array.from(document.querySelectorAll('.search-button__button'))"
+                                    ".filter((b) => { const r = b.getBoundingClientRect();"
+                                    " return r.width > 0 && r.height > 0 && getComputedStyle(b).visibility !== 'hidden'; }).length"),
             "images": pg.evaluate(_IMAGES_JS),
             "notes": pg.evaluate(_NOTES_JS) if page == "book/scorecard.html" else None,
             "posters": pg.locator(".rerun-poster").count(),
@@ -489,6 +493,13 @@ def test_a_wide_table_shows_that_it_scrolls(site, page, width):
     container carries parachute.js's cue (a fade over the hidden side and a hint)."""
     uncued = measure(site, page, width)["layout"]["uncued"]
     assert not uncued, f"{page} at {width} px: {len(uncued)} wide tables without a scroll cue: {uncued[:4]}"
+
+
+@pytest.mark.parametrize("width", WIDTHS)
+def test_one_search_box(site, width):
+    """Issue 34: the desktop page showed two search boxes (the sidebar's and the header's)."""
+    n = measure(site, "notebooks/03_longitudinal.html", width)["searches"]
+    assert n == 1, f"at {width} px the reader sees {n} search controls"
 
 
 @pytest.mark.parametrize("page", PAGES)

@@ -30,8 +30,23 @@
       }
     }
   }
-  if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", mark);
-  else mark();
+  // The scorecard's reference tables (cells tagged sc-table) stack at phone width: each row a
+  // block, each cell led by its column's name (CSS in scorecard.css), so no column is squeezed
+  // to a letter and no note hides beyond a scroll edge.
+  function label() {
+    for (const t of document.querySelectorAll(".bd-article .cell.tag_sc-table table")) {
+      const heads = Array.from(t.querySelectorAll("thead th")).map((th) => th.innerText.trim());
+      for (const tr of t.querySelectorAll("tbody tr")) {
+        Array.from(tr.children).forEach((td, i) => {
+          if (heads[i] && !td.dataset.label) td.dataset.label = heads[i];
+        });
+      }
+      t.classList.add("pc-stackable");
+    }
+  }
+  function start() { label(); mark(); }
+  if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", start);
+  else start();
   window.addEventListener("load", mark);
   let timer = null;
   window.addEventListener("resize", () => { clearTimeout(timer); timer = setTimeout(mark, 150); });

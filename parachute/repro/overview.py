@@ -35,7 +35,7 @@ def overview_html(card: pd.DataFrame) -> str:
     Raises
     ------
     ValueError
-        If the card has a status outside :data:`parachute.repro.scorecard.STATUSES`.
+        If the card has a status outside ``parachute.repro.scorecard.STATUSES``.
 
     Examples
     --------
