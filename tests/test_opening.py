@@ -18,6 +18,9 @@ from parachute.analysis.opening import (
     Inflation,
     ReefStage,
     Reefing,
+    Riser,
+    elastic_opening,
+    riser_period,
     ballistic_mass_ratio,
     opening_load,
     pflanz_peak_time,
@@ -321,3 +324,112 @@ def test_fill_without_gravity_decelerates_and_pulls(m, vs, s0, n, n_fill, d0, ma
     assert np.all(np.diff(run.speed) <= 1e-7 * vs)
     assert np.all(run.force >= -1e-9 * q0)
     assert run.peak_force >= run.force.max()  # the refined peak is at least the grid's
+
+
+# --------------------------------------------------------------------------- the elastic riser
+
+
+M_P, M_C = 100.0, 2.0  # payload and canopy mass [kg] of the riser tests
+RIGID_INFL = Inflation(drag_area=S0, fill_time=TF, full_apparent_mass=30.0)
+
+
+@pytest.mark.parametrize("apparent", [False, True])
+def test_a_stiff_riser_tends_to_the_rigid_one_like_1_over_k(apparent):
+    """T_max(k) → m/(m+m_c) F_max of the rigid model for m + m_c, the error ∝ 1/k.
+
+    Measured (this canopy, undamped): errors 7.7e-3, 7.9e-4, 7.9e-5 for k = 1e5, 1e6, 1e7 N/m,
+    a slope of -1.00 on log axes: the quasi-static stretch T/k shifts the peak by O(1/k)
+    (not the O(k^-1/2) a ringing amplitude r/ω would give: the tension starts from zero
+    with the drag, smoothly enough that the ringing it starts is of higher order).
+    """
+    rigid = opening_load(M_P + M_C, VS, RIGID_INFL, RHO, apparent_mass=apparent, duration=1.5)
+    ref = rigid.peak_force * M_P / (M_P + M_C)
+    ks = np.array([1e5, 1e6, 1e7])
+    err = np.array([elastic_opening(M_P, VS, RIGID_INFL, RHO, Riser(k, M_C), apparent_mass=apparent,
+                                    duration=1.5).peak_force / ref - 1.0 for k in ks])
+    assert np.all(err > 0)  # the elastic riser overshoots the rigid load
+    slope = np.polyfit(np.log(ks), np.log(err), 1)[0]
+    assert slope == pytest.approx(-1.0, abs=0.05)
+    assert err[-1] < 2e-4
+
+
+@pytest.mark.parametrize("drag,apparent,gravity", [(False, False, 0.0), (True, False, 0.0),
+                                                   (True, True, 9.81)])
+def test_riser_energy_bookkeeping(drag, apparent, gravity):
+    """K + U = K_0 − W_drag − W_riser − W_entrain + W_gravity (Eq. 5), to the solver's tolerance.
+
+    A canopy at half the payload's speed at line stretch: the snatch stretches the riser at
+    once.  The works are integrated beside the motion; rtol 1e-8 over a few hundred steps
+    bounds the drift by ~1e-7 of K_0.
+    """
+    run = elastic_opening(M_P, VS, RIGID_INFL, RHO, Riser(2e4, M_C, 0.2), drag=drag,
+                          apparent_mass=apparent, gravity=gravity, canopy_speed=0.5 * VS, duration=1.5)
+    assert np.abs(run.energy_residual).max() < 1e-7 * run.initial_energy
+    assert run.work["riser"][-1] > 1e-3 * run.initial_energy  # the damper did take energy
+    assert np.all(np.diff(run.work["riser"]) >= -1e-9 * run.initial_energy)  # and never gave any
+    if not drag:
+        np.testing.assert_array_equal(run.work["drag"], 0.0)
+        # no drag, no gravity, no entrainment: the momentum m V_p + m_c V_c is conserved
+        p = M_P * run.payload_speed + M_C * run.canopy_speed
+        np.testing.assert_allclose(p, M_P * VS + M_C * 0.5 * VS, rtol=1e-7)
+
+
+def test_a_slack_riser_carries_nothing():
+    """Tension only: a canopy faster than the payload leaves the riser slack (e < 0), T = 0,
+    and the payload coasts (g = 0) until the canopy's drag brings the riser taut again."""
+    run = elastic_opening(M_P, VS, RIGID_INFL, RHO, Riser(1e5, M_C, 0.1), canopy_speed=1.2 * VS,
+                          apparent_mass=False, duration=1.0)
+    slack = run.extension < 0.0
+    assert slack[1:5].all() and slack.sum() >= 5 and not slack[-1]
+    np.testing.assert_array_equal(run.tension[slack], 0.0)
+    np.testing.assert_allclose(run.payload_speed[slack], VS, rtol=1e-9)
+    assert run.tension.min() == 0.0 and run.peak_force > 0.0
+    taut = run.extension > 0.0
+    # where taut and closing, k e + c ė may fall below 0: the tension is clipped there, never < 0
+    assert np.all(run.tension[taut] >= 0.0)
+
+
+def test_radau_and_bdf_agree_and_a_damped_riser_rings_less():
+    k = 3e4
+    radau = elastic_opening(M_P, VS, RIGID_INFL, RHO, Riser(k, M_C), duration=1.5)
+    bdf = elastic_opening(M_P, VS, RIGID_INFL, RHO, Riser(k, M_C), duration=1.5, method="BDF")
+    assert bdf.peak_force == pytest.approx(radau.peak_force, rel=1e-5)
+    damped = elastic_opening(M_P, VS, RIGID_INFL, RHO, Riser(k, M_C, 0.3), duration=1.5)
+    assert damped.peak_force < radau.peak_force
+    # ringing: the tension's spread about its running trend after the peak
+    def ring(run):
+        late = run.time > 1.1
+        return np.ptp(run.tension[late] - np.polyval(np.polyfit(run.time[late], run.tension[late], 2),
+                                                     run.time[late]))
+    assert ring(damped) < 0.5 * ring(radau)
+
+
+def test_riser_period_and_the_resolution_refusal():
+    r = Riser(1e6, M_C)
+    mu = M_P * M_C / (M_P + M_C)
+    assert riser_period(r, M_P) == pytest.approx(2 * math.pi * math.sqrt(mu / 1e6), rel=1e-15)
+    assert Riser.from_axial_rigidity(2e5, 4.0, M_C).stiffness == 5e4
+    # an output step longer than period/8 is refused before any work, naming the stiffness
+    with pytest.raises(ValueError, match=r"stiffness = 1e\+06 N/m .* cannot resolve"):
+        elastic_opening(M_P, VS, RIGID_INFL, RHO, r, output_step=riser_period(r, M_P) / 7.9)
+    elastic_opening(M_P, VS, RIGID_INFL, RHO, r, output_step=riser_period(r, M_P) / 8.0, duration=0.05)
+    with pytest.raises(ValueError, match="stiffness .* more than"):
+        elastic_opening(M_P, VS, RIGID_INFL, RHO, Riser(1e13, M_C))
+
+
+@pytest.mark.parametrize("make,field", [
+    (lambda: Riser(0.0, M_C), "stiffness"),
+    (lambda: Riser(-1.0, M_C), "stiffness"),
+    (lambda: Riser(1e4, 0.0), "canopy_mass"),
+    (lambda: Riser(1e4, M_C, -0.1), "damping_ratio"),
+    (lambda: Riser.from_axial_rigidity(0.0, 3.0, M_C), "axial_rigidity"),
+    (lambda: Riser.from_axial_rigidity(1e5, 0.0, M_C), "length"),
+    (lambda: elastic_opening(M_P, VS, RIGID_INFL, RHO, 1e4), "riser"),
+    (lambda: elastic_opening(M_P, VS, RIGID_INFL, RHO, Riser(1e4, M_C), method="RK45"), "method"),
+    (lambda: elastic_opening(M_P, VS, RIGID_INFL, RHO, Riser(1e4, M_C), canopy_speed=-1.0),
+     "canopy_speed"),
+    (lambda: elastic_opening(0.0, VS, RIGID_INFL, RHO, Riser(1e4, M_C)), "payload_mass"),
+], ids=lambda v: v if isinstance(v, str) else "")
+def test_bad_riser_inputs_raise(make, field):
+    with pytest.raises(ValueError, match=field):
+        make()

@@ -47,6 +47,7 @@ images in the copies found), and no published number is given from memory.
 
 from .axial import OpeningLoad, StagePeak, opening_load
 from .inflation import Inflation, Reefing, ReefStage
+from .riser import ElasticOpening, Riser, elastic_opening, riser_period
 from .pflanz import ballistic_mass_ratio, pflanz_peak_time, pflanz_speed_ratio, pflanz_x1
 
 __all__ = [
@@ -60,4 +61,8 @@ __all__ = [
     "pflanz_x1",
     "pflanz_peak_time",
     "pflanz_speed_ratio",
+    "Riser",
+    "ElasticOpening",
+    "elastic_opening",
+    "riser_period",
 ]
