@@ -219,6 +219,16 @@ BAD = [
     (["--duration", "0.5"], "--duration 0.5: the run must reach full open"),
     (["--apparent-mass", "maybe"], "argument --apparent-mass: invalid choice: 'maybe'"),
     (["--set", "mass=-1"], "mass must be > 0, got -1.0"),
+    (["--riser-stiffness", "2e5"], "--canopy-mass: the elastic riser needs the canopy's own mass"),
+    (["--canopy-mass", "3"], "--canopy-mass 3: it belongs to the elastic riser; give --riser-stiffness"),
+    (["--riser-damping-ratio", "0.1"], "--riser-damping-ratio 0.1: it belongs to the elastic riser"),
+    (["--riser-stiffness", "0", "--canopy-mass", "5"], "--riser-stiffness must be a positive number, got '0'"),
+    (["--riser-stiffness", "2e5", "--canopy-mass", "200"], "--canopy-mass must be in (0, 105.8) kg"),
+    (["--riser-stiffness", "2e5", "--canopy-mass", "5", "--riser-damping-ratio", "-1"],
+     "--riser-damping-ratio must be >= 0, got '-1'"),
+    (["--riser-stiffness", "2e5", "--canopy-mass", "5", "--output-step", "0.01"],
+     "--riser-stiffness: stiffness = 200000 N/m gives a riser period of 0.0307 s, shorter than 8 output steps"),
+    (["--riser-stiffness", "1e14", "--canopy-mass", "5"], "--riser-stiffness: stiffness = 1e+14 N/m: its period"),
 ]
 
 
@@ -266,3 +276,37 @@ def test_stage_peaks_of_the_library_match(capsys):
     assert c["peak_force"] == d["peak_force"] == run_.peak_force
     assert [s["peak_force"] for s in c["stages"]] == [s.peak_force for s in run_.stage_peaks]
     assert np.all(np.diff(run_.time) >= 0)
+
+
+# --------------------------------------------------------------------------- the elastic riser
+
+
+RISER = ["--riser-stiffness", "2e5", "--canopy-mass", "5", "--riser-damping-ratio", "0.05"]
+
+
+def test_an_elastic_riser_reports_its_snatch_beside_the_rigid_riser(capsys, tmp_path):
+    """The payload is params.mass less the canopy; a stiff riser's peak tends to the rigid riser's pull
+    on the payload, m_p/m F_rigid (the library's 1/k convergence, tests/test_opening.py)."""
+    d = as_json(capsys, *BASE, *RISER)
+    rigid = as_json(capsys, *BASE)
+    r = d["riser"]
+    assert rigid["riser"] is None
+    assert r["payload_mass"] == pytest.approx(105.8 - 5.0, rel=1e-15)
+    assert r["rigid_peak_force"] == pytest.approx(rigid["peak_force"] * r["payload_mass"] / 105.8, rel=1e-12)
+    assert r["snatch_factor"] == d["peak_force"] / r["rigid_peak_force"] and r["snatch_factor"] > 1.0
+    assert r["period"] == pytest.approx(2 * math.pi * math.sqrt(100.8 * 5 / 105.8 / 2e5), rel=1e-12)
+    # damped, the excess over the rigid riser falls like 1/k (measured: 1.55e-3, 1.54e-4, 1.54e-5 for
+    # k = 2e5, 2e6, 2e7 N/m); undamped it falls more slowly here (4.4e-3, 1.5e-3, 7.8e-4, 4.1e-4 up to
+    # 2e8), the undamped ringing adding to the peak by its phase there
+    stiff = as_json(capsys, *BASE, "--riser-stiffness", "2e7", "--canopy-mass", "5", "--riser-damping-ratio", "0.05")
+    assert 1.0 < stiff["riser"]["snatch_factor"] < 1.0 + (r["snatch_factor"] - 1.0) / 50  # 1/100 of the excess
+    csv = tmp_path / "riser.csv"
+    rc, out, _ = run(capsys, *BASE, *RISER, "--out", str(csv))
+    import pandas as pd
+
+    df = pd.read_csv(csv)
+    assert rc == 0 and list(df.columns) == ["t", "V", "V_c", "e", "F", "CdS", "m_a"]
+    assert df["F"].min() >= 0.0 and df["F"].max() <= d["peak_force"] * (1 + 1e-12)
+    assert np.diff(df["t"]).max() <= r["period"] / 8 * (1 + 1e-9)
+    assert "elastic riser k = 200000 N/m" in out.splitlines()[0]
+    assert _value(out, "snatch factor") == fmt(r["snatch_factor"])

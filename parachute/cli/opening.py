@@ -2,11 +2,16 @@
 
 ``parachute open --speed V_s --fill-constant N [--preset NAME] [--altitude H] [--exponent n]
 [--apparent-mass on|off] [--reef RATIO@TIME[:FILL],...] [--final-fill SECONDS]
-[--gravity G|off] [--path-angle DEG] [--duration SECONDS] [--plot FILE.png]
-[--out FILE.csv|.parquet] [--json]`` integrates the axial opening of the preset's canopy from
+[--gravity G|off] [--path-angle DEG] [--duration SECONDS] [--riser-stiffness N/m --canopy-mass KG
+[--riser-damping-ratio Z] [--output-step SECONDS]] [--plot FILE.png] [--out FILE.csv|.parquet] [--json]``
+integrates the axial opening of the preset's canopy from
 line stretch (Eqs. 1-2 of :mod:`parachute.analysis.opening`) and prints the peak riser load
 [N], its time [s], the opening-load factor X = F_max / (½ ρ V_s² CdS_0) [-], the ballistic mass
-ratio A [-] beside Pflanz's X_1(A, n), and the peak of each reefing stage.
+ratio A [-] beside Pflanz's X_1(A, n), and the peak of each reefing stage.  With
+``--riser-stiffness`` the riser is elastic (:mod:`parachute.analysis.opening.riser`): the
+payload, ``params.mass`` less ``--canopy-mass``, and the canopy are two masses joined by a
+tension-only spring-damper, and the peak is the riser's tension, snatch and ringing included,
+beside the rigid riser's pull on the payload (the snatch factor is their ratio).
 
 Where each input comes from (:func:`opening_inputs`):
 
@@ -234,7 +239,9 @@ _FLAGS = {
     "exponent": "--exponent", "line_stretch_speed": "--speed", "density": "--altitude or --set density",
     "gravity": "--gravity", "flight_path_angle": "--path-angle", "duration": "--duration",
     "mass": "--set mass", "drag_area": "--set ct_trim or diameter", "full_apparent_mass": "--set k33",
-    "fill_constant": "--fill-constant", "diameter": "--set diameter",
+    "fill_constant": "--fill-constant", "diameter": "--set diameter", "stiffness": "--riser-stiffness",
+    "damping_ratio": "--riser-damping-ratio", "canopy_mass": "--canopy-mass", "output_step": "--output-step",
+    "payload_mass": "--set mass or --canopy-mass",
 }  # fmt: skip
 
 
@@ -247,7 +254,8 @@ def _flagged(exc: ValueError) -> InputError:
 
 def preset_opening(preset, line_stretch_speed: float, fill_constant: float, *, params=None, exponent: float = 1.0,
                    apparent_mass: bool = True, altitude=None, gravity=None, path_angle_deg=None, reef=None,
-                   final_fill=None, duration=None, rtol: float = 1e-8):
+                   final_fill=None, duration=None, rtol: float = 1e-8, riser_stiffness=None,
+                   riser_damping_ratio=None, canopy_mass=None, output_step=None):
     """The opening of a preset's canopy from line stretch: what ``parachute open`` computes.
 
     Parameters
@@ -274,13 +282,25 @@ def preset_opening(preset, line_stretch_speed: float, fill_constant: float, *, p
         End of the run [s], at or after full open (default 1.5 times the end of the last fill).
     rtol : float, optional
         The integration's relative tolerance (default 1e-8).
+    riser_stiffness : float, optional
+        k = EA / L of an elastic riser [N/m] (:mod:`parachute.analysis.opening.riser`); None
+        (default) for the rigid riser.
+    riser_damping_ratio : float, optional
+        ζ of the elastic riser [-], >= 0 (default 0).
+    canopy_mass : float, optional
+        m_c [kg], in (0, m): the part of ``params.mass`` that is the canopy (the payload is the
+        rest); required with ``riser_stiffness`` (a preset holds only the system's mass).
+    output_step : float, optional
+        The elastic run's output step [s] (default a sixteenth of the riser's period; refused
+        above an eighth).
 
     Returns
     -------
-    (dict, OpeningLoad)
+    (dict, OpeningLoad or ElasticOpening)
         What ``--json`` prints (``inputs``, ``sources``, ``peak_force`` [N], ``peak_time`` [s],
-        ``load_factor`` [-], ``ballistic_mass_ratio`` [-], ``pflanz_x1`` [-], ``stages``...) and
-        the run itself.
+        ``load_factor`` [-], ``ballistic_mass_ratio`` [-], ``pflanz_x1`` [-], ``stages``, and
+        with a riser ``riser``: its stiffness, period and the snatch factor over the rigid
+        riser) and the run itself (the elastic one when a riser is given).
 
     Raises
     ------
@@ -295,7 +315,7 @@ def preset_opening(preset, line_stretch_speed: float, fill_constant: float, *, p
     >>> bool(abs(d["load_factor"] / d["pflanz_x1"] - 1) < 1e-6)
     True
     """
-    from ..analysis.opening import Inflation, Reefing, opening_load, pflanz_x1
+    from ..analysis.opening import Inflation, Reefing, Riser, elastic_opening, opening_load, pflanz_x1
 
     inp = opening_inputs(preset, params, altitude=altitude, gravity=gravity, path_angle_deg=path_angle_deg,
                          apparent_mass=apparent_mass)  # fmt: skip
@@ -322,16 +342,49 @@ def preset_opening(preset, line_stretch_speed: float, fill_constant: float, *, p
         duration = 1.5 * fill_end  # the fill and the fall of the load after it
     elif not duration >= fill_end:
         raise InputError(f"--duration {duration:g}: the run must reach full open, at {fmt(fill_end)} s")
+    riser = None
+    if riser_stiffness is None:
+        for flag, v in (("--riser-damping-ratio", riser_damping_ratio), ("--canopy-mass", canopy_mass),
+                        ("--output-step", output_step)):
+            if v is not None:
+                raise InputError(f"{flag} {v:g}: it belongs to the elastic riser; give --riser-stiffness")
+    else:
+        if canopy_mass is None:
+            raise InputError("--canopy-mass: the elastic riser needs the canopy's own mass [kg] (the preset "
+                             "holds only the system's, params.mass); give --canopy-mass")
+        if not (math.isfinite(canopy_mass) and 0.0 < canopy_mass < inp["mass"]):
+            raise InputError(f"--canopy-mass must be in (0, {inp['mass']:g}) kg, the part of params.mass "
+                             f"that is the canopy, got {canopy_mass!r}")
+        try:
+            riser = Riser(riser_stiffness, canopy_mass, 0.0 if riser_damping_ratio is None else riser_damping_ratio)
+        except ValueError as exc:
+            raise _flagged(exc) from None
+    gamma = math.radians(inp["flight_path_angle_deg"])
     try:
+        elastic = None
+        if riser is not None:  # first: its checks (the riser's period against the step) before any work
+            elastic = elastic_opening(inp["mass"] - riser.canopy_mass, speed, infl, inp["density"], riser,
+                                      gravity=inp["gravity"], flight_path_angle=gamma,
+                                      apparent_mass=bool(apparent_mass), reefing=reefing, duration=duration,
+                                      output_step=output_step, rtol=rtol)  # fmt: skip
         run = opening_load(inp["mass"], speed, infl, inp["density"], gravity=inp["gravity"],
-                           flight_path_angle=math.radians(inp["flight_path_angle_deg"]),
-                           apparent_mass=bool(apparent_mass), reefing=reefing, duration=duration,
-                           rtol=rtol)  # fmt: skip
+                           flight_path_angle=gamma, apparent_mass=bool(apparent_mass), reefing=reefing,
+                           duration=duration, rtol=rtol)  # fmt: skip
     except ValueError as exc:
         raise _flagged(exc) from None
     except RuntimeError as exc:  # the solver gave up: a fill too short for the arithmetic, say
         raise OpeningFailed(f"{exc}; check --speed {speed:g}, --fill-constant {n_fill:g}, "
                             f"--exponent {n:g}" + (f", --reef {reef}" if isinstance(reef, str) else "")) from None
+    rigid = run
+    riser_data = None
+    if elastic is not None:
+        share = elastic.payload_mass / inp["mass"]  # the rigid riser's pull on the payload alone
+        riser_data = {"stiffness": riser.stiffness, "damping_ratio": riser.damping_ratio,
+                      "canopy_mass": riser.canopy_mass, "payload_mass": elastic.payload_mass,
+                      "damping": elastic.damping, "period": elastic.period, "output_step": elastic.output_step,
+                      "rigid_peak_force": share * rigid.peak_force, "rigid_peak_time": rigid.peak_time,
+                      "snatch_factor": elastic.peak_force / (share * rigid.peak_force)}  # fmt: skip
+        run = elastic
     stages = [{"stage": s.stage + 1, "reefed": s.reefing_index is not None, "ratio": s.ratio, "start": s.start,
                "end": s.end, "peak_force": s.peak_force, "peak_time": s.peak_time,
                "load_factor": s.peak_force / q0} for s in run.stage_peaks]  # fmt: skip
@@ -350,10 +403,11 @@ def preset_opening(preset, line_stretch_speed: float, fill_constant: float, *, p
         "peak_force": run.peak_force,
         "peak_time": run.peak_time,
         "load_factor": run.load_factor,
-        "ballistic_mass_ratio": run.ballistic_mass_ratio,
-        "pflanz_x1": pflanz_x1(run.ballistic_mass_ratio, n),
+        "ballistic_mass_ratio": rigid.ballistic_mass_ratio,
+        "pflanz_x1": pflanz_x1(rigid.ballistic_mass_ratio, n),
         "peak_at_end": bool(run.peak_time >= run.time[-1] - 1e-9 * max(run.time[-1], 1.0)),
         "stages": stages,
+        "riser": riser_data,
     }  # fmt: skip
     return data, run
 
@@ -391,13 +445,20 @@ def cmd_open(args) -> int:
     path_angle = _optional(args.path_angle, "--path-angle")
     off = args.gravity is not None and args.gravity.strip().lower() == "off"
     gravity = 0.0 if off else _optional(args.gravity, "--gravity")
+    stiffness = _optional(args.riser_stiffness, "--riser-stiffness", positive)
+    zeta = _optional(args.riser_damping_ratio, "--riser-damping-ratio")
+    if zeta is not None and not zeta >= 0:
+        raise InputError(f"--riser-damping-ratio must be >= 0, got {args.riser_damping_ratio!r}")
+    canopy = _optional(args.canopy_mass, "--canopy-mass", positive)
+    step = _optional(args.output_step, "--output-step", positive)
     check_suffix(args.plot, (".png",))
     check_suffix(args.out, (".csv", ".parquet"))
     check_outputs(plot=args.plot, out=args.out)  # before any work: nothing is written on a bad input
     data, run = preset_opening(preset, speed, n_fill, params=params, exponent=n,
                                apparent_mass=args.apparent_mass == "on", altitude=altitude, gravity=gravity,
                                path_angle_deg=path_angle, reef=args.reef, final_fill=final_fill,
-                               duration=duration)  # fmt: skip
+                               duration=duration, riser_stiffness=stiffness, riser_damping_ratio=zeta,
+                               canopy_mass=canopy, output_step=step)  # fmt: skip
     data = {"preset": args.preset, **data}
     check_results(args, data, {"--speed": args.speed, "--fill-constant": args.fill_constant})
     fig = None
@@ -418,8 +479,13 @@ def cmd_open(args) -> int:
         if out_tmp is not None:
             import pandas as pd
 
-            frame = pd.DataFrame({"t": run.time, "V": run.speed, "F": run.force, "CdS": run.drag_area,
-                                  "m_a": run.apparent_mass})  # fmt: skip
+            if data["riser"] is None:
+                frame = pd.DataFrame({"t": run.time, "V": run.speed, "F": run.force, "CdS": run.drag_area,
+                                      "m_a": run.apparent_mass})  # fmt: skip
+            else:
+                frame = pd.DataFrame({"t": run.time, "V": run.payload_speed, "V_c": run.canopy_speed,
+                                      "e": run.extension, "F": run.force, "CdS": run.drag_area,
+                                      "m_a": run.apparent_mass})  # fmt: skip
             write_frame(frame, out_tmp, "." + args.out.rsplit(".", 1)[-1].lower())
     if fig is not None:
         plt.close(fig)
@@ -430,7 +496,9 @@ def cmd_open(args) -> int:
 def _text(args, d: dict) -> str:
     """The summary for people: what was run, the inputs and their sources, the peak, the stages."""
     i = d["inputs"]
-    how = (f"n_fill = {i['fill_constant']:g}, n = {i['exponent']:g}, apparent mass "
+    how = (f"n_fill = {i['fill_constant']:g}, n = {i['exponent']:g}, "
+           + ("" if d["riser"] is None else f"elastic riser k = {d['riser']['stiffness']:g} N/m, ")
+           + "apparent mass "
            f"{'on' if i['apparent_mass'] else 'off'}, "
            + (f"{len(i['reefing']['stages'])} reefed stage{'s' if len(i['reefing']['stages']) > 1 else ''}"
               if i["reefing"] else "unreefed"))  # fmt: skip
@@ -454,6 +522,16 @@ def _text(args, d: dict) -> str:
         ("X = F_max / (½ρV_s² CdS_0), load factor", fmt(d["load_factor"]), "-"),
         ("Pflanz's X_1(A, n), no m_a, no g", fmt(d["pflanz_x1"]), "-"),
     ]  # fmt: skip
+    r = d["riser"]
+    if r is not None:
+        rows[10:10] = [
+            ("k, riser stiffness EA/L", fmt(r["stiffness"]), "N/m"),
+            ("ζ, riser damping ratio", fmt(r["damping_ratio"]), "-"),
+            ("m_c, canopy mass (the payload: the rest)", fmt(r["canopy_mass"]), "kg"),
+            ("riser period at line stretch", fmt(r["period"]), "s"),
+            ("rigid riser's peak on the payload", fmt(r["rigid_peak_force"]), "N"),
+        ]
+        rows.append(("snatch factor T_max / rigid peak", fmt(r["snatch_factor"]), "-"))
     width = max(len(r[0]) for r in rows)
     lines = [what_was_run(args, "opening load", how)]
     lines += [f"  {label:<{width}}  {value:>9} {unit}" for label, value, unit in rows]
@@ -491,7 +569,9 @@ def register(sub, add_common) -> None:
         "pi D_P^2/4 (at trim C_N = 0: the whole force is axial); rho, g = params.density, params.gravity, "
         "or the preset's atmosphere and gravity at --altitude; the path angle of the preset's start; the "
         "full apparent mass m_a0 = A_33 = k pi rho K_33 D_P^3/6 (axial), grown as m_a0 (CdS/CdS_0)^1.5. "
-        "A subsonic, incompressible model with a rigid riser.",
+        "A subsonic, incompressible model with a rigid riser, or with --riser-stiffness an elastic one "
+        "(parachute.analysis.opening.riser: payload and canopy as two masses joined by a tension-only "
+        "spring-damper, which gives the snatch load and its ringing).",
     )  # fmt: skip
     add_common(sp)
     sp.add_argument("--speed", required=True, metavar="V_s", help="speed along the path at line stretch [m/s], > 0")
@@ -517,7 +597,19 @@ def register(sub, add_common) -> None:
                     help="flight-path angle below the horizontal [deg] (default: the preset's start)")
     sp.add_argument("--duration", default=None, metavar="SECONDS",
                     help="end of the run [s] (default 1.5 times the end of the last fill)")
+    sp.add_argument("--riser-stiffness", default=None, metavar="N/m",
+                    help="an elastic riser of stiffness k = EA/L [N/m] between the payload and the canopy "
+                         "(default: a rigid riser); needs --canopy-mass")  # fmt: skip
+    sp.add_argument("--riser-damping-ratio", default=None, metavar="ZETA",
+                    help="the elastic riser's damping ratio [-], of critical for the open system (default 0)")
+    sp.add_argument("--canopy-mass", default=None, metavar="KG",
+                    help="the canopy's own mass [kg], part of params.mass (the payload is the rest); "
+                         "required with --riser-stiffness")  # fmt: skip
+    sp.add_argument("--output-step", default=None, metavar="SECONDS",
+                    help="the elastic run's output step [s] (default: a sixteenth of the riser's period; "
+                         "a riser whose period is under 8 steps is refused)")  # fmt: skip
     sp.add_argument("--plot", default=None, metavar="FILE.png", help="write the load against time")
     sp.add_argument("--out", default=None, metavar="FILE.csv|FILE.parquet",
-                    help="write the time history: t [s], V [m/s], F [N], CdS [m^2], m_a [kg]")
+                    help="write the time history: t [s], V [m/s], F [N], CdS [m^2], m_a [kg] (with a "
+                         "riser also the canopy's V_c [m/s] and the stretch e [m])")
     sp.set_defaults(func=cmd_open)

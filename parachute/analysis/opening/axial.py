@@ -17,7 +17,7 @@ from scipy.optimize import minimize_scalar
 from .checks import nonnegative, positive, real
 from .inflation import Inflation, Reefing, pieces_of
 
-__all__ = ["StagePeak", "OpeningLoad", "opening_load"]
+__all__ = ["StagePeak", "OpeningLoad", "opening_load", "peaks_by_stage"]
 
 
 @dataclass(frozen=True)
@@ -47,6 +47,36 @@ class StagePeak:
     end: float
     peak_force: float
     peak_time: float
+
+
+def peaks_by_stage(segment_peaks, reefing, fill_time) -> tuple[StagePeak, ...]:
+    """The peak of each flown stage from the peaks of the integration's segments.
+
+    Parameters
+    ----------
+    segment_peaks : list of tuple
+        ``(stage, peak_force, peak_time, t0, t1)`` per segment, in time order.
+    reefing : Reefing or None
+        The schedule flown (it names the stages).
+    fill_time : float
+        The unreefed fill time [s] (:meth:`Reefing.transitions`).
+
+    Returns
+    -------
+    tuple of StagePeak
+    """
+    if reefing is None:
+        labels = [(None, 1.0)]
+    else:
+        labels = [(tr.index, tr.r_to) for tr in reefing.transitions(fill_time)]
+    out = []
+    for j, (index, ratio) in enumerate(labels):
+        mine = [s for s in segment_peaks if s[0] == j]
+        if not mine:
+            continue
+        best = max(mine, key=lambda s: s[1])
+        out.append(StagePeak(j, index, ratio, mine[0][3], mine[-1][4], best[1], best[2]))
+    return tuple(out)
 
 
 @dataclass(frozen=True, eq=False)
@@ -266,17 +296,7 @@ def opening_load(mass, line_stretch_speed, inflation, density, gravity=0.0,
         sols.append(sol)
         v0 = float(sol.y[0, -1])
 
-    if reefing is None:
-        labels = [(None, 1.0)]
-    else:
-        labels = [(tr.index, tr.r_to) for tr in reefing.transitions(inflation.fill_time)]
-    stage_peaks = []
-    for j, (index, ratio) in enumerate(labels):
-        mine = [s for s in seg_peaks if s[0] == j]
-        if not mine:
-            continue
-        best = max(mine, key=lambda s: s[1])
-        stage_peaks.append(StagePeak(j, index, ratio, mine[0][3], mine[-1][4], best[1], best[2]))
+    stage_peaks = peaks_by_stage(seg_peaks, reefing, inflation.fill_time)
     top = max(seg_peaks, key=lambda s: s[1])
 
     def frozen(parts_):
@@ -289,4 +309,4 @@ def opening_load(mass, line_stretch_speed, inflation, density, gravity=0.0,
         apparent_mass=frozen(mas), mass=m, peak_force=top[1], peak_time=top[2],
         load_factor=top[1] / q0,
         ballistic_mass_ratio=inflation.ballistic_mass_ratio(m, rho, vs),
-        stage_peaks=tuple(stage_peaks), solutions=tuple(sols))
+        stage_peaks=stage_peaks, solutions=tuple(sols))

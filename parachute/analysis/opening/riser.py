@@ -45,6 +45,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
 from .checks import nonnegative, positive, real
+from .axial import StagePeak, peaks_by_stage
 from .inflation import Inflation, Reefing, pieces_of
 
 __all__ = ["Riser", "ElasticOpening", "elastic_opening", "riser_period", "riser_rhs", "riser_jacobian",
@@ -279,6 +280,8 @@ class ElasticOpening:
         When it happens [s].
     load_factor : float
         X = T_max / (½ ρ V_s² CdS_0) [-].
+    stage_peaks : tuple of StagePeak
+        The peak tension of each flown stage.
     solutions : tuple
         The raw ``solve_ivp`` results, one per segment.
     """
@@ -300,6 +303,7 @@ class ElasticOpening:
     peak_force: float
     peak_time: float
     load_factor: float
+    stage_peaks: tuple[StagePeak, ...]
     solutions: tuple
 
     @property
@@ -494,7 +498,7 @@ def elastic_opening(payload_mass, line_stretch_speed, inflation, density, riser,
                                   options={"xatol": 1e-12 * max(p.t1, 1.0)})
             if -res.fun > f_pk:
                 t_pk, f_pk = float(res.x), float(-res.fun)
-        peaks.append((f_pk, t_pk))
+        peaks.append((p.stage, f_pk, t_pk, p.t0, p.t1))
         a, ma, _ = growth(p, tt)
         cols["t"].append(tt)
         cols["y"].append(yy)
@@ -510,12 +514,12 @@ def elastic_opening(payload_mass, line_stretch_speed, inflation, density, riser,
         return arr
 
     ys = np.concatenate(cols["y"], axis=1)
-    top = max(peaks)
+    top = max(peaks, key=lambda q: q[1])
     work = {name: frozen(ys[3 + j]) for j, name in enumerate(("drag", "riser", "entrain", "gravity"))}
     return ElasticOpening(
         time=frozen(np.concatenate(cols["t"])), payload_speed=frozen(ys[0]), canopy_speed=frozen(ys[1]),
         extension=frozen(ys[2]), tension=frozen(np.concatenate(cols["T"])),
         drag_area=frozen(np.concatenate(cols["A"])), apparent_mass=frozen(np.concatenate(cols["ma"])),
         work=work, initial_energy=kin0, payload_mass=m, riser=riser, damping=c, period=period, output_step=step,
-        peak_force=top[0], peak_time=top[1], load_factor=top[0] / (0.5 * rho * vs * vs * inflation.drag_area),
-        solutions=tuple(sols))
+        peak_force=top[1], peak_time=top[2], load_factor=top[1] / (0.5 * rho * vs * vs * inflation.drag_area),
+        stage_peaks=peaks_by_stage(peaks, reefing, inflation.fill_time), solutions=tuple(sols))
