@@ -333,7 +333,7 @@ class ElasticOpening:
 def elastic_opening(payload_mass, line_stretch_speed, inflation, density, riser, gravity=0.0,
                     flight_path_angle=math.pi / 2, apparent_mass=True, reefing=None, *, drag=True,
                     canopy_speed=None, duration=None, output_step=None, method="Radau", rtol=1e-8,
-                    atol=None) -> ElasticOpening:
+                    atol=None, jacobian=True) -> ElasticOpening:
     """Integrate the two-mass opening with an elastic riser, Eqs. (3)-(5), and find the peak tension.
 
     Parameters
@@ -373,6 +373,9 @@ def elastic_opening(payload_mass, line_stretch_speed, inflation, density, riser,
     atol : float, optional
         Absolute tolerance on the speeds [m/s] (default 1e-6 rtol V_s; scaled for the
         extension and the works).
+    jacobian : bool, optional
+        True (default) to give the solver :func:`riser_jacobian`; False leaves it to
+        ``solve_ivp``'s finite differences (for the benchmark).
 
     Returns
     -------
@@ -410,7 +413,7 @@ def elastic_opening(payload_mass, line_stretch_speed, inflation, density, riser,
     gamma = real("flight_path_angle", flight_path_angle, " [rad]")
     if abs(gamma) > math.pi / 2:
         raise ValueError(f"flight_path_angle must be in [-pi/2, pi/2] [rad], got {gamma!r}")
-    for name, flag in (("apparent_mass", apparent_mass), ("drag", drag)):
+    for name, flag in (("apparent_mass", apparent_mass), ("drag", drag), ("jacobian", jacobian)):
         if not isinstance(flag, bool):
             raise ValueError(f"{name} must be True or False, got {flag!r}")
     if reefing is not None:
@@ -480,8 +483,8 @@ def elastic_opening(payload_mass, line_stretch_speed, inflation, density, riser,
             a, ma, md = growth(p, t)
             return riser_jacobian(t, yy, m, mc, k, c, float(a), float(ma), float(md), rho, gs, d_on)
 
-        sol = solve_ivp(fun, (p.t0, p.t1), y, method=method, jac=jac, rtol=rtol, atol=atols,
-                        dense_output=True)
+        sol = solve_ivp(fun, (p.t0, p.t1), y, method=method, jac=jac if jacobian else None, rtol=rtol,
+                        atol=atols, dense_output=True)
         if not sol.success:
             raise RuntimeError(f"solve_ivp ({method}) failed on [{p.t0}, {p.t1}] s: {sol.message}")
         tt = np.linspace(p.t0, p.t1, count)
