@@ -229,6 +229,17 @@ BAD = [
     (["--riser-stiffness", "2e5", "--canopy-mass", "5", "--output-step", "0.01"],
      "--riser-stiffness: stiffness = 200000 N/m gives a riser period of 0.0307 s, shorter than 8 output steps"),
     (["--riser-stiffness", "1e14", "--canopy-mass", "5"], "--riser-stiffness: stiffness = 1e+14 N/m: its period"),
+    (["--draws", "0"], "--draws must be a positive number, got '0'"),
+    (["--draws", "2.5"], "--draws must be a whole number from 1 to 100000, got '2.5'"),
+    (["--draws", "5", "--seed", "-1"], "--seed must be a whole number >= 0, got '-1'"),
+    (["--seed", "4"], "--seed: it belongs to --draws; give --draws N"),
+    (["--spread", "speed=1:2"], "--spread: it belongs to --draws; give --draws N"),
+    (["--draws", "5", "--spread", "speed=50"], "--spread: expected NAME=LOW:HIGH (fill_constant=5:20), got 'speed=50'"),
+    (["--draws", "5", "--spread", "colour=1:2"], "--spread 'colour=1:2': 'colour' cannot be drawn"),
+    (["--draws", "5", "--spread", "speed=60:40"], "--spread 'speed=60:40': need 0 <= LOW <= HIGH, got 60:40"),
+    (["--draws", "5", "--spread", "speed=0:40"], "--spread: speed low must be > 0, got 0.0"),
+    (["--draws", "5", "--spread", "riser_stiffness=1e4:2e4"],
+     "--spread: a riser's input can be drawn only with --riser-stiffness"),
 ]
 
 
@@ -310,3 +321,52 @@ def test_an_elastic_riser_reports_its_snatch_beside_the_rigid_riser(capsys, tmp_
     assert np.diff(df["t"]).max() <= r["period"] / 8 * (1 + 1e-9)
     assert "elastic riser k = 200000 N/m" in out.splitlines()[0]
     assert _value(out, "snatch factor") == fmt(r["snatch_factor"])
+
+
+# --------------------------------------------------------------------------- the peak-load distribution
+
+
+def test_draws_give_seeded_percentiles_of_the_peak_load(capsys):
+    """--draws N --seed S: the same seed gives the same numbers; the percentiles are ordered and
+    bracket the nominal run when the ranges are centred on it; a range of one value is the run itself."""
+    argv = [*BASE, "--draws", "24", "--seed", "7", "--spread", "fill_constant=5:20,speed=45:55"]
+    d = as_json(capsys, *argv)
+    again = as_json(capsys, *argv)
+    dist = d["distribution"]
+    assert dist == again["distribution"]
+    other = as_json(capsys, *BASE, "--draws", "24", "--seed", "8", "--spread", "fill_constant=5:20,speed=45:55")
+    assert other["distribution"]["percentiles"] != dist["percentiles"]
+    pct = dist["percentiles"]
+    assert pct["p5"] <= pct["p50"] <= pct["p95"] <= pct["p99"] <= pct["max"]
+    assert pct["p5"] < d["peak_force"] < pct["max"]
+    assert dist["ranges"] == {"fill_constant": [5.0, 20.0], "speed": [45.0, 55.0]}
+    assert dist["sources"] == {"fill_constant": "--spread", "speed": "--spread"}
+    # a degenerate range draws the nominal opening every time (to the draws' rtol of 1e-6)
+    one = as_json(capsys, *BASE, "--draws", "3", "--spread", "fill_constant=10:10")["distribution"]
+    assert one["percentiles"]["p5"] == pytest.approx(d["peak_force"], rel=1e-5)
+    assert one["percentiles"]["max"] == pytest.approx(d["peak_force"], rel=1e-5)
+    # the library's numbers: the command is a thin edge over studies.opening.peak_load_distribution
+    from parachute.studies.opening import peak_load_distribution
+
+    i = d["inputs"]
+    base = {"mass": i["mass"], "drag_area": i["drag_area"], "diameter": i["diameter"], "speed": 50.0,
+            "density": i["density"], "fill_constant": 10.0, "gravity": i["gravity"],
+            "flight_path_angle": math.radians(i["flight_path_angle_deg"]), "full_apparent_mass": i["full_apparent_mass"]}
+    lib = peak_load_distribution(base, {"fill_constant": (5, 20), "speed": (45, 55)}, 24, 7)
+    assert lib.percentiles == pytest.approx(pct, rel=1e-12)
+
+
+def test_draws_default_ranges_and_the_text(capsys):
+    d = as_json(capsys, *BASE, "--draws", "6")
+    dist = d["distribution"]
+    assert dist["seed"] == 0
+    assert dist["ranges"]["fill_constant"] == pytest.approx([5.0, 20.0])
+    assert dist["ranges"]["speed"] == pytest.approx([45.0, 55.0])
+    assert set(dist["ranges"]) == {"fill_constant", "drag_area", "speed"}  # no riser: no stiffness drawn
+    assert all("an assumption" in v for v in dist["sources"].values())
+    _, out, err = run(capsys, *BASE, "--draws", "6")
+    assert err == ""  # no bar when stderr is not a terminal
+    assert _value(out, "99th percentile") == fmt(dist["percentiles"]["p99"])
+    assert out.splitlines()[-1].endswith(f"{fmt(dist['percentiles']['p99'])} N at the 99th percentile of 6 draws")
+    r = as_json(capsys, *BASE, *RISER, "--draws", "2")["distribution"]
+    assert r["ranges"]["riser_stiffness"] == pytest.approx([1e5, 4e5])

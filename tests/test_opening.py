@@ -433,3 +433,70 @@ def test_riser_period_and_the_resolution_refusal():
 def test_bad_riser_inputs_raise(make, field):
     with pytest.raises(ValueError, match=field):
         make()
+
+
+# --------------------------------------------------------------------------- studies: Hedy's log, the distribution
+
+HEDY = __import__("pathlib").Path(__file__).resolve().parents[1] / "data" / "flightlogs" / "hedy" / "hedy.toml"
+#: Issue 36's numbers for Hedy's drogue opening (RocketPy's data/rockets/hedy/cats_tust/imu.csv): the peak
+#: specific force [m/s^2] to 2 significant digits, its time [s] to 4, the mass [kg] and drag area [m^2] as given.
+HEDY_PEAK, HEDY_PEAK_TIME, HEDY_MASS, HEDY_CDS = 88.0, 38.56, 17.2, 0.534
+
+
+@pytest.fixture(scope="module")
+def hedy_log():
+    from parachute.io.flightlog import read_log
+
+    return read_log(HEDY)
+
+
+def test_the_log_shows_the_issues_peak_mostly_across_the_axis(hedy_log):
+    from parachute.studies.opening import log_opening
+
+    lo = log_opening(hedy_log, 37.4)
+    assert lo.peak == pytest.approx(HEDY_PEAK, abs=0.5)  # 2 significant digits
+    assert lo.peak_time == pytest.approx(HEDY_PEAK_TIME, abs=0.005)
+    assert lo.peak == pytest.approx(math.hypot(lo.axial_at_peak, lo.transverse_at_peak), rel=1e-12)
+    assert lo.transverse_at_peak > 5 * lo.axial_at_peak  # the 88 m/s^2 is across the riser, not along it
+    assert lo.roll_offset == pytest.approx(lo.transverse_at_peak / lo.roll_rate_at_peak**2, rel=1e-12)
+    assert lo.axial_peak >= lo.axial_at_peak and lo.axial_peak_time < lo.peak_time
+    assert lo.smoothed_peak < lo.peak  # the moving mean lowers a one-sample peak
+    assert 30.0 < lo.speed < 35.0  # the filter's descent rate at 37.4 s: 32.7 m/s
+
+
+def test_the_model_from_hedys_deployment_state(hedy_log):
+    """A heavy payload (A >> 1): the peak comes at full open, X -> 1, t_peak = t_f = n_fill D / V_s."""
+    from parachute.studies.opening import log_opening, predict_opening
+
+    lo = log_opening(hedy_log, 37.4)
+    rho = 0.714  # ISA at the 5,280 m pressure altitude
+    pred = predict_opening(HEDY_MASS, HEDY_CDS, 0.8, lo.speed, rho, [4.0, 10.0, 20.0], line_stretch_time=37.4)
+    f = pred.frame
+    np.testing.assert_allclose(f["fill_time"], f["fill_constant"] * 0.8 / lo.speed, rtol=1e-15)
+    np.testing.assert_allclose(f["peak_time"], f["fill_time"], rtol=1e-9)
+    np.testing.assert_allclose(f["peak_clock"], 37.4 + f["peak_time"], rtol=1e-15)
+    q0 = 0.5 * rho * lo.speed**2 * HEDY_CDS
+    np.testing.assert_allclose(f["peak_force"] / q0, pflanz_x1(f["ballistic_mass_ratio"].to_numpy(), 1.0), rtol=1e-6)
+    assert np.all(f["peak_specific_force"] < 0.25 * HEDY_PEAK)
+
+
+def test_peak_load_distribution_is_seeded_and_validates():
+    from parachute.studies.opening import peak_load_distribution
+
+    base = {"mass": 100.0, "drag_area": S0, "diameter": 8.0, "speed": VS, "density": RHO, "fill_constant": 8.0}
+    a = peak_load_distribution(base, {"fill_constant": (4, 16)}, 12, 1)
+    b = peak_load_distribution(base, {"fill_constant": (4, 16)}, 12, 1)
+    pd_ = __import__("pandas")
+    pd_.testing.assert_frame_equal(a.samples, b.samples)
+    assert a.samples["fill_constant"].between(4, 16).all()
+    # a slower fill gives a lower peak for this light payload (A << 1): the load is monotone in n_fill
+    s = a.samples.sort_values("fill_constant")
+    assert np.all(np.diff(s["peak_force"].to_numpy()) < 0)
+    calls = []
+    peak_load_distribution(base, {}, 3, 0, progress=lambda d, t: calls.append((d, t)))
+    assert calls == [(1, 3), (2, 3), (3, 3)]
+    for ranges, draws, msg in [({"colour": (1, 2)}, 3, "colour"), ({"speed": (50, 40)}, 3, "speed"),
+                               ({"speed": (0, 40)}, 3, "speed low"), ({}, 0, "draws"),
+                               ({"riser_stiffness": (1e4, 2e4)}, 3, "riser_stiffness")]:
+        with pytest.raises(ValueError, match=msg):
+            peak_load_distribution(base, ranges, draws, 0)

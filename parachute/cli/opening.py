@@ -55,8 +55,79 @@ from .common import (
 
 __all__ = [
     "register", "cmd_open", "preset_opening", "opening_inputs", "parse_reef", "OpeningFailed", "MASS_EXPONENT",
-    "SOURCES",
+    "SOURCES", "DEFAULT_SPREAD", "parse_spread", "spread_ranges",
 ]
+
+#: The default ranges of ``--draws``, as factors on the run's own value: stated assumptions, not
+#: measured spreads (no source gives them for a preset's canopy); ``--spread`` replaces them.
+DEFAULT_SPREAD = {"fill_constant": (0.5, 2.0), "drag_area": (0.9, 1.1), "speed": (0.9, 1.1),
+                  "riser_stiffness": (0.5, 2.0)}
+
+
+def parse_spread(text: str | None) -> dict:
+    """A ``--spread NAME=LOW:HIGH,...`` value as ``{name: (low, high)}`` (absolute values).
+
+    Parameters
+    ----------
+    text : str or None
+        Items ``NAME=LOW:HIGH`` separated by commas; NAME one of
+        :data:`parachute.studies.opening.SPREAD_INPUTS`.  None or empty: the defaults.
+
+    Returns
+    -------
+    dict
+        The ranges given (empty for None).
+
+    Raises
+    ------
+    InputError
+        Naming ``--spread`` and the item: a malformed item, an unknown input, a number that
+        is not one, a range out of order.
+    """
+    from ..studies.opening import SPREAD_INPUTS
+
+    out = {}
+    if text is None or not text.strip():
+        return out
+    for item in (x.strip() for x in text.split(",")):
+        name, eq, rng = item.partition("=")
+        lo_text, colon, hi_text = rng.partition(":")
+        if not eq or not colon:
+            raise InputError(f"--spread: expected NAME=LOW:HIGH (fill_constant=5:20), got {item!r}")
+        name = name.strip().replace("-", "_")
+        if name not in SPREAD_INPUTS:
+            raise InputError(f"--spread {item!r}: {name!r} cannot be drawn; one of {', '.join(SPREAD_INPUTS)}")
+        lo, hi = number(lo_text, f"--spread {item!r} low"), number(hi_text, f"--spread {item!r} high")
+        if not (lo >= 0 and hi >= lo):
+            raise InputError(f"--spread {item!r}: need 0 <= LOW <= HIGH, got {lo:g}:{hi:g}")
+        out[name] = (lo, hi)
+    return out
+
+
+def spread_ranges(given: dict, base: dict) -> tuple[dict, dict]:
+    """The ranges ``--draws`` uses: those given, else :data:`DEFAULT_SPREAD` on the run's values.
+
+    Parameters
+    ----------
+    given : dict
+        From :func:`parse_spread`.
+    base : dict
+        The run's inputs (``fill_constant``, ``drag_area``, ``speed`` and, with a riser,
+        ``riser_stiffness``).
+
+    Returns
+    -------
+    (dict, dict)
+        ``{name: (low, high)}`` and ``{name: source}`` (``"--spread"`` or the default's factors).
+    """
+    if given:
+        return dict(given), {k: "--spread" for k in given}
+    ranges, sources = {}, {}
+    for name, (a, b) in DEFAULT_SPREAD.items():
+        if name in base:
+            ranges[name] = (a * base[name], b * base[name])
+            sources[name] = f"default {a:g}-{b:g}x the run's value: an assumption, not a measured spread"
+    return ranges, sources
 
 #: k of the apparent-mass law m_a = m_a0 (CdS / CdS_0)^k used by the command (the module's default).
 MASS_EXPONENT = 1.5
@@ -451,6 +522,17 @@ def cmd_open(args) -> int:
         raise InputError(f"--riser-damping-ratio must be >= 0, got {args.riser_damping_ratio!r}")
     canopy = _optional(args.canopy_mass, "--canopy-mass", positive)
     step = _optional(args.output_step, "--output-step", positive)
+    draws = None if args.draws is None else int(positive(args.draws, "--draws"))
+    if args.draws is not None and (draws != float(args.draws) or draws > 100_000):
+        raise InputError(f"--draws must be a whole number from 1 to 100000, got {args.draws!r}")
+    seed = 0 if args.seed is None else number(args.seed, "--seed")
+    if not (seed >= 0 and seed == int(seed)):
+        raise InputError(f"--seed must be a whole number >= 0, got {args.seed!r}")
+    if draws is None and (args.seed is not None or args.spread is not None):
+        raise InputError(f"{'--seed' if args.seed is not None else '--spread'}: it belongs to --draws; give --draws N")
+    spread = parse_spread(args.spread)
+    if "riser_stiffness" in spread and stiffness is None or "riser_damping_ratio" in spread and stiffness is None:
+        raise InputError("--spread: a riser's input can be drawn only with --riser-stiffness")
     check_suffix(args.plot, (".png",))
     check_suffix(args.out, (".csv", ".parquet"))
     check_outputs(plot=args.plot, out=args.out)  # before any work: nothing is written on a bad input
@@ -460,6 +542,8 @@ def cmd_open(args) -> int:
                                duration=duration, riser_stiffness=stiffness, riser_damping_ratio=zeta,
                                canopy_mass=canopy, output_step=step)  # fmt: skip
     data = {"preset": args.preset, **data}
+    if draws is not None:
+        data["distribution"] = _distribution(data, draws, int(seed), spread)
     check_results(args, data, {"--speed": args.speed, "--fill-constant": args.fill_constant})
     fig = None
     if args.plot:
@@ -491,6 +575,31 @@ def cmd_open(args) -> int:
         plt.close(fig)
     emit(args, data, _text(args, data))
     return 0
+
+
+def _distribution(data: dict, draws: int, seed: int, spread: dict) -> dict:
+    """The peak load over ``draws`` seeded draws of the uncertain inputs, with a bar on a terminal."""
+    from ..studies.opening import peak_load_distribution
+    from .common import ProgressBar
+
+    i, r = data["inputs"], data["riser"]
+    base = {"mass": i["mass"], "drag_area": i["drag_area"], "diameter": i["diameter"], "speed": i["line_stretch_speed"],
+            "density": i["density"], "fill_constant": i["fill_constant"], "gravity": i["gravity"],
+            "flight_path_angle": math.radians(i["flight_path_angle_deg"]), "exponent": i["exponent"],
+            "full_apparent_mass": i["full_apparent_mass"]}  # fmt: skip
+    if r is not None:
+        base.update(riser_stiffness=r["stiffness"], canopy_mass=r["canopy_mass"], riser_damping_ratio=r["damping_ratio"])
+    ranges, sources = spread_ranges(spread, base)
+    try:
+        with ProgressBar("opening draws", "run") as bar:
+            dist = peak_load_distribution(base, ranges, draws, seed, progress=bar)
+    except ValueError as exc:
+        raise InputError(f"--spread: {exc}") from None
+    except RuntimeError as exc:
+        raise OpeningFailed(f"a draw: {exc}") from None
+    return {"draws": draws, "seed": seed, "ranges": {k: list(v) for k, v in ranges.items()}, "sources": sources,
+            "percentiles": dist.percentiles, "nominal_peak_force": data["peak_force"],
+            "peak_time_median": float(dist.samples["peak_time"].median())}  # fmt: skip
 
 
 def _text(args, d: dict) -> str:
@@ -544,8 +653,19 @@ def _text(args, d: dict) -> str:
     if d["peak_at_end"]:
         lines.append("note: the load still rises at the end of the run (V_s is below the terminal speed), "
                      "so this is no opening peak")  # fmt: skip
+    dist = d.get("distribution")
+    if dist is not None:
+        lines += ["", f"  peak riser load over {dist['draws']} draws (seed {dist['seed']}), each input uniform in:"]
+        for name, (lo, hi) in dist["ranges"].items():
+            lines.append(f"    {name:<20} {fmt(lo):>9} to {fmt(hi):<9} ({dist['sources'][name]})")
+        pct = dist["percentiles"]
+        for key, label in (("p5", "5th percentile"), ("p50", "median"), ("p95", "95th percentile"),
+                           ("p99", "99th percentile"), ("max", "largest")):
+            lines.append(f"    {label:<20} {fmt(pct[key]):>9} N")
     lines.append(f"verdict: the riser pulls at most {fmt(d['peak_force'])} N, X = {fmt(d['load_factor'])}, "
-                 f"{fmt(d['peak_time'])} s after line stretch")  # fmt: skip
+                 f"{fmt(d['peak_time'])} s after line stretch"
+                 + ("" if dist is None else f"; {fmt(dist['percentiles']['p99'])} N at the 99th percentile of "
+                    f"{dist['draws']} draws"))  # fmt: skip
     outs = [o for o in (args.plot, args.out) if o]
     if outs:
         lines.append("wrote " + " and ".join(outs))
@@ -608,6 +728,14 @@ def register(sub, add_common) -> None:
     sp.add_argument("--output-step", default=None, metavar="SECONDS",
                     help="the elastic run's output step [s] (default: a sixteenth of the riser's period; "
                          "a riser whose period is under 8 steps is refused)")  # fmt: skip
+    sp.add_argument("--draws", default=None, metavar="N",
+                    help="a seeded Monte Carlo of N openings over the uncertain inputs: percentiles of the peak "
+                         "load (the number that sizes a riser)")  # fmt: skip
+    sp.add_argument("--seed", default=None, metavar="S", help="the draws' seed (default 0): the same seed, the same draws")
+    sp.add_argument("--spread", default=None, metavar="NAME=LOW:HIGH,...",
+                    help="the drawn inputs and their uniform ranges (fill_constant, drag_area, speed, density, mass, "
+                         "exponent, riser_stiffness, riser_damping_ratio); default: fill_constant and riser_stiffness "
+                         "0.5-2x, drag_area and speed 0.9-1.1x the run's values, stated assumptions")  # fmt: skip
     sp.add_argument("--plot", default=None, metavar="FILE.png", help="write the load against time")
     sp.add_argument("--out", default=None, metavar="FILE.csv|FILE.parquet",
                     help="write the time history: t [s], V [m/s], F [N], CdS [m^2], m_a [kg] (with a "
