@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["load_plot", "pflanz_plot", "apparent_mass_plot"]
+__all__ = ["load_plot", "pflanz_plot", "apparent_mass_plot", "log_opening_plot", "peak_load_histogram"]
 
 
 def load_plot(result, *, others=None, title: str | None = None, kilo: bool | None = None):
@@ -168,5 +168,86 @@ def apparent_mass_plot(A, without, cases: dict, *, n: float | None = None, marks
     ax.legend(fontsize=7, loc="lower right")
     if n is not None:
         fig.suptitle(f"n = {n:g}, g = 0", fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def log_opening_plot(t, specific_force, axial, predictions: dict, *, log_peak=None, line_stretch_time=None):
+    """A logged opening shock against the axial model's predictions, as specific force.
+
+    Parameters
+    ----------
+    t : array_like
+        The log's clock [s].
+    specific_force : array_like
+        The magnitude of the IMU's specific force [m/s²].
+    axial : array_like
+        Its component along the long axis (absolute) [m/s²].
+    predictions : dict
+        ``{label: (t, a)}``: the model's F / m [m/s²] on the log's clock [s].
+    log_peak : tuple of float, optional
+        ``(t, a)`` of the log's peak, marked.
+    line_stretch_time : float, optional
+        Where the model starts [s], a dotted vertical.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7.5, 3.9))
+    ax.plot(t, specific_force, color="0.55", lw=0.9, label="log: |specific force| (IMU, 100 Hz)")
+    ax.plot(t, axial, color="C0", lw=0.9, label="log: along the long axis, |a_z|")
+    for k, (label, (tm, a)) in enumerate(predictions.items()):
+        ax.plot(tm, a, color=f"C{k + 1}", lw=1.6, label=label)
+    if log_peak is not None:
+        ax.plot([log_peak[0]], [log_peak[1]], "v", color="C3", ms=8,
+                label=f"log's peak {log_peak[1]:.0f} m/s² at {log_peak[0]:.2f} s")
+    if line_stretch_time is not None:
+        ax.axvline(line_stretch_time, color="0.3", lw=0.8, ls=":")
+    ax.set_xlabel("t on the flight computer's clock [s]")
+    ax.set_ylabel("specific force [m/s²]")
+    ax.set_ylim(bottom=0.0)
+    ax.grid(True, lw=0.3, color="0.85")
+    ax.legend(fontsize=7, loc="upper left", framealpha=0.9)
+    fig.tight_layout()
+    return fig
+
+
+def peak_load_histogram(peaks, percentiles: dict, *, nominal=None, unit: str = "N", scale: float = 1.0):
+    """The distribution of the peak riser load over a Monte Carlo's draws.
+
+    Parameters
+    ----------
+    peaks : array_like
+        The peak load of each draw [N].
+    percentiles : dict
+        ``{"p5", "p50", "p95", "p99", ...}`` [N], drawn as verticals.
+    nominal : float, optional
+        The nominal run's peak [N], dashed.
+    unit : str, optional
+        The axis's unit (default ``"N"``).
+    scale : float, optional
+        Multiplies every load for the axis (1e-3 for kN).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.pyplot as plt
+
+    peaks = scale * np.asarray(peaks, dtype=float)
+    fig, ax = plt.subplots(figsize=(7.0, 3.6))
+    ax.hist(peaks, bins=min(40, max(10, peaks.size // 10)), color="C0", alpha=0.75)
+    for k, (key, label) in enumerate((("p50", "median"), ("p95", "95th percentile"), ("p99", "99th percentile"))):
+        if key in percentiles:
+            ax.axvline(scale * percentiles[key], color=f"C{k + 1}", lw=1.4,
+                       label=f"{label}: {scale * percentiles[key]:.4g} {unit}")
+    if nominal is not None:
+        ax.axvline(scale * nominal, color="k", lw=1.0, ls="--", label=f"nominal inputs: {scale * nominal:.4g} {unit}")
+    ax.set_xlabel(f"peak riser load [{unit}]")
+    ax.set_ylabel("draws")
+    ax.legend(fontsize=8)
     fig.tight_layout()
     return fig
