@@ -422,6 +422,8 @@ def test_riser_period_and_the_resolution_refusal():
     (lambda: Riser(-1.0, M_C), "stiffness"),
     (lambda: Riser(1e4, 0.0), "canopy_mass"),
     (lambda: Riser(1e4, M_C, -0.1), "damping_ratio"),
+    (lambda: Riser(1e4, M_C, 1e300), "damping_ratio"),
+    (lambda: elastic_opening(M_P, VS, RIGID_INFL, RHO, Riser(1e4, M_C), output_step=1e-300), "output_step"),
     (lambda: Riser.from_axial_rigidity(0.0, 3.0, M_C), "axial_rigidity"),
     (lambda: Riser.from_axial_rigidity(1e5, 0.0, M_C), "length"),
     (lambda: elastic_opening(M_P, VS, RIGID_INFL, RHO, 1e4), "riser"),

@@ -49,12 +49,14 @@ from .axial import StagePeak, peaks_by_stage
 from .inflation import Inflation, Reefing, pieces_of
 
 __all__ = ["Riser", "ElasticOpening", "elastic_opening", "riser_period", "riser_rhs", "riser_jacobian",
-           "MIN_STEPS_PER_PERIOD", "MAX_SAMPLES"]
+           "MIN_STEPS_PER_PERIOD", "MAX_SAMPLES", "MAX_DAMPING_RATIO"]
 
 #: The output must sample the riser's shortest period at least this many times (else refused).
 MIN_STEPS_PER_PERIOD = 8
 #: The most output samples an elastic opening may ask for (a stiffer riser is refused).
 MAX_SAMPLES = 2_000_000
+#: The largest damping ratio a riser may have (overdamped ten times: far past any textile's).
+MAX_DAMPING_RATIO = 10.0
 #: The state: payload speed, canopy speed, extension, then the four works of Eq. (5).
 STATE = ("payload_speed", "canopy_speed", "extension", "drag_work", "riser_work", "entrain_work",
          "gravity_work")
@@ -72,7 +74,7 @@ class Riser:
         m_c, the canopy's own mass (fabric, lines) [kg], > 0: it, not the payload, is what the
         drag decelerates first.  Without it a closed canopy would have no inertia at all.
     damping_ratio : float
-        ζ [-], >= 0 (default 0), the riser's damping as a fraction of critical for the two
+        ζ [-], in [0, :data:`MAX_DAMPING_RATIO`] (default 0), the riser's damping as a fraction of critical for the two
         bodies fully open: c = 2 ζ √(k μ_open), μ_open = m (m_c + m_a0) / (m + m_c + m_a0).
 
     Raises
@@ -88,7 +90,11 @@ class Riser:
     def __post_init__(self):
         object.__setattr__(self, "stiffness", positive("stiffness", self.stiffness, " [N/m]"))
         object.__setattr__(self, "canopy_mass", positive("canopy_mass", self.canopy_mass, " [kg]"))
-        object.__setattr__(self, "damping_ratio", nonnegative("damping_ratio", self.damping_ratio, " [-]"))
+        zeta = nonnegative("damping_ratio", self.damping_ratio, " [-]")
+        if zeta > MAX_DAMPING_RATIO:
+            raise ValueError(f"damping_ratio must be in [0, {MAX_DAMPING_RATIO:g}] [-] (a riser's is well below 1), "
+                             f"got {self.damping_ratio!r}")
+        object.__setattr__(self, "damping_ratio", zeta)
 
     @classmethod
     def from_axial_rigidity(cls, axial_rigidity, length, canopy_mass, damping_ratio=0.0):
@@ -448,11 +454,15 @@ def elastic_opening(payload_mass, line_stretch_speed, inflation, density, riser,
     _, fill_end = pieces_of(inflation, reefing)
     end = fill_end + 2.0 * period if duration is None else positive("duration", duration, " [s]")
     pieces, _ = pieces_of(inflation, reefing, end)
-    counts = [max(int(math.ceil((p.t1 - p.t0) / step)) + 1, 2) for p in pieces if p.t1 > p.t0]
-    if sum(counts) > MAX_SAMPLES:
+    total = sum((p.t1 - p.t0) / step for p in pieces if p.t1 > p.t0)  # a float: no huge integers
+    if total > MAX_SAMPLES:
+        if output_step is not None:
+            raise ValueError(f"output_step = {step:.3g} s needs {total:.3g} output samples over {end:.3g} s, more "
+                             f"than {MAX_SAMPLES}; give a longer step (<= {period / MIN_STEPS_PER_PERIOD:.3g} s)")
         raise ValueError(
-            f"stiffness = {riser.stiffness:.6g} N/m: its period {period:.3g} s needs {sum(counts)} output samples "
+            f"stiffness = {riser.stiffness:.6g} N/m: its period {period:.3g} s needs {total:.3g} output samples "
             f"over {end:.3g} s, more than {MAX_SAMPLES}; give a softer riser or a shorter duration")
+    counts = [max(int(math.ceil((p.t1 - p.t0) / step)) + 1, 2) for p in pieces if p.t1 > p.t0]
 
     mc = riser.canopy_mass
     k = riser.stiffness
