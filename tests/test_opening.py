@@ -338,9 +338,9 @@ def test_a_stiff_riser_tends_to_the_rigid_one_like_1_over_k(apparent):
     """T_max(k) → m/(m+m_c) F_max of the rigid model for m + m_c, the error ∝ 1/k.
 
     Measured (this canopy, undamped): errors 7.7e-3, 7.9e-4, 7.9e-5 for k = 1e5, 1e6, 1e7 N/m,
-    a slope of -1.00 on log axes: the quasi-static stretch T/k shifts the peak by O(1/k)
-    (not the O(k^-1/2) a ringing amplitude r/ω would give: the tension starts from zero
-    with the drag, smoothly enough that the ringing it starts is of higher order).
+    a slope of -1.00 on log axes.  Not a law for every canopy: undamped, the baseline preset's
+    opening converges more slowly (tests/test_cli_open.py; the ringing left at the peak depends
+    on its phase there), while with damping it too falls like 1/k.
     """
     rigid = opening_load(M_P + M_C, VS, RIGID_INFL, RHO, apparent_mass=apparent, duration=1.5)
     ref = rigid.peak_force * M_P / (M_P + M_C)
@@ -502,3 +502,20 @@ def test_peak_load_distribution_is_seeded_and_validates():
                                ({"riser_stiffness": (1e4, 2e4)}, 3, "riser_stiffness")]:
         with pytest.raises(ValueError, match=msg):
             peak_load_distribution(base, ranges, draws, 0)
+
+
+@settings(max_examples=10, deadline=None)
+@given(
+    k=st.floats(1e3, 1e5),
+    mc=st.floats(0.5, 10.0),
+    zeta=st.floats(0.0, 0.5),
+    slow=st.floats(0.5, 1.2),
+    drag=st.booleans(),
+)
+def test_riser_energy_and_tension_over_random_risers(k, mc, zeta, slow, drag):
+    run = elastic_opening(M_P, VS, RIGID_INFL, RHO, Riser(k, mc, zeta), canopy_speed=slow * VS, drag=drag,
+                          duration=0.6)
+    assert np.abs(run.energy_residual).max() < 1e-6 * run.initial_energy
+    assert run.tension.min() >= 0.0
+    assert np.all(run.extension[run.tension > 0] > 0)  # it pulls only when stretched
+    assert run.peak_force >= run.tension.max()
