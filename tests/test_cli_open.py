@@ -219,6 +219,31 @@ BAD = [
     (["--duration", "0.5"], "--duration 0.5: the run must reach full open"),
     (["--apparent-mass", "maybe"], "argument --apparent-mass: invalid choice: 'maybe'"),
     (["--set", "mass=-1"], "mass must be > 0, got -1.0"),
+    (["--riser-stiffness", "2e5"], "--canopy-mass: the elastic riser needs the canopy's own mass"),
+    (["--canopy-mass", "3"], "--canopy-mass 3: it belongs to the elastic riser; give --riser-stiffness"),
+    (["--riser-damping-ratio", "0.1"], "--riser-damping-ratio 0.1: it belongs to the elastic riser"),
+    (["--riser-stiffness", "0", "--canopy-mass", "5"], "--riser-stiffness must be a positive number, got '0'"),
+    (["--riser-stiffness", "2e5", "--canopy-mass", "200"], "--canopy-mass must be in (0, 105.8) kg"),
+    (["--riser-stiffness", "2e5", "--canopy-mass", "5", "--riser-damping-ratio", "-1"],
+     "--riser-damping-ratio must be >= 0, got '-1'"),
+    (["--riser-stiffness", "2e5", "--canopy-mass", "5", "--output-step", "0.01"],
+     "--riser-stiffness: stiffness = 200000 N/m gives a riser period of 0.0307 s, shorter than 8 output steps"),
+    (["--riser-stiffness", "1e14", "--canopy-mass", "5"], "--riser-stiffness: stiffness = 1e+14 N/m: its period"),
+    (["--riser-stiffness", "2e5", "--canopy-mass", "5", "--output-step", "1e-300"],
+     "--output-step: output_step = 1e-300 s needs 1.95e+300 output samples"),
+    (["--riser-stiffness", "2e5", "--canopy-mass", "5", "--riser-damping-ratio", "1e300"],
+     "--riser-damping-ratio: damping_ratio must be in [0, 10]"),
+    (["--draws", "0"], "--draws must be a positive number, got '0'"),
+    (["--draws", "2.5"], "--draws must be a whole number from 1 to 100000, got '2.5'"),
+    (["--draws", "5", "--seed", "-1"], "--seed must be a whole number >= 0, got '-1'"),
+    (["--seed", "4"], "--seed: it belongs to --draws; give --draws N"),
+    (["--spread", "speed=1:2"], "--spread: it belongs to --draws; give --draws N"),
+    (["--draws", "5", "--spread", "speed=50"], "--spread: expected NAME=LOW:HIGH (fill_constant=5:20), got 'speed=50'"),
+    (["--draws", "5", "--spread", "colour=1:2"], "--spread 'colour=1:2': 'colour' cannot be drawn"),
+    (["--draws", "5", "--spread", "speed=60:40"], "--spread 'speed=60:40': need 0 <= LOW <= HIGH, got 60:40"),
+    (["--draws", "5", "--spread", "speed=0:40"], "--spread: speed low must be > 0, got 0.0"),
+    (["--draws", "5", "--spread", "riser_stiffness=1e4:2e4"],
+     "--spread: a riser's input can be drawn only with --riser-stiffness"),
 ]
 
 
@@ -266,3 +291,86 @@ def test_stage_peaks_of_the_library_match(capsys):
     assert c["peak_force"] == d["peak_force"] == run_.peak_force
     assert [s["peak_force"] for s in c["stages"]] == [s.peak_force for s in run_.stage_peaks]
     assert np.all(np.diff(run_.time) >= 0)
+
+
+# --------------------------------------------------------------------------- the elastic riser
+
+
+RISER = ["--riser-stiffness", "2e5", "--canopy-mass", "5", "--riser-damping-ratio", "0.05"]
+
+
+def test_an_elastic_riser_reports_its_snatch_beside_the_rigid_riser(capsys, tmp_path):
+    """The payload is params.mass less the canopy; a stiff riser's peak tends to the rigid riser's pull
+    on the payload, m_p/m F_rigid (the library's 1/k convergence, tests/test_opening.py)."""
+    d = as_json(capsys, *BASE, *RISER)
+    rigid = as_json(capsys, *BASE)
+    r = d["riser"]
+    assert rigid["riser"] is None
+    assert r["payload_mass"] == pytest.approx(105.8 - 5.0, rel=1e-15)
+    assert r["rigid_peak_force"] == pytest.approx(rigid["peak_force"] * r["payload_mass"] / 105.8, rel=1e-12)
+    assert r["snatch_factor"] == d["peak_force"] / r["rigid_peak_force"] and r["snatch_factor"] > 1.0
+    assert r["period"] == pytest.approx(2 * math.pi * math.sqrt(100.8 * 5 / 105.8 / 2e5), rel=1e-12)
+    # damped, the excess over the rigid riser falls like 1/k (measured: 1.55e-3, 1.54e-4, 1.54e-5 for
+    # k = 2e5, 2e6, 2e7 N/m); undamped it falls more slowly here (4.4e-3, 1.5e-3, 7.8e-4, 4.1e-4 up to
+    # 2e8), the undamped ringing adding to the peak by its phase there
+    stiff = as_json(capsys, *BASE, "--riser-stiffness", "2e7", "--canopy-mass", "5", "--riser-damping-ratio", "0.05")
+    assert 1.0 < stiff["riser"]["snatch_factor"] < 1.0 + (r["snatch_factor"] - 1.0) / 50  # 1/100 of the excess
+    csv = tmp_path / "riser.csv"
+    rc, out, _ = run(capsys, *BASE, *RISER, "--out", str(csv))
+    import pandas as pd
+
+    df = pd.read_csv(csv)
+    assert rc == 0 and list(df.columns) == ["t", "V", "V_c", "e", "F", "CdS", "m_a"]
+    assert df["F"].min() >= 0.0 and df["F"].max() <= d["peak_force"] * (1 + 1e-12)
+    assert np.diff(df["t"]).max() <= r["period"] / 8 * (1 + 1e-9)
+    assert "elastic riser k = 200000 N/m" in out.splitlines()[0]
+    assert _value(out, "snatch factor") == fmt(r["snatch_factor"])
+
+
+# --------------------------------------------------------------------------- the peak-load distribution
+
+
+def test_draws_give_seeded_percentiles_of_the_peak_load(capsys):
+    """--draws N --seed S: the same seed gives the same numbers; the percentiles are ordered and
+    bracket the nominal run when the ranges are centred on it; a range of one value is the run itself."""
+    argv = [*BASE, "--draws", "24", "--seed", "7", "--spread", "fill_constant=5:20,speed=45:55"]
+    d = as_json(capsys, *argv)
+    again = as_json(capsys, *argv)
+    dist = d["distribution"]
+    assert dist == again["distribution"]
+    other = as_json(capsys, *BASE, "--draws", "24", "--seed", "8", "--spread", "fill_constant=5:20,speed=45:55")
+    assert other["distribution"]["percentiles"] != dist["percentiles"]
+    pct = dist["percentiles"]
+    assert pct["p5"] <= pct["p50"] <= pct["p95"] <= pct["p99"] <= pct["max"]
+    assert pct["p5"] < d["peak_force"] < pct["max"]
+    assert dist["ranges"] == {"fill_constant": [5.0, 20.0], "speed": [45.0, 55.0]}
+    assert dist["sources"] == {"fill_constant": "--spread", "speed": "--spread"}
+    # a degenerate range draws the nominal opening every time (to the draws' rtol of 1e-6)
+    one = as_json(capsys, *BASE, "--draws", "3", "--spread", "fill_constant=10:10")["distribution"]
+    assert one["percentiles"]["p5"] == pytest.approx(d["peak_force"], rel=1e-5)
+    assert one["percentiles"]["max"] == pytest.approx(d["peak_force"], rel=1e-5)
+    # the library's numbers: the command is a thin edge over studies.opening.peak_load_distribution
+    from parachute.studies.opening import peak_load_distribution
+
+    i = d["inputs"]
+    base = {"mass": i["mass"], "drag_area": i["drag_area"], "diameter": i["diameter"], "speed": 50.0,
+            "density": i["density"], "fill_constant": 10.0, "gravity": i["gravity"],
+            "flight_path_angle": math.radians(i["flight_path_angle_deg"]), "full_apparent_mass": i["full_apparent_mass"]}
+    lib = peak_load_distribution(base, {"fill_constant": (5, 20), "speed": (45, 55)}, 24, 7)
+    assert lib.percentiles == pytest.approx(pct, rel=1e-12)
+
+
+def test_draws_default_ranges_and_the_text(capsys):
+    d = as_json(capsys, *BASE, "--draws", "6")
+    dist = d["distribution"]
+    assert dist["seed"] == 0
+    assert dist["ranges"]["fill_constant"] == pytest.approx([5.0, 20.0])
+    assert dist["ranges"]["speed"] == pytest.approx([45.0, 55.0])
+    assert set(dist["ranges"]) == {"fill_constant", "drag_area", "speed"}  # no riser: no stiffness drawn
+    assert all("an assumption" in v for v in dist["sources"].values())
+    _, out, err = run(capsys, *BASE, "--draws", "6")
+    assert err == ""  # no bar when stderr is not a terminal
+    assert _value(out, "99th percentile") == fmt(dist["percentiles"]["p99"])
+    assert out.splitlines()[-1].endswith(f"{fmt(dist['percentiles']['p99'])} N at the 99th percentile of 6 draws")
+    r = as_json(capsys, *BASE, *RISER, "--draws", "2")["distribution"]
+    assert r["ranges"]["riser_stiffness"] == pytest.approx([1e5, 4e5])
