@@ -19,7 +19,7 @@ from scipy import stats
 from scipy.integrate import solve_ivp
 from scipy.signal import lfilter
 
-from parachute.model.environment import ExponentialAtmosphere
+from parachute.model.environment import EARTH_GRAVITY, ExponentialAtmosphere
 from parachute.studies import descent as d
 
 HEDY = pathlib.Path(__file__).resolve().parents[1] / "data" / "flightlogs" / "hedy" / "hedy.toml"
@@ -146,19 +146,19 @@ def test_sensitivities_match_finite_differences():
     1e-10 relative noise divided by the step; e = 1e-5 of each parameter: agreement to
     1e-6 of the largest sensitivity.
     """
-    env = d._Environment(ATM, d.EARTH_GRAVITY, 3000.0, 4200.0)
+    env = d.fit.DescentEnvironment(ATM, EARTH_GRAVITY, 3000.0, 4200.0)
     t = T[: int(40 * FS) + 1]
     theta = np.array([CDS, H0, 27.0])
-    _, _, s_h, _ = d._fly(t, theta, M, M + 0.1, env, mass_column=True)
+    _, _, s_h, _ = d.fit.fly(t, theta, M, M + 0.1, env, mass_column=True)
     for j in range(3):
         step = 1e-5 * abs(theta[j])
         up, dn = theta.copy(), theta.copy()
         up[j] += step
         dn[j] -= step
-        fd = (d._fly(t, up, M, M + 0.1, env)[0] - d._fly(t, dn, M, M + 0.1, env)[0]) / (2 * step)
+        fd = (d.fit.fly(t, up, M, M + 0.1, env)[0] - d.fit.fly(t, dn, M, M + 0.1, env)[0]) / (2 * step)
         np.testing.assert_allclose(s_h[:, j], fd, rtol=0, atol=1e-6 * np.abs(fd).max())
     step = 1e-5 * (M + 0.1)
-    fd = (d._fly(t, theta, M, M + 0.1 + step, env)[0] - d._fly(t, theta, M, M + 0.1 - step, env)[0]) / (2 * step)
+    fd = (d.fit.fly(t, theta, M, M + 0.1 + step, env)[0] - d.fit.fly(t, theta, M, M + 0.1 - step, env)[0]) / (2 * step)
     np.testing.assert_allclose(s_h[:, 3], fd, rtol=0, atol=1e-5 * np.abs(fd).max())
 
 
