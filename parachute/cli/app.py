@@ -228,7 +228,7 @@ def build_parser() -> Parser:
     Parser
     """
     from . import (
-        analysis as cli_analysis, ensemble as cli_ensemble, identify as cli_identify,
+        analysis as cli_analysis, descent as cli_descent, ensemble as cli_ensemble, identify as cli_identify,
         opening as cli_opening, sim as cli_sim,
     )
 
@@ -236,7 +236,7 @@ def build_parser() -> Parser:
     ap.add_argument("--version", action="version", version=f"parachute {__version__}")
     ap.add_argument("--debug", action="store_true", help="show the traceback of an error")
     sub = ap.add_subparsers(dest="command", required=True, parser_class=Parser)
-    for module in (sys.modules[__name__], cli_sim, cli_ensemble, cli_identify, cli_analysis, cli_opening):
+    for module in (sys.modules[__name__], cli_sim, cli_ensemble, cli_identify, cli_descent, cli_analysis, cli_opening):
         module.register(sub, add_common)  # every subcommand is added by its module's register()
     return ap
 

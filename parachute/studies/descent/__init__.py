@@ -29,7 +29,8 @@ The model of the fit (assumptions)
   flown, not assumed away;
 * **no wind**: a steady horizontal wind drifts the point mass and leaves its vertical
   motion as it is; a vertical wind w makes the fitted drag area ``C_D S (1 - w/V)^2``-wrong
-  and is not modelled (the package has no wind yet);
+  and is not modelled (the horizontal wind is measured apart, from the GNSS drift:
+  :func:`wind_profile`);
 * **the apparent mass neglected** in the inertia: ``(m + A33) dV/dt`` instead of
   ``m dV/dt``.  In a quasi-steady descent ``dV/dt = 1/2 V^2 d(ln rho)/dh dh/dt``, about
   0.005 g, so a canopy whose A33 is 0.5 % of m moves the drag area by a few parts in a
@@ -48,7 +49,8 @@ area, the start altitude and the start descent rate.
 
 This is a study package: data in, small frozen results out; no printing, no files.  The parts:
 :mod:`.fit` (the model and the fit), :mod:`.windows` (the split), :mod:`.apparent` (the
-apparent mass), :mod:`.swing` (excursions and the swing), :mod:`.samples` (the input).
+apparent mass), :mod:`.swing` (excursions and the swing), :mod:`.wind` (the wind from the GNSS drift),
+:mod:`.study` (all of it on one log, as ``parachute descent`` runs it), :mod:`.samples` (the input).
 
 References
 ----------
@@ -65,6 +67,8 @@ from .fit import DragAreaFit, drag_area_fit
 from .windows import DescentWindows, drag_area_windows
 from .apparent import TABLE6_DEPTH_RATIO, ApparentMass, ApparentMassBound, apparent_mass_bound, canopy_apparent_mass
 from .swing import SwingSpectrum, excursions, swing_spectrum
+from .wind import WindProfile, wind_profile
+from .study import DescentNotReached, DescentStudy, study_descent
 
 #: Depth-to-radius ratio c/a of the canopy's ellipsoid in Table 6 (a = 12.3 m, c = 16.6 m),
 #: the only canopy shape the paper gives; the default shape of :func:`canopy_apparent_mass`.
@@ -73,5 +77,6 @@ TABLE6_DEPTH_RATIO = TABLE6_DEPTH_RATIO  # noqa: PLW0127 - from .apparent
 __all__ = [
     "TABLE6_DEPTH_RATIO", "DragAreaFit", "drag_area_fit", "DescentWindows", "drag_area_windows",
     "ApparentMass", "canopy_apparent_mass", "ApparentMassBound", "apparent_mass_bound",
-    "SwingSpectrum", "swing_spectrum", "excursions",
+    "SwingSpectrum", "swing_spectrum", "excursions", "WindProfile", "wind_profile",
+    "DescentNotReached", "DescentStudy", "study_descent",
 ]  # fmt: skip
