@@ -8,6 +8,7 @@ Hedy log (TU Wien Space Team, EuRoC 2025).  Each tolerance is derived beside its
 """
 
 import dataclasses
+import re
 import math
 import pathlib
 from types import SimpleNamespace
@@ -329,3 +330,165 @@ def test_hedy_without_a_barometer_is_refused(hedy):
     no_baro = dataclasses.replace(hedy, tables={k: v for k, v in hedy.tables.items() if k != "baro"})
     with pytest.raises(ValueError, match=r"log_phase has no 'baro' table"):
         d.drag_area_fit(no_baro, 17.2)
+
+
+# ------------------------------------------------------------------ the wind from the GNSS drift
+#: The synthetic drift: a wind of (north, east) = (-2.5, +3.0) m/s above 2 km and (+1.0, -4.0)
+#: below, a descent at 20 m/s from 3.5 km, a fix every 0.5 s with 1 m of white noise, every
+#: third fix repeating its predecessor (held), and an outage from 20 s to 40 s after which the
+#: receiver's position jumps by 300 m (a re-acquisition with its own offset).
+WIND_HIGH, WIND_LOW = (-2.5, 3.0), (1.0, -4.0)
+
+
+def _drift_phase(seed=0, jump=300.0):
+    rng = np.random.default_rng(seed)
+    t = np.arange(0.0, 150.0, 0.5)
+    h = 3500.0 - 20.0 * t
+    vel = np.where((h >= 2000.0)[:, None], WIND_HIGH, WIND_LOW)
+    pos = np.vstack([[0.0, 0.0], np.cumsum(vel[:-1] * 0.5, axis=0)]) + rng.normal(0, 1.0, (t.size, 2))
+    out = (t > 20.0) & (t < 40.0)
+    pos[t >= 40.0] += jump
+    held = np.zeros(t.size, bool)
+    held[2::3] = True
+    for i in np.flatnonzero(held | out):
+        pos[i] = pos[i - 1]
+    baro = pd.DataFrame({"altitude": h}, index=pd.Index(t, name="t"))
+    gnss = pd.DataFrame({"north": pos[:, 0], "east": pos[:, 1]}, index=pd.Index(t, name="t"))
+    return SimpleNamespace(tables={"baro": baro, "gnss": gnss}), held | out
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_wind_profile_recovers_each_band_and_ignores_held_fixes_and_the_jump(seed):
+    """Each band's wind within 4.4 of its sds (1e-5 two-sided, 8 velocities per seed).
+
+    The bands' sds come from their own residuals (white here, so the coloured one is the
+    white one's size); held fixes and the outage are counted, not fitted, and the 300 m
+    jump after the outage lands in its run's own offset, so the band that holds it is not
+    biased by 300 m / 25 s = 12 m/s.
+    """
+    phase, dropped = _drift_phase(seed)
+    w = d.wind_profile(phase, band=500.0)
+    assert w.fixes == 300 and w.held == int(dropped.sum()) and w.fresh == 300 - w.held
+    assert len(w.outages) == 1
+    o = w.outages.iloc[0]
+    t = phase.tables["gnss"].index.to_numpy()
+    t1 = t[~dropped & (t > 20.0)][0]  # the first fresh fix after the outage (40.5 s: 40.0 s is held)
+    assert o.t0 == 20.0 and o.t1 == t1 and o.held == int(((t > 20.0) & (t < t1)).sum())
+    est = w.estimated
+    assert len(est) >= 5
+    for r in est.itertuples():
+        mid = 0.5 * (r.h_low + r.h_high)
+        if abs(mid - 2000.0) < 250.0:
+            continue  # the band that straddles the change
+        truth = WIND_HIGH if mid > 2000.0 else WIND_LOW
+        assert abs(r.north - truth[0]) < 4.4 * r.north_sd
+        assert abs(r.east - truth[1]) < 4.4 * r.east_sd
+        assert 0 < r.north_sd < 0.5 and 0 < r.east_sd < 0.5
+    # where the wind blows from: the high wind (-2.5, 3) blows towards the south-east, from the north-west
+    top = est.iloc[0]
+    assert math.degrees(top.direction_from) == pytest.approx(math.degrees(math.atan2(-3.0, 2.5)) % 360, abs=10)
+
+
+def test_wind_profile_with_too_few_fixes_says_so():
+    phase, _ = _drift_phase()
+    w = d.wind_profile(phase, band=500.0, min_fixes=200)
+    assert not w.supported and w.estimated.empty
+    assert (w.table.fixes < 200).all()
+
+
+def test_wind_profile_bad_input_names_what_is_missing():
+    phase, _ = _drift_phase()
+    no_gnss = SimpleNamespace(tables={"baro": phase.tables["baro"]})
+    with pytest.raises(ValueError, match=r"no 'gnss' table: the wind needs GNSS north and east"):
+        d.wind_profile(no_gnss)
+    with pytest.raises(ValueError, match=r"no altitude channel 'baro.height'"):
+        d.wind_profile(phase, altitude="baro.height")
+    with pytest.raises(ValueError, match=r"band must be a finite number > 0"):
+        d.wind_profile(phase, band=-1.0)
+    with pytest.raises(ValueError, match=r"min_fixes must be an integer >= 3"):
+        d.wind_profile(phase, min_fixes=2)
+    with pytest.raises(ValueError, match=r"no fix in the window"):
+        d.wind_profile(phase, window=(500.0, 600.0))
+
+
+# ------------------------------------------------------------------ the whole study and its command
+@pytest.fixture(scope="module")
+def hedy_study():
+    from parachute.io.flightlog import read_log
+
+    return d.study_descent(read_log(HEDY))
+
+
+def test_hedy_study_finds_the_chapter_stretch_and_withholds_the_interval(hedy_study):
+    """The study's stretch is the chapter's DROGUE (within 0.2 s), its interval is withheld
+    against its own split, the drift is reported, the wind is measured below the GNSS
+    outage (40.6 s to 104.4 s, when the receiver held its position), and the apparent mass
+    is not measurable (its sd above 100 times its size)."""
+    s = hedy_study
+    assert s.stretch == pytest.approx(DROGUE, abs=0.2)
+    data = s.to_dict()
+    assert data["drag_area"]["interval"] is None and not data["split"]["consistent"]
+    assert data["split"]["drift_per_km"] > 3 * data["split"]["drift_sd_per_km"] > 0
+    lo, hi = data["drag_area"]["interval_coloured"]
+    assert lo < data["drag_area"]["value"] < hi
+    assert data["drag_area"]["sd_coloured"] > 10 * data["drag_area"]["sd_white"]
+    assert s.event is not None and s.after is not None and s.after.drag_area > s.fit.drag_area
+    assert s.wind is not None and len(s.wind.estimated) >= 5
+    assert (s.wind.estimated.h_high <= 3600.0).all()  # nothing above the outage's end, 3.54 km
+    o = s.wind.outages.iloc[0]
+    assert o.t1 - o.t0 > 60 and o.held > 50
+    assert 0.53 - s.swing.resolution <= s.swing.peak_frequency <= 0.55 + s.swing.resolution
+    assert not data["apparent_mass"]["measurable"] and data["apparent_mass"]["sd"] > 100 * data["apparent_mass"]["a33"]
+
+
+def test_descent_command_prints_the_answer_with_units(hedy_study):
+    from parachute.cli.descent import report
+
+    text = report(hedy_study)
+    for words in ("drag area C_D S", "m^2", "does not hold", "no interval is quoted", "per km of altitude",
+                  "wind from the GNSS drift", "GNSS outage", "m/s", "swing: 0.5", "Hz", "zeta <",
+                  "what the log cannot tell: the apparent inertia"):
+        assert words in text, words
+
+
+def _description(tmp_path, edit=lambda s: s):
+    """Hedy's description with absolute file paths, edited, written to tmp_path."""
+    text = HEDY.read_text()
+    for name in ("imu", "baro", "flightInfo", "gnssInfo"):
+        text = text.replace(f'"{name}.csv.gz"', f'"{(HEDY.parent / (name + ".csv.gz")).as_posix()}"')
+    path = tmp_path / "log.toml"
+    path.write_text(edit(text))
+    return path
+
+
+@pytest.mark.parametrize("edit, words", [
+    (lambda s: s.replace('pressure = { column = "P", unit = "Pa" }', 'pressure = { column = "P", unit = "psf" }'),
+     r"'psf'"),
+    (lambda s: s.replace('pressure = { column = "P", unit = "Pa" }', 'pressure = { column = "Pressure", unit = "Pa" }'),
+     r"column 'Pressure' is not in baro.csv.gz"),
+    (lambda s: s.replace("[sensors.gnss]", "[sensors.gps]"), r"gps"),
+    (lambda s: s.replace("mass = 17.2\n", ""), r"no mass"),
+])
+def test_descent_command_bad_input_exits_2_naming_it_and_writes_nothing(tmp_path, capsys, edit, words):
+    from parachute.cli.app import main
+
+    rc = main(["descent", str(_description(tmp_path, edit)), "--json"])
+    out, err = capsys.readouterr()
+    assert rc == 2 and out == ""
+    assert re.search(words, err), err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_descent_command_json_on_hedy(capsys):
+    """The command's JSON: the drag area, both intervals, the withheld one as null, the wind."""
+    import json
+
+    from parachute.cli.app import main
+
+    rc = main(["descent", str(HEDY), "--json"])
+    out, _ = capsys.readouterr()
+    assert rc == 0
+    data = json.loads(out)
+    assert 0.53 < data["drag_area"]["value"] < 0.57 and data["drag_area"]["interval"] is None
+    assert len(data["drag_area"]["interval_white"]) == 2 and data["split"]["windows"] >= 10
+    assert sum(b["estimated"] for b in data["wind"]["bands"]) >= 5

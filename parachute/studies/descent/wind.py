@@ -102,8 +102,18 @@ def _band_fit(t: np.ndarray, y: np.ndarray, run: np.ndarray):
     res = y - X @ beta
     if res.size <= X.shape[1] or not np.any(res):
         return float(beta[0]), math.nan, math.nan
-    cc = coloured_covariance(X, res)
-    return float(beta[0]), float(cc.sd[0]), float(cc.sd_white[0])
+    try:
+        cc = coloured_covariance(X, res)
+        return float(beta[0]), float(cc.sd[0]), float(cc.sd_white[0])
+    except ValueError:  # a short band whose lag cut falls where the autocorrelation swings negative
+        sds = []
+        for lag in range(0, max(1, res.size // 4) + 1):  # the largest sd over the lags that give one
+            try:
+                sds.append(float(coloured_covariance(X, res, max_lag=lag).sd[0]))
+            except ValueError:
+                continue
+        white = float(coloured_covariance(X, res, max_lag=0).sd_white[0])
+        return float(beta[0]), max(sds), white
 
 
 def wind_profile(log_phase, window=None, *, band: float = 500.0, altitude: str = "baro.altitude",
@@ -145,7 +155,8 @@ def wind_profile(log_phase, window=None, *, band: float = 500.0, altitude: str =
     Notes
     -----
     The velocity's sd comes from the band's own residuals, corrected for their colour
-    with Sokal's automatic lag window; fixes need not be uniform in time, and the lags
+    with Sokal's automatic lag window (where a short band's window gives no positive
+    variance, the largest sd over the lags up to a quarter of its fixes that give one); fixes need not be uniform in time, and the lags
     are counted in fixes (a band's fixes are close to uniform after the held ones are
     dropped).
     """
