@@ -154,7 +154,7 @@ def _table(fit) -> str:
     df = fit.to_frame()
     segs = getattr(fit, "segments", None)
     how = f"multiple-shooting fit ({segs} segments)" if segs is not None else "output-error fit"
-    check = "no restarts" if segs is not None else "unique optimum" if fit.optimum_unique else "restarts found other optima"
+    check = "no restarts" if segs is not None else _restart_words(fit)
     lines = [f"{how} of {len(fit.problem.meas.t)} samples x {len(fit.problem.meas.channels)} channels "
              f"({'converged' if fit.converged else 'NOT converged'}; {check})", "",
              "parameter        value           sd       95 % interval         unit"]  # fmt: skip
@@ -175,6 +175,17 @@ def _table(fit) -> str:
         combo = " ".join(f"{r[n]:+.2f} d{n}" for n in fit.free)
         lines.append(f"  {combo}   sd {100 * r.sd_rel:.3g} %")
     return "\n".join(lines)
+
+
+def _restart_words(fit) -> str:
+    """What the restarts say about the optimum, a failed restart left out and counted."""
+    n, failed = len(fit.restarts), fit.restarts_failed
+    if n == 0:
+        return "no restarts"
+    if failed == n:
+        return f"uniqueness not checked: {'the restart' if n == 1 else f'all {n} restarts'} failed"
+    words = "unique optimum" if fit.optimum_unique else "restarts found other optima: the fit is not unique"
+    return words + (f" ({failed} of {n} restarts failed and are left out)" if failed else "")
 
 
 def register(sub, add_common) -> None:

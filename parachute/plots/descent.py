@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["fit_plot", "acf_plot", "windows_plot", "spectrum_plot"]
+__all__ = ["fit_plot", "acf_plot", "windows_plot", "spectrum_plot", "wind_plot"]
 
 _Z95 = 1.959963984540054
 
@@ -169,5 +169,41 @@ def spectrum_plot(spectrum, fmax: float = 3.0):
     ax.set_ylabel("PSD [(rad/s)²/Hz]", fontsize=9)
     ax.tick_params(labelsize=8)
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2, frameon=False)
+    fig.tight_layout()
+    return fig
+
+
+def wind_plot(wind):
+    """The wind's north and east components against altitude, with their 95 % intervals.
+
+    Parameters
+    ----------
+    wind : WindProfile
+        From :func:`parachute.studies.descent.wind_profile`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        One axis: each band's component at the band's middle [km], its 95 % interval as a
+        bar, the band's height as a vertical bar; the GNSS outages shaded across.
+    """
+    import matplotlib.pyplot as plt
+
+    est = wind.estimated
+    mid = 0.5 * (est.h_low + est.h_high) / 1e3
+    half = 0.5 * (est.h_high - est.h_low) / 1e3
+    fig, ax = plt.subplots(figsize=(6, 4.4))
+    for k, (col, label) in enumerate((("north", "north (towards)"), ("east", "east (towards)"))):
+        ax.errorbar(est[col], mid + (k - 0.5) * 0.04 * half.max(), xerr=_Z95 * est[f"{col}_sd"],
+                    yerr=half, fmt="o", ms=4, color=f"C{k}", capsize=2, elinewidth=0.9,
+                    label=label)  # fmt: skip
+    for j, o in enumerate(wind.outages.itertuples()):
+        ax.axhspan(min(o.h0, o.h1) / 1e3, max(o.h0, o.h1) / 1e3, color="0.85", zorder=0,
+                   label="GNSS outage: no fresh fix" if j == 0 else None)  # fmt: skip
+    ax.axvline(0.0, color="0.4", lw=0.7)
+    ax.set_xlabel("wind [m/s]", fontsize=9)
+    ax.set_ylabel("barometric altitude [km]", fontsize=9)
+    ax.tick_params(labelsize=8)
+    ax.legend(fontsize=8, loc="best")
     fig.tight_layout()
     return fig

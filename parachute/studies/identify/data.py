@@ -117,7 +117,8 @@ class Measurement:
     Attributes
     ----------
     t : numpy.ndarray
-        Sample times [s], uniform, the first at the release.
+        Sample times [s], uniform, the first at the release (relative to the first
+        sample of the record, so Unix-epoch stamps become times from 0).
     data : dict of numpy.ndarray
         Each channel (:data:`~parachute.studies.identify.CHANNELS`) in its own units.
     dt : float
@@ -187,8 +188,13 @@ def measurement(data, channels=None) -> Measurement:
         k = int(np.flatnonzero(d <= 0)[0])
         raise MeasurementError("t", f"time goes backwards or repeats at row {k + 1} ({t[k]!r} then {t[k + 1]!r})")
     dt = float(np.median(d))
-    if np.max(np.abs(d - dt)) > 1e-6 * dt + 1e-9:
-        raise MeasurementError("t", "samples are not uniform in time (within 1e-6 of the interval); resample first")
+    # stamps far from zero (Unix-epoch times, ~1.7e9 s) carry half a unit in the last place
+    # each, 1.2e-7 s at 1.7e9 s: their differences may err by one unit, which is no non-uniformity
+    tol = 1e-6 * dt + 1e-9 + 2.0 * float(np.spacing(np.max(np.abs(t))))
+    if np.max(np.abs(d - dt)) > tol:
+        k = int(np.argmax(np.abs(d - dt)))
+        raise MeasurementError("t", f"samples are not uniform in time: interval {d[k]!r} s at row {k + 1} against the "
+                                    f"median {dt!r} s (within 1e-6 of the interval); resample first")  # fmt: skip
     keep = [c for c in CHANNELS if c in arrays] if channels is None else list(channels)
     for c in keep:
         if c not in arrays:

@@ -43,7 +43,8 @@ class Identification:
         Negative log-likelihood at the optimum, less its constant [-].
     converged : bool
     restarts : tuple of float
-        Cost of each seeded restart (all close to ``cost`` when the optimum is unique).
+        Cost of each seeded restart (all close to ``cost`` when the optimum is unique;
+        ``inf`` for a restart that failed).
     evaluations : int
         Compiled runs the fit flew (all rounds and restarts), counted in runs of the whole
         record (a run over a quarter of it counts a quarter).
@@ -83,8 +84,17 @@ class Identification:
 
     @property
     def optimum_unique(self) -> bool:
-        """Whether every restart ended at the same cost (within 0.01, a likelihood ratio of 1 %)."""
-        return all(abs(c - self.cost) < 0.01 for c in self.restarts)
+        """Whether every restart that ran to an end reached the same cost (within 0.01, a likelihood ratio of 1 %).
+
+        A failed restart (cost ``inf``: its run left the model's range, or its fit stopped)
+        says nothing about the optimum and is left out; see :attr:`restarts_failed`.
+        """
+        return all(abs(c - self.cost) < 0.01 for c in self.restarts if math.isfinite(c))
+
+    @property
+    def restarts_failed(self) -> int:
+        """How many restarts failed (cost ``inf``) and so checked nothing."""
+        return sum(1 for c in self.restarts if not math.isfinite(c))
 
     def most_correlated(self) -> tuple[str, str, float] | None:
         """The pair of free parameters with the largest absolute correlation, and its value.
@@ -145,7 +155,8 @@ class Identification:
         dict
             Under each free parameter's name ``value``, ``sd``, ``ci95``; then
             ``initial_state``, ``correlation``, ``noise``, ``residuals``,
-            ``converged``, ``optimum_unique``, ``restarts``, ``identifiable``.
+            ``converged``, ``optimum_unique``, ``restarts`` (each restart's cost, None for
+            one that failed), ``restarts_failed``, ``identifiable``.
         """
         df = self.to_frame()
         k = len(self.free)
@@ -170,7 +181,8 @@ class Identification:
         }  # fmt: skip
         out["converged"] = bool(self.converged)
         out["optimum_unique"] = bool(self.optimum_unique)
-        out["restarts"] = [float(c) for c in self.restarts]
+        out["restarts"] = [float(c) if math.isfinite(c) else None for c in self.restarts]  # None: failed
+        out["restarts_failed"] = int(self.restarts_failed)
         out["evaluations"] = int(self.evaluations)
         out["identifiable"] = [
             {"sd_rel": float(r.sd_rel), "combination": {n: float(r[n]) for n in self.free}}
