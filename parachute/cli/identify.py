@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import sys
 
-from .common import InputError, ProgressBar, check_results, emit, number, resolve_params
+from .common import InputError, ProgressBar, check_results, check_size, emit, number, resolve_params
 
 __all__ = ["register", "cmd_identify", "read_measured", "EXIT_NO_SOLUTION"]
 
@@ -48,6 +48,9 @@ def read_measured(path: str):
     import pandas as pd
 
     low = path.lower()
+    if low.endswith(".toml"):
+        raise InputError(f"measured file {path!r} is a .toml file: a flight-log description is read by "
+                         "`parachute descent DESCRIPTION.toml`; identify reads a measured table (.csv or .parquet)")
     if not low.endswith((".csv", ".parquet")):
         raise InputError(f"measured file {path!r}: suffix must be .csv or .parquet")
     if os.path.isdir(path):
@@ -126,6 +129,7 @@ def cmd_identify(args) -> int:
     except ValueError as exc:
         flag = "--free" if "free" in str(exc) else "--start" if "start" in str(exc) else "--noise" if "noise" in str(exc) else "--preset"
         raise InputError(f"{flag}: {exc}") from None
+    _check_fit_size(args, prob)
     shooting = args.method == "multiple-shooting"
     try:
         with ProgressBar("identify", "stage" if shooting else "round") as bar:
@@ -148,6 +152,20 @@ def cmd_identify(args) -> int:
     check_results(args, data)
     emit(args, data, _table(fit))
     return 0
+
+
+def _check_fit_size(args, prob) -> None:
+    """Refuse, before any run, a fit whose arrays would pass half the machine's memory (naming the estimate)."""
+    import numpy as np
+
+    n_t, n_u, n_ch = len(prob.meas.t), len(prob.names), len(prob.meas.channels)
+    n_state = len(prob.x0)
+    # a central-difference Jacobian flies 2 n_u + 1 runs at once: each keeps its states and
+    # specific force at every sample, twice (the integrator's samples and the copy); the
+    # Jacobian, the residuals and the measured channels add n_ch (n_u + 3) numbers per sample
+    per_sample = (2 * n_u + 1) * 2 * (n_state + 3) + n_ch * (n_u + 3)
+    estimate = float(n_t) * per_sample * np.dtype(float).itemsize
+    check_size(args.measured, f"a fit of {n_t:,} samples x {n_ch} channels with {n_u} unknowns", estimate)
 
 
 def _table(fit) -> str:

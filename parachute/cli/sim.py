@@ -112,7 +112,17 @@ def cmd_simulate(args) -> int:
         if "right-hand-side evaluations" in exc.message:  # a model with a joint names what made it stiff
             exc = IntegrationError(exc.message + stiffness_note(model, model(params).pack()[0]), exc.t,
                                    exc.state, names=exc.names)  # fmt: skip
-        if args.method in _IMPLICIT or args.method == "compiled" and "joint_damping 0 " not in exc.message:
+        if "joint_damping 0 " in exc.message:  # an undamped joint: every method must follow its swing
+            from ..systems.presets import PRESETS
+
+            rigid = args.preset.removesuffix("-9dof")
+            rigid = f" (--preset {rigid})" if rigid != args.preset and rigid in PRESETS else ""
+            raise IntegrationError(exc.message, exc.t, exc.state, hint=(
+                f"an undamped joint this stiff swings faster than any method can follow within its budget, an "
+                f"implicit one (LSODA, Radau, BDF) too; what flies: --duration below {exc.t:.3g} s, where this run "
+                f"stopped, a lower joint_stiffness, or the same system as one rigid body{rigid}"),
+                names=exc.names) from None  # fmt: skip
+        if args.method in _IMPLICIT or args.method == "compiled":
             raise exc from None  # an implicit method (a compiled run's damper is implicit) has no better hint
         raise IntegrationError(exc.message, exc.t, exc.state, hint=(
             "if the problem is stiff (a stiff joint spring or damper, say), an implicit "

@@ -248,11 +248,9 @@ class Objective:
             th[n + np.arange(n), idx] -= h
         res, status = self.raw(th)
         if np.any(status != 0):
-            bad = self.prob.names[idx[int(np.flatnonzero(status != 0)[0])]]
-            from ...integrate.simulate import IntegrationError
-
-            raise IntegrationError(f"the run for the Jacobian column of {bad} failed", 0.0,
-                                   self.prob.x0)
+            row = int(np.flatnonzero(status != 0)[0])
+            bad = self.prob.names[idx[row % n]]
+            raise self.prob.failure(th[row], f"the run for the Jacobian column of {bad}")
         r = (res / self.sigma).reshape(len(th), -1)
         if central:
             return ((r[:n] - r[n:]) / (2.0 * h)[:, None]).T
@@ -450,6 +448,9 @@ def identify(data, preset="baseline", free=("k11", "k33", "cn_alpha"), *, params
             horizon *= 2.0
         return z
 
+    _, status = prob.predict(z[None])  # the start's run over the whole record, before any fit's work
+    if status[0] != 0:
+        raise prob.failure(z, "the model's run from the fit's start over the whole record")
     z, sigma, sol = relax(grow_horizon(z, sigma), sigma)
     obj = Objective(prob, sigma)
     best_cost = neg_log_likelihood(obj(z), sigma, len(prob.meas.t))

@@ -17,7 +17,7 @@ from ...model.params import FIELD_DOCS, FIELD_RULES, Parachute, with_updates
 from ...systems.contract import Capability
 from ...systems.presets import Preset, as_preset
 from ...systems.registry import entry_of
-from .data import ACCEL_CHANNELS, AERO_FIELDS, Measurement, MeasurementError, STATE_CHANNELS, STATE_SCALE, measurement
+from .data import ACCEL_CHANNELS, AERO_FIELDS, RUN_ATOL, RUN_RTOL, Measurement, MeasurementError, STATE_CHANNELS, STATE_SCALE, measurement
 from .runs import fly_runs, model_outputs
 
 __all__ = ["Problem", "problem"]
@@ -194,6 +194,46 @@ class Problem:
         y = model_outputs(x, acc, self.meas.channels)
         y[status != 0] = np.nan
         return y, status
+
+    def failure(self, theta, what: str):
+        """The integration error of the run at ``theta``: where it really stopped, and why.
+
+        The batch (:meth:`predict`) keeps only a failed run's status; this flies that one
+        run again on the compiled path's single-run solver, over the record, to find the
+        time and the state at which it stopped.
+
+        Parameters
+        ----------
+        theta : array_like, shape (n_unknowns,)
+            The unknowns of the run that failed.
+        what : str
+            Which run it was, for the message (``"the run for the Jacobian column of k11"``).
+
+        Returns
+        -------
+        parachute.integrate.simulate.IntegrationError
+            To raise: the message names the solver's reason, the time [s] and the state there.
+        """
+        from ...integrate import fast
+        from ...integrate.simulate import IntegrationError
+
+        y0s, ps, aps, eps, ok = self.pack(np.asarray(theta, float)[None])
+        if not ok[0]:
+            return IntegrationError(f"{what} failed: the parameters give no model", 0.0, y0s[0])
+        n_t = len(self.meas.t)
+        t, x, _, _, status = fast.solve_one(y0s[0], ps[0], aps[0], eps[0], (n_t - 1) * self.meas.dt, self.meas.dt,
+                                            rtol=RUN_RTOL, atol=RUN_ATOL, ground=False, max_steps=1,
+                                            step_budget=fast.MAX_STEPS)  # fmt: skip
+        why = fast.STATUS_MESSAGES.get(status, f"status {status}")
+        if status == 0 and len(t) < n_t:
+            why = f"it ended at sample {len(t)} of {n_t}"
+        if len(t) == 0:
+            return IntegrationError(f"{what} failed ({why})", 0.0, y0s[0])
+        below = np.flatnonzero(x[:, IDX["h"]] < 0.0)
+        ground = (f"; the model passes h = 0 at t = {t[below[0]]:.6g} s, so the record is longer than its descent"
+                  if below.size else "")  # fmt: skip
+        return IntegrationError(f"{what} failed ({why}; the record lasts {(n_t - 1) * self.meas.dt:.6g} s{ground})",
+                                float(t[-1]), x[-1])  # fmt: skip
 
     @property
     def observed(self) -> np.ndarray:
