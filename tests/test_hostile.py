@@ -786,3 +786,20 @@ def test_stiff_compiled_run_ends_on_its_step_budget(capsys):
     assert rc == EXIT["integration"] == 4 and out == "" and err.count("\n") == 1
     assert err.startswith("parachute: draw 0: integration failed: compiled integration failed: ")
     assert f"more than {MAX_STEPS:,} steps" in err and "stiff: joint_stiffness " in err and "joint_damping 0 N m s/rad" in err
+
+
+def test_undamped_stiff_joint_suggests_only_what_flies(capsys):
+    """Issue 35 (e): a compiled run of an undamped joint at 1e12 N m/rad ends on its step budget
+    (about 6 s in); LSODA fails too (0.87 s in, after 49 s), so it is not suggested.  What
+    flies is named: a --duration below where the run stopped (the same steps up to there),
+    a softer joint, or the rigid preset; the first is checked here."""
+    import re
+
+    argv = ["simulate", "--preset", "mars-ringsail-9dof", "--set", "joint_stiffness=1e12", "--method", "compiled"]
+    rc = main(argv)
+    out, err = capsys.readouterr()
+    assert rc == 4 and out == "" and err.count("\n") == 1
+    assert "--method LSODA" not in err and "an implicit one (LSODA, Radau, BDF) too" in err
+    assert "(--preset mars-ringsail)" in err
+    below = float(re.search(r"--duration below ([0-9.e+-]+) s", err).group(1))
+    assert main([*argv, "--duration", f"{0.9 * below:.3g}"]) == 0

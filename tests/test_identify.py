@@ -470,3 +470,78 @@ def test_batch_pack_is_the_single_pack(preset):
         params = with_updates(prob.params, dict(zip(FREE, th[i, :3])))
         p, a, e = fast.pack(Model(params, pr.aero(params) if pr.aero else None, pr.environment(params)))
         assert np.array_equal(p, ps[i]) and np.array_equal(a, aps[i, : len(a)]) and np.array_equal(e, eps[i])
+
+
+# ------------------------------------------------------------------ hostile input (issue 35)
+def test_a_failed_restart_is_left_out_not_fatal(short_fit):
+    """A restart whose run failed (cost inf) checks nothing: the fit is reported without it,
+    the result check accepts the record (the failed cost is None), and the words say so; a
+    restart at another cost still says the fit is not unique."""
+    import math
+    from types import SimpleNamespace
+
+    from parachute.cli import identify as cli_identify
+    from parachute.cli.common import check_results
+
+    fit = short_fit[1]
+    one = replace(fit, restarts=(math.inf, fit.cost))
+    assert one.optimum_unique and one.restarts_failed == 1
+    data = one.to_dict()
+    assert data["restarts"] == [None, fit.cost] and data["restarts_failed"] == 1
+    check_results(SimpleNamespace(json=True), data)  # no "restarts[0] = inf is not finite"
+    assert "unique optimum (1 of 2 restarts failed and are left out)" in cli_identify._table(one)
+    every = replace(fit, restarts=(math.inf, math.inf))
+    assert "uniqueness not checked: all 2 restarts failed" in cli_identify._table(every)
+    other = replace(fit, restarts=(math.inf, fit.cost + 5.0))
+    assert not other.optimum_unique and "the fit is not unique" in cli_identify._table(other)
+
+
+def test_unix_epoch_stamps_are_times_from_the_first_sample(tmp_path):
+    """Stamps at 1.7e9 s carry 1.2e-7 s of rounding each (half a unit in the last place),
+    more than the 1e-6-of-0.1-s uniformity tolerance: they are accepted and made relative,
+    within that rounding, and a real irregularity at the same magnitude is still refused."""
+    df = ident.twin("eaton-comparison", rng=5, **SHORT)
+    path = tmp_path / "epoch.csv"
+    df.assign(t=df.t + 1.7e9).to_csv(path, index=False)
+    meas = ident.measurement(pd.read_csv(path))
+    assert meas.t[0] == 0.0 and meas.dt == pytest.approx(0.1, abs=3e-7)
+    np.testing.assert_allclose(meas.t, df.t.to_numpy(), rtol=0, atol=3e-7)
+    bad = df.assign(t=df.t + 1.7e9)
+    bad.loc[10:, "t"] += 1e-3  # one interval 1 % long
+    with pytest.raises(ident.MeasurementError, match=r"column 't'.*not uniform in time: interval"):
+        ident.measurement(bad)
+
+
+def test_a_fit_too_large_is_refused_before_any_run_naming_the_estimate(measured, capsys, monkeypatch):
+    from parachute.cli import common
+
+    monkeypatch.setattr(common, "memory_bytes", lambda: 2**17)  # a 128 kB machine: the fit needs about 300 kB
+    rc = main(["identify", str(measured), "--preset", "eaton-comparison", "--free", "k11,k33,cn_alpha"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "81 samples x 4 channels" in err and "would need about" in err, err
+
+
+def test_a_run_that_fails_is_reported_where_it_stopped(measured, capsys, monkeypatch):
+    """A record the start's run cannot fly (here: a step budget of 40 steps, so it stops
+    a few seconds in) exits 4 before any fit's work, with the time it really stopped at
+    (not t = 0 s at the start state) and the solver's reason."""
+    import re
+
+    from parachute.integrate import fast
+
+    monkeypatch.setattr(fast, "MAX_STEPS", 40)
+    rc = main(["identify", str(measured), "--preset", "eaton-comparison", "--free", "k11",
+               "--start", "q=0,theta_deg=30", "--restarts", "0"])  # fmt: skip
+    err = capsys.readouterr().err
+    assert rc == 4 and "the model's run from the fit's start over the whole record failed" in err, err
+    assert "steps (a stiff or runaway run" in err  # the solver's reason: the step budget
+    t_fail = float(re.search(r"at t = ([0-9.e+-]+) s", err).group(1))
+    assert 0.0 < t_fail < 8.0 and "the record lasts 8 s" in err
+
+
+def test_a_flight_log_description_is_pointed_at_parachute_descent(capsys):
+    import pathlib
+
+    hedy = pathlib.Path(__file__).resolve().parents[1] / "data" / "flightlogs" / "hedy" / "hedy.toml"
+    rc = main(["identify", str(hedy), "--free", "k11"])
+    assert rc == 2 and "parachute descent DESCRIPTION.toml" in capsys.readouterr().err
