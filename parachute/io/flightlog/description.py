@@ -1,0 +1,617 @@
+"""The log description: its TOML schema (in :mod:`parachute.io.flightlog`'s docstring) parsed into frozen specs."""
+
+from __future__ import annotations
+
+import math
+import pathlib
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from .units import TIME_EXACT, UNIT_ALIASES, lookup_unit
+from .geo import ISA_LAPSE
+
+__all__ = ["ChannelSpec", "FileSpec", "TableSpec", "ImuSpec", "BaroSpec", "GnssSpec", "EventSpec", "Vehicle", "PhaseSpec", "LogDescription", "load_description"]  # fmt: skip
+
+
+# ------------------------------------------------------------------ the description
+@dataclass(frozen=True)
+class ChannelSpec:
+    """One logged channel: where it is and what unit it is in.
+
+    Attributes
+    ----------
+    key : str
+        The channel's name in its table (``ax``, ``pressure``, ``height``...).
+    column : str
+        The CSV column.
+    unit : str
+        The unit of ``scale * raw`` (a key of :data:`UNITS`).
+    scale : float
+        Factor applied to the raw values before the unit conversion.
+    quantity : str
+        What the unit measures (``"acceleration"``...).
+    """
+
+    key: str
+    column: str
+    unit: str
+    scale: float
+    quantity: str
+
+
+@dataclass(frozen=True)
+class FileSpec:
+    """One CSV file of the log and its time column.
+
+    Attributes
+    ----------
+    key : str
+        The file's key in ``[files]``.
+    path : pathlib.Path
+        Where it is.
+    time_column : str
+        The time column.
+    time_unit : str
+        ``"s"``, ``"ms"`` or ``"us"``.
+    epoch : bool
+        Whether the stamps are Unix-epoch times (made relative on reading).
+    """
+
+    key: str
+    path: pathlib.Path
+    time_column: str
+    time_unit: str
+    epoch: bool
+
+
+@dataclass(frozen=True)
+class TableSpec:
+    """A generic table: channels converted to SI under their own keys.
+
+    Attributes
+    ----------
+    name : str
+        The table's name (``[channels.NAME]``).
+    file : str
+        The key of its file.
+    channels : tuple of ChannelSpec
+        Its channels.
+    """
+
+    name: str
+    file: str
+    channels: tuple[ChannelSpec, ...]
+
+
+@dataclass(frozen=True, eq=False)
+class ImuSpec:
+    """The inertial measurement unit.
+
+    Attributes
+    ----------
+    file : str
+        The key of its file.
+    channels : tuple of ChannelSpec
+        The accelerometer (``ax ay az``) and gyro (``gx gy gz``) channels present.
+    axes : numpy.ndarray
+        3x3 rotation ``C`` taking sensor axes to body axes, ``v_body = C v_sensor``.
+    lever_arm : numpy.ndarray or None
+        The IMU's position from the payload's reference point, body axes [m]; None when
+        the description does not give it.
+    """
+
+    file: str
+    channels: tuple[ChannelSpec, ...]
+    axes: np.ndarray
+    lever_arm: np.ndarray | None
+
+
+@dataclass(frozen=True)
+class BaroSpec:
+    """The barometer and the atmosphere that turns its pressure into altitude.
+
+    Attributes
+    ----------
+    file : str
+        The key of its file.
+    channels : tuple of ChannelSpec
+        ``pressure`` and, if given, ``temperature``.
+    atmosphere : str
+        ``"isa"`` or ``"barometric"``.
+    reference_pressure : float or None
+        ``"barometric"``: pressure at the reference level [Pa].
+    reference_temperature : float or None
+        ``"barometric"``: temperature at the reference level [K].
+    lapse_rate : float
+        ``"barometric"``: rate at which temperature falls with height [K/m].
+    ground_duration : float
+        ``height`` is zero at the mean altitude over this long from the first sample [s].
+    """
+
+    file: str
+    channels: tuple[ChannelSpec, ...]
+    atmosphere: str
+    reference_pressure: float | None
+    reference_temperature: float | None
+    lapse_rate: float
+    ground_duration: float
+
+    @property
+    def model(self) -> str:
+        """The atmosphere in words, as the ``baro`` table's ``attrs["altitude"]`` states it."""
+        if self.atmosphere == "isa":
+            return ("ICAO 1993 standard atmosphere (the model of "
+                    "parachute.model.environment.EarthStandardAtmosphere): geometric pressure "
+                    "altitude above mean sea level")  # fmt: skip
+        return (f"standard barometric formula, p_ref = {self.reference_pressure} Pa, "
+                f"T_ref = {self.reference_temperature} K, lapse {self.lapse_rate} K/m: "
+                "geopotential height above the reference level")  # fmt: skip
+
+
+@dataclass(frozen=True)
+class GnssSpec:
+    """The satellite navigation receiver.
+
+    Attributes
+    ----------
+    file : str
+        The key of its file.
+    channels : tuple of ChannelSpec
+        ``latitude``, ``longitude`` and, if given, ``altitude``.
+    """
+
+    file: str
+    channels: tuple[ChannelSpec, ...]
+
+
+@dataclass(frozen=True)
+class EventSpec:
+    """Which channels define the events.
+
+    Attributes
+    ----------
+    altitude : str or None
+        ``"table.column"`` whose maximum is the apogee.
+    acceleration : str or None
+        ``"table.column"`` whose largest magnitude is the peak acceleration.
+    acceleration_after : str
+        ``"start"``: the peak over the whole record; ``"apogee"``: from apogee on.
+    """
+
+    altitude: str | None
+    acceleration: str | None
+    acceleration_after: str = "start"
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """What the log's description says about the vehicle (every field optional).
+
+    Attributes
+    ----------
+    mass : float or None
+        Total suspended mass [kg].
+    payload_mass : float or None
+        Payload mass [kg].
+    canopy_mass : float or None
+        Canopy mass [kg].
+    canopy_diameter : float or None
+        Nominal canopy diameter [m].
+    drag_area : float or None
+        Prior mean of the drag area C_D S [m^2].
+    drag_area_sd : float or None
+        Prior standard deviation of the drag area [m^2].
+    """
+
+    mass: float | None = None
+    payload_mass: float | None = None
+    canopy_mass: float | None = None
+    canopy_diameter: float | None = None
+    drag_area: float | None = None
+    drag_area_sd: float | None = None
+
+
+@dataclass(frozen=True)
+class PhaseSpec:
+    """The phase to cut: a fixed window, or one that starts at an event.
+
+    Attributes
+    ----------
+    name : str
+        The phase's name.
+    window : tuple of float or None
+        ``(t0, t1)`` [s], when given directly.
+    after : str or None
+        ``"start"``, ``"apogee"`` or ``"peak_acceleration"``.
+    offset : float
+        Added to the event's time [s].
+    duration : float or None
+        The phase's length [s]; None runs to the end of the record.
+    """
+
+    name: str
+    window: tuple[float, float] | None
+    after: str | None
+    offset: float
+    duration: float | None
+
+
+@dataclass(frozen=True)
+class LogDescription:
+    """A parsed log description (see the module docstring for the schema).
+
+    Attributes
+    ----------
+    source : pathlib.Path or None
+        The TOML file it came from.
+    name : str
+        The log's name.
+    files : Mapping of str to FileSpec
+        The CSV files by key.
+    imu : ImuSpec or None
+        The IMU.
+    baro : BaroSpec or None
+        The barometer.
+    gnss : GnssSpec or None
+        The GNSS receiver.
+    channels : Mapping of str to TableSpec
+        The generic tables by name.
+    events : EventSpec
+        The event channels.
+    vehicle : Vehicle
+        The vehicle data.
+    phase : PhaseSpec or None
+        The phase to cut.
+    """
+
+    source: pathlib.Path | None
+    name: str
+    files: Mapping[str, FileSpec]
+    imu: ImuSpec | None
+    baro: BaroSpec | None
+    gnss: GnssSpec | None
+    channels: Mapping[str, TableSpec]
+    events: EventSpec
+    vehicle: Vehicle
+    phase: PhaseSpec | None
+
+
+_TOP_KEYS = ("name", "description", "files", "time", "sensors", "channels", "events", "vehicle",
+             "phase")  # fmt: skip
+_TIME_KEYS = ("column", "unit", "epoch")
+_CHANNEL_KEYS = ("column", "unit", "scale")
+IMU_ACCEL = ("ax", "ay", "az")
+IMU_GYRO = ("gx", "gy", "gz")
+_IMU_KEYS = ("file", *IMU_ACCEL, *IMU_GYRO, "axes", "lever_arm")
+_BARO_KEYS = ("file", "pressure", "temperature", "atmosphere", "reference_pressure",
+              "reference_temperature", "lapse_rate", "ground_duration")  # fmt: skip
+_GNSS_KEYS = ("file", "latitude", "longitude", "altitude")
+SENSORS = ("imu", "baro", "gnss")
+_EVENT_KEYS = ("altitude", "acceleration", "acceleration_after")
+_VEHICLE_KEYS = tuple(Vehicle.__dataclass_fields__)
+_PHASE_KEYS = ("name", "window", "after", "offset", "until", "duration")
+_PHASE_EVENTS = ("start", "apogee", "peak_acceleration")
+
+
+def _check_keys(table, known, where: str) -> None:
+    if not isinstance(table, dict):
+        raise ValueError(f"{where} must be a table, got {table!r}")
+    unknown = [k for k in table if k not in known]
+    if unknown:
+        s = "s" if len(unknown) > 1 else ""
+        raise ValueError(
+            f"unknown key{s} {', '.join(repr(k) for k in unknown)} in {where}; "
+            f"the known keys are: {', '.join(known)}"
+        )
+
+
+def _number(value, where: str, *, positive: bool = False, nonnegative: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{where} must be a finite number, got {value!r}")
+    if positive and not value > 0:
+        raise ValueError(f"{where} must be > 0, got {value!r}")
+    if nonnegative and not value >= 0:
+        raise ValueError(f"{where} must be >= 0, got {value!r}")
+    return float(value)
+
+
+def _channel(key: str, spec, quantity: str | None, where: str) -> ChannelSpec:
+    here = f"{where}.{key}"
+    if not isinstance(spec, dict):
+        raise ValueError(
+            f"{here} must be a table {{ column = \"...\", unit = \"...\" }}, got {spec!r}"
+        )
+    _check_keys(spec, _CHANNEL_KEYS, here)
+    for req in ("column", "unit"):
+        if req not in spec:
+            raise ValueError(f"{here} needs a {req!r} (a channel is {{ column, unit, scale }})")
+    if not isinstance(spec["column"], str):
+        raise ValueError(f"{here}: column must be a string, got {spec['column']!r}")
+    q, _, _ = lookup_unit(spec["unit"], quantity, here)
+    scale = _number(spec.get("scale", 1.0), f"{here}.scale")
+    return ChannelSpec(key, spec["column"], UNIT_ALIASES.get(spec["unit"], spec["unit"]), scale, q)
+
+
+def _file_ref(table: dict, files: Mapping[str, FileSpec], where: str) -> str:
+    if "file" not in table:
+        raise ValueError(f"{where} needs a 'file' (one of the keys of [files]: {', '.join(files)})")
+    key = table["file"]
+    if key not in files:
+        raise ValueError(
+            f"{where}.file = {key!r} is not a key of [files]; the files are: {', '.join(files)}"
+        )
+    return key
+
+
+def _time_spec(spec, default: dict, where: str) -> tuple[str, str, bool]:
+    merged = dict(default)
+    if spec is not None:
+        _check_keys(spec, _TIME_KEYS, where)
+        merged.update(spec)
+    if "column" not in merged:
+        raise ValueError(
+            f"{where}: no time column; give [time] column = \"...\" (or the file's own)"
+        )
+    unit = merged.get("unit", "s")
+    if UNIT_ALIASES.get(unit, unit) not in TIME_EXACT:
+        raise ValueError(
+            f"{where}: time unit {unit!r} cannot be converted; it takes one of: s, ms, us"
+        )
+    epoch = merged.get("epoch", False)
+    if not isinstance(epoch, bool):
+        raise ValueError(f"{where}.epoch must be true or false, got {epoch!r}")
+    return merged["column"], UNIT_ALIASES.get(unit, unit), epoch
+
+
+_AXIS_INDEX = {"x": 0, "y": 1, "z": 2}
+
+
+def _axes(mapping, channels: tuple[ChannelSpec, ...], where: str) -> np.ndarray:
+    if mapping is None:
+        return np.eye(3)
+    here = f"{where}.axes"
+    _check_keys(mapping, ("x", "y", "z"), here)
+    names = {}
+    for ch in channels:  # a sensor axis by channel key (ay, gy) or by its column (Ay)
+        names[ch.key] = _AXIS_INDEX[ch.key[1]]
+        names[ch.column] = _AXIS_INDEX[ch.key[1]]
+    for a in "xyz":
+        names[a] = names[a.upper()] = _AXIS_INDEX[a]
+    forms = ", ".join(sorted(names))
+    c = np.zeros((3, 3))
+    for body in "xyz":
+        if body not in mapping:
+            raise ValueError(f"{here} must map all three body axes x, y, z; {body!r} is missing")
+        token = mapping[body]
+        if not isinstance(token, str) or not token.strip():
+            raise ValueError(f"{here}.{body} must be a string such as \"-y\", got {token!r}")
+        t = token.strip()
+        sign = -1.0 if t[0] == "-" else 1.0
+        name = t[1:] if t[0] in "+-" else t
+        if name not in names:
+            raise ValueError(
+                f"{here}.{body} = {token!r} names an unknown sensor axis {name!r}; accepted: an "
+                f"optional sign (+ or -) and one of: {forms}"
+            )
+        c[_AXIS_INDEX[body], names[name]] = sign
+    if sorted(np.flatnonzero(c.any(axis=0))) != [0, 1, 2]:
+        raise ValueError(f"{here} = {mapping!r} uses a sensor axis twice; each must appear once")
+    if np.linalg.det(c) < 0:
+        raise ValueError(
+            f"{here} = {mapping!r} is a reflection (determinant -1), not a rotation: flip one sign"
+        )
+    return c
+
+
+def _parse_imu(t: dict, files, where: str) -> ImuSpec:
+    _check_keys(t, _IMU_KEYS, where)
+    chans = []
+    for group, quantity in ((IMU_ACCEL, "acceleration"), (IMU_GYRO, "angular rate")):
+        present = [k for k in group if k in t]
+        if present and len(present) < 3:
+            missing = [k for k in group if k not in t]
+            raise ValueError(
+                f"{where} gives {', '.join(present)} but not {', '.join(missing)}: a triad is "
+                "complete or absent (the axis mapping turns all three)"
+            )
+        chans += [_channel(k, t[k], quantity, where) for k in present]
+    if not chans:
+        given = [k for k in ("lever_arm", "axes") if k in t]
+        what = f"a {' and an '.join(given)}" if given else "no channel"
+        raise ValueError(
+            f"{where} gives {what} but no IMU channel: name ax, ay, az and/or gx, gy, gz"
+        )
+    file = _file_ref(t, files, where)
+    lever = None
+    if "lever_arm" in t:
+        arm = t["lever_arm"]
+        if not (isinstance(arm, list) and len(arm) == 3):
+            raise ValueError(f"{where}.lever_arm must be [x, y, z] in m (body axes), got {arm!r}")
+        lever = np.array([_number(v, f"{where}.lever_arm") for v in arm])
+    return ImuSpec(file, tuple(chans), _axes(t.get("axes"), tuple(chans), where), lever)
+
+
+def _no_lever(t: dict, where: str) -> None:
+    if "lever_arm" in t:
+        raise ValueError(
+            f"{where} has a lever_arm, but a lever arm belongs to the IMU: give it in "
+            "[sensors.imu] lever_arm = [x, y, z] (m, body axes)"
+        )
+
+
+def _parse_baro(t: dict, files, where: str) -> BaroSpec:
+    _no_lever(t, where)
+    _check_keys(t, _BARO_KEYS, where)
+    if "pressure" not in t:
+        raise ValueError(f"{where} needs a pressure channel: pressure = {{ column, unit }}")
+    chans = [_channel("pressure", t["pressure"], "pressure", where)]
+    if "temperature" in t:
+        chans.append(_channel("temperature", t["temperature"], "temperature", where))
+    file = _file_ref(t, files, where)
+    atm = t.get("atmosphere", "isa")
+    if atm not in ("isa", "barometric"):
+        raise ValueError(f"{where}.atmosphere = {atm!r}; accepted: \"isa\", \"barometric\"")
+    p_ref = t_ref = None
+    if atm == "barometric":
+        for k in ("reference_pressure", "reference_temperature"):
+            if k not in t:
+                raise ValueError(f"{where}: atmosphere = \"barometric\" needs {k} ([Pa] / [K])")
+        p_ref = _number(t["reference_pressure"], f"{where}.reference_pressure", positive=True)
+        t_ref = _number(t["reference_temperature"], f"{where}.reference_temperature", positive=True)
+    else:
+        stray = [k for k in ("reference_pressure", "reference_temperature", "lapse_rate") if k in t]
+        if stray:
+            raise ValueError(
+                f"{where}: {', '.join(stray)} apply to atmosphere = \"barometric\" only; the ISA "
+                "fixes its own"
+            )
+    lapse = _number(t.get("lapse_rate", ISA_LAPSE), f"{where}.lapse_rate")
+    ground = _number(t.get("ground_duration", 0.0), f"{where}.ground_duration", nonnegative=True)
+    return BaroSpec(file, tuple(chans), atm, p_ref, t_ref, lapse, ground)
+
+
+def _parse_gnss(t: dict, files, where: str) -> GnssSpec:
+    _no_lever(t, where)
+    _check_keys(t, _GNSS_KEYS, where)
+    for k in ("latitude", "longitude"):
+        if k not in t:
+            raise ValueError(f"{where} needs a {k} channel: {k} = {{ column, unit = \"deg\" }}")
+    chans = [_channel(k, t[k], "angle", where) for k in ("latitude", "longitude")]
+    if "altitude" in t:
+        chans.append(_channel("altitude", t["altitude"], "length", where))
+    return GnssSpec(_file_ref(t, files, where), tuple(chans))
+
+
+def _parse_table(name: str, t: dict, files, where: str) -> TableSpec:
+    if not isinstance(t, dict):
+        raise ValueError(f"{where} must be a table, got {t!r}")
+    _no_lever(t, where)
+    file = _file_ref(t, files, where)
+    chans = tuple(_channel(k, v, None, where) for k, v in t.items() if k != "file")
+    if not chans:
+        raise ValueError(f"{where} names no channel: add key = {{ column, unit }}")
+    return TableSpec(name, file, chans)
+
+
+def _parse_phase(t: dict) -> PhaseSpec:
+    where = "[phase]"
+    _check_keys(t, _PHASE_KEYS, where)
+    name = t.get("name", "phase")
+    if "window" in t:
+        clash = [k for k in ("after", "offset", "until", "duration") if k in t]
+        if clash:
+            raise ValueError(f"{where}: window = [t0, t1] excludes {', '.join(clash)}")
+        w = t["window"]
+        if not (isinstance(w, list) and len(w) == 2):
+            raise ValueError(f"{where}.window must be [t0, t1] in s, got {w!r}")
+        t0, t1 = (_number(v, f"{where}.window") for v in w)
+        if not t1 > t0:
+            raise ValueError(f"{where}.window = [{t0}, {t1}] s is empty: t1 must exceed t0")
+        return PhaseSpec(name, (t0, t1), None, 0.0, None)
+    if "after" not in t:
+        raise ValueError(
+            f"{where} needs window = [t0, t1] or after = one of: {', '.join(_PHASE_EVENTS)}"
+        )
+    after = t["after"]
+    if after not in _PHASE_EVENTS:
+        raise ValueError(f"{where}.after = {after!r}; accepted: {', '.join(_PHASE_EVENTS)}")
+    offset = _number(t.get("offset", 0.0), f"{where}.offset")
+    if "until" in t and "duration" in t:
+        raise ValueError(f"{where}: give until = \"end\" or duration, not both")
+    if "until" in t and t["until"] != "end":
+        raise ValueError(
+            f"{where}.until = {t['until']!r}; accepted: \"end\" (or give duration in s)"
+        )
+    duration = None
+    if "duration" in t:
+        duration = _number(t["duration"], f"{where}.duration", positive=True)
+    return PhaseSpec(name, None, after, offset, duration)
+
+
+def load_description(path) -> LogDescription:
+    """Read and check a log description (TOML; schema in the module docstring).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML file.  File paths inside it are relative to its folder.
+
+    Returns
+    -------
+    LogDescription
+        The parsed description.
+
+    Raises
+    ------
+    ValueError
+        If the file is missing or is not TOML, or on any unknown key, unknown unit, unit
+        of the wrong kind, bad axis mapping, lever arm without an IMU, or bad phase.
+    """
+    path = pathlib.Path(path)
+    if not path.is_file():
+        raise ValueError(f"log description {str(path)!r} does not exist")
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as e:
+        raise ValueError(f"log description {str(path)!r} is not valid TOML: {e}") from None
+    return _parse(data, path.parent, path)
+
+
+def _parse(data: dict, base: pathlib.Path, source: pathlib.Path | None) -> LogDescription:
+    _check_keys(data, _TOP_KEYS, "the log description")
+    time_default = data.get("time", {})
+    _check_keys(time_default, _TIME_KEYS, "[time]")
+    if "files" not in data or not data["files"]:
+        raise ValueError("the log description needs a [files] table naming at least one CSV file")
+    if not isinstance(data["files"], dict):
+        raise ValueError(f"[files] must be a table of key = \"path\", got {data['files']!r}")
+    files = {}
+    for key, entry in data["files"].items():
+        where = f"[files].{key}"
+        own = None
+        if isinstance(entry, dict):
+            _check_keys(entry, ("path", "time"), where)
+            if "path" not in entry:
+                raise ValueError(f"{where} needs a path")
+            own, entry = entry.get("time"), entry["path"]
+        if not isinstance(entry, str):
+            raise ValueError(f"{where} must be a path string or {{ path, time }}, got {entry!r}")
+        col, unit, epoch = _time_spec(own, time_default, where if own else "[time]")
+        files[key] = FileSpec(key, (base / entry).resolve(), col, unit, epoch)
+
+    sensors = data.get("sensors", {})
+    _check_keys(sensors, SENSORS, "[sensors]")
+    imu = _parse_imu(sensors["imu"], files, "[sensors.imu]") if "imu" in sensors else None
+    baro = _parse_baro(sensors["baro"], files, "[sensors.baro]") if "baro" in sensors else None
+    gnss = _parse_gnss(sensors["gnss"], files, "[sensors.gnss]") if "gnss" in sensors else None
+    tables = {}
+    for name, t in data.get("channels", {}).items():
+        if name in SENSORS:
+            raise ValueError(f"[channels.{name}] clashes with the sensor table {name!r}; rename it")
+        tables[name] = _parse_table(name, t, files, f"[channels.{name}]")
+
+    ev = data.get("events", {})
+    _check_keys(ev, _EVENT_KEYS, "[events]")
+    alt_default = "baro.height" if baro else None
+    acc_default = "imu.specific_force" if imu and any(c.key == "ax" for c in imu.channels) else None
+    after = ev.get("acceleration_after", "start")
+    if after not in ("start", "apogee"):
+        raise ValueError(f"[events].acceleration_after = {after!r}; accepted: \"start\", \"apogee\"")
+    if after == "apogee" and ev.get("altitude", alt_default) is None:
+        raise ValueError("[events].acceleration_after = \"apogee\" needs an altitude channel")
+    events = EventSpec(ev.get("altitude", alt_default), ev.get("acceleration", acc_default), after)
+
+    veh = data.get("vehicle", {})
+    _check_keys(veh, _VEHICLE_KEYS, "[vehicle]")
+    vehicle = Vehicle(**{k: _number(v, f"[vehicle].{k}", positive=True) for k, v in veh.items()})
+    if vehicle.drag_area_sd is not None and vehicle.drag_area is None:
+        raise ValueError("[vehicle].drag_area_sd is given without drag_area (the prior's mean)")
+
+    phase = _parse_phase(data["phase"]) if "phase" in data else None
+    name = data.get("name", source.stem if source else "log")
+    return LogDescription(source, name, files, imu, baro, gnss, tables, events, vehicle, phase)
+
+
