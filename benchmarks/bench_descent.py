@@ -7,7 +7,8 @@ machine.  Timed here, each the best of REPEATS (default 3) in one process: readi
 log (``parachute.io.flightlog.read_log``, every file, once), the fit of the whole phase
 from the opening shock to the end of the record (20,632 barometer samples, 206 s; the
 opening's transient included, so the hardest case), the fit of the drogue stretch the
-chapter uses, its 10 s windows with their consistency test, and the swing spectrum.
+chapter uses, its 10 s windows with their consistency test, the swing spectrum, the wind
+profile, and the whole study that ``parachute descent`` runs (``study_descent``).
 Nothing here asserts.
 """
 
@@ -50,8 +51,14 @@ def main(repeats: int = 3) -> None:
     print(f"{len(w.fits)} windows of 10 s and their consistency test: {t_win:.2f} s")
     t_sw, _ = _best(lambda: descent.swing_spectrum(phase, window=DROGUE), repeats)
     print(f"swing spectrum: {t_sw:.3f} s")
+    t_wind, wp = _best(lambda: descent.wind_profile(phase, window=DROGUE), repeats)
+    print(f"wind profile ({int(wp.estimated.shape[0])} bands from {wp.fresh} fresh GNSS fixes): {t_wind:.3f} s")
     total = t_read + t_drogue + t_win + t_sw
     print(f"read + drogue fit + windows + spectrum: {total:.2f} s = {total / LIMIT:.2f} of {LIMIT:.0f} s")
+    t_study, study = _best(lambda: descent.study_descent(log), repeats)
+    print(f"the whole study as `parachute descent` runs it (stretches found, {len(study.windows.fits)} windows, "
+          f"the event's stretch, wind, swing, apparent-mass bound): {t_study:.2f} s = {t_study / LIMIT:.2f} of "
+          f"{LIMIT:.0f} s")
 
 
 if __name__ == "__main__":

@@ -57,7 +57,7 @@ REFUSE = {
     "repro.runs.mars_descent": lambda: __import__("parachute.repro.runs").repro.runs.mars_descent(bogus=1),
     "studies.ensemble.montecarlo": lambda: __import__("parachute.studies.ensemble").studies.ensemble
     .montecarlo("baseline", 2, 1, duration=0.5, bogus=1),
-    "studies.descent.drag_area_windows": lambda: __import__("parachute.studies.descent").studies.descent
+    "studies.descent.windows.drag_area_windows": lambda: __import__("parachute.studies.descent").studies.descent
     .drag_area_windows(None, 17.2, bogus=1),
     "studies.ensemble.omega_envelope": lambda: __import__("parachute.studies.ensemble").studies.ensemble
     .omega_envelope(None, "baseline", bogus=1),
