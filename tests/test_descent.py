@@ -492,3 +492,19 @@ def test_descent_command_json_on_hedy(capsys):
     assert 0.53 < data["drag_area"]["value"] < 0.57 and data["drag_area"]["interval"] is None
     assert len(data["drag_area"]["interval_white"]) == 2 and data["split"]["windows"] >= 10
     assert sum(b["estimated"] for b in data["wind"]["bands"]) >= 5
+
+
+def test_descent_command_a_fit_that_cannot_follow_the_record_exits_3(capsys, monkeypatch):
+    """A fit stopped before it converged (here: least squares allowed one evaluation) is a
+    record the point mass cannot reach: exit 3 with the residual, nothing on stdout."""
+    from scipy import optimize
+
+    from parachute.cli.app import main
+
+    real = optimize.least_squares
+    monkeypatch.setattr(d.fit.optimize, "least_squares", lambda *a, **k: real(*a, **{**k, "max_nfev": 1}))
+    rc = main(["descent", str(HEDY)])
+    out, err = capsys.readouterr()
+    assert rc == 3 and out == "", err
+    assert "the point-mass descent cannot follow the record" in err and "did not converge" in err
+    assert re.search(r"residual sd [0-9.]+ m", err)

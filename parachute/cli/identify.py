@@ -7,8 +7,14 @@ output-error maximum likelihood (or by multiple shooting, for a coning descent w
 output-error cost is multimodal) and prints each one's value,
 standard deviation (Cramér-Rao) and 95 % interval, the correlations, the noise of
 each channel and the residuals.  Exit status: 2 for a bad file or flag (naming the
-column or the flag), 3 for a fit that does not converge (with its residual) or an
-unidentifiable set (naming the combination), 5 for a file that cannot be read.
+column or the flag; also a fit whose arrays would pass half the machine's memory,
+refused before any run with the estimate), 3 for a fit that does not converge (with its
+residual) or an unidentifiable set (naming the combination), 4 for a run the model cannot
+fly over the record (the start's run is flown first; the message gives the time, the state
+and the solver's reason where it really stopped), 5 for a file that cannot be read.
+A failed restart checks nothing: it is left out of the uniqueness check and counted.
+Stamps far from zero (Unix-epoch seconds) are made relative to the first sample.
+A flight-log description (``.toml``) is read by ``parachute descent``.
 Nothing is written but stdout, and only on success.
 """
 
