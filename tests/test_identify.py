@@ -545,3 +545,19 @@ def test_a_flight_log_description_is_pointed_at_parachute_descent(capsys):
     hedy = pathlib.Path(__file__).resolve().parents[1] / "data" / "flightlogs" / "hedy" / "hedy.toml"
     rc = main(["identify", str(hedy), "--free", "k11"])
     assert rc == 2 and "parachute descent DESCRIPTION.toml" in capsys.readouterr().err
+
+
+def test_a_multiple_shooting_run_that_fails_is_reported_where_it_stopped(measured, capsys, monkeypatch):
+    """As for output error: the failed segment is flown again alone, and the message names
+    the segment and the record's time it reached (0.1 s with a 40-step budget), not t = 0 s."""
+    import re
+
+    from parachute.integrate import fast
+
+    monkeypatch.setattr(fast, "MAX_STEPS", 40)
+    rc = main(["identify", str(measured), "--preset", "eaton-comparison", "--free", "k11",
+               "--start", "q=0,theta_deg=30", "--method", "multiple-shooting"])  # fmt: skip
+    err = capsys.readouterr().err
+    assert rc == 4 and "a run for the multiple-shooting Jacobian (segment 1, from t = 0 s) failed" in err, err
+    assert "steps (a stiff or runaway run" in err
+    assert float(re.search(r"\) at t = ([0-9.e+-]+) s", err).group(1)) > 0.0

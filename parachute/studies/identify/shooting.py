@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 from ...model.dynamics import IDX
-from .data import ACCEL_CHANNELS, FD_STEP, NotConvergedError, STATE_CHANNELS, STATE_SCALE
+from .data import ACCEL_CHANNELS, FD_STEP, RUN_ATOL, RUN_RTOL, NotConvergedError, STATE_CHANNELS, STATE_SCALE
 from .fit import Identification, Objective, check_identifiable, initial_sigma, neg_log_likelihood, residual_stats
 from .problems import Problem, problem
 from .runs import fly_runs, model_outputs
@@ -131,6 +131,32 @@ class _Shooting:
         self.runs += len(zs) * (self.n_fly - 1) / max(self.n_t - 1, 1)
         return x, model_outputs(x, acc, self.prob.meas.channels), status
 
+    def failure(self, z: np.ndarray, seg: int, what: str):
+        """The integration error of segment ``seg`` flown from unknowns ``z``: where it really stopped.
+
+        The batch keeps only a failed run's status; this flies that one segment again on the
+        compiled path's single-run solver and gives the record's time [s] and the state at
+        which it stopped, with the solver's reason.
+        """
+        from ...integrate import fast
+        from ...integrate.simulate import IntegrationError
+
+        y0s, ps, aps, eps, ok = self.prob.pack(z[None, : self.n0])
+        if seg > 0:
+            y0s[0, self.idx] = z[self.n0:].reshape(self.n_seg - 1, self.ns)[seg - 1]
+        t0 = float(self.prob.meas.t[self.rows[seg][0]])
+        if not ok[0]:
+            return IntegrationError(f"{what} (segment {seg + 1}) failed: the parameters give no model", t0, y0s[0])
+        dt = self.prob.meas.dt
+        t, x, _, _, status = fast.solve_one(y0s[0], ps[0], aps[0], eps[0], (self.n_fly - 1) * dt, dt, rtol=RUN_RTOL,
+                                            atol=RUN_ATOL, ground=False, max_steps=1,
+                                            step_budget=fast.MAX_STEPS)  # fmt: skip
+        why = fast.STATUS_MESSAGES.get(status, f"status {status}")
+        if len(t) == 0:
+            return IntegrationError(f"{what} (segment {seg + 1}) failed ({why})", t0, y0s[0])
+        return IntegrationError(f"{what} (segment {seg + 1}, from t = {t0:.6g} s) failed ({why})", t0 + float(t[-1]),
+                                x[-1])  # fmt: skip
+
     def residuals(self, zs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Weighted residuals (m, n_res) of m unknown sets, and whether each run succeeded."""
         m = len(zs)
@@ -185,9 +211,8 @@ class _Shooting:
             segs = np.r_[np.tile(np.arange(self.n_seg), self.n0), seg_b]
             x, y, status = self.fly(zs, segs)
             if np.any(status != 0):
-                from ...integrate.simulate import IntegrationError
-
-                raise IntegrationError("a run for the multiple-shooting Jacobian failed", 0.0, self.prob.x0)
+                row = int(np.flatnonzero(status != 0)[0])
+                raise self.failure(zs[row], int(segs[row]), "a run for the multiple-shooting Jacobian")
             na = self.n0 * self.n_seg
             ra, _ = self._combine(zs_a, x[:na], y[:na], status[:na])
             # the later segments' columns: the unperturbed residual with one segment replaced
