@@ -7,8 +7,14 @@ output-error maximum likelihood (or by multiple shooting, for a coning descent w
 output-error cost is multimodal) and prints each one's value,
 standard deviation (Cramér-Rao) and 95 % interval, the correlations, the noise of
 each channel and the residuals.  Exit status: 2 for a bad file or flag (naming the
-column or the flag), 3 for a fit that does not converge (with its residual) or an
-unidentifiable set (naming the combination), 5 for a file that cannot be read.
+column or the flag; also a fit whose arrays would pass half the machine's memory,
+refused before any run with the estimate), 3 for a fit that does not converge (with its
+residual) or an unidentifiable set (naming the combination), 4 for a run the model cannot
+fly over the record (the start's run is flown first; the message gives the time, the state
+and the solver's reason where it really stopped), 5 for a file that cannot be read.
+A failed restart checks nothing: it is left out of the uniqueness check and counted.
+Stamps far from zero (Unix-epoch seconds) are made relative to the first sample.
+A flight-log description (``.toml``) is read by ``parachute descent``.
 Nothing is written but stdout, and only on success.
 """
 
@@ -16,7 +22,7 @@ from __future__ import annotations
 
 import sys
 
-from .common import InputError, ProgressBar, check_results, emit, number, resolve_params
+from .common import InputError, ProgressBar, check_results, check_size, emit, number, resolve_params
 
 __all__ = ["register", "cmd_identify", "read_measured", "EXIT_NO_SOLUTION"]
 
@@ -48,6 +54,9 @@ def read_measured(path: str):
     import pandas as pd
 
     low = path.lower()
+    if low.endswith(".toml"):
+        raise InputError(f"measured file {path!r} is a .toml file: a flight-log description is read by "
+                         "`parachute descent DESCRIPTION.toml`; identify reads a measured table (.csv or .parquet)")
     if not low.endswith((".csv", ".parquet")):
         raise InputError(f"measured file {path!r}: suffix must be .csv or .parquet")
     if os.path.isdir(path):
@@ -126,6 +135,7 @@ def cmd_identify(args) -> int:
     except ValueError as exc:
         flag = "--free" if "free" in str(exc) else "--start" if "start" in str(exc) else "--noise" if "noise" in str(exc) else "--preset"
         raise InputError(f"{flag}: {exc}") from None
+    _check_fit_size(args, prob)
     shooting = args.method == "multiple-shooting"
     try:
         with ProgressBar("identify", "stage" if shooting else "round") as bar:
@@ -150,11 +160,25 @@ def cmd_identify(args) -> int:
     return 0
 
 
+def _check_fit_size(args, prob) -> None:
+    """Refuse, before any run, a fit whose arrays would pass half the machine's memory (naming the estimate)."""
+    import numpy as np
+
+    n_t, n_u, n_ch = len(prob.meas.t), len(prob.names), len(prob.meas.channels)
+    n_state = len(prob.x0)
+    # a central-difference Jacobian flies 2 n_u + 1 runs at once: each keeps its states and
+    # specific force at every sample, twice (the integrator's samples and the copy); the
+    # Jacobian, the residuals and the measured channels add n_ch (n_u + 3) numbers per sample
+    per_sample = (2 * n_u + 1) * 2 * (n_state + 3) + n_ch * (n_u + 3)
+    estimate = float(n_t) * per_sample * np.dtype(float).itemsize
+    check_size(args.measured, f"a fit of {n_t:,} samples x {n_ch} channels with {n_u} unknowns", estimate)
+
+
 def _table(fit) -> str:
     df = fit.to_frame()
     segs = getattr(fit, "segments", None)
     how = f"multiple-shooting fit ({segs} segments)" if segs is not None else "output-error fit"
-    check = "no restarts" if segs is not None else "unique optimum" if fit.optimum_unique else "restarts found other optima"
+    check = "no restarts" if segs is not None else _restart_words(fit)
     lines = [f"{how} of {len(fit.problem.meas.t)} samples x {len(fit.problem.meas.channels)} channels "
              f"({'converged' if fit.converged else 'NOT converged'}; {check})", "",
              "parameter        value           sd       95 % interval         unit"]  # fmt: skip
@@ -175,6 +199,17 @@ def _table(fit) -> str:
         combo = " ".join(f"{r[n]:+.2f} d{n}" for n in fit.free)
         lines.append(f"  {combo}   sd {100 * r.sd_rel:.3g} %")
     return "\n".join(lines)
+
+
+def _restart_words(fit) -> str:
+    """What the restarts say about the optimum, a failed restart left out and counted."""
+    n, failed = len(fit.restarts), fit.restarts_failed
+    if n == 0:
+        return "no restarts"
+    if failed == n:
+        return f"uniqueness not checked: {'the restart' if n == 1 else f'all {n} restarts'} failed"
+    words = "unique optimum" if fit.optimum_unique else "restarts found other optima: the fit is not unique"
+    return words + (f" ({failed} of {n} restarts failed and are left out)" if failed else "")
 
 
 def register(sub, add_common) -> None:
