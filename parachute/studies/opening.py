@@ -43,21 +43,21 @@ class LogOpening:
     peak, peak_time : float
         The largest magnitude of the IMU's specific force [m/s²] and when [s].
     axial_at_peak, transverse_at_peak : float
-        Its components along the body's long axis (|a_z|, the riser's direction) and across it
+        Its components along the body's long axis (abs(a_z), the riser's direction) and across it
         (√(a_x² + a_y²)) at that sample [m/s²].
     roll_rate_at_peak : float
-        |r|, the rate about the long axis at that sample [rad/s].
+        abs(r), the rate about the long axis at that sample [rad/s].
     roll_offset : float
         The distance off the roll axis d at which ω² d, the centripetal acceleration of the
         roll, equals ``transverse_at_peak`` [m] (the IMU's position is not in the log).
     axial_peak, axial_peak_time : float
-        The largest |a_z| in the window [m/s²] and when [s].
+        The largest abs(a_z) in the window [m/s²] and when [s].
     smoothed_peak, smoothed_peak_time : float
         The largest of the magnitude's centred moving mean over ``smoothing`` [m/s²] and when.
     line_stretch_time : float
         The time the model starts from [s] (given).
     speed : float
-        The filter's speed at ``line_stretch_time`` [m/s] (|vertical velocity|).
+        The filter's speed at ``line_stretch_time`` [m/s] (the vertical velocity's magnitude).
     altitude : float
         The barometric (pressure) altitude there [m].
     horizontal_speed : float

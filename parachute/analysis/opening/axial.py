@@ -1,7 +1,7 @@
 """The rigid-riser axial opening: Eqs. (1)-(2) of :mod:`parachute.analysis.opening` integrated.
 
 The riser force F = ½ρV²CdS + d/dt(m_a V) along a straight path, segment by segment over the
-smooth pieces of the growth (:func:`~parachute.analysis.opening.inflation.pieces_of`).
+smooth pieces of the growth (``parachute.analysis.opening.inflation.pieces_of``).
 """
 
 from __future__ import annotations

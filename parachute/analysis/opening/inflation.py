@@ -2,7 +2,7 @@
 
 :class:`Inflation` (Knacke's power law or a tabulated curve), :class:`ReefStage` and
 :class:`Reefing`, and the smooth pieces of CdS(t) and m_a(t) the integrators run over
-(:func:`pieces_of`).  The model is described in :mod:`parachute.analysis.opening`.
+(``pieces_of``).  The model is described in :mod:`parachute.analysis.opening`.
 """
 
 from __future__ import annotations

@@ -31,7 +31,7 @@ integrated beside the motion (the result's ``work``), so Eq. (5) checks the inte
 
 The system is stiff for a stiff riser (the ringing is fast beside the fill), so it is
 integrated with scipy's implicit ``Radau`` (or ``BDF``) and the analytic Jacobian of
-:func:`riser_jacobian`.
+``riser_jacobian``.
 """
 
 from __future__ import annotations
@@ -279,7 +279,7 @@ class ElasticOpening:
     period : float
         The riser's shortest period [s] (:func:`riser_period`).
     output_step : float
-        The grid's step [s], at most period / :data:`MIN_STEPS_PER_PERIOD`.
+        The grid's step [s], at most period / ``MIN_STEPS_PER_PERIOD``.
     peak_force : float
         max T [N].
     peak_time : float
@@ -371,7 +371,7 @@ def elastic_opening(payload_mass, line_stretch_speed, inflation, density, riser,
         End of the run [s], > 0 (default the end of the last fill plus two riser periods).
     output_step : float, optional
         The grid's step [s], > 0 (default period / 16); refused above
-        period / :data:`MIN_STEPS_PER_PERIOD`.
+        period / ``MIN_STEPS_PER_PERIOD``.
     method : {"Radau", "BDF"}, optional
         The implicit solver (default Radau).
     rtol : float, optional
@@ -380,7 +380,7 @@ def elastic_opening(payload_mass, line_stretch_speed, inflation, density, riser,
         Absolute tolerance on the speeds [m/s] (default 1e-6 rtol V_s; scaled for the
         extension and the works).
     jacobian : bool, optional
-        True (default) to give the solver :func:`riser_jacobian`; False leaves it to
+        True (default) to give the solver ``riser_jacobian``; False leaves it to
         ``solve_ivp``'s finite differences (for the benchmark).
 
     Returns
@@ -391,7 +391,7 @@ def elastic_opening(payload_mass, line_stretch_speed, inflation, density, riser,
     ------
     ValueError
         For an input out of range, naming it; ``stiffness`` when the riser's period is shorter
-        than :data:`MIN_STEPS_PER_PERIOD` output steps or needs more than :data:`MAX_SAMPLES`
+        than ``MIN_STEPS_PER_PERIOD`` output steps or needs more than ``MAX_SAMPLES``
         samples (the output could not resolve its ringing); all before any integration.
     RuntimeError
         When the solver fails on a segment.
@@ -399,7 +399,7 @@ def elastic_opening(payload_mass, line_stretch_speed, inflation, density, riser,
     Notes
     -----
     Each smooth piece of the growth is one ``solve_ivp`` call with ``jac`` =
-    :func:`riser_jacobian`; the peak is refined on the dense output.
+    ``riser_jacobian``; the peak is refined on the dense output.
 
     Examples
     --------

@@ -28,7 +28,7 @@ class ChannelSpec:
     column : str
         The CSV column.
     unit : str
-        The unit of ``scale * raw`` (a key of :data:`UNITS`).
+        The unit of ``scale * raw`` (a key of ``UNITS``).
     scale : float
         Factor applied to the raw values before the unit conversion.
     quantity : str

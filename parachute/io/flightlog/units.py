@@ -84,7 +84,7 @@ def to_si(values, unit: str, scale: float = 1.0) -> np.ndarray:
     values : array_like
         Raw values as logged.
     unit : str
-        The unit of ``scale * values``: a key of :data:`UNITS` (or an accepted spelling).
+        The unit of ``scale * values``: a key of ``UNITS`` (or an accepted spelling).
     scale : float, optional
         Factor applied to the raw values first (default 1).
 
@@ -96,7 +96,7 @@ def to_si(values, unit: str, scale: float = 1.0) -> np.ndarray:
     Raises
     ------
     ValueError
-        If ``unit`` is not one of :data:`UNITS`.
+        If ``unit`` is not one of ``UNITS``.
     """
     _, factor, offset = lookup_unit(unit, None, "to_si")
     return np.asarray(values, dtype=float) * scale * factor + offset

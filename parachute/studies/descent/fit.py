@@ -1,6 +1,6 @@
 """The drag-area fit of a descent: a point mass in vertical descent, output error, two bounds.
 
-The model, its forward sensitivities and the fit (:func:`drag_area_fit`); the assumptions
+The model, its forward sensitivities and the fit (``drag_area_fit``); the assumptions
 are in :mod:`parachute.studies.descent`'s docstring.
 """
 
@@ -222,7 +222,7 @@ class DragAreaFit:
     channel : str
         The fitted channel (``"baro.altitude"``).
     start_rate_model : str
-        ``"steady"`` or ``"free"`` (see :func:`drag_area_fit`).
+        ``"steady"`` or ``"free"`` (see ``drag_area_fit``).
     covariance : ColouredCovariance
         The raw result of :func:`~parachute.analysis.uncertainty.coloured_covariance`
         (its lag window, ``max_lag``, and ``window_found``).

@@ -1,6 +1,6 @@
 """A logged descent studied end to end: the stretches, the drag area, its split, the wind, the swing.
 
-:func:`study_descent` is what ``parachute descent`` runs and what chapter 14 shows: from a
+``study_descent`` is what ``parachute descent`` runs and what chapter 14 shows: from a
 flight log read through its description (:func:`parachute.io.flightlog.read_log`) it
 
 1. finds the **opening sequence** (the specific-force excursions within ``opening`` s of

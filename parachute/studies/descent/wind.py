@@ -4,7 +4,7 @@ Under a canopy the system's horizontal velocity relaxes to the wind's: a horizon
 ``u`` relative to the air is opposed by ``(g / V) u`` per unit mass (the drag linearized
 about the vertical descent at the rate V), a time constant ``V / g``, about 2.6 s at
 25 m/s.  Over an altitude band that the system crosses in tens of seconds its mean drift
-is then the band's mean wind.  :func:`wind_profile` fits, in each band of barometric
+is then the band's mean wind.  ``wind_profile`` fits, in each band of barometric
 altitude, ``north(t) = c_k + v_N t`` and ``east(t) = c_k + v_E t`` to the GNSS fixes by
 least squares, one offset ``c_k`` per continuous run of fixes (so that a receiver that
 re-acquires with a jump does not count the jump as drift), and bounds each velocity with
@@ -17,7 +17,7 @@ Two kinds of fix carry no information and are left out, with their count reporte
 * a **held** fix, whose north and east repeat the previous fix exactly (a receiver that
   logs its last solution again between updates, or holds it through an outage);
 * any fix in an **outage**, a stretch longer than ``max_gap`` between fresh fixes: its
-  endpoints are reported (:attr:`WindProfile.outages`) with the mean drift across them,
+  endpoints are reported (``WindProfile.outages``) with the mean drift across them,
   which is no band's wind (it averages over the whole outage's altitude range).
 
 Assumptions: a steady wind within each band; the payload's GNSS antenna moves with the
