@@ -34,17 +34,17 @@ from typing import TYPE_CHECKING, Callable
 
 import numpy as np
 
-from ..model.aero import DEG
-from ..model.dynamics import DISTURBANCES, IDX, Model
-from ..analysis.equilibrium import NoEquilibriumError
-from ..model.params import TWO_BODY_FIELD_DOCS, Parachute
-from ..systems.contract import BatchRowError, Capability
-from ..systems.presets import Preset, as_preset
-from ..integrate.simulate import (
+from ...model.aero import DEG
+from ...model.dynamics import DISTURBANCES, IDX, Model
+from ...analysis.equilibrium import NoEquilibriumError
+from ...model.params import TWO_BODY_FIELD_DOCS, Parachute
+from ...systems.contract import BatchRowError, Capability
+from ...systems.presets import Preset, as_preset
+from ...integrate.simulate import (
     IntegrationError, check_keywords, preset_model, simulate, stiffness_note, summarize,
 )
-from ..integrate.simulate import SUMMARY_COLUMNS as RUN_COLUMNS
-from ..analysis.sweep import ParameterBatch, analyze_many
+from ...integrate.simulate import SUMMARY_COLUMNS as RUN_COLUMNS
+from ...analysis.sweep import ParameterBatch, analyze_many
 
 if TYPE_CHECKING:  # pandas is loaded where a frame is made: a compiled ensemble needs none
     import pandas as pd
@@ -486,8 +486,8 @@ def _start_stability(params: Parachute, scale: float) -> tuple[bool, str]:
 
     For a two-body parameter set: of the same system as one rigid body.
     """
-    from ..analysis.equilibrium import eaton_equilibrium
-    from ..analysis.stability import lateral_verdict, max_real_long
+    from ...analysis.equilibrium import eaton_equilibrium
+    from ...analysis.stability import lateral_verdict, max_real_long
 
     params = params.rigid()
     p = params.replace(density=params.density * scale)
@@ -518,7 +518,7 @@ def _stability(draws: _Draws, base: Parachute, out: dict) -> None:
 def _pack_each(draws: _Draws, preset: Preset, base: Parachute, stability: bool) -> dict:
     """:func:`_pack` one draw at a time through the model contract (``initial_state``,
     ``pack``): any model; a start may need its own glide, a root search."""
-    from ..integrate import fast
+    from ...integrate import fast
 
     n = len(draws)
     y0s = np.zeros((n, len(preset.model.state_names)))
@@ -566,9 +566,9 @@ def _pack(draws: _Draws, preset: Preset, base: Parachute, stability: bool) -> di
 
 def _pack_batched(draws: _Draws, preset: Preset, base: Parachute, stability: bool) -> dict:
     """:func:`_pack` vectorized: ``preset.model.pack_batch`` rows, ``preset.model.glides`` starts."""
-    from ..integrate import fast
-    from ..core import kernel
-    from ..model.aero import PolynomialAero
+    from ...integrate import fast
+    from ...core import kernel
+    from ...model.aero import PolynomialAero
 
     n = len(draws)
     drawn = draws.floats(_PARAM_NAMES)
@@ -655,7 +655,7 @@ def pack_runs(draws: pd.DataFrame, preset: Preset | str, params: Parachute | Non
 
 def _chunk_fast(args):
     """Worker entry (local or Dask): compiled summaries of one chunk."""
-    from ..integrate import fast
+    from ...integrate import fast
 
     y0s, ps, aps, eps, duration, dt, rtol, atol = args
     return fast.solve_many(y0s, ps, aps, eps, duration, dt, rtol, atol)
@@ -822,7 +822,7 @@ def _run_reference(draws, preset, base, duration, dt, rtol, atol, progress, on_e
 def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, progress,
               on_error) -> dict:  # fmt: skip
     """The compiled path: ``{column: array}`` of :data:`SUMMARY_COLUMNS` for every draw."""
-    from ..integrate import fast
+    from ...integrate import fast
 
     pk = _pack(draws, preset, base, stability=True)
     if pk["no_start"].any() and on_error == "raise":
@@ -894,7 +894,7 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
 def _fast_failure(status: int, p_row: np.ndarray, model: type) -> str:
     """Why a compiled run failed, in words; a run past its step budget names what made it stiff
     (:func:`~parachute.integrate.simulate.stiffness_note`: a two-body run's joint)."""
-    from ..integrate import fast
+    from ...integrate import fast
 
     msg = f"compiled integration failed: {fast.STATUS_MESSAGES.get(status, status)}"
     if status == fast.STATUS_STEP_BUDGET:
@@ -969,8 +969,8 @@ def trajectories(draws, preset, runs=None, *, duration: float = 400.0, dt: float
     DrawError
         If a run's integration fails (its cause an IntegrationError naming the status).
     """
-    from ..integrate import fast
-    from ..integrate.simulate import Trajectory
+    from ...integrate import fast
+    from ...integrate.simulate import Trajectory
 
     preset = as_preset(preset)
     if runs is None:
