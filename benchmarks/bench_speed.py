@@ -66,7 +66,7 @@ def setup_and_command(n: int = 1000) -> None:
         params = pr.params.replace(**{k: float(v) for k, v in row.items() if k in pr.params.to_dict()})
         fast.pack(Model(params, None, pr.environment(params).scaled(float(row["density_scale"]))))
         initial_state(pr, params)
-        ensemble._start_stability(params, float(row["density_scale"]))
+        ensemble.packing.start_stability(params, float(row["density_scale"]))
     t_one = (time.perf_counter() - t0) * n / 100
     _line(f"set-up of {n} draws, vectorized", f"{t_setup * 1e3:.1f} ms", None, "< 50 ms")
     _line(f"  against one at a time (100 timed, scaled to {n})", f"{t_one * 1e3:.0f} ms", t_one / t_setup, "")

@@ -64,7 +64,7 @@ def main(n_sub: int = 100) -> None:
 
     t_mc, res = _best(batched)
     t0 = time.perf_counter()
-    old = [ensemble._start_stability(p, 1.0) for p in p_scaled]
+    old = [ensemble.packing.start_stability(p, 1.0) for p in p_scaled]
     t_mc_old = time.perf_counter() - t0
     agree = sum(
         (bool(res.long_stable[i]) == o[0]) and (res.lat_verdict[i] == o[1]) for i, o in enumerate(old)

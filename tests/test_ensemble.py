@@ -139,15 +139,15 @@ def test_montecarlo_streams_exact_counts_and_percentiles():
 
 
 def test_montecarlo_reservoir_is_a_sample_of_the_runs(monkeypatch):
-    monkeypatch.setattr(ensemble, "RESERVOIR", 5)
+    monkeypatch.setattr(ensemble.streaming, "RESERVOIR", 5)  # the part that reads it
     frames, picked = [], []
-    real = ensemble._quantiles  # the one percentile formula; the spy sees the sampled rows
+    real = ensemble.summaries.quantiles  # the one percentile formula; the spy sees the sampled rows
 
     def spy(values, q):
         picked.append(values.copy())
         return real(values, q)
 
-    monkeypatch.setattr(ensemble, "_quantiles", spy)
+    monkeypatch.setattr(ensemble.streaming, "quantiles", spy)
     s = ensemble.montecarlo("mars-ringsail", 14, seed=2, batch=3, duration=2.0, dt=0.5,
                             on_batch=frames.append)  # fmt: skip
     assert s.n == 14 and s.sample_size == 5 and picked[-1].shape[0] == 5

@@ -55,11 +55,11 @@ REFUSE = {
     "integrate.simulate.section4_start": lambda: __import__("parachute.integrate.simulate").integrate.simulate
     .section4_start(0.01, bogus=1.0),
     "repro.runs.mars_descent": lambda: __import__("parachute.repro.runs").repro.runs.mars_descent(bogus=1),
-    "studies.ensemble.montecarlo": lambda: __import__("parachute.studies.ensemble").studies.ensemble
+    "studies.ensemble.streaming.montecarlo": lambda: __import__("parachute.studies.ensemble").studies.ensemble
     .montecarlo("baseline", 2, 1, duration=0.5, bogus=1),
     "studies.descent.drag_area_windows": lambda: __import__("parachute.studies.descent").studies.descent
     .drag_area_windows(None, 17.2, bogus=1),
-    "studies.ensemble.omega_envelope": lambda: __import__("parachute.studies.ensemble").studies.ensemble
+    "studies.ensemble.summaries.omega_envelope": lambda: __import__("parachute.studies.ensemble").studies.ensemble
     .omega_envelope(None, "baseline", bogus=1),
 }  # fmt: skip
 

@@ -137,7 +137,7 @@ def test_no_circle():
 
 def test_the_checker_sees_lazy_imports():
     """The graph includes imports inside functions (they pull code up just the same)."""
-    assert "analysis.equilibrium" in GRAPH["studies.ensemble"]  # inside functions and at the top
+    assert "analysis.equilibrium" in GRAPH["studies.ensemble.packing"]  # inside functions and at the top
     assert "viewer.rerun" in GRAPH["cli.sim"]  # only inside cmd_simulate
 
 

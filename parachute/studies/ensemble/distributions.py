@@ -55,18 +55,18 @@ class DrawError(RuntimeError):
         self.cause = cause
 
 
-_STATE_NAMES = tuple(n for n in DISTURBANCES)
-_PARAM_NAMES = tuple(f.name for f in dataclasses.fields(Parachute) if f.name != "first_moment")
+STATE_NAMES = tuple(n for n in DISTURBANCES)
+PARAM_NAMES = tuple(f.name for f in dataclasses.fields(Parachute) if f.name != "first_moment")
 #: The joint's fields, which only the two-body (9-DoF) presets have.
-_JOINT_NAMES = tuple(TWO_BODY_FIELD_DOCS)
+JOINT_NAMES = tuple(TWO_BODY_FIELD_DOCS)
 
 
-def _own_fields(params: Parachute) -> tuple[str, ...]:
+def own_fields(params: Parachute) -> tuple[str, ...]:
     """The fields ``params``' class adds to :class:`~parachute.model.params.Parachute` (a joint's)."""
-    return tuple(f.name for f in dataclasses.fields(params) if f.name not in _PARAM_NAMES + ("first_moment",))
+    return tuple(f.name for f in dataclasses.fields(params) if f.name not in PARAM_NAMES + ("first_moment",))
 
 
-def _count(value, name: str, minimum: int = 1) -> int:
+def check_count(value, name: str, minimum: int = 1) -> int:
     """``value`` as an int of at least ``minimum`` (a bool is no count), else a ValueError naming it."""
     if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < minimum:
         what = "a positive integer" if minimum == 1 else "a non-negative integer"
@@ -181,7 +181,7 @@ def parse_vary(items, *, check_names: bool = True) -> dict[str, Distribution]:
         if "=" not in item:
             raise VaryError("", f"expects NAME=uniform(A,B) or NAME=normal(MU,SIGMA), got {item!r}")
         name, spec = (s.strip() for s in item.split("=", 1))
-        known = _PARAM_NAMES + _JOINT_NAMES + ("density_scale",) + _STATE_NAMES
+        known = PARAM_NAMES + JOINT_NAMES + ("density_scale",) + STATE_NAMES
         if check_names and name not in known:
             raise VaryError("", f"unknown name {name!r}; known: {', '.join(known)}")
         if name in out:

@@ -17,9 +17,9 @@ from ...analysis.equilibrium import NoEquilibriumError
 from ...model.params import Parachute
 from ...systems.presets import Preset, as_preset
 
-from .distributions import DrawError, _count
-from .sampling import _Draws, _setup
-from .packing import _pack, _start_stability
+from .distributions import DrawError, check_count
+from .sampling import Draws, setup_run
+from .packing import pack_draws, start_stability
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -61,7 +61,7 @@ def run_model(model: Model, x0, duration: float, dt: float, rtol: float, atol: f
     return summarize(simulate(model, x0, duration, dt, rtol=rtol, atol=atol, method="RK45"))
 
 
-def _callback(progress):
+def progress_callback(progress):
     """``progress`` as a callable or None (``False`` also means none)."""
     if progress is None or progress is False:
         return None
@@ -84,7 +84,7 @@ def _check_run_args(method, duration, dt, rtol, atol, chunk, on_error) -> None:
         raise ValueError(f"dt ({dt!r}) must not exceed duration ({duration!r})")
     if rtol < 1e-13:
         raise ValueError(f"rtol must be >= 1e-13 (RK45 cannot resolve less), got {rtol!r}")
-    _count(chunk, "chunk")
+    check_count(chunk, "chunk")
 
 
 def run(
@@ -145,7 +145,7 @@ def run(
 
     if not isinstance(draws, pd.DataFrame) or len(draws) == 0:
         raise ValueError("draws must be a non-empty DataFrame from draw()")
-    cols = _run(_Draws.from_frame(draws), preset, params=params, duration=duration, dt=dt, rtol=rtol,
+    cols = run_table(Draws.from_frame(draws), preset, params=params, duration=duration, dt=dt, rtol=rtol,
                 atol=atol, method=method, scheduler=scheduler, chunk=chunk, progress=progress,
                 on_error=on_error)  # fmt: skip
     out = draws.copy()
@@ -154,12 +154,12 @@ def run(
     return out
 
 
-def _run(draws: _Draws, preset, *, params=None, duration=400.0, dt=0.05, rtol=1e-8, atol=1e-8,
+def run_table(draws: Draws, preset, *, params=None, duration=400.0, dt=0.05, rtol=1e-8, atol=1e-8,
          method="fast", scheduler=None, chunk=250, progress=None, on_error="raise") -> dict:  # fmt: skip
-    """:func:`run` on a :class:`_Draws` table: ``{column: array}`` of :data:`SUMMARY_COLUMNS`
+    """:func:`run` on a :class:`Draws` table: ``{column: array}`` of :data:`SUMMARY_COLUMNS`
     (``ground`` as booleans)."""
     _check_run_args(method, duration, dt, rtol, atol, chunk, on_error)
-    progress = _callback(progress)
+    progress = progress_callback(progress)
     preset = as_preset(preset)
     base = preset.params if params is None else params
     if method == "reference":
@@ -183,14 +183,14 @@ def _run_reference(draws, preset, base, duration, dt, rtol, atol, progress, on_e
     rows = []
     for done, (run_id, row) in enumerate(draws.rows(), start=1):
         try:
-            model, scale, x0 = _setup(preset, base, row)
+            model, scale, x0 = setup_run(preset, base, row)
             summ = run_model(model, x0, duration, dt, rtol, atol)
         except (NoEquilibriumError, IntegrationError) as exc:
             if on_error == "raise":
                 raise DrawError(run_id, exc) from exc
             rows.append(_failed_row(str(exc)))
         else:
-            long_ok, lat = _start_stability(model.params, scale)
+            long_ok, lat = start_stability(model.params, scale)
             rows.append({**summ, "long_stable": long_ok, "lat_verdict": lat, "failed": ""})
         if progress is not None:
             progress(done, len(draws))
@@ -202,7 +202,7 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     """The compiled path: ``{column: array}`` of :data:`SUMMARY_COLUMNS` for every draw."""
     from ...integrate import fast
 
-    pk = _pack(draws, preset, base, stability=True)
+    pk = pack_draws(draws, preset, base, stability=True)
     if pk["no_start"].any() and on_error == "raise":
         first = int(np.flatnonzero(pk["no_start"])[0])
         raise DrawError(int(draws.ids[first]), NoEquilibriumError(pk["no_start_why"][first]))
@@ -242,7 +242,7 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     good_ids = draws.ids[keep]
     if bad.size and on_error == "raise":
         i = int(bad[0])
-        msg = _fast_failure(int(status[i]), ps[i], preset.model)
+        msg = fast_failure(int(status[i]), ps[i], preset.model)
         if preset.model.capabilities & Capability.JOINTED:  # say what flies a stiff joint
             msg += (" (the compiled path treats a stiff joint damper implicitly, ROS34PW2, but a stiff "
                     "spring explicitly, RK45: fly it alone with simulate(method='LSODA'))")  # fmt: skip
@@ -263,13 +263,13 @@ def _run_fast(draws, preset, base, duration, dt, rtol, atol, scheduler, chunk, p
     why[~keep] = [f"no equilibrium: {w}" for w in pk["no_start_why"][~keep]]
     sub = why[keep]
     for i in bad:
-        sub[i] = _fast_failure(int(status[i]), ps[i], preset.model)
+        sub[i] = fast_failure(int(status[i]), ps[i], preset.model)
     why[keep] = sub
     cols.update(long_stable=long_stable, lat_verdict=verdict, failed=why)
     return cols
 
 
-def _fast_failure(status: int, p_row: np.ndarray, model: type) -> str:
+def fast_failure(status: int, p_row: np.ndarray, model: type) -> str:
     """Why a compiled run failed, in words; a run past its step budget names what made it stiff
     (:func:`~parachute.integrate.simulate.stiffness_note`: a two-body run's joint)."""
     from ...integrate import fast

@@ -18,8 +18,8 @@ from ...analysis.sweep import ParameterBatch, analyze_many
 from ...systems.presets import Preset, as_preset
 from ...integrate.simulate import preset_model
 
-from .distributions import DrawError, _PARAM_NAMES, _STATE_NAMES
-from .sampling import _Draws, _setup
+from .distributions import DrawError, PARAM_NAMES, STATE_NAMES
+from .sampling import Draws, setup_run
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -27,7 +27,7 @@ if TYPE_CHECKING:
 __all__ = ["pack_runs"]
 
 
-def _start_stability(params: Parachute, scale: float) -> tuple[bool, str]:
+def start_stability(params: Parachute, scale: float) -> tuple[bool, str]:
     """(A_long stable, lateral verdict) at the glide of the run's parameters.
 
     For a two-body parameter set: of the same system as one rigid body.
@@ -48,11 +48,11 @@ def _start_stability(params: Parachute, scale: float) -> tuple[bool, str]:
 _NO_START = "the start is a glide that does not exist for this draw: Eqs. (14)-(17) have no root"
 
 
-def _stability(draws: _Draws, base: Parachute, out: dict) -> None:
+def _stability(draws: Draws, base: Parachute, out: dict) -> None:
     """``long_stable`` and ``lat_verdict`` of every draw's start, batched, into ``out``: of the
     same system as one rigid body (:meth:`~parachute.model.params.Parachute.rigid`)."""
     n = len(draws)
-    drawn = draws.floats(_PARAM_NAMES)
+    drawn = draws.floats(PARAM_NAMES)
     # n rows even when only start values are drawn (a batch of scalars would be one row)
     batch = ParameterBatch.from_base(base.rigid(), **(drawn or {"mass": np.full(n, base.mass)}))
     scale = np.asarray(draws["density_scale"], float) if "density_scale" in draws else np.ones(n)
@@ -61,8 +61,8 @@ def _stability(draws: _Draws, base: Parachute, out: dict) -> None:
     out["lat_verdict"] = st.lat_verdict
 
 
-def _pack_each(draws: _Draws, preset: Preset, base: Parachute, stability: bool) -> dict:
-    """:func:`_pack` one draw at a time through the model contract (``initial_state``,
+def _pack_each(draws: Draws, preset: Preset, base: Parachute, stability: bool) -> dict:
+    """:func:`pack_draws` one draw at a time through the model contract (``initial_state``,
     ``pack``): any model; a start may need its own glide, a root search."""
     from ...integrate import fast
 
@@ -74,7 +74,7 @@ def _pack_each(draws: _Draws, preset: Preset, base: Parachute, stability: bool) 
     fallback = None
     for i, (run_id, row) in enumerate(draws.rows()):
         try:
-            model, scale, x0 = _setup(preset, base, row)
+            model, scale, x0 = setup_run(preset, base, row)
         except NoEquilibriumError as exc:  # the glide this start needs does not exist
             no_start[i], why[i] = True, str(exc) if str(exc) else _NO_START
             if fallback is None:
@@ -95,7 +95,7 @@ def _pack_each(draws: _Draws, preset: Preset, base: Parachute, stability: bool) 
     return out
 
 
-def _pack(draws: _Draws, preset: Preset, base: Parachute, stability: bool) -> dict:
+def pack_draws(draws: Draws, preset: Preset, base: Parachute, stability: bool) -> dict:
     """The compiled path's inputs of every draw (``model.pack()`` rows).
 
     Returns a dict of arrays: ``y0s, ps, aps, eps`` (the rows of the model's
@@ -110,14 +110,14 @@ def _pack(draws: _Draws, preset: Preset, base: Parachute, stability: bool) -> di
     return _pack_batched(draws, preset, base, stability)
 
 
-def _pack_batched(draws: _Draws, preset: Preset, base: Parachute, stability: bool) -> dict:
-    """:func:`_pack` vectorized: ``preset.model.pack_batch`` rows, ``preset.model.glides`` starts."""
+def _pack_batched(draws: Draws, preset: Preset, base: Parachute, stability: bool) -> dict:
+    """:func:`pack_draws` vectorized: ``preset.model.pack_batch`` rows, ``preset.model.glides`` starts."""
     from ...integrate import fast
     from ...core import kernel
     from ...model.aero import PolynomialAero
 
     n = len(draws)
-    drawn = draws.floats(_PARAM_NAMES)
+    drawn = draws.floats(PARAM_NAMES)
     # n rows even when only start values are drawn (a batch of scalars would be one row)
     batch = ParameterBatch.from_base(base, **(drawn or {"mass": np.full(n, base.mass)}))  # validated
     scale = np.asarray(draws["density_scale"], float) if "density_scale" in draws else np.ones(n)
@@ -146,7 +146,7 @@ def _pack_batched(draws: _Draws, preset: Preset, base: Parachute, stability: boo
         y0s[:, kernel.I_U], y0s[:, kernel.I_W], y0s[:, kernel.I_THETA] = eq.u, eq.w, eq.theta
     for name, val in init.items():  # as the model's initial_state: added to the start
         y0s[:, IDX[name.removesuffix("_deg")]] += val * (DEG if name.endswith("_deg") else 1.0)
-    for name in _STATE_NAMES:  # drawn initial values replace the preset's
+    for name in STATE_NAMES:  # drawn initial values replace the preset's
         if name in draws:
             y0s[:, IDX[name.removesuffix("_deg")]] = np.asarray(draws[name], float) * (
                 DEG if name.endswith("_deg") else 1.0)
@@ -191,7 +191,7 @@ def pack_runs(draws: pd.DataFrame, preset: Preset | str, params: Parachute | Non
     """
     preset = as_preset(preset)
     base = preset.params if params is None else params
-    pk = _pack(_Draws.from_frame(draws), preset, base, stability)
+    pk = pack_draws(Draws.from_frame(draws), preset, base, stability)
     if pk["no_start"].any():
         i = int(np.flatnonzero(pk["no_start"])[0])
         raise DrawError(int(draws.index[i]), NoEquilibriumError(pk["no_start_why"][i]))

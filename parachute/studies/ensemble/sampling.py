@@ -15,7 +15,7 @@ from ...analysis.sweep import ParameterBatch
 from ...systems.presets import Preset, as_preset
 from ...integrate.simulate import preset_model
 
-from .distributions import Distribution, VaryError, _JOINT_NAMES, _PARAM_NAMES, _STATE_NAMES, _count, _own_fields, default_vary
+from .distributions import Distribution, VaryError, JOINT_NAMES, PARAM_NAMES, STATE_NAMES, check_count, own_fields, default_vary
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -23,7 +23,7 @@ if TYPE_CHECKING:
 __all__ = ["draw", "check_vary"]
 
 
-class _Draws:
+class Draws:
     """Drawn runs as columns: ``ids`` (the run labels) and ``{name: array}``.
 
     The compiled ensemble's own table: :func:`draw` and :func:`run` wrap it in a
@@ -36,7 +36,7 @@ class _Draws:
         self.cols = cols
 
     @classmethod
-    def from_frame(cls, df: pd.DataFrame) -> _Draws:
+    def from_frame(cls, df: pd.DataFrame) -> Draws:
         """The table of a :func:`draw` frame (its index the run labels)."""
         return cls(df.index.to_numpy(), {str(k): df[k].to_numpy() for k in df.columns})
 
@@ -104,7 +104,7 @@ def draw(
     """
     import pandas as pd
 
-    d = _draw(preset, n, seed, vary, params, defaults)
+    d = draw_table(preset, n, seed, vary, params, defaults)
     return pd.DataFrame(d.cols, index=pd.RangeIndex(len(d), name="run"))
 
 
@@ -131,29 +131,29 @@ def check_vary(preset: Preset | str, vary: dict[str, Distribution] | None = None
     VaryError
         As :func:`draw` raises it.
     """
-    _draw(preset, 1, seed, vary, params, defaults)
+    draw_table(preset, 1, seed, vary, params, defaults)
 
 
-def _draw(preset, n, seed, vary=None, params=None, defaults=True) -> _Draws:
-    """:func:`draw` as a :class:`_Draws` table (runs labelled from 0)."""
+def draw_table(preset, n, seed, vary=None, params=None, defaults=True) -> Draws:
+    """:func:`draw` as a :class:`Draws` table (runs labelled from 0)."""
     preset = as_preset(preset)
-    _count(n, "n")
+    check_count(n, "n")
     if not isinstance(seed, np.random.Generator):
         try:
-            _count(seed, "seed", 0)
+            check_count(seed, "seed", 0)
         except ValueError:
             raise ValueError(f"seed must be a non-negative integer or a numpy Generator, got {seed!r}") from None
     rng = seed if isinstance(seed, np.random.Generator) else np.random.default_rng(int(seed))
     base = preset.params if params is None else params
     dists = dict(default_vary(preset, base)) if defaults else {}
     dists.update(vary or {})
-    own = _own_fields(base)
+    own = own_fields(base)
     for name in dists:
-        if name in _JOINT_NAMES and name not in own:
+        if name in JOINT_NAMES and name not in own:
             raise VaryError(name, f"{name} is a field of the two-body (9-DoF) presets only; "
                                   f"{preset.name} is one rigid body")  # fmt: skip
     for name, d in dists.items():  # a range that gives invalid parameters fails up front
-        if name in _PARAM_NAMES + own and d.kind == "uniform":
+        if name in PARAM_NAMES + own and d.kind == "uniform":
             for v in d.bounds():
                 if (why := _invalid(base, name, v)) is not None:
                     raise VaryError(name, f"{d}: {why}")
@@ -161,7 +161,7 @@ def _draw(preset, n, seed, vary=None, params=None, defaults=True) -> _Draws:
             raise VaryError(name, f"{d}: density_scale must be > 0")
     cols = {name: d.sample(rng, n) for name, d in dists.items()}
     for name, col in cols.items():
-        if name in _PARAM_NAMES:  # every draw checked at once, by the batch's validation
+        if name in PARAM_NAMES:  # every draw checked at once, by the batch's validation
             try:
                 ParameterBatch.from_base(base, **{name: col})
             except ValueError as exc:
@@ -174,7 +174,7 @@ def _draw(preset, n, seed, vary=None, params=None, defaults=True) -> _Draws:
             raise VaryError(name, f"{dists[name]}: draws must be > 0")
         if name == "h" and (col <= 0).any():
             raise VaryError(name, f"{dists[name]}: a start at or below the ground (h <= 0) cannot fly")
-    return _Draws(np.arange(n), cols)
+    return Draws(np.arange(n), cols)
 
 
 def _invalid(base, name, v) -> str | None:
@@ -186,7 +186,7 @@ def _invalid(base, name, v) -> str | None:
     return None
 
 
-def _setup(preset: Preset, base: Parachute, row: dict):
+def setup_run(preset: Preset, base: Parachute, row: dict):
     """The model (``preset.model``), density scale and initial state of one drawn run.
 
     Drawn values replace the preset's: with an explicit start they are part of the start
@@ -194,11 +194,11 @@ def _setup(preset: Preset, base: Parachute, row: dict):
     the canopy); with a glide start they replace its values after it (a two-body model
     keeps its payload hanging).
     """
-    changes = {k: float(v) for k, v in row.items() if k in _PARAM_NAMES + _own_fields(base)}
+    changes = {k: float(v) for k, v in row.items() if k in PARAM_NAMES + own_fields(base)}
     params = base.replace(**changes) if changes else base
     scale = float(row.get("density_scale", 1.0))
     model = preset_model(preset, params, density_scale=scale)
-    drawn = {name: float(row[name]) for name in _STATE_NAMES if name in row}
+    drawn = {name: float(row[name]) for name in STATE_NAMES if name in row}
     initial = dict(preset.initial)
     if initial.get("equilibrium"):
         x0 = model.initial_state(initial)

@@ -14,10 +14,10 @@ from ...model.params import Parachute
 from ...systems.presets import Preset, as_preset
 from ...integrate.simulate import SUMMARY_COLUMNS as RUN_COLUMNS, check_keywords
 
-from .distributions import Distribution, _count
-from .sampling import _draw
-from .flights import _callback, _run
-from .summaries import _quantiles
+from .distributions import Distribution, check_count
+from .sampling import draw_table
+from .flights import progress_callback, run, run_table
+from .summaries import quantiles
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -162,11 +162,11 @@ def montecarlo(
     >>> s.n, s.sample_size, s.ground_fraction
     (6, 6, 0.0)
     """
-    check_keywords("montecarlo", run_kwargs, _run, taken=("draws", "preset", "params", "progress"))
-    _count(n, "n")
-    _count(seed, "seed", 0)
-    _count(batch, "batch")
-    progress = _callback(progress)
+    check_keywords("montecarlo", run_kwargs, run, taken=("draws", "preset", "params", "progress"))
+    check_count(n, "n")
+    check_count(seed, "seed", 0)
+    check_count(batch, "batch")
+    progress = progress_callback(progress)
     preset = as_preset(preset)
     n_batches = -(-int(n) // int(batch))
     children = np.random.SeedSequence(int(seed)).spawn(n_batches + 1)
@@ -177,14 +177,14 @@ def montecarlo(
     first_failure = None
     for b in range(n_batches):
         size = min(int(batch), int(n) - b * int(batch))
-        d = _draw(preset, size, np.random.default_rng(children[b]), vary, params=params, defaults=defaults)
+        d = draw_table(preset, size, np.random.default_rng(children[b]), vary, params=params, defaults=defaults)
         d.ids = np.arange(seen, seen + size)
 
         def part_progress(done, total, _seen=seen):
             if progress is not None:
                 progress(_seen + done, int(n))
 
-        out = _run(d, preset, params=params, progress=part_progress, **run_kwargs)
+        out = run_table(d, preset, params=params, progress=part_progress, **run_kwargs)
         flew = out["failed"] == ""
         failed += size - int(flew.sum())
         if first_failure is None and not flew.all():
@@ -200,7 +200,7 @@ def montecarlo(
         if on_batch is not None:
             on_batch(d.frame(out))
     rows = reservoir.rows()
-    labels, table = _quantiles(rows, (5, 50, 95))
+    labels, table = quantiles(rows, (5, 50, 95))
     flown = max(reservoir.seen, 1)
     return MonteCarloSummary(
         n=int(n), seed=int(seed), ground_fraction=ground / flown, long_stable_fraction=stable / flown,

@@ -12,9 +12,9 @@ import numpy as np
 from ...integrate.simulate import IntegrationError, check_keywords
 from ...systems.presets import as_preset
 
-from .distributions import DrawError, _PARAM_NAMES, _own_fields
+from .distributions import DrawError, PARAM_NAMES, own_fields
 from .packing import pack_runs
-from .flights import SUMMARY_COLUMNS, _fast_failure
+from .flights import SUMMARY_COLUMNS, fast_failure
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -39,11 +39,11 @@ def percentiles(df: pd.DataFrame, q=(5, 50, 95)) -> pd.DataFrame:
     import pandas as pd
 
     cols = [c for c in SUMMARY_COLUMNS if c in df.columns and df[c].dtype.kind in "fi"]
-    labels, table = _quantiles(df[cols].to_numpy(float), q)
+    labels, table = quantiles(df[cols].to_numpy(float), q)
     return pd.DataFrame(table, index=labels, columns=cols)
 
 
-def _quantiles(values: np.ndarray, q) -> tuple[list, np.ndarray]:
+def quantiles(values: np.ndarray, q) -> tuple[list, np.ndarray]:
     """Row labels (``p5``...) and the ``q`` percentiles [%] of each column of ``values``
     (shape ``(runs, columns)``), NaN left out, linear between order statistics (pandas'
     ``DataFrame.quantile`` and numpy's default): the one formula of :func:`percentiles`
@@ -109,10 +109,10 @@ def trajectories(draws, preset, runs=None, *, duration: float = 400.0, dt: float
     for i, (run_id, row) in enumerate(sel.iterrows()):
         t, x, _, reason, status = fast.solve_one(y0s[i], ps[i], aps[i], eps[i], duration, dt, rtol, atol)
         if status != fast.STATUS_OK:  # a failed run is an error, never a short trajectory
-            raise DrawError(int(run_id), IntegrationError(_fast_failure(int(status), ps[i], preset.model),
+            raise DrawError(int(run_id), IntegrationError(fast_failure(int(status), ps[i], preset.model),
                                                           float(t[-1]) if len(t) else 0.0, y0s[i],
                                                           names=preset.model.state_names))  # fmt: skip
-        changes = {k: float(v) for k, v in row.items() if k in _PARAM_NAMES + _own_fields(preset.params)}
+        changes = {k: float(v) for k, v in row.items() if k in PARAM_NAMES + own_fields(preset.params)}
         params = preset.params.replace(**changes) if changes else preset.params  # the draw's own
         tr = Trajectory(t, x, "ground" if reason else "duration", f"run {run_id}", params)
         out[int(run_id)] = tr.to_frame()
