@@ -31,14 +31,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core import kernel, kernel9
-from ..model.aero import DEG, AeroModel, PolynomialAero
-from ..model.dynamics import Model, cached_environment
-from ..model.environment import Environment
-from ..analysis.equilibrium import NoEquilibriumError
-from ..model.inertia import apparent_terms
-from ..model.params import TWO_BODY_FIELD_DOCS, Parachute
-from .contract import Capability
+from ...core import kernel, kernel9
+from ...model.aero import DEG, AeroModel, PolynomialAero
+from ...model.dynamics import Model, cached_environment
+from ...model.environment import Environment
+from ...analysis.equilibrium import NoEquilibriumError
+from ...model.inertia import apparent_terms
+from ...model.params import TWO_BODY_FIELD_DOCS, Parachute
+from ..contract import Capability
 
 __all__ = [
     "TwoBodyParachute", "Split", "split", "pack_params9", "TwoBodyModel", "critical_damping",
@@ -588,7 +588,7 @@ class TwoBodyModel:
         numpy.ndarray, complex, shape (16,)
             Of :func:`parachute.analysis.linear.jacobian` at :meth:`equilibrium` (h = 0).
         """
-        from ..analysis.linear import jacobian
+        from ...analysis.linear import jacobian
 
         return np.linalg.eigvals(jacobian(self, self.equilibrium().state(h=0.0)))
 
