@@ -16,7 +16,7 @@ MATCH, GAP, IN_RANGE, DIFFERS, NR, NC = S.STATUSES
 
 def test_no_status_is_typed_in_scorecard_py():
     """Status strings appear only where STATUSES is defined: everything else refers to it."""
-    tree = ast.parse((ROOT / "parachute" / "repro" / "scorecard.py").read_text(encoding="utf-8"))
+    tree = ast.parse((ROOT / "parachute" / "repro" / "scorecard" / "__init__.py").read_text(encoding="utf-8"))
     allowed = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Assign) and any(getattr(t, "id", "") == "STATUSES" for t in node.targets):

@@ -41,7 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from .paper import (
+from ..paper import (
     FIGURES, INPUT_ERRATA, INPUTS, ITEMS, NOT_CHECKABLE, NOTHING_PRINTED, PAPER, TABLES, matches,
 )
 
@@ -249,15 +249,15 @@ def gap_free_measurements() -> dict:
     dict
         Flat ``{"group.name": value}``.
     """
-    from ..model.aero import DEG
-    from ..analysis.equilibrium import equilibrium_sweep
-    from ..model.inertia import apparent_terms, ellipsoid_estimate
-    from ..analysis.linear import linearize
-    from ..systems.presets import BASELINE, MARS_RINGSAIL
-    from ..analysis.stability import (
+    from ...model.aero import DEG
+    from ...analysis.equilibrium import equilibrium_sweep
+    from ...model.inertia import apparent_terms, ellipsoid_estimate
+    from ...analysis.linear import linearize
+    from ...systems.presets import BASELINE, MARS_RINGSAIL
+    from ...analysis.stability import (
         analyze, lateral_criterion, lateral_margin, lateral_search, lateral_verdict,
     )
-    from ..analysis.symbolic import eq7_8_errata
+    from ...analysis.symbolic import eq7_8_errata
 
     m: dict = {}
     est = ellipsoid_estimate(12.3, 16.6)
@@ -274,7 +274,7 @@ def gap_free_measurements() -> dict:
     m["table4.long_re"] = float(np.max(zc.long_eigenvalues.real))
     m["table4.lat_re"] = float(np.max(zc.lat_eigenvalues.real))
     # Fig. 1: 3-2-1 kinematics linearize to Eqs. (38)-(40) (rows phi, theta, psi of the Jacobian)
-    from ..analysis.equilibrium import eaton_equilibrium
+    from ...analysis.equilibrium import eaton_equilibrium
 
     eq = eaton_equilibrium(BASELINE)
     a9 = linearize(eq).a
@@ -367,7 +367,7 @@ def _items():
 
 @functools.lru_cache(maxsize=1)
 def _evidence():
-    from . import gaps
+    from .. import gaps
 
     sw = gaps.load()
     return sw, gap_free_measurements()
@@ -615,7 +615,7 @@ def scorecard(labels: set[str] | None = None) -> pd.DataFrame:
         For a status that breaks its rule, an item without a claim or an evidence
         label that is not in the book.
     """
-    from . import gaps
+    from .. import gaps
 
     check_coverage()
     sw, _ = _evidence()
@@ -741,10 +741,10 @@ def mars_ensemble(n: int | None = None, seed: int | None = None, params=None) ->
         Columns ``with`` and ``without`` (median Ω over all output samples of each
         run [deg/s]) and the drawn values.
     """
-    from ..studies import ensemble
-    from ..studies.ensemble import Distribution as D
-    from .gaps import START_SPREAD
-    from ..systems.presets import MARS_RINGSAIL, get_preset
+    from ...studies import ensemble
+    from ...studies.ensemble import Distribution as D
+    from ..gaps import START_SPREAD
+    from ...systems.presets import MARS_RINGSAIL, get_preset
 
     n = MARS_ENSEMBLE["n"] if n is None else n
     seed = MARS_ENSEMBLE["seed"] if seed is None else seed
@@ -850,7 +850,7 @@ def result_box(card: pd.DataFrame, labels) -> str:
 
 def inputs_table() -> pd.DataFrame:
     """The printed inputs beside what the presets use (Tables 1, 3-7)."""
-    from ..systems.presets import get_preset
+    from ...systems.presets import get_preset
 
     rows = []
     for key, (value, source, preset, fld) in INPUTS.items():
