@@ -16,13 +16,19 @@ MATCH, GAP, IN_RANGE, DIFFERS, NR, NC = S.STATUSES
 
 def test_no_status_is_typed_in_scorecard_py():
     """Status strings appear only where STATUSES is defined: everything else refers to it."""
-    tree = ast.parse((ROOT / "parachute" / "repro" / "scorecard" / "__init__.py").read_text(encoding="utf-8"))
-    allowed = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Assign) and any(getattr(t, "id", "") == "STATUSES" for t in node.targets):
-            allowed |= {id(c) for c in ast.walk(node)}
-    typed = [(n.lineno, n.value) for n in ast.walk(tree)
-             if isinstance(n, ast.Constant) and n.value in S.STATUSES and id(n) not in allowed]  # fmt: skip
+    parts = sorted((ROOT / "parachute" / "repro" / "scorecard").glob("*.py"))  # the package's parts
+    assert len(parts) > 1
+    typed, defined = [], 0
+    for path in parts:
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        allowed = set()
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Assign) and any(getattr(t, "id", "") == "STATUSES" for t in node.targets):
+                allowed |= {id(c) for c in ast.walk(node)}
+                defined += 1
+        typed += [(path.name, n.lineno, n.value) for n in ast.walk(tree)
+                  if isinstance(n, ast.Constant) and n.value in S.STATUSES and id(n) not in allowed]  # fmt: skip
+    assert defined == 1, "STATUSES is defined once"
     assert not typed, f"status strings typed outside STATUSES: {typed}"
 
 
@@ -37,7 +43,7 @@ def test_every_table_figure_and_item_is_measured_or_classed_once():
 def test_coverage_fails_for_an_item_without_a_claim(monkeypatch):
     claims = dict(S.CLAIMS)
     del claims["fig08"]
-    monkeypatch.setattr(S, "CLAIMS", claims)
+    monkeypatch.setattr(S.judging, "CLAIMS", claims)  # the part that reads it
     with pytest.raises(S.ScorecardError, match="fig08"):
         S.check_coverage()
 
@@ -113,7 +119,7 @@ def test_judge_all_on_a_constructed_sweep(monkeypatch):
     claims["sec4.cn_alpha_min"] = S.Claim("baseline", "sec4.cn_alpha_min", ("sec4.cn_alpha_min",), evidence="e")
     claims["fig06"] = S.Claim("baseline", "x.ok", ("x.v",), "{x.v:.1f}", "e", "why")
     claims["fig07"] = S.Claim("baseline", "y.ok", ("x.v",), "{x.v:.1f}", "e", "why")
-    monkeypatch.setattr(S, "CLAIMS", claims)
+    monkeypatch.setattr(S.judging, "CLAIMS", claims)  # the part that reads it
     base = {k: [1.0] * 4 for c in claims.values() if c.case == "baseline" for k in (c.holds, *c.shows)}
     base.update({"sec4.cn_alpha_min": [value, value + 2 * half, value, value + 2 * half],
                  "x.ok": [False, True, True, False], "x.v": [1.0, 2.0, 3.0, 4.0],
