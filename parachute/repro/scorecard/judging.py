@@ -13,7 +13,7 @@ import pandas as pd
 from ..paper import FIGURES, ITEMS, NOTHING_PRINTED, NOT_CHECKABLE, PAPER, TABLES
 
 from .claims import CLAIMS, COUNTED_AS_MATCH, Claim, DIFFERS, GAP, IN_RANGE, MATCH, NOT_CHECKABLE_STATUS, NOT_REPRODUCIBLE, STATUSES, ScorecardError
-from .measure import _holds, gap_free_measurements
+from .measure import holds_where, gap_free_measurements
 
 __all__ = ["judge", "judge_all", "check", "check_coverage", "scorecard"]
 
@@ -89,7 +89,7 @@ def judge_all(sweep: dict | None = None, free: dict | None = None) -> pd.DataFra
         if key in CLAIMS and key not in NOTHING_PRINTED and key not in NOT_CHECKABLE:
             claim = CLAIMS[key]
             data = pd.DataFrame([free]) if claim.case is None else sweep[claim.case]
-            measured[key] = (claim, data, _holds(key, claim, data[claim.holds]))
+            measured[key] = (claim, data, holds_where(key, claim, data[claim.holds]))
     # the items of a case narrow one common set of points, those that hold at the most points first
     # (ties in the scorecard's order)
     common = {case: np.ones(len(df), dtype=bool) for case, df in sweep.items()}
@@ -242,7 +242,7 @@ def check(row: dict, card: pd.DataFrame | None = None, sweep: dict | None = None
             mates = card[(card.case == r["case"]) & card.status.isin(COUNTED_AS_MATCH)]
             for _, other in mates.iterrows():
                 c = CLAIMS[other["item"]]
-                if not _holds(other["item"], c, sweep[r["case"]][c.holds].iloc[[pt]])[0]:
+                if not holds_where(other["item"], c, sweep[r["case"]][c.holds].iloc[[pt]])[0]:
                     fail(f"{other['item']!r} does not hold at its point {pt}: the items of a case need one point")
     if status == IN_RANGE:
         claim = CLAIMS[key]

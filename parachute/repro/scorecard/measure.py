@@ -14,7 +14,7 @@ from .claims import Claim
 __all__ = ["gap_free_measurements"]
 
 
-def _holds(key: str, claim: Claim, values) -> np.ndarray:
+def holds_where(key: str, claim: Claim, values) -> np.ndarray:
     """Whether the statement holds at each point (``values``: the measurement per point)."""
     v = np.asarray(values)
     if key in PAPER:
