@@ -66,8 +66,8 @@ def describe(model: type) -> dict[str, str]:
         ``description`` (what it is), ``compiled_step`` (the compiled path's step) and
         ``stability_of`` (whose small-disturbance stability an ensemble's verdicts give).
     """
-    from ..systems.contract import Capability
-    from ..systems.registry import MODELS
+    from ...systems.contract import Capability
+    from ...systems.registry import MODELS
 
     entry = next((e for e in MODELS.values() if e.model in model.__mro__), None)
     name = entry.name if entry is not None else model.__name__
@@ -306,7 +306,7 @@ def check_outputs(**flags: str | None) -> None:
     """
     import os
 
-    from ..io.files import check_writable
+    from ...io.files import check_writable
 
     seen: dict[str, str] = {}
     for flag, path in flags.items():
@@ -371,9 +371,9 @@ def resolve_params(args):
         For an unknown preset, a bad file or a bad value (also a subnormal ``--set``
         value: nonzero, below 2.2e-308, a few digits of precision).
     """
-    from ..model.params import with_updates
-    from ..systems.presets import PRESETS, get_preset
-    from ..systems.registry import load_toml
+    from ...model.params import with_updates
+    from ...systems.presets import PRESETS, get_preset
+    from ...systems.registry import load_toml
 
     preset = get_preset(args.preset) if args.params is None else None
     if args.params is not None:
@@ -472,7 +472,7 @@ class _PresetOption(argparse._StoreAction):
 
     @property
     def help(self) -> str:
-        from ..systems.presets import PRESETS
+        from ...systems.presets import PRESETS
 
         return f"one of: {', '.join(PRESETS)} (default baseline; see `parachute presets`)"
 
@@ -489,7 +489,7 @@ def add_common(sp: argparse.ArgumentParser) -> None:
     sp : argparse.ArgumentParser
         The subcommand's parser.
     """
-    from ..model.params import FIELD_DOCS, TWO_BODY_FIELD_DOCS
+    from ...model.params import FIELD_DOCS, TWO_BODY_FIELD_DOCS
 
     sp.add_argument("--preset", default=None, action=_PresetOption)
     sp.add_argument("--params", default=None, metavar="FILE.toml", help="parameter file (TOML)")
@@ -821,7 +821,7 @@ def what_was_run(args, command: str, extra: str = "") -> str:
     parts = [command]
     preset = getattr(args, "preset", None)
     if preset is not None:
-        from ..systems.presets import PRESETS
+        from ...systems.presets import PRESETS
 
         p = PRESETS.get(preset)
         parts.append(f"of {preset}" + (f" ({p.tables})" if p is not None and p.tables else ""))
