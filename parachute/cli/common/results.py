@@ -81,7 +81,7 @@ _SPEEDS = {"u", "v", "w", "V", "V_end"}
 #: eigenvalue never doubles): checked through the eigenvalues they come from.
 _MAY_BE_INFINITE = {"period", "time_to_double_or_half", "zeta"}
 #: Times of events that may not happen in a run (NaN then; ``--json`` prints null, a summary "-").
-_MAY_BE_ABSENT = {"t_ground_payload", "V_ground_payload"}
+MAY_BE_ABSENT = {"t_ground_payload", "V_ground_payload"}
 
 
 class Parser(argparse.ArgumentParser):
@@ -222,7 +222,7 @@ def _first_bad(obj, where: str):
     if isinstance(obj, dict):
         for k, v in obj.items():
             name = f"{where}.{k}" if where else str(k)
-            if str(k) in _MAY_BE_ABSENT and _is_number(v) and math.isnan(v):
+            if str(k) in MAY_BE_ABSENT and _is_number(v) and math.isnan(v):
                 continue
             if str(k) in _MAY_BE_INFINITE and _is_number(v):
                 if math.isnan(v) and str(k) != "zeta":

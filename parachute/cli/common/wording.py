@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 import sys
 
-from .results import _MAY_BE_ABSENT
+from .results import MAY_BE_ABSENT
 
 __all__ = ["ProgressBar", "QUANTITIES", "fmt", "quantity_lines", "what_was_run", "percent"]
 
@@ -138,7 +138,7 @@ def quantity_lines(values: dict, names=None, indent: str = "  ") -> list[str]:
     list of str
     """
     names = [n for n in (names or values) if n in values and n in QUANTITIES
-             and not (n in _MAY_BE_ABSENT and fmt(values[n]) == "-")]  # an event that did not happen: no line
+             and not (n in MAY_BE_ABSENT and fmt(values[n]) == "-")]  # an event that did not happen: no line
     width = max((len(QUANTITIES[n][0]) for n in names), default=0)
     out = []
     for n in names:
