@@ -635,7 +635,7 @@ def test_library_newline_is_flattened(monkeypatch, capsys):
             "no free-joint glide found: The iteration is not making good progress, as measured by the \n"
             "  improvement from the last ten iterations.", 16.7)  # fmt: skip
 
-    monkeypatch.setattr(twobody, "free_joint_equilibrium", stuck)
+    monkeypatch.setattr(twobody.model, "free_joint_equilibrium", stuck)
     rc = main(["equilibrium", "--preset", "baseline-9dof"])
     _, err = capsys.readouterr()
     assert rc == 3 and err.count("\n") == 1
@@ -669,14 +669,14 @@ def test_free_joint_solution_that_is_not_a_glide_exit_3(monkeypatch, capsys):
 
     bogus = {"u": -0.734, "w": -4.8e-5, "V": 0.734, "alpha_deg": -90.004, "theta_deg": 1538.66,
              "theta_payload_deg": 1080.0, "residual": 8.6e-16}  # fmt: skip
-    monkeypatch.setattr(twobody, "free_joint_equilibrium", lambda p, *a, **k: Fake(bogus))
+    monkeypatch.setattr(twobody.model, "free_joint_equilibrium", lambda p, *a, **k: Fake(bogus))
     for cmd in ("equilibrium", "stability"):
         rc = main([cmd, "--preset", "baseline-9dof", "--json"])
         out, err = capsys.readouterr()
         assert rc == 3 and out == "" and err.count("\n") == 1
         assert "the free-joint solution is not a glide (alpha -90.0 deg, theta 1538.7 deg, the payload's theta " \
                "1080.0 deg, V 0.734 m/s against the rigid glide's 8.43 m/s)" in err  # fmt: skip
-    monkeypatch.setattr(twobody, "free_joint_equilibrium", real)
+    monkeypatch.setattr(twobody.model, "free_joint_equilibrium", real)
     assert main(["equilibrium", "--preset", "baseline-9dof"]) == 0  # the real glide passes the same check
 
 

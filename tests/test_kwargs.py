@@ -65,7 +65,7 @@ REFUSE = {
 
 #: Functions whose ``**kwargs`` are open by design, and why.
 OPEN = {
-    "cli.common.check_outputs": "its keywords are the command's own output flags (out=, rrd=), named in its messages",
+    "cli.common.results.check_outputs": "its keywords are the command's own output flags (out=, rrd=), named in its messages",
     "model.inertia._ratios": "private: the semi-axes by name, for the message of a bad ratio",
     "plots.identify._ellipse": "private: matplotlib's patch keywords, which matplotlib checks",
 }
