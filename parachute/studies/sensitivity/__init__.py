@@ -42,10 +42,10 @@ from typing import Callable
 import numpy as np
 import pandas as pd
 
-from .ensemble import Distribution, VaryError
-from ..model.params import Parachute
-from ..systems.presets import BASELINE_PAYLOAD_RADIUS, Preset, as_preset, get_preset, lumped_inertia
-from ..integrate.simulate import LIMIT_CYCLE_DURATION, PITCHING_CASES, SECTION4_DENSITY, limit_cycle_amplitude
+from ..ensemble import Distribution, VaryError
+from ...model.params import Parachute
+from ...systems.presets import BASELINE_PAYLOAD_RADIUS, Preset, as_preset, get_preset, lumped_inertia
+from ...integrate.simulate import LIMIT_CYCLE_DURATION, PITCHING_CASES, SECTION4_DENSITY, limit_cycle_amplitude
 
 __all__ = [
     "OUTPUTS",
@@ -289,7 +289,7 @@ def _columns(samples: pd.DataFrame, base: Parachute, preset: Preset) -> pd.DataF
 
 
 def _params_batch(cols: pd.DataFrame, base: Parachute):
-    from ..analysis.sweep import FIELDS, ParameterBatch
+    from ...analysis.sweep import FIELDS, ParameterBatch
 
     fields = {c: cols[c].to_numpy(float) for c in cols if c in FIELDS}
     batch = ParameterBatch.from_base(base, **fields)
@@ -300,7 +300,7 @@ def _params_batch(cols: pd.DataFrame, base: Parachute):
 
 def _limit_cycle_chunk(y0s, ps, aps, eps) -> tuple[np.ndarray, np.ndarray]:
     """Fly a chunk of Fig. 11 runs (compiled path): half the peak-to-peak θ after 80 s [deg], status."""
-    from ..integrate import fast
+    from ...integrate import fast
 
     out, status = np.empty(len(y0s)), np.zeros(len(y0s), dtype=int)
     for i in range(len(y0s)):
@@ -313,8 +313,8 @@ def _limit_cycle_chunk(y0s, ps, aps, eps) -> tuple[np.ndarray, np.ndarray]:
 
 def _limit_cycles(cols: pd.DataFrame, base: Parachute, preset: Preset, progress, scheduler=None,
                   chunk: int = 64) -> np.ndarray:  # fmt: skip
-    from .ensemble import pack_runs
-    from ..analysis.sweep import equilibria
+    from ..ensemble import pack_runs
+    from ...analysis.sweep import equilibria
 
     batch = _params_batch(cols, base)
     eq = equilibria(batch)
@@ -395,7 +395,7 @@ def evaluate(
     base = nominal(output, preset.params if params is None else params, preset)
     cols = _columns(samples, base, preset)
     if output == "cn_alpha_min":
-        from ..analysis.sweep import min_cn_alpha_many
+        from ...analysis.sweep import min_cn_alpha_many
 
         y = min_cn_alpha_many(_params_batch(cols, base), progress=progress)
         if np.isnan(y).any():
@@ -409,7 +409,7 @@ def evaluate(
 
 def _descents(cols, base, preset, progress, scheduler, outputs) -> dict[str, np.ndarray]:
     """The Mars outputs from one set of descents (compiled ensemble path)."""
-    from .ensemble import run
+    from ..ensemble import run
 
     df = run(cols, preset, params=base, duration=_MAX_DESCENT_S, progress=progress, scheduler=scheduler)
     if "t_ground" in outputs and not df["ground"].all():
