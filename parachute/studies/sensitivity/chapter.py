@@ -12,8 +12,8 @@ import pandas as pd
 
 from ...systems.presets import get_preset
 
-from .inputs import OUTPUT_PRESETS, _check_output, default_inputs, nominal, problem, sample
-from .evaluation import _columns, _descents, evaluate
+from .inputs import OUTPUT_PRESETS, check_output, default_inputs, nominal, problem, sample
+from .evaluation import input_columns, fly_descents, evaluate
 from .indices import resolved
 
 __all__ = ["STUDY", "study_spec", "study_compute", "study", "study_frame"]
@@ -59,7 +59,7 @@ def study_spec(sizes: dict | None = None, seed: int = STUDY_SEED, num_resamples:
     spec = {"sizes": {k: int(v) for k, v in sizes.items()}, "seed": int(seed), "num_resamples": int(num_resamples),
             "conf_level": float(conf_level), "outputs": {}}  # fmt: skip
     for out in sizes:
-        _check_output(out)
+        check_output(out)
         preset = get_preset(OUTPUT_PRESETS[out])
         spec["outputs"][out] = {"preset": preset.name,
                                 "inputs": {k: [d.kind, d.a, d.b] for k, d in default_inputs(out, preset).items()}}
@@ -139,7 +139,7 @@ def study(sizes: dict | None = None, seed: int = STUDY_SEED, num_resamples: int 
     """
     sizes = STUDY if sizes is None else sizes
     for out in sizes:
-        _check_output(out)
+        check_output(out)
     outputs, flown = {}, {}
     for out, n in sizes.items():
         preset = get_preset(OUTPUT_PRESETS[out])
@@ -150,8 +150,8 @@ def study(sizes: dict | None = None, seed: int = STUDY_SEED, num_resamples: int 
         if out in ("omega_median", "t_ground"):
             tag = (preset.name, int(n))
             if tag not in flown:
-                cols = _columns(x, nominal(out, preset.params, preset), preset)
-                flown[tag] = _descents(cols, preset.params, preset, cb, scheduler, ("omega_median", "t_ground"))
+                cols = input_columns(x, nominal(out, preset.params, preset), preset)
+                flown[tag] = fly_descents(cols, preset.params, preset, cb, scheduler, ("omega_median", "t_ground"))
             y = flown[tag][out]
         else:
             y = evaluate(out, x, preset, progress=cb, scheduler=scheduler)

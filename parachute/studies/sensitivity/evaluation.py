@@ -15,26 +15,26 @@ from ...integrate.simulate import LIMIT_CYCLE_DURATION, limit_cycle_amplitude
 from ...model.params import Parachute
 from ..ensemble import VaryError
 
-from .inputs import FIG11_DISTURBANCE_DEG, OUTPUT_PRESETS, _LUMPED_PRESETS, _MAX_DESCENT_S, _PARAM_NAMES, _STATE_NAMES, _check_output, nominal
+from .inputs import FIG11_DISTURBANCE_DEG, OUTPUT_PRESETS, LUMPED_PRESETS, MAX_DESCENT_S, PARAM_NAMES, STATE_NAMES, check_output, nominal
 
 __all__ = ["evaluate"]
 
 
-def _check_names(output: str, preset: Preset, names) -> None:
-    known = _PARAM_NAMES + ("density_scale", "canopy_mass") + _STATE_NAMES
+def check_names(output: str, preset: Preset, names) -> None:
+    known = PARAM_NAMES + ("density_scale", "canopy_mass") + STATE_NAMES
     for name in names:
         if name not in known:
             raise VaryError("", f"unknown name {name!r}; known: {', '.join(known)}")
-        if name in _STATE_NAMES and output not in ("omega_median", "t_ground"):
+        if name in STATE_NAMES and output not in ("omega_median", "t_ground"):
             raise VaryError(name, "initial-state names are inputs of omega_median and t_ground only")
-        if name == "canopy_mass" and preset.name not in _LUMPED_PRESETS:
+        if name == "canopy_mass" and preset.name not in LUMPED_PRESETS:
             raise VaryError(
                 "canopy_mass", f"only presets whose inertia is lumped from a canopy mass "
-                f"({', '.join(_LUMPED_PRESETS)}) have one; {preset.name} prints its inertia"
+                f"({', '.join(LUMPED_PRESETS)}) have one; {preset.name} prints its inertia"
             )
 
 
-def _columns(samples: pd.DataFrame, base: Parachute, preset: Preset) -> pd.DataFrame:
+def input_columns(samples: pd.DataFrame, base: Parachute, preset: Preset) -> pd.DataFrame:
     """Drawn inputs as ensemble columns: ``canopy_mass`` becomes I_zz (and I_xx, I_yy)."""
     cols = samples.copy()
     if "canopy_mass" in cols:
@@ -93,7 +93,7 @@ def _limit_cycles(cols: pd.DataFrame, base: Parachute, preset: Preset, progress,
             f"limit_cycle_deg: input set {i} ({dict(cols.iloc[i])}) has no gliding equilibrium to "
             "start from; narrow the ranges"
         )
-    runs = pd.DataFrame({c: getattr(batch, c) for c in _PARAM_NAMES}, index=cols.index)
+    runs = pd.DataFrame({c: getattr(batch, c) for c in PARAM_NAMES}, index=cols.index)
     runs["theta_deg"] = np.degrees(eq.theta) + FIG11_DISTURBANCE_DEG
     runs["u"], runs["w"], runs["h"] = eq.u, eq.w, 10_000.0
     y0s, ps, aps, eps, _ = pack_runs(runs, preset, base, stability=False)
@@ -158,11 +158,11 @@ def evaluate(
         For an unknown output or input name, inputs that give invalid parameters,
         or a set for which the output does not exist (no boundary, no glide).
     """
-    _check_output(output)
+    check_output(output)
     preset = get_preset(OUTPUT_PRESETS[output] if preset is None else preset) if not isinstance(preset, Preset) else preset
-    _check_names(output, preset, samples.columns)
+    check_names(output, preset, samples.columns)
     base = nominal(output, preset.params if params is None else params, preset)
-    cols = _columns(samples, base, preset)
+    cols = input_columns(samples, base, preset)
     if output == "cn_alpha_min":
         from ...analysis.sweep import min_cn_alpha_many
 
@@ -173,17 +173,17 @@ def evaluate(
         return y
     if output == "limit_cycle_deg":
         return _limit_cycles(cols, base, preset, progress, scheduler)
-    return _descents(cols, base, preset, progress, scheduler, (output,))[output]
+    return fly_descents(cols, base, preset, progress, scheduler, (output,))[output]
 
 
-def _descents(cols, base, preset, progress, scheduler, outputs) -> dict[str, np.ndarray]:
+def fly_descents(cols, base, preset, progress, scheduler, outputs) -> dict[str, np.ndarray]:
     """The Mars outputs from one set of descents (compiled ensemble path)."""
     from ..ensemble import run
 
-    df = run(cols, preset, params=base, duration=_MAX_DESCENT_S, progress=progress, scheduler=scheduler)
+    df = run(cols, preset, params=base, duration=MAX_DESCENT_S, progress=progress, scheduler=scheduler)
     if "t_ground" in outputs and not df["ground"].all():
         i = int(np.nonzero(~df["ground"].to_numpy(bool))[0][0])
-        raise ValueError(f"t_ground: input set {i} did not reach the ground within {_MAX_DESCENT_S:g} s")
+        raise ValueError(f"t_ground: input set {i} did not reach the ground within {MAX_DESCENT_S:g} s")
     return {"omega_median": df["omega_deg_s_median"].to_numpy(float),
             "t_ground": df["t_ground" if "t_ground" in df else "t_end"].to_numpy(float)}  # fmt: skip
 

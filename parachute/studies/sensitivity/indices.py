@@ -15,8 +15,8 @@ from ..ensemble import Distribution
 from ...model.params import Parachute
 from ...systems.presets import Preset, get_preset
 
-from .inputs import OUTPUT_PRESETS, _check_output, default_inputs, problem, sample
-from .evaluation import _check_names, evaluate
+from .inputs import OUTPUT_PRESETS, check_output, default_inputs, problem, sample
+from .evaluation import check_names, evaluate
 
 __all__ = ["SobolResult", "sobol", "resolved", "NEGLIGIBLE", "verdict"]
 
@@ -160,13 +160,13 @@ def sobol(
     """
     from SALib.analyze import sobol as sobol_analyze
 
-    _check_output(output)
+    check_output(output)
     preset = get_preset(OUTPUT_PRESETS[output] if preset is None else preset) if not isinstance(preset, Preset) else preset
     if not (isinstance(seed, (int, np.integer)) and not isinstance(seed, bool)):
         raise ValueError(f"seed must be an integer, got {seed!r}")
     inputs = dict(default_inputs(output, preset, params)) if defaults else {}
     inputs.update(vary or {})
-    _check_names(output, preset, inputs)
+    check_names(output, preset, inputs)
     x = sample(inputs, n, seed)
     y = evaluate(output, x, preset, params, progress)
     if not np.all(np.isfinite(y)):

@@ -35,16 +35,16 @@ OUTPUT_PRESETS = {
 #: Fig. 11's C_Nα [1/deg] and θ' [deg] (:data:`parachute.integrate.simulate.PITCHING_CASES`).
 FIG11_DISTURBANCE_DEG, FIG11_CN_ALPHA = PITCHING_CASES["fig11"]
 
-_STATE_NAMES = ("u", "v", "w", "p", "q", "r", "phi_deg", "theta_deg", "psi_deg", "h")
-_PARAM_NAMES = tuple(f for f in Parachute.__dataclass_fields__ if f != "first_moment")
-_LUMPED_PRESETS = ("baseline", "eaton-comparison")
+STATE_NAMES = ("u", "v", "w", "p", "q", "r", "phi_deg", "theta_deg", "psi_deg", "h")
+PARAM_NAMES = tuple(f for f in Parachute.__dataclass_fields__ if f != "first_moment")
+LUMPED_PRESETS = ("baseline", "eaton-comparison")
 #: The range of the apparent-inertia coefficients K_ij "in relevant studies" (Section I.A).
 K_RANGE = (0.2, 1.0)
 #: Longest descent flown for the Mars outputs [s] (the nominal one lands in about 2 minutes).
-_MAX_DESCENT_S = 1500.0
+MAX_DESCENT_S = 1500.0
 
 
-def _check_output(output: str) -> None:
+def check_output(output: str) -> None:
     if output not in OUTPUTS:
         raise ValueError(f"unknown output {output!r}; known outputs: {', '.join(OUTPUTS)}")
 
@@ -69,9 +69,9 @@ def nominal(output: str, params: Parachute, preset: Preset | str = "baseline") -
         the Mars outputs (whose simulation takes ρ from the atmosphere): ``params``
         unchanged.
     """
-    _check_output(output)
+    check_output(output)
     name = preset if isinstance(preset, str) else preset.name
-    if name not in _LUMPED_PRESETS:
+    if name not in LUMPED_PRESETS:
         return params
     if output == "cn_alpha_min":
         return params.replace(density=SECTION4_DENSITY)
@@ -117,13 +117,13 @@ def default_inputs(output: str, preset: Preset | str, params: Parachute | None =
     /deg, Table 1's or Table 5's fit); ``density_scale`` 0.8-1.2 (as ``parachute
     montecarlo``).
     """
-    _check_output(output)
+    check_output(output)
     preset = as_preset(preset)
     p = nominal(output, preset.params if params is None else params, preset)
     u = lambda a, b: Distribution("uniform", float(a), float(b))  # noqa: E731
     cna = p.cn_alpha
     out: dict[str, Distribution] = {}
-    if preset.name in _LUMPED_PRESETS:
+    if preset.name in LUMPED_PRESETS:
         lo = p.mass * p.z_cg**2
         out.update(iyy=u(lo, 1.4 * lo), k55=u(*K_RANGE), canopy_mass=u(5.0, 20.0),
                    k15=u(-0.05, 0.05), k11=u(0.2, 0.3), k33=u(0.35, 0.6))  # fmt: skip
