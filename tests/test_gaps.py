@@ -99,8 +99,8 @@ def _compare(case, points):
         if claim.case != case:
             continue
         # the statement holds at the same points (the status depends on nothing else)
-        a = S._holds(key, claim, cached[claim.holds])
-        b = S._holds(key, claim, fresh[claim.holds])
+        a = S.measure.holds_where(key, claim, cached[claim.holds])
+        b = S.measure.holds_where(key, claim, fresh[claim.holds])
         assert (a == b).all(), key
     for key in PAPER:
         if key in fresh:

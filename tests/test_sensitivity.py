@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from parachute.studies import sensitivity as se
 from parachute.cli.app import main
 from parachute.studies.ensemble import Distribution
-from parachute.systems.presets import BASELINE
+from parachute.systems.presets import BASELINE, get_preset
 
 
 def U(a, b):  # noqa: N802 - short for the tests
@@ -119,10 +119,10 @@ def test_default_ranges_follow_the_paper_and_keep_the_body_axisymmetric():
 
 def test_iyy_varied_alone_moves_ixx_with_it():
     x = pd.DataFrame({"iyy": [6100.0, 8500.0]})
-    cols = se._columns(x, BASELINE, se.get_preset("baseline"))
+    cols = se.evaluation.input_columns(x, BASELINE, get_preset("baseline"))
     np.testing.assert_array_equal(cols["ixx"].to_numpy(), x["iyy"].to_numpy())
     # named on its own, ixx stays the roll inertia alone (off the symmetry, on request)
-    both = se._columns(pd.DataFrame({"iyy": [6100.0], "ixx": [7000.0]}), BASELINE, se.get_preset("baseline"))
+    both = se.evaluation.input_columns(pd.DataFrame({"iyy": [6100.0], "ixx": [7000.0]}), BASELINE, get_preset("baseline"))
     assert both["ixx"].iloc[0] == 7000.0 and both["iyy"].iloc[0] == 6100.0
 
 

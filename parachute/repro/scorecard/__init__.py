@@ -36,6 +36,7 @@ The parts: :mod:`.claims`, :mod:`.measure`, :mod:`.judging`, :mod:`.report`.
 """
 
 from .claims import STATUSES, COUNTED_AS_MATCH, ScorecardError, Claim, CLAIMS
+from .claims import MATCH, GAP, IN_RANGE, DIFFERS, NOT_REPRODUCIBLE, NOT_CHECKABLE_STATUS  # the statuses by name
 from .measure import gap_free_measurements
 from .judging import judge, judge_all, check, check_coverage, scorecard
 from .report import (
