@@ -26,9 +26,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ..integrate.simulate import LIMIT_CYCLE_DURATION, PITCHING_CASES, limit_cycle_amplitude, section4_start
-from ..io.cache import Study
-from ..io.cache import load as load_record
+from ...integrate.simulate import LIMIT_CYCLE_DURATION, PITCHING_CASES, limit_cycle_amplitude, section4_start
+from ...io.cache import Study
+from ...io.cache import load as load_record
 
 __all__ = [
     "Gap", "GAPS", "CASES", "START_SPREAD", "SAMPLE", "gaps_of", "gap_points", "params_at",
@@ -75,13 +75,13 @@ class Gap:
 
 
 def _presets():
-    from ..systems.presets import BASELINE, BASELINE_CANOPY_MASS, K55_ESTIMATE, MARS_RINGSAIL
+    from ...systems.presets import BASELINE, BASELINE_CANOPY_MASS, K55_ESTIMATE, MARS_RINGSAIL
 
     return BASELINE, BASELINE_CANOPY_MASS, K55_ESTIMATE, MARS_RINGSAIL
 
 
 def _gaps() -> tuple[Gap, ...]:
-    from ..model.environment import MARS_ATMOSPHERE
+    from ...model.environment import MARS_ATMOSPHERE
 
     base, canopy, k55, mars = _presets()
     m = mars.mass
@@ -208,8 +208,8 @@ def params_at(case: str, point) -> tuple:
         The baseline at its Table 1 density (environment None: constant), or the
         ringsail at 8 km with its Mars environment.
     """
-    from ..model.environment import MARS_GRAVITY, Environment, ExponentialAtmosphere
-    from ..systems.presets import BASELINE_PAYLOAD_RADIUS, lumped_inertia
+    from ...model.environment import MARS_GRAVITY, Environment, ExponentialAtmosphere
+    from ...systems.presets import BASELINE_PAYLOAD_RADIUS, lumped_inertia
 
     base, _, _, mars = _presets()
     if case == "baseline":
@@ -256,9 +256,9 @@ def fly(params, x0, duration: float, dt: float = 0.05, environment=None, ground:
     RuntimeError
         If the integrator reports a failure.
     """
-    from ..model.dynamics import Model
-    from ..integrate.fast import STATUS_MESSAGES, pack, solve_one
-    from ..integrate.simulate import Trajectory
+    from ...model.dynamics import Model
+    from ...integrate.fast import STATUS_MESSAGES, pack, solve_one
+    from ...integrate.simulate import Trajectory
 
     pp, ap, ep = pack(Model(params, None, environment))
     t, x, _, reason, status = solve_one(x0, pp, ap, ep, duration, dt, rtol=rtol, atol=atol, ground=ground)
@@ -282,7 +282,7 @@ def measure_baseline(p) -> dict:
         boundary and Fig. 11, Figs. 6-7, Figs. 8-10, Fig. 12, Section III.C, Section I.A's
         couple and the equations, each measured by its own function below.
     """
-    from ..analysis.stability import analyze, min_cn_alpha
+    from ...analysis.stability import analyze, min_cn_alpha
 
     m: dict = {}
     t2 = _measure_table2(p, m)
@@ -300,8 +300,8 @@ def measure_baseline(p) -> dict:
 
 def _measure_table2(p, m: dict) -> list[str]:
     """Table 2 (both glides) and Eqs. 11-13; returns Table 2's paper keys."""
-    from ..analysis.equilibrium import eaton_equilibrium, white_wolf_equilibrium
-    from .paper import PAPER, matches
+    from ...analysis.equilibrium import eaton_equilibrium, white_wolf_equilibrium
+    from ..paper import PAPER, matches
 
     for model, eq in (("white_wolf", white_wolf_equilibrium(p)), ("eaton", eaton_equilibrium(p))):
         for k, v in eq.to_dict().items():
@@ -315,7 +315,7 @@ def _measure_table2(p, m: dict) -> list[str]:
 
 def _measure_fig11(p, m: dict) -> None:
     """Fig. 11: the limit cycle's amplitude and whether it is steady."""
-    from ..model.aero import DEG
+    from ...model.aero import DEG
 
     # Fig. 11: half the peak-to-peak theta after 80 s of a 120 s run (as simulate.pitching_amplitude)
     th11, cn11 = PITCHING_CASES["fig11"]
@@ -356,7 +356,7 @@ def fig07_small_but_nonzero(re_vanishing: float, at_k0: float, at_k1: float) -> 
 
 def _measure_figs6_7(p1, m: dict) -> None:
     """Figs. 6-7: the boundary against density and against the apparent-inertia scale."""
-    from ..analysis.stability import BoundaryNotFoundError, boundary, max_real_long, min_cn_alpha
+    from ...analysis.stability import BoundaryNotFoundError, boundary, max_real_long, min_cn_alpha
 
     # Figs. 6-7
     d = boundary(p1, "density", np.linspace(0.05, 1.5, 8))
@@ -407,9 +407,9 @@ def fig10_holds(re_lambda: float, rate_large: float, slower_pct: float, period_c
 
 def _measure_figs8_10(p, p15, p10, rep15, rep10, m: dict) -> None:
     """Section IV's stability at C_Nα = 0.015 and 0.010 /deg, and Figs. 8-10's runs against it."""
-    from ..analysis import response as R
-    from ..analysis.stability import max_real_long
-    from ..model.aero import DEG
+    from ...analysis import response as R
+    from ...analysis.stability import max_real_long
+    from ...model.aero import DEG
 
     # Section IV stability
     m["sec4.re_0015"], m["sec4.re_0010"] = max_real_long(p15), max_real_long(p10)
@@ -447,8 +447,8 @@ def _measure_figs8_10(p, p15, p10, rep15, rep10, m: dict) -> None:
 
 def _measure_fig12(p, rep15, m: dict) -> None:
     """Fig. 12: the coning run, its linear regime and its decoupling."""
-    from ..analysis import response as R
-    from ..model.aero import DEG
+    from ...analysis import response as R
+    from ...model.aero import DEG
 
     # Fig. 12
     q12, x12 = section4_start(0.015, p, phi=1.0)
@@ -467,12 +467,12 @@ def _measure_fig12(p, rep15, m: dict) -> None:
 
 def _measure_rule_couple_and_equations(p, p15, rep15, t2: list[str], m: dict) -> None:
     """Section III.C's lateral rule, Section I.A's couple, and the checks of Eqs. 14-25."""
-    from ..analysis.equilibrium import eaton_equilibrium, equilibrium_residual, white_wolf_equilibrium
-    from ..analysis.linear import appendix_a, linearize
-    from ..analysis.stability import lateral_criterion
-    from ..model.dynamics import IDX, Model
-    from ..model.inertia import mass_matrix
-    from .paper import matches
+    from ...analysis.equilibrium import eaton_equilibrium, equilibrium_residual, white_wolf_equilibrium
+    from ...analysis.linear import appendix_a, linearize
+    from ...analysis.stability import lateral_criterion
+    from ...model.dynamics import IDX, Model
+    from ...model.inertia import mass_matrix
+    from ..paper import matches
 
     # Section III.C
     m["lateral.re_0015"] = float(np.max(rep15.lat_eigenvalues.real))
@@ -502,15 +502,15 @@ def _measure_rule_couple_and_equations(p, p15, rep15, t2: list[str], m: dict) ->
 
 
 def _start_draws(n: int, seed: int) -> pd.DataFrame:
-    from ..studies.ensemble import Distribution
+    from ...studies.ensemble import Distribution
 
     rng = np.random.default_rng(seed)
     return pd.DataFrame({k: Distribution(*v).sample(rng, n) for k, v in START_SPREAD.items()})
 
 
 def _mars_start(p, row=None):
-    from ..systems.presets import get_preset
-    from ..integrate.simulate import initial_state
+    from ...systems.presets import get_preset
+    from ...integrate.simulate import initial_state
 
     pr = get_preset("mars-ringsail")
     if row is None:
@@ -571,10 +571,10 @@ def measure_lateral(p, start_deg: float | None = None) -> dict:
     the symmetric glide does not force them, so the start can be small; the absolute
     tolerance is scaled with it (1e-6 φ'_0) so that the integrator resolves it.
     """
-    from ..analysis import response as R
-    from ..model.aero import DEG
-    from ..model.dynamics import IDX
-    from ..analysis.stability import analyze
+    from ...analysis import response as R
+    from ...model.aero import DEG
+    from ...model.dynamics import IDX
+    from ...analysis.stability import analyze
 
     c = LATERAL_CHECK
     rm = analyze(p)
@@ -620,10 +620,10 @@ def measure_mars(p, environment, ensemble_n: int | None = None) -> dict:
         samples of a run (as the compiled summary), the ensemble's value the
         median of those over its runs.
     """
-    from ..analysis import response as R
-    from ..model.aero import DEG
-    from ..model.dynamics import IDX
-    from ..analysis.stability import analyze
+    from ...analysis import response as R
+    from ...model.aero import DEG
+    from ...model.dynamics import IDX
+    from ...analysis.stability import analyze
 
     m: dict = {f"mars.{k}": v for k, v in measure_lateral(p).items()}
     runs = {}
@@ -696,7 +696,7 @@ def inertia_margin(iyy_values, point=None) -> pd.DataFrame:
     ±6 %.  Issue 33 found that a gap moving I_yy by +2 % changed the median Ω with apparent
     inertia from 5.5 to 1.8 deg/s; this is that dependence.
     """
-    from ..model.aero import DEG
+    from ...model.aero import DEG
 
     row = gap_points("mars").loc[0] if point is None else point
     rows = []
