@@ -66,8 +66,8 @@ def test_the_study_key_follows_the_gap_definitions(monkeypatch):
     study = studies.get_study("gap_sweep")
     key = study.key()
     assert key == study.key()
-    gaps = G._gaps()
-    monkeypatch.setattr(G, "_gaps", lambda: gaps[:-1])
+    gaps = G.definitions.define_gaps()
+    monkeypatch.setattr(G.study, "define_gaps", lambda: gaps[:-1])  # where study_spec reads it
     assert study.key() != key
 
 

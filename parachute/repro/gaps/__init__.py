@@ -21,8 +21,11 @@ The parts: :mod:`.definitions`, :mod:`.baseline`, :mod:`.mars`, :mod:`.study`.
 from .definitions import Gap, GAPS, CASES, START_SPREAD, SAMPLE, gaps_of, gap_points, params_at
 from .baseline import fly, measure_baseline, FIG10_WINDOW, fig10_holds, VANISHING_CN_ALPHA, fig07_small_but_nonzero
 from .mars import measure_lateral, LATERAL_CHECK, measure_mars, inertia_margin
-from .mars import _crossflow_revolutions, _path_angle_deg  # chapter 08 imports them by these names
+from .mars import crossflow_revolutions, path_angle_deg, mars_start
 from .study import STUDY, sweep, study_spec, study_compute, frames, load, gaps_table
+
+# Chapter 08 and the assumptions page use these helpers by their old private names.
+_crossflow_revolutions, _path_angle_deg, _mars_start = crossflow_revolutions, path_angle_deg, mars_start
 
 # The data of the parts, bound here again with their doc-comments so that the API page
 # documents them under this package's name (autodoc reads doc-comments of assignments only).

@@ -57,7 +57,7 @@ def _presets():
     return BASELINE, BASELINE_CANOPY_MASS, K55_ESTIMATE, MARS_RINGSAIL
 
 
-def _gaps() -> tuple[Gap, ...]:
+def define_gaps() -> tuple[Gap, ...]:
     from ...model.environment import MARS_ATMOSPHERE
 
     base, canopy, k55, mars = _presets()
@@ -115,7 +115,7 @@ SAMPLE = {"sobol_m": 4, "seed": 22, "ensemble_n": 24, "ensemble_seed": 7}
 
 
 #: Every unprinted input, once (:class:`Gap`: range, preset value, source of the range).
-GAPS = _gaps()
+GAPS = define_gaps()
 
 
 def gaps_of(case: str) -> tuple[Gap, ...]:
@@ -137,7 +137,7 @@ def gaps_of(case: str) -> tuple[Gap, ...]:
     """
     if case not in CASES:
         raise ValueError(f"case must be one of {CASES}, got {case!r}")
-    return tuple(g for g in _gaps() if g.case == case)
+    return tuple(g for g in define_gaps() if g.case == case)
 
 
 def gap_points(case: str) -> pd.DataFrame:

@@ -21,7 +21,7 @@ def _start_draws(n: int, seed: int) -> pd.DataFrame:
     return pd.DataFrame({k: Distribution(*v).sample(rng, n) for k, v in START_SPREAD.items()})
 
 
-def _mars_start(p, row=None):
+def mars_start(p, row=None):
     from ...systems.presets import get_preset
     from ...integrate.simulate import initial_state
 
@@ -35,13 +35,13 @@ def _mars_start(p, row=None):
     return initial_state(replace(pr, initial=init), p)
 
 
-def _crossflow_revolutions(tr) -> float:
+def crossflow_revolutions(tr) -> float:
     """Turns of the crossflow's direction atan2(v, u) in the body frame: the coning precession."""
     az = np.unwrap(np.arctan2(tr["v"], tr["u"]))
     return float(abs(az[-1] - az[0]) / (2 * np.pi))
 
 
-def _path_angle_deg(tr, i: int) -> float:
+def path_angle_deg(tr, i: int) -> float:
     """Angle of the velocity from the vertical at sample ``i`` [deg] (from the positions)."""
     j = (i, i + 1) if i >= 0 and i + 1 < len(tr.t) else (i - 1, i)
     dn = np.diff(tr["north"][list(j)])[0]
@@ -142,12 +142,12 @@ def measure_mars(p, environment, ensemble_n: int | None = None) -> dict:
     runs = {}
     for tag, k in (("with", 1.0), ("without", 0.0)):
         q = p.replace(ai_scale=k)
-        runs[tag] = tr = fly(q, _mars_start(q), 400.0, 0.05, environment, ground=True)
+        runs[tag] = tr = fly(q, mars_start(q), 400.0, 0.05, environment, ground=True)
         late = tr.alpha[tr.t > 10] / DEG
         m[f"mars.{tag}.t_end"], m[f"mars.{tag}.V_end"] = float(tr.t[-1]), float(tr.V[-1])
         m[f"mars.{tag}.cone_max"] = float(tr.cone.max() / DEG)
-        m[f"mars.{tag}.crossflow_rev"] = _crossflow_revolutions(tr)
-        m[f"mars.{tag}.path_start"], m[f"mars.{tag}.path_end"] = _path_angle_deg(tr, 0), _path_angle_deg(tr, -1)
+        m[f"mars.{tag}.crossflow_rev"] = crossflow_revolutions(tr)
+        m[f"mars.{tag}.path_start"], m[f"mars.{tag}.path_end"] = path_angle_deg(tr, 0), path_angle_deg(tr, -1)
         m[f"mars.{tag}.v_crossings"] = float(len(R.zero_crossings(tr.t, tr["v"] - np.mean(tr["v"]))))
         m[f"mars.{tag}.alpha_std"], m[f"mars.{tag}.alpha_mean"] = float(np.std(late)), float(np.mean(late))
         m[f"mars.{tag}.omega_median"] = float(np.median(tr.omega) / DEG)
@@ -173,7 +173,7 @@ def measure_mars(p, environment, ensemble_n: int | None = None) -> dict:
     om = {}
     for tag, k in (("with", 1.0), ("without", 0.0)):
         q = p.replace(ai_scale=k)
-        om[tag] = np.array([float(np.median(fly(q, _mars_start(q, row), 400.0, 0.05, environment,
+        om[tag] = np.array([float(np.median(fly(q, mars_start(q, row), 400.0, 0.05, environment,
                                                      ground=True).omega) / DEG)
                             for _, row in draws.iterrows()])  # fmt: skip
         m[f"ens.{tag}_p50"] = float(np.median(om[tag]))
@@ -218,7 +218,7 @@ def inertia_margin(iyy_values, point=None) -> pd.DataFrame:
         out = {"iyy": float(iyy), "margin": float((p.iyy - p.mass * p.z_cg**2) / p.iyy)}
         for tag, k in (("with", 1.0), ("without", 0.0)):
             q = p.replace(ai_scale=k)
-            tr = fly(q, _mars_start(q), 400.0, 0.05, env, ground=True)
+            tr = fly(q, mars_start(q), 400.0, 0.05, env, ground=True)
             out[f"omega_{tag}"] = float(np.median(tr.omega) / DEG)
         rows.append(out)
     return pd.DataFrame(rows)

@@ -12,7 +12,7 @@ import pandas as pd
 
 from ...io.cache import Study, load as load_record
 
-from .definitions import CASES, SAMPLE, START_SPREAD, _gaps, gap_points, params_at
+from .definitions import CASES, SAMPLE, START_SPREAD, define_gaps, gap_points, params_at
 from .baseline import measure_baseline
 from .mars import measure_mars
 
@@ -60,7 +60,7 @@ def study_spec() -> dict:
         :func:`gap_points`; a reduced specification names ``{case: [point, ...]}``).
         :mod:`parachute.io.cache` keys the record on it.
     """
-    return {"gaps": list(_gaps()), "sample": SAMPLE, "start_spread": START_SPREAD, "points": None}
+    return {"gaps": list(define_gaps()), "sample": SAMPLE, "start_spread": START_SPREAD, "points": None}
 
 
 def study_compute(spec: dict) -> dict:
@@ -105,7 +105,7 @@ def _reduced(spec: dict) -> dict:
 
 
 #: The sweep as a stored study (:mod:`parachute.io.cache`): its record is committed beside this file.
-STUDY = Study("gap_sweep", __name__, study_spec, study_compute, Path("parachute/repro/gap_sweep.json"), "json", _reduced)
+STUDY = Study("gap_sweep", __package__, study_spec, study_compute, Path("parachute/repro/gap_sweep.json"), "json", _reduced)
 
 
 def load(recompute: bool = True) -> dict:
@@ -140,6 +140,6 @@ def gaps_table() -> pd.DataFrame:
     pandas.DataFrame
     """
     return pd.DataFrame([{"input": g.name, "symbol": g.symbol, "unit": g.unit, "low": g.lo, "preset": g.preset,
-                          "high": g.hi, "sets": g.sets, "source of the range": g.source} for g in _gaps()])
+                          "high": g.hi, "sets": g.sets, "source of the range": g.source} for g in define_gaps()])
 
 
