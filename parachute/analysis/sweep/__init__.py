@@ -32,11 +32,11 @@ from typing import Callable, Iterable, Mapping, Sequence
 
 import numpy as np
 
-from ..model.aero import PolynomialAero
-from .equilibrium import bracketed_roots, eaton_glides
-from ..model.inertia import apparent_terms
-from .linear import appendix_a_lat, appendix_a_long
-from ..model.params import FIELD_RULES, Parachute
+from ...model.aero import PolynomialAero
+from ..equilibrium import bracketed_roots, eaton_glides
+from ...model.inertia import apparent_terms
+from ..linear import appendix_a_lat, appendix_a_long
+from ...model.params import FIELD_RULES, Parachute
 
 __all__ = [
     "FIELDS",
