@@ -47,9 +47,9 @@ def _batch():
 #: function -> a call with the unknown keyword ``bogus``.
 REFUSE = {
     "model.params.Parachute.replace": lambda: _baseline().replace(bogus=1.0),
-    "analysis.sweep.ParameterBatch.from_base": lambda: __import__("parachute.analysis.sweep").analysis.sweep
+    "analysis.sweep.batch.ParameterBatch.from_base": lambda: __import__("parachute.analysis.sweep").analysis.sweep
     .ParameterBatch.from_base(_baseline(), bogus=np.ones(2)),
-    "analysis.sweep.ParameterBatch.replace": lambda: _batch().replace(bogus=np.ones(2)),
+    "analysis.sweep.batch.ParameterBatch.replace": lambda: _batch().replace(bogus=np.ones(2)),
     "integrate.simulate.run_preset": lambda: __import__("parachute.integrate.simulate").integrate.simulate
     .run_preset("baseline", duration=0.1, bogus=1),
     "integrate.simulate.section4_start": lambda: __import__("parachute.integrate.simulate").integrate.simulate

@@ -201,7 +201,7 @@ def test_no_private_name_crosses_a_module():
 
 def test_the_private_name_check_sees_both_spellings():
     src = "from ..integrate import fast\nfrom .linear import _x\nfast._control(1)\n"
-    found = _private_crossings("analysis.sweep", src)  # as if analysis/sweep.py held these lines
+    found = _private_crossings("analysis.stability", src)  # as if analysis/stability.py held these lines
     assert any("imports _x from analysis.linear" in b for b in found)
     assert any("uses integrate.fast._control" in b for b in found)
 
