@@ -598,7 +598,7 @@ def two_body_gaps(x, params, rho: float, g: float, cn: float, ct: float) -> dict
         * ``energy``: :func:`parachute.core.kernel9.energy` (kinetic plus spring)
           against :func:`two_body_energy` with g = 0.
     """
-    from ..core import kernel9
+    from ...core import kernel9
 
     x = np.asarray(x, dtype=float)
     pv = np.asarray(params, dtype=float)
