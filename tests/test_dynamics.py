@@ -9,7 +9,7 @@ from scipy.spatial.transform import Rotation
 
 from parachute.model.aero import NoAero
 from parachute.core import kernel
-from parachute.model.dynamics import IDX, Model, euler_to_dcm, pack_params
+from parachute.model.dynamics import DYNAMIC_STATES, IDX, Model, euler_to_dcm, pack_params
 from parachute.model.environment import ConstantDensity, ConstantGravity, Environment
 from parachute.model.inertia import apparent_terms
 from parachute.systems.presets import BASELINE, MARS_RINGSAIL
@@ -17,6 +17,28 @@ from parachute.integrate.simulate import simulate
 from parachute.analysis.symbolic import SYMBOLS, paper_eq7_8
 
 angles = st.floats(-1.2, 1.2)
+
+
+def test_the_state_is_speeds_then_coordinates():
+    """pydy's words for the layout: N_U speeds u, then N_Q coordinates q, whose rates are linear in u."""
+    assert kernel.N_U + kernel.N_Q == kernel.N_STATE == 12
+    assert kernel.SPEEDS + kernel.COORDINATES == kernel.STATE
+    assert kernel.N_DYNAMIC == len(DYNAMIC_STATES) == kernel.N_U + 3  # the old name, kept for one release
+    rng = np.random.default_rng(3)
+    params = pack_params(BASELINE)
+    for _ in range(5):
+        x = np.zeros(kernel.N_STATE)
+        x[kernel.N_U :] = rng.uniform(-1.2, 1.2, kernel.N_Q)  # attitude within |theta| < 90 deg
+        x[kernel.I_H] = 100.0
+        at_rest = np.empty(kernel.N_STATE)
+        kernel.rhs(x, params, 1.0, 0.0, 0.0, 0.0, at_rest)
+        np.testing.assert_array_equal(at_rest[kernel.N_U :], 0.0)  # no speed, no coordinate moves
+        x[: kernel.N_U] = rng.uniform(-2.0, 2.0, kernel.N_U)
+        once, twice = np.empty(kernel.N_STATE), np.empty(kernel.N_STATE)
+        kernel.rhs(x, params, 1.0, 0.0, 0.0, 0.0, once)
+        x[: kernel.N_U] *= 2.0
+        kernel.rhs(x, params, 1.0, 0.0, 0.0, 0.0, twice)
+        np.testing.assert_allclose(twice[kernel.N_U :], 2.0 * once[kernel.N_U :], rtol=1e-13, atol=0.0)
 
 
 def euler_rates(p, q, r, phi, theta):

@@ -10,8 +10,12 @@ work on floats, on complex numbers (complex step) and under numba.
 
 Layouts (defined here once; :mod:`parachute.model.dynamics` re-exports the state names):
 
-* State ``x`` (:data:`STATE`): ``u v w p q r phi theta psi north east h``; the
-  first :data:`N_DYNAMIC` enter the dynamics, the last three are position.
+* State ``x`` (:data:`STATE`): ``u v w p q r phi theta psi north east h``, in pydy's words
+  (``sympy.physics.mechanics``) the :data:`N_U` generalized speeds u (:data:`SPEEDS`: velocity
+  of O and angular velocity, body axes) and then the :data:`N_Q` generalized coordinates q
+  (:data:`COORDINATES`: the 3-2-1 Euler angles and the NED position of O).  The speeds and the
+  attitude (the first :data:`N_U` + 3) enter the dynamics; the position does not (the altitude
+  only through the environment).
 * Parameters ``p`` (:data:`N_PARAMS`, built by :func:`parachute.model.dynamics.pack_params`):
   ``m, K1, Ixx, Iyy, Izz, A11/ρ, A33/ρ, A55/ρ, A15/ρ, z_CG, S``.
 * Environment ``ep`` (6): ``[atmosphere kind, ρ0, H, gravity kind, g0 or GM, R]``
@@ -31,7 +35,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
-    "KERNEL_ID", "STATE", "N_STATE", "N_DYNAMIC", "N_PARAMS", "N_ENV",
+    "KERNEL_ID", "STATE", "N_STATE", "N_U", "N_Q", "SPEEDS", "COORDINATES", "N_DYNAMIC", "N_PARAMS", "N_ENV",
     "I_U", "I_V", "I_W", "I_P", "I_Q", "I_R", "I_PHI", "I_THETA", "I_PSI", "I_NORTH", "I_EAST", "I_H",
     "ATM_CONSTANT", "ATM_EXPONENTIAL", "GRAVITY_CONSTANT", "GRAVITY_INVERSE_SQUARE",
     "AERO_POLYNOMIAL", "AERO_TABLE", "SUMMARY_FIELDS",
@@ -44,10 +48,20 @@ __all__ = [
 STATE: tuple[str, ...] = (
     "u", "v", "w", "p", "q", "r", "phi", "theta", "psi", "north", "east", "h",
 )  # fmt: skip
-#: Length of the state vector.
+#: Number of generalized speeds u (pydy's ``u``): ``u v w`` [m/s] and ``p q r`` [rad/s], body axes.
+N_U = 6
+#: Number of generalized coordinates q (pydy's ``q``): ``phi theta psi`` [rad], ``north east h`` [m].
+N_Q = 6
+#: The generalized speeds, the first :data:`N_U` states.
+SPEEDS: tuple[str, ...] = STATE[:N_U]
+#: The generalized coordinates, the last :data:`N_Q` states.
+COORDINATES: tuple[str, ...] = STATE[N_U:]
+#: Length of the state vector, :data:`N_U` + :data:`N_Q`.
 N_STATE = len(STATE)
-#: The states that enter the dynamics (velocity, rates, attitude); the rest is position.
-N_DYNAMIC = 9
+#: Old name, kept for one release: the states that enter the dynamics, the speeds and the
+#: attitude (:data:`N_U` + 3; :attr:`parachute.model.dynamics.Model.dynamic_states` names them).
+#: It is neither a count of speeds nor of coordinates: new code says ``N_U`` or ``N_Q``.
+N_DYNAMIC = N_U + 3
 #: Index of each state (``x[I_H]`` is the altitude).
 I_U, I_V, I_W, I_P, I_Q, I_R, I_PHI, I_THETA, I_PSI, I_NORTH, I_EAST, I_H = range(N_STATE)
 

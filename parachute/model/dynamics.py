@@ -37,7 +37,7 @@ from .inertia import apparent_inertia, apparent_terms, mass_matrix, rigid_body_i
 from .params import Parachute
 
 __all__ = [
-    "STATE", "IDX", "N_STATE", "DYNAMIC_STATES", "DISTURBANCES", "Model", "euler_to_dcm", "pack_params", "cached_environment",
+    "STATE", "IDX", "N_STATE", "N_U", "N_Q", "DYNAMIC_STATES", "DISTURBANCES", "Model", "euler_to_dcm", "pack_params", "cached_environment",
 ]  # fmt: skip
 
 #: Names of the state components, in order (defined in :mod:`parachute.core.kernel`).
@@ -45,9 +45,13 @@ STATE: tuple[str, ...] = kernel.STATE
 #: Index of each state by name.
 IDX: dict[str, int] = {n: i for i, n in enumerate(STATE)}
 N_STATE = kernel.N_STATE
-#: The states that enter the dynamics (the position ``north east h`` does not,
-#: except through the environment's altitude dependence).
-DYNAMIC_STATES: tuple[str, ...] = STATE[: kernel.N_DYNAMIC]
+#: Number of generalized speeds (``u v w p q r``, the first states; :data:`parachute.core.kernel.N_U`).
+N_U = kernel.N_U
+#: Number of generalized coordinates (``phi theta psi north east h``; :data:`parachute.core.kernel.N_Q`).
+N_Q = kernel.N_Q
+#: The states that enter the dynamics: the speeds and the attitude (the position ``north east h``
+#: does not, except through the environment's altitude dependence).
+DYNAMIC_STATES: tuple[str, ...] = kernel.SPEEDS + kernel.COORDINATES[:3]
 
 #: Names a start or a disturbance may give (``--disturb``, a preset's ``initial``), with units.
 DISTURBANCES = {

@@ -14,7 +14,7 @@ import numpy as np
 from ...model.aero import AeroModel, DEG, PolynomialAero
 from ..contract import Capability
 from ...model.environment import Environment
-from ...model.dynamics import Model, cached_environment
+from ...model.dynamics import DYNAMIC_STATES, Model, cached_environment
 from ...core import kernel, kernel9
 
 from .parameters import NoFreeJointEquilibriumError, TwoBodyParachute, pack_params9, split
@@ -364,7 +364,7 @@ class TwoBodyModel:
         items = list(init.items()) + list((disturb or {}).items())
         for name, val in items:
             key = name[:-4] if name.endswith("_deg") else name
-            if key not in kernel.STATE[: kernel.N_DYNAMIC] + ("h",):
+            if key not in DYNAMIC_STATES + ("h",):
                 raise ValueError(f"unknown start or disturbance {name!r}; known: u, v, w, p, q, r, "
                                  "phi_deg, theta_deg, psi_deg, h")  # fmt: skip
             x6[kernel.STATE.index(key)] += val * DEG if name.endswith("_deg") else val
