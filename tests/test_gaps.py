@@ -66,8 +66,8 @@ def test_the_study_key_follows_the_gap_definitions(monkeypatch):
     study = studies.get_study("gap_sweep")
     key = study.key()
     assert key == study.key()
-    gaps = G._gaps()
-    monkeypatch.setattr(G, "_gaps", lambda: gaps[:-1])
+    gaps = G.definitions.define_gaps()
+    monkeypatch.setattr(G.study, "define_gaps", lambda: gaps[:-1])  # where study_spec reads it
     assert study.key() != key
 
 
@@ -99,8 +99,8 @@ def _compare(case, points):
         if claim.case != case:
             continue
         # the statement holds at the same points (the status depends on nothing else)
-        a = S._holds(key, claim, cached[claim.holds])
-        b = S._holds(key, claim, fresh[claim.holds])
+        a = S.measure.holds_where(key, claim, cached[claim.holds])
+        b = S.measure.holds_where(key, claim, fresh[claim.holds])
         assert (a == b).all(), key
     for key in PAPER:
         if key in fresh:

@@ -47,25 +47,25 @@ def _batch():
 #: function -> a call with the unknown keyword ``bogus``.
 REFUSE = {
     "model.params.Parachute.replace": lambda: _baseline().replace(bogus=1.0),
-    "analysis.sweep.ParameterBatch.from_base": lambda: __import__("parachute.analysis.sweep").analysis.sweep
+    "analysis.sweep.batch.ParameterBatch.from_base": lambda: __import__("parachute.analysis.sweep").analysis.sweep
     .ParameterBatch.from_base(_baseline(), bogus=np.ones(2)),
-    "analysis.sweep.ParameterBatch.replace": lambda: _batch().replace(bogus=np.ones(2)),
+    "analysis.sweep.batch.ParameterBatch.replace": lambda: _batch().replace(bogus=np.ones(2)),
     "integrate.simulate.run_preset": lambda: __import__("parachute.integrate.simulate").integrate.simulate
     .run_preset("baseline", duration=0.1, bogus=1),
     "integrate.simulate.section4_start": lambda: __import__("parachute.integrate.simulate").integrate.simulate
     .section4_start(0.01, bogus=1.0),
     "repro.runs.mars_descent": lambda: __import__("parachute.repro.runs").repro.runs.mars_descent(bogus=1),
-    "studies.ensemble.montecarlo": lambda: __import__("parachute.studies.ensemble").studies.ensemble
+    "studies.ensemble.streaming.montecarlo": lambda: __import__("parachute.studies.ensemble").studies.ensemble
     .montecarlo("baseline", 2, 1, duration=0.5, bogus=1),
     "studies.descent.windows.drag_area_windows": lambda: __import__("parachute.studies.descent").studies.descent
     .drag_area_windows(None, 17.2, bogus=1),
-    "studies.ensemble.omega_envelope": lambda: __import__("parachute.studies.ensemble").studies.ensemble
+    "studies.ensemble.summaries.omega_envelope": lambda: __import__("parachute.studies.ensemble").studies.ensemble
     .omega_envelope(None, "baseline", bogus=1),
 }  # fmt: skip
 
 #: Functions whose ``**kwargs`` are open by design, and why.
 OPEN = {
-    "cli.common.check_outputs": "its keywords are the command's own output flags (out=, rrd=), named in its messages",
+    "cli.common.results.check_outputs": "its keywords are the command's own output flags (out=, rrd=), named in its messages",
     "model.inertia._ratios": "private: the semi-axes by name, for the message of a bad ratio",
     "plots.identify._ellipse": "private: matplotlib's patch keywords, which matplotlib checks",
 }

@@ -137,7 +137,7 @@ def test_no_circle():
 
 def test_the_checker_sees_lazy_imports():
     """The graph includes imports inside functions (they pull code up just the same)."""
-    assert "analysis.equilibrium" in GRAPH["studies.ensemble"]  # inside functions and at the top
+    assert "analysis.equilibrium" in GRAPH["studies.ensemble.packing"]  # inside functions and at the top
     assert "viewer.rerun" in GRAPH["cli.sim"]  # only inside cmd_simulate
 
 
@@ -201,7 +201,7 @@ def test_no_private_name_crosses_a_module():
 
 def test_the_private_name_check_sees_both_spellings():
     src = "from ..integrate import fast\nfrom .linear import _x\nfast._control(1)\n"
-    found = _private_crossings("analysis.sweep", src)  # as if analysis/sweep.py held these lines
+    found = _private_crossings("analysis.stability", src)  # as if analysis/stability.py held these lines
     assert any("imports _x from analysis.linear" in b for b in found)
     assert any("uses integrate.fast._control" in b for b in found)
 
