@@ -513,9 +513,9 @@ def test_unix_epoch_stamps_are_times_from_the_first_sample(tmp_path):
 
 
 def test_a_fit_too_large_is_refused_before_any_run_naming_the_estimate(measured, capsys, monkeypatch):
-    from parachute.cli import common
+    from parachute.cli.common import inputs
 
-    monkeypatch.setattr(common, "memory_bytes", lambda: 2**17)  # a 128 kB machine: the fit needs about 300 kB
+    monkeypatch.setattr(inputs, "memory_bytes", lambda: 2**17)  # a 128 kB machine: the fit needs about 300 kB
     rc = main(["identify", str(measured), "--preset", "eaton-comparison", "--free", "k11,k33,cn_alpha"])
     err = capsys.readouterr().err
     assert rc == 2 and "81 samples x 4 channels" in err and "would need about" in err, err
