@@ -26,5 +26,17 @@ parts:
       - file: book/assumptions
       - file: book/scorecard
       - file: book/api
+        sections:
+          - file: book/api/core
+          - file: book/api/model
+          - file: book/api/analysis
+          - file: book/api/systems
+          - file: book/api/integration
+          - file: book/api/studies-over-many-runs
+          - file: book/api/reproduction
+          - file: book/api/files
+          - file: book/api/figures
+          - file: book/api/3d-viewers
+          - file: book/api/command-line
       - file: book/extending
       - file: book/references

@@ -53,7 +53,13 @@ HEIGHT = 900
 
 def _toc_pages() -> list[str]:
     toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    files = [toc["root"]] + [c["file"] for part in toc["parts"] for c in part["chapters"]]
+
+    def walk(entries):
+        for e in entries:
+            yield e["file"]
+            yield from walk(e.get("sections", []))
+
+    files = [toc["root"]] + [f for part in toc["parts"] for f in walk(part["chapters"])]
     return [f + ".html" for f in files] + ["search.html"]
 
 

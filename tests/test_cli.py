@@ -57,7 +57,7 @@ def test_simulate_summary_for_people(capsys):
                         "disturbed by theta_deg +10")  # fmt: skip
     assert any(line.startswith("  flight time ") and line.endswith(" 2.000 s") for line in lines)
     assert any(line.startswith("  speed at the end ") and line.endswith(" m/s") for line in lines)
-    assert any(line.startswith("  largest cone angle ") and line.endswith(" deg") for line in lines)
+    assert any(line.startswith("  largest cone angle, the start included ") and line.endswith(" deg") for line in lines)
     assert lines[-1].startswith("verdict: still flying at ") and "t_end" not in out and "omega_deg_s" not in out
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 
 from .common import (
@@ -159,7 +160,10 @@ def _simulate_text(args, traj, summary: dict, duration: float, dt: float, distur
     end = (f"reached the ground after {fmt(summary['t_end'])} s at {fmt(summary['V_end'])} m/s"
            if summary["ground"] else f"still flying at {fmt(summary['V_end'])} m/s when the run ended "
            f"at {fmt(summary['t_end'])} s")  # fmt: skip
-    lines.append(f"verdict: {end}; the canopy coned up to {fmt(summary['cone_deg_max'], 3)} deg"
+    # the largest cone angle includes the start's tilt (Table 7's 50 deg): say where it started
+    start_cone = math.degrees(float(traj.cone[0]))
+    lines.append(f"verdict: {end}; the cone angle went from {fmt(start_cone, 3)} deg at the start to at most "
+                 f"{fmt(summary['cone_deg_max'], 3)} deg"
                  + (f", the payload swung up to {fmt(summary['joint_deg_max'], 3)} deg off the canopy axis"
                     if "joint_deg_max" in summary else ""))  # fmt: skip
     outs = [o for o in (args.out, args.rrd) if o]
