@@ -496,3 +496,11 @@ def test_cli_simulate_stiff_joint(capsys):
     comp = json.loads(capsys.readouterr().out)
     assert comp["ground"] and comp["joint_deg_max"] < 0.1
     assert comp["t_end"] == pytest.approx(out["t_end"], rel=5e4 * 1e-9)
+
+
+def test_the_two_body_state_vocabulary_names_every_state_once():
+    from parachute.core import kernel9
+
+    assert len(kernel9.SPEEDS9) == kernel9.N_U9 and len(kernel9.COORDINATES9) == kernel9.N_Q9
+    assert sorted(kernel9.SPEEDS9 + kernel9.COORDINATES9) == sorted(kernel9.STATE9)
+    assert kernel9.N_U9 + kernel9.N_Q9 == kernel9.N_STATE9 and kernel9.N_DYNAMIC9 == kernel9.N_U9

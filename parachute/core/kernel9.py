@@ -52,7 +52,7 @@ import numpy as np
 from . import kernel
 
 __all__ = [
-    "KERNEL_ID", "STATE9", "N_STATE9", "N_DYNAMIC9", "N_PARAMS9", "I_P2", "I_Q2", "I_R2", "I_E0", "I_E1", "I_E2",
+    "KERNEL_ID", "STATE9", "N_STATE9", "N_U9", "N_Q9", "SPEEDS9", "COORDINATES9", "N_DYNAMIC9", "N_PARAMS9", "I_P2", "I_Q2", "I_R2", "I_E0", "I_E1", "I_E2",
     "I_E3", "DYNAMIC9", "euler_dcm", "quaternion_rotation", "quaternion_dcm", "relative_rotation", "relative_dcm",
     "system", "solve", "rhs", "canopy_inertia", "forcing", "jacobian", "mass_solve", "accelerations",
     "damper_coupling", "I_JOINT_DAMPING", "I_JOINT_STIFFNESS",
@@ -65,8 +65,18 @@ STATE9: tuple[str, ...] = kernel.STATE + ("p2", "q2", "r2", "e0", "e1", "e2", "e
 N_STATE9 = len(STATE9)
 #: Index of the payload's angular velocity and quaternion.
 I_P2, I_Q2, I_R2, I_E0, I_E1, I_E2, I_E3 = range(kernel.N_STATE, N_STATE9)
-#: Number of generalized speeds (v, ω1, ω2).
-N_DYNAMIC9 = 9
+#: Number of generalized speeds u (pydy's ``u``): the canopy's ``u v w p q r`` and the payload's ``p2 q2 r2``.
+N_U9 = 9
+#: Number of generalized coordinates q (pydy's ``q``): ``phi theta psi north east h`` and the payload's
+#: quaternion ``e0 e1 e2 e3`` (one more than its three degrees of freedom: the unit norm is a constraint).
+N_Q9 = 10
+#: The generalized speeds, by name (the state interleaves them with the coordinates: the canopy's
+#: six, its six coordinates, then the payload's rates and quaternion).
+SPEEDS9: tuple[str, ...] = kernel.SPEEDS + ("p2", "q2", "r2")
+#: The generalized coordinates, by name.
+COORDINATES9: tuple[str, ...] = kernel.COORDINATES + ("e0", "e1", "e2", "e3")
+#: Old name of :data:`N_U9`, kept for one release.
+N_DYNAMIC9 = N_U9
 #: The states that enter the dynamics (all but the position of O).
 DYNAMIC9: tuple[str, ...] = kernel.STATE[: kernel.N_DYNAMIC] + STATE9[kernel.N_STATE :]
 
