@@ -74,7 +74,7 @@ class Riser:
         m_c, the canopy's own mass (fabric, lines) [kg], > 0: it, not the payload, is what the
         drag decelerates first.  Without it a closed canopy would have no inertia at all.
     damping_ratio : float
-        ζ [-], in [0, :data:`MAX_DAMPING_RATIO`] (default 0), the riser's damping as a fraction of critical for the two
+        ζ [-], in [0, ``MAX_DAMPING_RATIO``] (default 0), the riser's damping as a fraction of critical for the two
         bodies fully open: c = 2 ζ √(k μ_open), μ_open = m (m_c + m_a0) / (m + m_c + m_a0).
 
     Raises
@@ -172,7 +172,7 @@ def riser_rhs(t, y, m, mc, k, c, area, ma, mdot, rho, gs, drag_on=1.0):
     t : float
         Time from line stretch [s] (the growth enters through ``area``, ``ma``, ``mdot``).
     y : array_like
-        The state (:data:`STATE`): V_p, V_c [m/s], e [m], then the works [J].
+        The state (``STATE``): V_p, V_c [m/s], e [m], then the works [J].
     m, mc : float
         Payload and canopy mass [kg].
     k, c : float
@@ -209,7 +209,7 @@ def riser_jacobian(t, y, m, mc, k, c, area, ma, mdot, rho, gs, drag_on=1.0):
     t : float
         Time from line stretch [s].
     y : array_like
-        The state (:data:`STATE`).
+        The state (``STATE``).
     m, mc : float
         Payload and canopy mass [kg].
     k, c : float
