@@ -7,7 +7,8 @@ A model joins the package by one call, :func:`register`, with a :class:`ModelEnt
 * :func:`model_class` finds its model class from a parameter set, so a
   :class:`~parachute.integrate.simulate.Trajectory` summarizes and tabulates itself;
 * the compiled path flies its packed vectors with its kernel's ``rhs`` (the kernel's id is
-  ``p[0]``) and takes the kernel's stiff part where the model declares one
+  ``p[0]``) and takes the kernel's stiff part, its entry's :class:`StiffPart`, implicitly
+  where the model declares one
   (:attr:`~parachute.systems.contract.Capability.STIFF_DAMPER`).
 
 The two models of the package are registered below; ``book/extending.md`` registers a
@@ -16,6 +17,7 @@ third.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, fields
 from pathlib import Path
 
@@ -25,8 +27,46 @@ from .contract import CONTRACT, Capability
 from .rigid import RigidModel
 from .twobody import TwoBodyModel, TwoBodyParachute
 
-__all__ = ["ModelEntry", "MODELS", "register", "entry_of", "entry_of_kernel", "model_class", "params_class",
+__all__ = ["StiffPart", "ModelEntry", "MODELS", "register", "entry_of", "entry_of_kernel", "model_class", "params_class",
            "load_toml"]  # fmt: skip
+
+
+@dataclass(frozen=True)
+class StiffPart:
+    """A kernel's stiff part, which the compiled path's ROS34PW2 step takes implicitly.
+
+    The part of the state derivative's Jacobian that makes an explicit step stiff, in the
+    form of a damper across a joint: ``T = -D Q G`` on the generalized speeds, where D is a
+    damping coefficient of the kernel's vector and ``C = G Q`` (3 x 3, symmetric positive
+    definite) holds the rates of the relative modes per unit damping.
+
+    Attributes
+    ----------
+    coupling : callable
+        ``coupling(x, p, rho, gm, qm, cm)``, plain Python in the kernel's module (numba
+        compiles it as it does ``rhs``): fills ``gm`` (3, m) with G, ``qm`` (m, 3) with Q
+        and ``cm`` (3, 3) with C at the state ``x`` for the kernel's parameters ``p`` and the
+        density ``rho`` [kg/m^3] (:func:`parachute.core.kernel9.damper_coupling`).
+    damping : int
+        Index of D [N m s/rad] in the kernel's own parameter vector (``p[1:]`` of a packed one).
+    speeds : tuple of int
+        The m state indices of the generalized speeds on which G and Q act, in their order.
+    """
+
+    coupling: Callable
+    damping: int
+    speeds: tuple
+
+    def __post_init__(self):
+        if not callable(self.coupling):
+            raise TypeError(f"StiffPart.coupling must be a function, got {self.coupling!r}")
+        if isinstance(self.damping, bool) or not isinstance(self.damping, int) or self.damping < 0:
+            raise ValueError(f"StiffPart.damping must be an index >= 0, got {self.damping!r}")
+        speeds = tuple(self.speeds)
+        if (not speeds or any(isinstance(i, bool) or not isinstance(i, int) or i < 0 for i in speeds)
+                or len(set(speeds)) != len(speeds)):  # fmt: skip
+            raise ValueError(f"StiffPart.speeds must be distinct state indices >= 0, got {self.speeds!r}")
+        object.__setattr__(self, "speeds", speeds)
 
 
 @dataclass(frozen=True)
@@ -44,12 +84,16 @@ class ModelEntry:
     kernel : module or namespace
         Its kernel: ``KERNEL_ID`` and ``rhs(x, p, rho, g, cn, ct, out)``
         (:func:`parachute.core.kernel.rhs`'s signature), plain Python that numba compiles.
+    stiff : StiffPart or None
+        The kernel's stiff part, for a model class that declares
+        :attr:`~parachute.systems.contract.Capability.STIFF_DAMPER` (and only for one).
     """
 
     name: str
     params: type
     model: type
     kernel: object
+    stiff: StiffPart | None = None
 
     @property
     def kernel_id(self) -> int:
@@ -84,8 +128,10 @@ def register(entry: ModelEntry) -> ModelEntry:
         If ``entry`` is not a ModelEntry, its parameter class is not a Parachute dataclass, or
         its model class lacks a name of the contract.
     ValueError
-        If its name, parameter class or kernel id is taken by another entry, or the model
-        class's ``kernel_id`` is not its kernel's.
+        If its name, parameter class or kernel id is taken by another entry, the model
+        class's ``kernel_id`` is not its kernel's, or it declares
+        :attr:`~parachute.systems.contract.Capability.STIFF_DAMPER` without a stiff part (or
+        has one without declaring it).
     """
     if not isinstance(entry, ModelEntry):
         raise TypeError(f"register takes a ModelEntry, got {type(entry).__name__}")
@@ -100,6 +146,12 @@ def register(entry: ModelEntry) -> ModelEntry:
     kid = getattr(entry.kernel, "KERNEL_ID", None)
     if not isinstance(kid, int) or isinstance(kid, bool) or kid < 0 or not callable(getattr(entry.kernel, "rhs", None)):
         raise TypeError(f"{entry.name}: the kernel module needs an integer KERNEL_ID >= 0 and an rhs function")
+    declares = bool(entry.model.capabilities & Capability.STIFF_DAMPER)
+    if declares != (entry.stiff is not None):
+        raise ValueError(f"{entry.name}: a model declaring STIFF_DAMPER registers its kernel's StiffPart, and only "
+                         f"such a model (capabilities {entry.model.capabilities!r}, stiff {entry.stiff!r})")  # fmt: skip
+    if entry.stiff is not None and not isinstance(entry.stiff, StiffPart):
+        raise TypeError(f"{entry.name}: stiff must be a StiffPart, got {type(entry.stiff).__name__}")
     if entry.model.kernel_id != kid:
         raise ValueError(f"{entry.name}: the model class's kernel_id {entry.model.kernel_id} is not its "
                          f"kernel's KERNEL_ID {kid}")  # fmt: skip
@@ -225,4 +277,7 @@ def load_toml(path, base: Parachute | None = None) -> Parachute:
 
 
 register(ModelEntry("rigid", Parachute, RigidModel, kernel))
-register(ModelEntry("two-body", TwoBodyParachute, TwoBodyModel, kernel9))
+#: The two-body kernel's stiff part: its joint damper on (v, ω1, ω2).
+_JOINT_DAMPER = StiffPart(kernel9.damper_coupling, kernel9.I_JOINT_DAMPING,
+                          (0, 1, 2, 3, 4, 5, kernel9.I_P2, kernel9.I_Q2, kernel9.I_R2))  # fmt: skip
+register(ModelEntry("two-body", TwoBodyParachute, TwoBodyModel, kernel9, _JOINT_DAMPER))
