@@ -56,11 +56,13 @@ def _rows(name: str, n: int, **fixed):
 
 def _fly(rhs, rows, duration=400.0, dt=0.05, method="auto"):
     from parachute.integrate import fast
+    from parachute.integrate.fast import _driver, _kernels, _options
 
     y0s, ps, aps, eps = rows
     out = np.empty((len(y0s), len(fast.SUMMARY_FIELDS)))
-    control = fast._control(fast.MAX_STEPS, method)
-    return lambda: fast._many(rhs, y0s, ps, aps, eps, duration, dt, 1e-8, 1e-8, True, out, control)
+    control = _options.control_vector(fast.MAX_STEPS, method)
+    sp = _kernels.stiff_part(float(ps[0, 0]))  # the kernel's registered stiff part
+    return lambda: _driver.many(rhs, y0s, ps, aps, eps, sp, duration, dt, 1e-8, 1e-8, True, out, control)
 
 
 def function_pointer(n: int, rounds: int) -> None:

@@ -9,6 +9,7 @@ pytest.importorskip("numba")
 
 from parachute.studies import ensemble
 from parachute.integrate import fast
+from parachute.integrate.fast import _kernels, _rk45, _ros34pw2  # noqa: E402
 from parachute.core import kernel  # noqa: E402
 from parachute.cli.app import main  # noqa: E402
 from parachute.model.dynamics import Model  # noqa: E402
@@ -112,7 +113,7 @@ def test_compiled_rhs_is_the_kernel():
     # the built-in kernel inlined (None), and the same kernel through the registry's function pointer
     for rhs in (None, fast.compiled_rhs(p[0])):
         out = np.empty(12)
-        fast._fun(rhs, x0, p, ap, ep, out)
+        _kernels.fun(rhs, x0, p, ap, ep, out)
         np.testing.assert_allclose(out, ref, rtol=0, atol=tol)
 
 
@@ -208,7 +209,7 @@ def test_compiled_table_is_the_pchip_table():
     alphas = np.linspace(-0.1, 1.7, 97)  # inside the table and past both ends
     ref = np.array([aero.coefficients(a) for a in alphas])
     py = np.array([table_aero(a, ap) for a in alphas])
-    jit = np.array([fast._aero_k(a, ap) for a in alphas])
+    jit = np.array([_kernels.aero_k(a, ap) for a in alphas])
     # bound: one evaluation of the same cubic on each path (tests/_bounds.py eval_tol)
     np.testing.assert_allclose(py, ref, rtol=0, atol=eval_tol(ref))
     np.testing.assert_allclose(jit, ref, rtol=0, atol=eval_tol(ref))
@@ -233,10 +234,10 @@ def test_tableau_is_scipys():
     """The copied Dormand-Prince tables equal those of scipy's public RK45 class."""
     from scipy.integrate import RK45
 
-    for ours, theirs in ((fast._A, RK45.A), (fast._B, RK45.B), (fast._C, RK45.C),
-                         (fast._E, RK45.E), (fast._P, RK45.P)):  # fmt: skip
+    for ours, theirs in ((_rk45.A, RK45.A), (_rk45.B, RK45.B), (_rk45.C, RK45.C),
+                         (_rk45.E, RK45.E), (_rk45.P, RK45.P)):  # fmt: skip
         np.testing.assert_array_equal(ours, theirs)
-    assert fast._ERROR_ESTIMATOR_ORDER == RK45.error_estimator_order
+    assert _rk45.ERROR_ESTIMATOR_ORDER == RK45.error_estimator_order
 
 
 def test_dense_trajectories_match_summaries():
@@ -331,7 +332,7 @@ def test_a_registered_kernel_flies_without_an_edit_of_fast():
     p_drag = p.copy()
     p_drag[-1] = 5.0
     out = np.empty(12)
-    fast._fun(fast.compiled_rhs(_TOY_ID), x0, p_drag, ap, ep, out)
+    _kernels.fun(fast.compiled_rhs(_TOY_ID), x0, p_drag, ap, ep, out)
     py = np.empty(12)
     h = x0[kernel.I_H]
     cn, ct = kernel.aero_coefficients(kernel.total_alpha(x0[0], x0[1], x0[2]), ap)
@@ -352,6 +353,88 @@ def test_the_stiff_step_belongs_to_the_model_that_declares_it():
 
     assert fast.stiff_kernel_id() == kernel9.KERNEL_ID
     assert [n for n, e in MODELS.items() if e.capabilities & Capability.STIFF_DAMPER] == ["two-body"]
+    part = MODELS["two-body"].stiff
+    assert part.coupling is kernel9.damper_coupling and _kernels.stiff_coupling is kernel9.damper_coupling
+    # what the integrator reads: [D's index in p[1:], the generalized speeds v, omega1, omega2]
+    np.testing.assert_array_equal(_kernels.stiff_part(float(kernel9.KERNEL_ID)),
+                                  [kernel9.I_JOINT_DAMPING, 0, 1, 2, 3, 4, 5, kernel9.I_P2, kernel9.I_Q2, kernel9.I_R2])
+    assert MODELS["rigid"].stiff is None and _kernels.stiff_part(float(kernel.KERNEL_ID)).size == 0
+
+
+def test_a_stiff_part_is_registered_with_its_capability_and_checked():
+    """STIFF_DAMPER and a StiffPart come together; a malformed StiffPart is refused by field."""
+    import dataclasses
+
+    from parachute.core import kernel9
+    from parachute.systems.registry import ModelEntry, StiffPart, register
+    from parachute.systems.twobody import TwoBodyModel, TwoBodyParachute
+
+    @dataclasses.dataclass(frozen=True)
+    class Other(TwoBodyParachute):
+        pass
+
+    with pytest.raises(ValueError, match="a model declaring STIFF_DAMPER registers its kernel's StiffPart"):
+        register(ModelEntry("stiff-without-part", Other, TwoBodyModel, kernel9))
+    with pytest.raises(ValueError, match="StiffPart.speeds must be distinct state indices"):
+        StiffPart(kernel9.damper_coupling, kernel9.I_JOINT_DAMPING, (0, 1, 1))
+    with pytest.raises(ValueError, match="StiffPart.damping must be an index >= 0"):
+        StiffPart(kernel9.damper_coupling, -1, (0, 1, 2))
+    with pytest.raises(TypeError, match="StiffPart.coupling must be a function"):
+        StiffPart(None, 0, (0, 1, 2))
+
+
+def test_the_stiff_step_is_the_stiff_part_the_integrator_receives():
+    """The compiled loop takes ROS34PW2 from the stiff-part vector it is given, not from the
+    kernel id: the same two-body row at a 1e8 damper with the registration's vector is
+    ``method="ROS34PW2"`` bit for bit, and with an empty one it is ``method="RK45"``."""
+    from parachute.core import kernel9
+    from parachute.integrate.fast import _driver, _options
+
+    d = ensemble.draw("mars-ringsail-9dof", 1, seed=3)
+    y0s, ps, aps, eps, _ = ensemble.pack_runs(d, "mars-ringsail-9dof", stability=False)
+    p = ps[0].copy()
+    p[1 + kernel9.I_JOINT_DAMPING] = 1e8
+    args = (y0s[0], p, np.ascontiguousarray(aps[0]), np.ascontiguousarray(eps[0]))
+
+    def fly(sp, method):
+        samples, steps = np.empty((int(5.0 / 0.05) + 3, y0s.shape[1])), np.empty(5000)
+        ns, nst, *_ = _driver.integrate(None, *args, sp, 5.0, 0.05, 1e-8, 1e-8, True, samples, steps,
+                                        _options.control_vector(fast.MAX_STEPS, method))  # fmt: skip
+        return samples[:ns], steps[: min(nst, steps.size)], nst
+
+    registered = _kernels.stiff_part(float(kernel9.KERNEL_ID))
+    for method in ("auto", "ROS34PW2"):
+        x, steps, _ = fly(registered, method)
+        _, x_ref, steps_ref, _, _ = fast.solve_one(*args, 5.0, 0.05, method="ROS34PW2")
+        np.testing.assert_array_equal(x, x_ref)
+        np.testing.assert_array_equal(steps, steps_ref)
+    x, steps, n_rk = fly(np.zeros(0, dtype=np.int64), "ROS34PW2")
+    _, x_ref, steps_ref, _, _ = fast.solve_one(*args, 5.0, 0.05, method="RK45", max_steps=5000)
+    np.testing.assert_array_equal(x, x_ref)
+    np.testing.assert_array_equal(steps, steps_ref)
+    assert n_rk > 10 * fly(registered, "ROS34PW2")[2]  # RK45 crawls at the damper's rate
+
+
+def test_the_compiled_path_is_split_into_small_parts():
+    """Issue 32: no part of the compiled path over 600 lines, no function over 80 lines of code
+    (its docstring aside) but the step functions."""
+    import ast
+    import pathlib
+
+    parts = sorted(pathlib.Path(fast.__file__).parent.glob("*.py"))
+    assert {p.stem for p in parts} >= {"__init__", "_rk45", "_ros34pw2", "_controller", "_dense", "_driver"}
+    long = []
+    for path in parts:
+        text = path.read_text(encoding="utf-8")
+        assert len(text.splitlines()) <= 600, f"{path.name}: {len(text.splitlines())} lines"
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, ast.FunctionDef) and node.name not in ("rk45_step", "ros34pw2_step"):
+                doc = node.body[0] if isinstance(node.body[0], ast.Expr) and isinstance(node.body[0].value, ast.Constant) else None
+                lines = node.end_lineno - node.lineno + 1 - (doc.end_lineno - doc.lineno + 1 if doc else 0)
+                if lines > 80:
+                    long.append(f"{path.name}:{node.name} {lines}")
+    assert not long, long
+    assert "ROS34PW2 (Rang & Angermann 2005" in fast.__doc__ and "RK45" in fast.__doc__ and "Dormand" in fast.__doc__
 
 
 def test_unknown_and_mixed_kernel_ids_are_refused():
@@ -429,11 +512,11 @@ def _ros34pw2_orders(t_of):
 
     def step(y, h, tm):
         k = np.zeros((4, 3))
-        w = np.eye(3) - h * fast._W_GAMMA * tm
+        w = np.eye(3) - h * _ros34pw2.W_GAMMA * tm
         for i in range(4):
-            rhs = h * f(y + k[:i].T @ fast._WA[i, :i]) + h * tm @ (k[:i].T @ fast._WC[i, :i])
+            rhs = h * f(y + k[:i].T @ _ros34pw2.WA[i, :i]) + h * tm @ (k[:i].T @ _ros34pw2.WC[i, :i])
             k[i] = np.linalg.solve(w, rhs)
-        return y + k.T @ fast._WB, y + k.T @ (fast._WB - fast._WE)
+        return y + k.T @ _ros34pw2.WB, y + k.T @ (_ros34pw2.WB - _ros34pw2.WE)
 
     def run(h, which):
         y = np.array([1.2, 0.7, 0.1])
@@ -464,8 +547,8 @@ def test_ros34pw2_is_a_w_method_of_order_3(which):
     assert np.all(np.abs(orders[1:, 1] - 2.0) < 0.3), orders
     # stiffly accurate: the last stage's state is the solution (b = the last row of a + c, b_4 = gamma)
     # the published coefficients carry 17 digits: the identity holds to their last one (2 eps)
-    np.testing.assert_allclose(fast._WB[:3], fast._WA[3] + fast._WC[3], rtol=2 * np.finfo(float).eps, atol=0)
-    assert fast._WB[3] == fast._W_GAMMA
+    np.testing.assert_allclose(_ros34pw2.WB[:3], _ros34pw2.WA[3] + _ros34pw2.WC[3], rtol=2 * np.finfo(float).eps, atol=0)
+    assert _ros34pw2.WB[3] == _ros34pw2.W_GAMMA
 
 
 def _two_body_row(**changes):
