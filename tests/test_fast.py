@@ -355,9 +355,10 @@ def test_the_stiff_step_belongs_to_the_model_that_declares_it():
     assert [n for n, e in MODELS.items() if e.capabilities & Capability.STIFF_DAMPER] == ["two-body"]
     part = MODELS["two-body"].stiff
     assert part.coupling is kernel9.damper_coupling and _kernels.stiff_coupling is kernel9.damper_coupling
-    # what the integrator reads: [D's index in p[1:], the generalized speeds v, omega1, omega2]
-    np.testing.assert_array_equal(_kernels.stiff_part(float(kernel9.KERNEL_ID)),
-                                  [kernel9.I_JOINT_DAMPING, 0, 1, 2, 3, 4, 5, kernel9.I_P2, kernel9.I_Q2, kernel9.I_R2])
+    # what the integrator reads: D's index in p[1:], and the generalized speeds v, omega1, omega2
+    np.testing.assert_array_equal(_kernels.stiff_part(float(kernel9.KERNEL_ID)), [kernel9.I_JOINT_DAMPING])
+    np.testing.assert_array_equal(_kernels.STIFF_SPEEDS, part.speeds)
+    assert part.speeds == (0, 1, 2, 3, 4, 5, kernel9.I_P2, kernel9.I_Q2, kernel9.I_R2)
     assert MODELS["rigid"].stiff is None and _kernels.stiff_part(float(kernel.KERNEL_ID)).size == 0
 
 

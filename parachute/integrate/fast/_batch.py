@@ -15,7 +15,7 @@ from ...core import kernel
 from . import _driver
 from ._kernels import with_kernel
 from ._options import MAX_STEPS, SUMMARY_FIELDS, control_vector, nb
-from ._ros34pw2 import takes_stiff_step
+from ._ros34pw2 import N_SPEEDS, takes_stiff_step
 
 __all__ = ["pack", "pack_many", "Samples", "sample_many", "stiff_step", "solve_one", "solve_many", "threads",
            "cache_ready", "warm"]  # fmt: skip
@@ -168,8 +168,7 @@ def stiff_step(y0, p, ep, method: str = "auto") -> bool:
         raise ImportError("the fast path needs numba: pip install '.[fast]'")
     _, p, sp = with_kernel(np.asarray(p, float))
     control = control_vector(MAX_STEPS, method)
-    m = max(sp.size - 1, 0)
-    work = (np.zeros((3, m)), np.zeros((m, 3)), np.zeros((3, 3)))
+    work = (np.zeros((3, N_SPEEDS)), np.zeros((N_SPEEDS, 3)), np.zeros((3, 3)))
     return bool(takes_stiff_step(np.asarray(y0, float), p[1:], np.ascontiguousarray(ep, float), control[2], sp, *work))
 
 

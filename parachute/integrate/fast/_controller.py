@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._kernels import evaluate
-from ._options import JIT, nb
+from ._options import INLINE, JIT, nb
 
 __all__ = ["SAFETY", "MIN_FACTOR", "MAX_FACTOR", "initial_step", "adapt", "rms"]
 
@@ -23,7 +23,7 @@ if nb is not None:
         """The root mean square of ``x``."""
         return np.sqrt(np.sum(x * x) / x.size)
 
-    @nb.njit(**JIT)
+    @nb.njit(**INLINE)
     def initial_step(rhs, kid, y, f, pk, ap, ep, t_bound, rtol, atol):
         """The first step's size [s] (scipy ``select_initial_step``, order 4), ``f`` = dy/dt at ``y``."""
         n = y.size
@@ -42,7 +42,7 @@ if nb is not None:
             h1 = (0.01 / max(d1, d2)) ** (1.0 / 5.0)
         return min(100 * h0, h1, t_bound)
 
-    @nb.njit(**JIT)
+    @nb.njit(**INLINE)
     def adapt(h_abs, error_norm, exponent, rejected):
         """The next trial step after a step of size ``h_abs`` with ``error_norm`` (scipy's controller).
 

@@ -10,7 +10,7 @@ polynomial).
 from __future__ import annotations
 
 from ...core import kernel
-from ._options import JIT, nb
+from ._options import INLINE, JIT, nb
 
 __all__ = ["dense_eval", "ground_time", "emit_samples", "close_samples"]
 
@@ -28,7 +28,7 @@ if nb is not None:
         for i in range(y_old.size):
             out[i] = y_old[i] + h * (q[i, 0] * p1 + q[i, 1] * p2 + q[i, 2] * p3 + q[i, 3] * p4)
 
-    @nb.njit(**JIT)
+    @nb.njit(**INLINE)
     def ground_time(y, y_new, q, h, t, t_new, yd):
         """(the step's end, whether it is the ground): the time the altitude ``y[I_H]`` reaches
         0 on the dense output of a step from ``t`` to ``t_new`` that crosses it (bisection)."""
@@ -46,7 +46,7 @@ if nb is not None:
                 hi = mid
         return hi, True
 
-    @nb.njit(**JIT)
+    @nb.njit(**INLINE)
     def emit_samples(y, q, h, t, t_end_step, t_bound, dt, next_k, samples, n_samp):
         """Write the samples t_k = k dt of a step from ``t`` to ``t_end_step`` (k from ``next_k``).
 
@@ -62,7 +62,7 @@ if nb is not None:
             next_k += 1
         return n_samp, next_k, False
 
-    @nb.njit(**JIT)
+    @nb.njit(**INLINE)
     def close_samples(end, t, dt, next_k, samples, n_samp):
         """The end state ``end`` at ``t`` as the last sample (as Trajectory does), unless it is one already.
 

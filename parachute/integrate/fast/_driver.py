@@ -19,7 +19,7 @@ from ._kernels import evaluate, fun
 from ._options import (JIT, REASON_DURATION, REASON_GROUND, STATUS_BUFFER_FULL, STATUS_NONFINITE, STATUS_OK,
                        STATUS_STEP_BUDGET, STATUS_STEP_COLLAPSE, STATUS_STOPPED, nb)  # fmt: skip
 from ._rk45 import EXPONENT, rk45_dense, rk45_step
-from ._ros34pw2 import W_EXPONENT, couple, hermite_dense, ros34pw2_step, takes_stiff_step
+from ._ros34pw2 import N_SPEEDS, W_EXPONENT, couple, hermite_dense, ros34pw2_step, takes_stiff_step
 
 __all__ = ["integrate", "many", "sample_rows"]
 
@@ -49,10 +49,10 @@ if nb is not None:
         t = 0.0
         f = np.empty(n)
         evaluate(rhs, kid, y, pk, ap, ep, f)
-        m = max(sp.size - 1, 0)
+        m = N_SPEEDS
         gm, qm, cm = np.zeros((3, m)), np.zeros((m, 3)), np.zeros((3, 3))  # the stiff part's T = -D Q G
         stiff = takes_stiff_step(y, pk, ep, control[2], sp, gm, qm, cm)
-        sw = (sp, pk[sp[0]] if stiff else 0.0, gm, qm, cm, np.empty((3, 3)), np.empty(n), np.empty(3))
+        sw = (pk[sp[0]] if stiff else 0.0, gm, qm, cm, np.empty((3, 3)), np.empty(n), np.empty(3))
         exponent = W_EXPONENT if stiff else EXPONENT
         h_abs = initial_step(rhs, kid, y, f, pk, ap, ep, t_bound, rtol, atol)
         ys, y_new, f_new, yd = np.empty(n), np.empty(n), np.empty(n), np.empty(n)

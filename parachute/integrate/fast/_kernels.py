@@ -4,8 +4,9 @@ A kernel joins with its model's one registration (:func:`parachute.systems.regis
 the integrator receives a registered kernel as a first-class function (:func:`compiled_rhs`),
 while the two built-in kernels are called directly so that they inline.  The stiff part of
 a kernel, when its registration carries one (:class:`~parachute.systems.registry.StiffPart`),
-reaches the integrator as the vector :func:`stiff_part` and the compiled coupling
-:func:`stiff_coupling`.
+reaches the integrator as the vector :func:`stiff_part` (empty for a kernel without one) and,
+as compile-time constants, the registered coupling :data:`stiff_coupling` and speeds
+:data:`STIFF_SPEEDS`.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from ._options import FASTMATH, JIT, nb
 
 __all__ = [
     "jitable", "adopt_kernel", "compiled_rhs", "stiff_kernel_id", "stiff_part", "with_kernel", "rhs_arg",
-    "stamp_files", "KERNEL_SIGNATURE", "STIFF_KERNEL", "stiff_coupling", "evaluate", "fun", "aero_k",
+    "stamp_files", "KERNEL_SIGNATURE", "STIFF_KERNEL", "stiff_coupling", "STIFF_SPEEDS", "evaluate", "fun", "aero_k",
 ]  # fmt: skip
 
 #: Modules whose functions :func:`jitable` registered.
@@ -190,7 +191,7 @@ def stiff_kernel_id() -> int:
 
 @functools.lru_cache(maxsize=None)
 def stiff_part(kernel_id: float) -> np.ndarray:
-    """The stiff part of kernel ``kernel_id`` as the integrator reads it: [damping index, speeds...].
+    """The stiff part of kernel ``kernel_id`` as the integrator receives it: [D's index], or empty.
 
     Parameters
     ----------
@@ -200,14 +201,16 @@ def stiff_part(kernel_id: float) -> np.ndarray:
     Returns
     -------
     numpy.ndarray of int64
-        Empty when the kernel's registration has no
-        :class:`~parachute.systems.registry.StiffPart`, or when it is not the built-in kernel
-        whose coupling the integrator inlines (:func:`stiff_kernel_id`): such a run takes RK45.
+        The index of the damping coefficient D in the kernel's vector ``p[1:]``
+        (:attr:`parachute.systems.registry.StiffPart.damping`) when the kernel's registration
+        has a :class:`~parachute.systems.registry.StiffPart` and it is the built-in kernel
+        whose coupling the integrator inlines (:func:`stiff_kernel_id`); empty otherwise,
+        and such a run takes RK45.  The part's coupling and speeds are compile-time
+        constants of the stiff step (:data:`stiff_coupling`, :data:`STIFF_SPEEDS`).
     """
     if float(kernel_id) != float(STIFF_KERNEL):
         return np.zeros(0, dtype=np.int64)
-    stiff = registry.entry_of_kernel(kernel_id).stiff
-    return np.array([stiff.damping, *stiff.speeds], dtype=np.int64)
+    return np.array([registry.entry_of_kernel(kernel_id).stiff.damping], dtype=np.int64)
 
 
 def with_kernel(ps):
@@ -299,7 +302,7 @@ def kernel_stamp() -> tuple:
     for path in FILES:
         st = os.stat(path)
         out.append(file_hash(path, st.st_mtime, st.st_size))
-    return (*out, f"{stiff_coupling.__module__}.{stiff_coupling.__qualname__}")
+    return (*out, f"{stiff_coupling.__module__}.{stiff_coupling.__qualname__}", tuple(STIFF_SPEEDS.tolist()))
 
 
 def install_cache_locators() -> None:
@@ -347,6 +350,9 @@ STIFF_KERNEL = stiff_kernel_id()
 #: Its registered coupling (:attr:`parachute.systems.registry.StiffPart.coupling`), compiled where
 #: the stiff step calls it.
 stiff_coupling = registry.entry_of_kernel(STIFF_KERNEL).stiff.coupling
+#: Its registered generalized speeds (:attr:`parachute.systems.registry.StiffPart.speeds`),
+#: compile-time constants of the stiff step: a run-time index vector measured 1.35x slower.
+STIFF_SPEEDS = np.array(registry.entry_of_kernel(STIFF_KERNEL).stiff.speeds, dtype=np.int64)
 
 if nb is not None:
     install_cache_locators()

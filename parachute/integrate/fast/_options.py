@@ -18,7 +18,7 @@ except ImportError:  # pragma: no cover - optional extra
     nb = None
 
 __all__ = [
-    "nb", "FASTMATH", "JIT", "SUMMARY_FIELDS", "STATUS_OK", "STATUS_STEP_COLLAPSE", "STATUS_NONFINITE",
+    "nb", "FASTMATH", "JIT", "INLINE", "SUMMARY_FIELDS", "STATUS_OK", "STATUS_STEP_COLLAPSE", "STATUS_NONFINITE",
     "STATUS_BUFFER_FULL", "STATUS_STEP_BUDGET", "STATUS_STOPPED", "MAX_STEPS", "STATUS_MESSAGES",
     "REASON_DURATION", "REASON_GROUND", "STIFF_STEP_BELOW", "METHODS", "available", "control_vector",
 ]  # fmt: skip
@@ -32,6 +32,12 @@ __all__ = [
 #: paths must pass under either setting.
 FASTMATH = {"contract", "reassoc", "arcp", "afn", "nsz"} if os.environ.get("PARACHUTE_NUMBA_FASTMATH") == "1" else False
 JIT = {"cache": True, "fastmath": FASTMATH}
+#: The options of the integrator's parts that its loop inlines (numba IR inlining): the step
+#: functions, the controller, the dense sampling and the ground event.  Called as separate
+#: functions they made the loop 8-18 % slower (each call passes a dozen arrays and counts
+#: their references; ``benchmarks/bench_split.py``); inlined, the loop is the one function
+#: it was before the split.
+INLINE = dict(JIT, inline="always")
 
 #: Columns of the per-run summary array returned by ``solve_many``.
 SUMMARY_FIELDS = kernel.SUMMARY_FIELDS

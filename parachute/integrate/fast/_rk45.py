@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._kernels import evaluate
-from ._options import JIT, nb
+from ._options import INLINE, nb
 
 __all__ = ["C", "A", "B", "E", "P", "ERROR_ESTIMATOR_ORDER", "EXPONENT", "rk45_step", "rk45_dense"]
 
@@ -43,7 +43,7 @@ EXPONENT = -1.0 / (ERROR_ESTIMATOR_ORDER + 1)
 
 if nb is not None:
 
-    @nb.njit(**JIT)
+    @nb.njit(**INLINE)
     def rk45_step(rhs, kid, pk, ap, ep, y, f, h, rtol, atol, k, ys, y_new, f_new, sw):
         """One RK45 step of size ``h`` from ``y`` (its derivative ``f``): scipy's ``rk_step``.
 
@@ -102,7 +102,7 @@ if nb is not None:
                 finite = False
         return np.sqrt(err2 / n), finite
 
-    @nb.njit(**JIT)
+    @nb.njit(**INLINE)
     def rk45_dense(k, q):
         """Fill ``q`` (n, 4) with the step's quartic dense output, Q = K^T P (scipy ``RkDenseOutput``).
 

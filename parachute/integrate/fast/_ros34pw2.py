@@ -8,10 +8,11 @@ registration (:class:`parachute.systems.registry.StiffPart`): T = -D Q G on the 
 speeds it names, solved by Woodbury through the 3 x 3 matrix C = G Q (for the two-body
 model, its joint damper, :func:`parachute.core.kernel9.damper_coupling`).
 
-The stiff work ``sw`` the step receives is ``(sp, dj, gm, qm, cm, em, gsum, v3)``: the stiff
-part [damping index, speeds...] (:func:`parachute.integrate.fast._kernels.stiff_part`), D,
+The stiff work ``sw`` the step receives is ``(dj, gm, qm, cm, em, gsum, v3)``: D (read at
+the index the run-time vector :func:`parachute.integrate.fast._kernels.stiff_part` gives),
 G (3, m), Q (m, 3), C (3, 3), and work for E = (I + h g D C)^-1, the stage sums and a
-3-vector.
+3-vector.  The coupling and the m speeds are those of the registration, compile-time
+constants (:data:`SPEEDS`).
 """
 
 from __future__ import annotations
@@ -19,8 +20,8 @@ from __future__ import annotations
 import numpy as np
 
 from ...core import kernel
-from ._kernels import evaluate, stiff_coupling
-from ._options import JIT, STIFF_STEP_BELOW, nb
+from ._kernels import STIFF_SPEEDS, evaluate, stiff_coupling
+from ._options import INLINE, JIT, STIFF_STEP_BELOW, nb
 
 __all__ = ["W_GAMMA", "WA", "WC", "WB", "WE", "W_EXPONENT", "ros34pw2_step", "hermite_dense", "takes_stiff_step",
            "couple"]  # fmt: skip
@@ -43,10 +44,14 @@ WE = WB - np.array([0.37810903145819369, -0.096042292212423178, 0.5, 0.217933260
 #: The step-size controller's exponent: the embedded solution is of order 2.
 W_EXPONENT = -1.0 / 3.0
 I_H = kernel.I_H
+#: The generalized speeds of the inlined stiff part (its registration's ``speeds``), a
+#: compile-time constant of the stiff step like its coupling.
+SPEEDS = STIFF_SPEEDS
+N_SPEEDS = SPEEDS.size
 
 if nb is not None:
 
-    @nb.njit(**JIT)
+    @nb.njit(**INLINE)
     def couple(y, pk, ep, gm, qm, cm):
         """Fill G, Q and C of the registered stiff part at the state ``y``, the density at its altitude."""
         stiff_coupling(y, pk, kernel.density(ep, y[I_H]), gm, qm, cm)
@@ -69,20 +74,19 @@ if nb is not None:
         return 3.3 < rate * STIFF_STEP_BELOW
 
     @nb.njit(**JIT)
-    def w_solve(hgd, sp, gm, qm, em, r, v3):
+    def w_solve(hgd, gm, qm, em, r, v3):
         """r := (I + hgd Q G)^-1 r on the generalized speeds (Woodbury: r - hgd Q E G r,
         E = (I + hgd C)^-1 given in ``em``), the other states unchanged."""
-        m = sp.size - 1
         for i in range(3):
             acc = 0.0
-            for j in range(m):
-                acc += gm[i, j] * r[sp[1 + j]]
+            for j in range(N_SPEEDS):
+                acc += gm[i, j] * r[SPEEDS[j]]
             v3[i] = acc
         e0 = em[0, 0] * v3[0] + em[0, 1] * v3[1] + em[0, 2] * v3[2]
         e1 = em[1, 0] * v3[0] + em[1, 1] * v3[1] + em[1, 2] * v3[2]
         e2 = em[2, 0] * v3[0] + em[2, 1] * v3[1] + em[2, 2] * v3[2]
-        for j in range(m):
-            r[sp[1 + j]] -= hgd * (qm[j, 0] * e0 + qm[j, 1] * e1 + qm[j, 2] * e2)
+        for j in range(N_SPEEDS):
+            r[SPEEDS[j]] -= hgd * (qm[j, 0] * e0 + qm[j, 1] * e1 + qm[j, 2] * e2)
 
     @nb.njit(**JIT)
     def w_matrix(h, dj, cm, em):
@@ -112,22 +116,21 @@ if nb is not None:
             gsum[i] = gacc
 
     @nb.njit(**JIT)
-    def w_stage_finish(h, dj, hgd, sp, gm, qm, em, gsum, ks, v3):
+    def w_stage_finish(h, dj, hgd, gm, qm, em, gsum, ks, v3):
         """Stage k_s from ``ks`` = f(stage state): (I - h g T)^-1 (h f + h T gsum),
         T v = -D Q (G v) on the generalized speeds (Woodbury, :func:`w_solve`)."""
-        m = sp.size - 1
         for i in range(3):
             acc = 0.0
-            for j in range(m):
-                acc += gm[i, j] * gsum[sp[1 + j]]
+            for j in range(N_SPEEDS):
+                acc += gm[i, j] * gsum[SPEEDS[j]]
             v3[i] = acc
         for i in range(ks.size):
             ks[i] *= h
-        for j in range(m):
-            ks[sp[1 + j]] -= h * dj * (qm[j, 0] * v3[0] + qm[j, 1] * v3[1] + qm[j, 2] * v3[2])
-        w_solve(hgd, sp, gm, qm, em, ks, v3)
+        for j in range(N_SPEEDS):
+            ks[SPEEDS[j]] -= h * dj * (qm[j, 0] * v3[0] + qm[j, 1] * v3[1] + qm[j, 2] * v3[2])
+        w_solve(hgd, gm, qm, em, ks, v3)
 
-    @nb.njit(**JIT)
+    @nb.njit(**INLINE)
     def ros34pw2_step(rhs, kid, pk, ap, ep, y, f, h, rtol, atol, k, ys, y_new, f_new, sw):
         """One ROS34PW2 step of size ``h`` from ``y``, T the stiff part at the step's start.
 
@@ -154,16 +157,16 @@ if nb is not None:
             The RMS norm of the embedded error scaled by ``atol + max(|y|, |y_new|) rtol``,
             and whether ``f_new`` is finite.
         """
-        sp, dj, gm, qm, cm, em, gsum, v3 = sw
+        dj, gm, qm, cm, em, gsum, v3 = sw
         n = y.size
         k[0, :] = f
         hgd = w_matrix(h, dj, cm, em)
         w_stage_state(0, y, k, ys, gsum)
-        w_stage_finish(h, dj, hgd, sp, gm, qm, em, gsum, k[0], v3)
+        w_stage_finish(h, dj, hgd, gm, qm, em, gsum, k[0], v3)
         for s in range(1, 4):  # one call site of the right-hand side for the stages
             w_stage_state(s, y, k, ys, gsum)
             evaluate(rhs, kid, ys, pk, ap, ep, k[s])
-            w_stage_finish(h, dj, hgd, sp, gm, qm, em, gsum, k[s], v3)
+            w_stage_finish(h, dj, hgd, gm, qm, em, gsum, k[s], v3)
         for i in range(n):
             y_new[i] = y[i] + WB[0] * k[0, i] + WB[1] * k[1, i] + WB[2] * k[2, i] + WB[3] * k[3, i]
         evaluate(rhs, kid, y_new, pk, ap, ep, f_new)
@@ -180,7 +183,7 @@ if nb is not None:
                 finite = False
         return np.sqrt(err2 / n), finite
 
-    @nb.njit(**JIT)
+    @nb.njit(**INLINE)
     def hermite_dense(y, y_new, f, f_new, h, q):
         """Fill ``q`` with the cubic Hermite of y, f at both ends, in RK45's [x, x^2, x^3, x^4] form."""
         for i in range(y.size):
