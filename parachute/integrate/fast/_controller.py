@@ -23,7 +23,7 @@ if nb is not None:
         """The root mean square of ``x``."""
         return np.sqrt(np.sum(x * x) / x.size)
 
-    @nb.njit(**INLINE)
+    @nb.njit(**JIT)
     def initial_step(rhs, kid, y, f, pk, ap, ep, t_bound, rtol, atol):
         """The first step's size [s] (scipy ``select_initial_step``, order 4), ``f`` = dy/dt at ``y``."""
         n = y.size

@@ -62,7 +62,7 @@ if nb is not None:
             next_k += 1
         return n_samp, next_k, False
 
-    @nb.njit(**INLINE)
+    @nb.njit(**JIT)
     def close_samples(end, t, dt, next_k, samples, n_samp):
         """The end state ``end`` at ``t`` as the last sample (as Trajectory does), unless it is one already.
 

@@ -32,11 +32,12 @@ __all__ = [
 #: paths must pass under either setting.
 FASTMATH = {"contract", "reassoc", "arcp", "afn", "nsz"} if os.environ.get("PARACHUTE_NUMBA_FASTMATH") == "1" else False
 JIT = {"cache": True, "fastmath": FASTMATH}
-#: The options of the integrator's parts that its loop inlines (numba IR inlining): the step
-#: functions, the controller, the dense sampling and the ground event.  Called as separate
-#: functions they made the loop 8-18 % slower (each call passes a dozen arrays and counts
-#: their references; ``benchmarks/bench_split.py``); inlined, the loop is the one function
-#: it was before the split.
+#: The options of the integrator's parts that its loop inlines (numba IR inlining), those it
+#: calls at every step: the step functions, the step-size factor, the dense output, the
+#: samples and the ground event.  Called as separate functions they made the loop 8-18 %
+#: slower (each call passes a dozen arrays; ``benchmarks/bench_split.py``); the parts called
+#: once a run (the initial step, the last sample) stay calls: inlining them too cost 1.35-1.6x
+#: the cold compile for no measured speed.
 INLINE = dict(JIT, inline="always")
 
 #: Columns of the per-run summary array returned by ``solve_many``.

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ._kernels import evaluate
-from ._options import INLINE, nb
+from ._options import INLINE, JIT, nb
 
 __all__ = ["C", "A", "B", "E", "P", "ERROR_ESTIMATOR_ORDER", "EXPONENT", "rk45_step", "rk45_dense"]
 
