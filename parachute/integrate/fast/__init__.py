@@ -98,3 +98,6 @@ REASON_GROUND = REASON_GROUND  # noqa: PLW0127 - from ._options
 STIFF_STEP_BELOW = STIFF_STEP_BELOW  # noqa: PLW0127 - from ._options
 #: :func:`solve_one`'s ``method``: choose by :data:`STIFF_STEP_BELOW`, RK45, or ROS34PW2.
 METHODS = METHODS  # noqa: PLW0127 - from ._options
+#: Signature of every compiled right-hand side: ``rhs(x, p, rho, g, cn, ct, out)`` (a numba
+#: signature; ``None`` without numba).
+KERNEL_SIGNATURE = KERNEL_SIGNATURE  # noqa: PLW0127 - from ._kernels
