@@ -50,9 +50,9 @@ REFUSE = {
     "analysis.sweep.batch.ParameterBatch.from_base": lambda: __import__("parachute.analysis.sweep").analysis.sweep
     .ParameterBatch.from_base(_baseline(), bogus=np.ones(2)),
     "analysis.sweep.batch.ParameterBatch.replace": lambda: _batch().replace(bogus=np.ones(2)),
-    "integrate.simulate.run_preset": lambda: __import__("parachute.integrate.simulate").integrate.simulate
+    "integrate.simulate.starts.run_preset": lambda: __import__("parachute.integrate.simulate").integrate.simulate
     .run_preset("baseline", duration=0.1, bogus=1),
-    "integrate.simulate.section4_start": lambda: __import__("parachute.integrate.simulate").integrate.simulate
+    "integrate.simulate.starts.section4_start": lambda: __import__("parachute.integrate.simulate").integrate.simulate
     .section4_start(0.01, bogus=1.0),
     "repro.runs.mars_descent": lambda: __import__("parachute.repro.runs").repro.runs.mars_descent(bogus=1),
     "studies.ensemble.streaming.montecarlo": lambda: __import__("parachute.studies.ensemble").studies.ensemble
