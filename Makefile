@@ -94,7 +94,7 @@ book: venv $(MATHJAX_DIR)/mathjax/tex-chtml.js webviewer
 ## by headless Chromium (tools/pdf.py); no LaTeX needed
 pdf: venv $(MATHJAX_DIR)/mathjax/tex-chtml.js webviewer
 	$(VENV)/bin/jupyter-book build . --builder singlehtml -W -n --keep-going
-	$(PY) tools/pdf.py --html _build/singlehtml --out _build/pdf/parachute.pdf
+	$(PY) tools/pdf.py --html _build/singlehtml --out _build/pdf/parachute.pdf --min-pages 300
 
 ## serve the built book on 127.0.0.1 (browsers refuse the viewer's wasm from file://)
 serve:

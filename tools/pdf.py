@@ -8,7 +8,7 @@ and nothing from the network: the theme, MathJax and the fonts are all in the bu
 
 Usage: ``python tools/pdf.py [--html _build/singlehtml] [--out _build/pdf/parachute.pdf]``.
 Exit 2 when the single-page build or Chromium is missing; 1 when a request failed or left the
-machine while the page loaded.
+machine while the page loaded, or the PDF has fewer than ``--min-pages`` pages.
 """
 
 from __future__ import annotations
@@ -30,13 +30,33 @@ def page_count(pdf: bytes) -> int:
     return len(re.findall(rb"/Type\s*/Page(?![s\w])", pdf))
 
 
+def _page(html: Path) -> str | None:
+    """The single page's path under ``html``: Jupyter Book writes it as the root's name
+    (``book/intro.html``) and an ``index.html`` that only redirects there."""
+    index = html / "index.html"
+    if not index.is_file():
+        return None
+    m = re.search(r'http-equiv="Refresh" content="0; url=([^"]+)"', index.read_text(encoding="utf-8"))
+    target = m.group(1) if m else "index.html"
+    if not (html / target).is_file():
+        return None
+    if "/" in target:
+        # Sphinx writes the page's links relative to the build's root (``_static/...``), not to the
+        # folder the page lands in: read a copy of it at the root, where those links resolve
+        (html / "_single.html").write_bytes((html / target).read_bytes())
+        return "_single.html"
+    return target
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--html", default="_build/singlehtml", help="the single-page build (default %(default)s)")
     ap.add_argument("--out", default="_build/pdf/parachute.pdf", help="the PDF to write (default %(default)s)")
+    ap.add_argument("--min-pages", type=int, default=1, help="fail (exit 1) below this many pages (default %(default)s)")
     args = ap.parse_args(argv)
     html, out = Path(args.html), Path(args.out)
-    if not (html / "index.html").is_file():
+    page = _page(html)
+    if page is None:
         print(f"pdf: no {html / 'index.html'}: run `jupyter-book build . --builder singlehtml` (make pdf does)",
               file=sys.stderr)
         return 2
@@ -47,9 +67,11 @@ def main(argv=None) -> int:
     failed, away = [], []
     with browser.serve(html) as base, browser.launch() as ctx:
         pg = ctx.new_page()
-        pg.on("requestfailed", lambda r: failed.append(f"{r.url} {r.failure}"))
+        # the single page has no search index (the theme asks for one anyway): not part of the print
+        pg.on("requestfailed", lambda r: None if r.url.endswith("/searchindex.js")
+              else failed.append(f"{r.url} {r.failure}"))  # fmt: skip
         pg.on("request", lambda r: away.append(r.url) if not browser.is_local(r.url) else None)
-        pg.goto(f"{base}/index.html", wait_until="load", timeout=300_000)
+        pg.goto(f"{base}/{page}", wait_until="load", timeout=300_000)
         pg.evaluate("() => (window.MathJax && MathJax.startup && MathJax.startup.promise) "
                     "? MathJax.startup.promise.then(() => true) : true")  # fmt: skip
         pg.emulate_media(media="print")
@@ -59,8 +81,13 @@ def main(argv=None) -> int:
     if failed or away:
         print(f"pdf: {len(failed)} failed and {len(away)} off-machine requests: {(failed + away)[:5]}", file=sys.stderr)
         return 1
+    pages = page_count(pdf)
+    if pages < args.min_pages:
+        print(f"pdf: only {pages} pages, fewer than --min-pages {args.min_pages}: the book did not print whole",
+              file=sys.stderr)
+        return 1
     out.write_bytes(pdf)
-    print(f"pdf: wrote {out} ({page_count(pdf)} pages, {len(pdf) / 1e6:.1f} MB)")
+    print(f"pdf: wrote {out} ({pages} pages, {len(pdf) / 1e6:.1f} MB)")
     return 0
 
 
