@@ -47,12 +47,30 @@ class ParameterBatch:
     __slots__ = ("_cols", "n")
 
     @classmethod
-    def _trusted(cls, columns: dict[str, np.ndarray]) -> "ParameterBatch":
-        """A batch from columns known to be valid (subsets, repeats, new C_Nα values)."""
+    def trusted(cls, columns: dict[str, np.ndarray]) -> "ParameterBatch":
+        """A batch from columns known to be valid, without checking them again.
+
+        For columns derived from a valid batch (its subsets, repeats, or finite trial C_Nα
+        values inside a valid bracket): a root search builds thousands of them.
+
+        Parameters
+        ----------
+        columns : dict of str to numpy.ndarray
+            Every field of :data:`FIELDS`, each a float array of one length.
+
+        Returns
+        -------
+        ParameterBatch
+        """
         self = object.__new__(cls)
         self._cols = columns
         self.n = next(iter(columns.values())).size
         return self
+
+    @property
+    def columns(self) -> dict[str, np.ndarray]:
+        """The batch's columns, field name to array (a new dict; the arrays are the batch's own)."""
+        return dict(self._cols)
 
     def __init__(self, columns: Mapping[str, object]):
         unknown = set(columns) - set(FIELDS)
@@ -167,7 +185,7 @@ class ParameterBatch:
         -------
         ParameterBatch
         """
-        return ParameterBatch._trusted({k: v[index] for k, v in self._cols.items()})
+        return ParameterBatch.trusted({k: v[index] for k, v in self._cols.items()})
 
     def repeat(self, times: int) -> "ParameterBatch":
         """Each set repeated ``times`` times in a row (set i at rows i*times ... i*times+times-1).
@@ -181,7 +199,7 @@ class ParameterBatch:
         -------
         ParameterBatch
         """
-        return ParameterBatch._trusted({k: np.repeat(v, times) for k, v in self._cols.items()})
+        return ParameterBatch.trusted({k: np.repeat(v, times) for k, v in self._cols.items()})
 
     def params(self, i: int) -> Parachute:
         """Set ``i`` as a :class:`Parachute`.

@@ -53,9 +53,9 @@ def max_real_long_many(batch: ParameterBatch, eq: EquilibriumBatch | None = None
 
 
 def _max_real_at(batch: ParameterBatch, cn_alpha: np.ndarray) -> np.ndarray:
-    cols = dict(batch._cols)
+    cols = batch.columns
     cols["cn_alpha"] = np.asarray(cn_alpha, dtype=float)  # finite trial values: still valid
-    return max_real_long_many(ParameterBatch._trusted(cols))
+    return max_real_long_many(ParameterBatch.trusted(cols))
 
 
 def min_cn_alpha_many(
@@ -121,7 +121,7 @@ def _max_real_of(cn_alpha, *columns):
     """
     cols = {f: np.ravel(c) for f, c in zip(FIELDS, columns)}
     cols["cn_alpha"] = np.ravel(cn_alpha)  # finite trial values in a valid bracket: still valid
-    return max_real_long_many(ParameterBatch._trusted(cols)).reshape(np.shape(cn_alpha))
+    return max_real_long_many(ParameterBatch.trusted(cols)).reshape(np.shape(cn_alpha))
 
 
 def _boundary_chunk(sub: ParameterBatch, grid: np.ndarray, xtol: float) -> np.ndarray:
@@ -135,7 +135,7 @@ def _boundary_chunk(sub: ParameterBatch, grid: np.ndarray, xtol: float) -> np.nd
     rows = np.nonzero(found)[0]
     i = np.argmax(cross[rows], axis=1)  # the first + -> - bracket
     part = sub.take(rows)
-    out[rows] = bracketed_roots(_max_real_of, grid[i], grid[i + 1], tuple(part._cols[f] for f in FIELDS), xtol)
+    out[rows] = bracketed_roots(_max_real_of, grid[i], grid[i + 1], tuple(part.columns[f] for f in FIELDS), xtol)
     return out
 
 
