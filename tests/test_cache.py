@@ -119,7 +119,7 @@ def test_the_gap_closure_holds_what_the_old_hand_list_missed():
 
 def test_function_level_and_string_imports_count():
     # simulate imports fast inside functions; params names twobody only as a string
-    assert "integrate.fast" in _ast_imports("integrate.simulate")
+    assert "integrate.fast" in _ast_imports("integrate.simulate.core")
     assert "systems.twobody" in _ast_imports("systems.registry")
     # a registry's lazy import by name (the package has none left; a user's module may)
     assert "systems.twobody" in cache._imported("model.params", ast.parse('X = "parachute.systems.twobody"'))

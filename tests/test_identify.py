@@ -529,6 +529,9 @@ def test_a_run_that_fails_is_reported_where_it_stopped(measured, capsys, monkeyp
 
     from parachute.integrate import fast
 
+    # the budget as the batch runs read it (fast is a package: its part _batch) and as the
+    # failed run's re-flight reads it (fast.MAX_STEPS)
+    monkeypatch.setattr(fast._batch, "MAX_STEPS", 40)
     monkeypatch.setattr(fast, "MAX_STEPS", 40)
     rc = main(["identify", str(measured), "--preset", "eaton-comparison", "--free", "k11",
                "--start", "q=0,theta_deg=30", "--restarts", "0"])  # fmt: skip
@@ -554,6 +557,9 @@ def test_a_multiple_shooting_run_that_fails_is_reported_where_it_stopped(measure
 
     from parachute.integrate import fast
 
+    # the budget as the batch runs read it (fast is a package: its part _batch) and as the
+    # failed run's re-flight reads it (fast.MAX_STEPS)
+    monkeypatch.setattr(fast._batch, "MAX_STEPS", 40)
     monkeypatch.setattr(fast, "MAX_STEPS", 40)
     rc = main(["identify", str(measured), "--preset", "eaton-comparison", "--free", "k11",
                "--start", "q=0,theta_deg=30", "--method", "multiple-shooting"])  # fmt: skip
