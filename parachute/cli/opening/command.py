@@ -1,4 +1,4 @@
-"""``parachute open`` itself: the opening of a preset (:func:`preset_opening`), the command and
+"""``parachute open`` itself: the opening of a preset (:func:`parachute.cli.opening.preset_opening`), the command and
 its parser."""
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """``parachute open``'s inputs: the reefing schedule, the spread of ``--draws``, where each input
-comes from (:func:`opening_inputs`), and the flags the checks name."""
+comes from (:func:`parachute.cli.opening.opening_inputs`), and the flags the checks name."""
 
 from __future__ import annotations
 

@@ -1,7 +1,8 @@
 """The starts of the runs: a preset's model and initial state, the paper's Section IV cases.
 
-:func:`run_preset` flies a preset from its printed start; :func:`section4_start`,
-:data:`PITCHING_CASES` and :func:`limit_cycle_amplitude` define Section IV's pitching runs
+:func:`parachute.integrate.simulate.run_preset` flies a preset from its printed start;
+:func:`parachute.integrate.simulate.section4_start`, :data:`parachute.integrate.simulate.PITCHING_CASES`
+and :func:`parachute.integrate.simulate.limit_cycle_amplitude` define Section IV's pitching runs
 once (Figs. 8-11), for :mod:`parachute.repro.runs`, the gap engine and the sensitivity study.
 """
 
