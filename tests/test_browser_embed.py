@@ -115,6 +115,14 @@ def test_reader_blueprint_rejects_bad_input():
         webviewer.reader_blueprint(["a"], plots=["nope"])
     with pytest.raises(ValueError, match="distance"):
         webviewer.reader_blueprint(["a"], distance=-1.0)
+    with pytest.raises(ValueError, match="at most 8 characters"):
+        webviewer.reader_blueprint(["with apparent inertia", "b"])  # cut to "with ap..." at 400 px
+
+
+def test_every_view_title_fits_at_400px():
+    """The panels' titles (plots and paths) are as short as the followed runs' names must be."""
+    assert all(len(label) <= webviewer.MAX_TITLE_CHARS for label in webviewer.READER_PLOTS.values())
+    assert len("paths") <= webviewer.MAX_TITLE_CHARS
 
 
 @pytest.mark.parametrize("duration, speed", [(0.0, 1.0), (20.0, 1.0), (60.0, 5.0), (100.0, 5.0),

@@ -103,6 +103,21 @@ def test_mars_split_values():
     assert s.payload_radius == pytest.approx(1.710, abs=5e-4)
 
 
+def test_payload_sphere_of_a_rigid_set_is_the_split():
+    """The viewer's payload (no confluence needed) is the two-body split's, for both presets."""
+    from parachute.systems.twobody import payload_sphere
+
+    for rigid, two in ((BASE9.rigid(), BASE9), (MARS9.rigid(), MARS9)):
+        s = split(two)
+        # the same three operations on the same doubles, whatever confluence the split used
+        assert payload_sphere(rigid) == (s.distance, s.payload_radius)
+        assert payload_sphere(two) == (s.distance, s.payload_radius)
+    # no sphere: I_zz above I_yy puts no payload below O, and a K_1 of zero none at all
+    assert payload_sphere(BASE9.rigid().replace(izz=2 * BASE9.iyy)) is None
+    with pytest.raises(TypeError, match="must be a Parachute"):
+        payload_sphere({"mass": 1.0})
+
+
 @pytest.mark.parametrize(
     "changes,match",
     [({"confluence": 50.0}, "confluence must be <"), ({"confluence": -1.0}, "confluence must be > 0"),

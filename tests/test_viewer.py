@@ -205,6 +205,19 @@ def test_payload_pose_from_the_frame_is_the_kernels(two_body):
     np.testing.assert_allclose(np.linalg.norm(pose["quaternion"], axis=1), 1.0, atol=1e-14)
 
 
+def test_payload_is_drawn_to_scale(recording):
+    """A run with its parameters draws the payload as the sphere of its split, at its centre."""
+    from parachute.systems.twobody import payload_sphere
+
+    path, run = recording
+    d, r = payload_sphere(run.params)
+    (sizes,) = _logged(path, "/runs/stable/body/payload", "Ellipsoids3D:half_sizes")
+    (centres,) = _logged(path, "/runs/stable/body/payload", "Ellipsoids3D:centers")
+    # float32 storage: half an ulp of numbers below 16 is under 1e-6
+    np.testing.assert_allclose(sizes, [[r, r, r]], rtol=0, atol=1e-6)
+    np.testing.assert_allclose(centres, [[0.0, 0.0, d]], rtol=0, atol=1e-6)
+
+
 def test_rigid_file_has_no_payload_pose(tmp_path):
     """A 6-DoF file is drawn as before: one body, the payload box on it, no riser."""
     from parachute.cli.app import main

@@ -9,7 +9,8 @@ Only this module imports ``rerun``.  A recording holds, per run, under
   the 3-2-1 attitude as an xyzw quaternion, rerun's order), with children drawn
   from the run's parameters: the canopy shell (an ellipsoid of semi-axes a, a, c;
   for presets without Table 6 shape, a hemisphere-like shell of diameter D_P),
-  the suspension lines to the payload at z_CG, the payload, and body axes;
+  the suspension lines to the payload, the payload (to scale: the sphere of the system's
+  split, :func:`parachute.systems.twobody.payload_sphere`), and body axes;
 * ``velocity``: the velocity vector of O in NED;
 * ``trail``: the path so far (static line strip);
 * for a two-body run (a frame with :data:`parachute.integrate.simulate.PAYLOAD_COLUMNS`):
@@ -153,17 +154,25 @@ def _x_server_missing(display: str) -> str:
 
 
 def _geometry(params, shape: tuple[float, float] | None):
-    """Canopy semi-axes (a, c) at the run's D_P and the payload's distance below O.
+    """Canopy semi-axes (a, c), the payload's distance below O and its radius [m].
 
-    The payload is drawn at z_CG: it carries nearly all the mass.
+    The payload is the sphere of the system's split (:func:`parachute.systems.twobody.payload_sphere`):
+    drawn to scale, at its centre d = (I_yy − I_zz) / K_1 below O.  A parameter set with no
+    such split (its payload is no sphere) draws a marker cube at z_CG instead, sized for
+    visibility (0.06 a + 0.3 m), not to scale: the radius returned is then None.
     """
+    from ..systems.twobody import payload_sphere
+
     d = params.diameter
     if shape is None:
         a, c = d / 2, 0.35 * d  # a shallow shell of the projected diameter
     else:
         a0, c0 = shape
         a, c = d / 2, d / 2 * c0 / a0  # the given proportions at the run's D_P
-    return a, c, params.z_cg
+    sphere = payload_sphere(params)
+    if sphere is None:
+        return a, c, params.z_cg, None
+    return a, c, sphere[0], sphere[1]
 
 
 def entity_path(name: str) -> str:
@@ -354,27 +363,33 @@ def _log_run(rec, ent: str, df: pd.DataFrame, params, shape) -> None:
     rec.log(f"{ent}/trail", rr.LineStrips3D([pos], colors=[[200, 200, 200]]), static=True)
     # the body, drawn from its parameters, in body axes (static children of the transform)
     if params is not None:
-        a, c, zp = _geometry(params, shape)
+        a, c, zp, rp = _geometry(params, shape)
     else:
-        a, c, zp = 3.0, 1.5, 8.0
+        a, c, zp, rp = 3.0, 1.5, 8.0, None
     rec.log(f"{ent}/body/canopy", rr.Ellipsoids3D(half_sizes=[[a, a, c]], centers=[[0, 0, 0]],
             colors=[[230, 90, 40]], fill_mode="solid"), static=True)  # fmt: skip
     n = 16
     ang = np.linspace(0, 2 * math.pi, n, endpoint=False)
     rim = np.column_stack([a * np.cos(ang), a * np.sin(ang), np.zeros(n)])
-    half = [[0.06 * a + 0.3] * 3]
     apex = np.array([0.0, 0.0, zp])
+
+    def payload(centre):
+        """The payload: its sphere to scale, or a marker cube where the split gives none."""
+        if rp is None:
+            return rr.Boxes3D(centers=[centre], half_sizes=[[0.06 * a + 0.3] * 3], colors=[[60, 60, 200]],
+                              fill_mode="solid")  # fmt: skip
+        return rr.Ellipsoids3D(centers=[centre], half_sizes=[[rp, rp, rp]], colors=[[60, 60, 200]],
+                               fill_mode="solid")  # fmt: skip
+
     pose = _payload_pose(df)
-    if pose is None:  # one rigid body: the payload at z_CG
-        rec.log(f"{ent}/body/payload", rr.Boxes3D(centers=[apex], half_sizes=half, colors=[[60, 60, 200]],
-                fill_mode="solid"), static=True)  # fmt: skip
+    if pose is None:  # one rigid body: the payload's sphere at its centre on the axis
+        rec.log(f"{ent}/body/payload", payload(apex), static=True)
     else:  # two bodies: lines to the confluence, the payload posed on its own, the riser between
         apex = pose["apex"]
         rec.send_columns(f"{ent}/payload", indexes=times,
                          columns=rr.Transform3D.columns(translation=pose["center"] + shift,
                                                         quaternion=pose["quaternion"]))  # fmt: skip
-        rec.log(f"{ent}/payload/box", rr.Boxes3D(centers=[[0, 0, 0]], half_sizes=half, colors=[[60, 60, 200]],
-                fill_mode="solid"), static=True)  # fmt: skip
+        rec.log(f"{ent}/payload/box", payload([0.0, 0.0, 0.0]), static=True)
         riser = np.stack([pose["top"] + shift, pose["center"] + shift], axis=1)  # (n, 2, 3): C to P
         grey = np.tile([40, 40, 40], (len(t), 1))
         rec.send_columns(f"{ent}/riser", indexes=times,

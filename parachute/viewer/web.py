@@ -36,7 +36,7 @@ from typing import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-__all__ = ["RECORDINGS_DIR", "VIEWER_PATH", "READER_PLOTS", "embed", "iframe_html", "reader_blueprint",
+__all__ = ["RECORDINGS_DIR", "VIEWER_PATH", "READER_PLOTS", "MAX_TITLE_CHARS", "embed", "iframe_html", "reader_blueprint",
            "write_recording"]
 
 from .rerun import FOLLOW, eye_distance, tracking_blueprint  # noqa: E402,F401 - re-exported for callers
@@ -46,10 +46,14 @@ RECORDINGS_DIR = "_recordings"
 #: The viewer inside the built book, relative to a page under ``notebooks/``.
 VIEWER_PATH = "../_static/rerun/index.html"
 #: The time series a reader's blueprint shows by default, with their panel titles.
-READER_PLOTS = {"cone_deg": "cone angle [deg]", "omega_deg_s": "rotation Ω [deg/s]",
-                "theta_deg": "pitch θ [deg]", "alpha_deg": "angle of attack α [deg]",
-                "phi_deg": "roll φ [deg]", "psi_deg": "yaw ψ [deg]", "V": "speed V [m/s]",
-                "h": "altitude h [m]"}  # fmt: skip
+READER_PLOTS = {"cone_deg": "cone [°]", "omega_deg_s": "Ω [°/s]", "theta_deg": "θ [°]",
+                "alpha_deg": "α [°]", "phi_deg": "φ [°]", "psi_deg": "ψ [°]", "V": "V [m/s]",
+                "h": "h [m]"}  # fmt: skip
+#: The most characters a view's title may have and still show whole in a 400 px page.  Each
+#: view gets half the viewer's width (two followed runs side by side; the paths beside the
+#: plots stacked), and at 400 px such a view showed 7 characters of its title and an ellipsis
+#: ("with ap…", issue 34): 8 glyphs in all.
+MAX_TITLE_CHARS = 8
 #: One colour per run (matplotlib's tab10 without its orange, the canopy's colour).
 RUN_COLORS = [(31, 119, 180), (44, 160, 44), (148, 103, 189), (214, 39, 40), (140, 86, 75),
               (227, 119, 194), (127, 127, 127), (23, 190, 207)]  # fmt: skip
@@ -95,8 +99,9 @@ def reader_blueprint(names: Sequence[str], follow: Sequence[str] | None = None, 
     Raises
     ------
     ValueError
-        For an unknown run or plot, more than two followed runs, or a distance that is
-        not positive.
+        For an unknown run or plot, more than two followed runs, a followed run whose name
+        (its view's title) is longer than :data:`MAX_TITLE_CHARS`, or a distance that is not
+        positive.
     """
     import rerun.blueprint as rrb
 
@@ -109,6 +114,11 @@ def reader_blueprint(names: Sequence[str], follow: Sequence[str] | None = None, 
         raise ValueError(f"follow: {unknown} not among the runs {names}")
     if not 1 <= len(follow) <= 2:
         raise ValueError(f"follow: one or two runs (large views), got {len(follow)}")
+    long = [n for n in follow if len(n) > MAX_TITLE_CHARS]
+    if long:
+        raise ValueError(f"follow: the run names {long} title their views and must be at most {MAX_TITLE_CHARS} "
+                         "characters to show whole at 400 px; name the runs shortly and say in the caption what "
+                         "each is")  # fmt: skip
     bad = [c for c in plots if c not in READER_PLOTS]
     if bad or not plots:
         raise ValueError(f"plots: {bad or 'none'}; choose from {sorted(READER_PLOTS)}")
@@ -132,10 +142,11 @@ def reader_blueprint(names: Sequence[str], follow: Sequence[str] | None = None, 
         for c in plots
     ]
     paths = [f"runs/{entity_path(n)}/{part}" for n in names for part in ("trail", "label")]
-    world = rrb.Spatial3DView(origin="runs", name="paths (NED)", contents=paths)
+    world = rrb.Spatial3DView(origin="runs", name="paths", contents=paths)
     speed = 1.0 if duration is None else _speed(duration)
     return rrb.Blueprint(
-        rrb.Vertical(rrb.Horizontal(*views), rrb.Horizontal(world, *series), row_shares=[3, 2]),
+        # the paths beside the plots stacked: every view half the width, so its title shows whole
+        rrb.Vertical(rrb.Horizontal(*views), rrb.Horizontal(world, rrb.Vertical(*series)), row_shares=[3, 2]),
         rrb.TimePanel(state="collapsed", play_state="Playing", loop_mode="All", playback_speed=speed),
         collapse_panels=True,
     )

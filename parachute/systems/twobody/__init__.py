@@ -27,7 +27,7 @@ The parts: :mod:`.parameters`, :mod:`.kinematics`, :mod:`.model`.
 
 from ...model.params import TWO_BODY_FIELD_DOCS
 from .parameters import (
-    TwoBodyParachute, Split, split, pack_params9, critical_damping, joint_time_scales, check_physical,
+    TwoBodyParachute, Split, split, payload_sphere, pack_params9, critical_damping, joint_time_scales, check_physical,
     check_glide, MIN_JOINT_TIME_SCALE, GLIDE_SPEED_RATIO, NoFreeJointEquilibriumError,
 )  # fmt: skip
 from .kinematics import euler_to_quaternion, joint_angles, body_axes, PAYLOAD_COLUMNS, payload_columns
@@ -55,7 +55,7 @@ MIN_JOINT_TIME_SCALE = MIN_JOINT_TIME_SCALE  # noqa: PLW0127 - from .parameters
 GLIDE_SPEED_RATIO = GLIDE_SPEED_RATIO  # noqa: PLW0127 - from .parameters
 
 __all__ = [
-    "TwoBodyParachute", "Split", "split", "pack_params9", "TwoBodyModel", "critical_damping",
+    "TwoBodyParachute", "Split", "split", "payload_sphere", "pack_params9", "TwoBodyModel", "critical_damping",
     "FreeJointEquilibrium", "NoFreeJointEquilibriumError", "free_joint_equilibrium",
     "euler_to_quaternion", "joint_angles", "body_axes", "TWO_BODY_FIELD_DOCS",
     "joint_time_scales", "check_physical", "check_glide", "MIN_JOINT_TIME_SCALE", "GLIDE_SPEED_RATIO",

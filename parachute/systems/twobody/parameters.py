@@ -15,7 +15,7 @@ from ...analysis.equilibrium import NoEquilibriumError
 from ...model.params import Parachute
 from ...model.inertia import apparent_terms
 
-__all__ = ["TwoBodyParachute", "Split", "split", "pack_params9", "critical_damping", "joint_time_scales", "check_physical", "check_glide", "MIN_JOINT_TIME_SCALE", "GLIDE_SPEED_RATIO", "NoFreeJointEquilibriumError"]
+__all__ = ["TwoBodyParachute", "Split", "split", "payload_sphere", "pack_params9", "critical_damping", "joint_time_scales", "check_physical", "check_glide", "MIN_JOINT_TIME_SCALE", "GLIDE_SPEED_RATIO", "NoFreeJointEquilibriumError"]
 
 
 @dataclass(frozen=True)
@@ -190,6 +190,34 @@ def split(params: TwoBodyParachute) -> Split:
     if out is None:  # pragma: no cover - refused at construction
         raise ValueError(why)
     return out
+
+
+def payload_sphere(params: Parachute) -> tuple[float, float] | None:
+    """Where the payload sphere of a rigid parameter set sits and how large it is.
+
+    The split of the module docstring needs no confluence for these two numbers: the
+    payload's centre d = (I_yy − I_zz) / K_1 below O and its radius r_p follow from m, K_1,
+    I_yy, I_zz and D_P alone (the viewer draws the payload to scale with them).
+
+    Parameters
+    ----------
+    params : Parachute
+        A rigid or two-body parameter set.
+
+    Returns
+    -------
+    (float, float) or None
+        ``(d, r_p)`` [m], or None where the fields admit no split (no canopy mass left, or
+        I_zz below the canopy shell's own), as for a set whose payload is not a sphere.
+    """
+    if not isinstance(params, Parachute):
+        raise TypeError(f"payload_sphere(params): params must be a Parachute, got {type(params).__name__}")
+    # any confluence above the payload's centre leaves d and r_p unchanged: take half of d
+    d = (params.iyy - params.izz) / params.k1 if params.k1 > 0 else float("nan")
+    if not d > 0:
+        return None
+    out, _ = _split_values(params.mass, params.k1, params.iyy, params.izz, params.diameter / 2, 0.5 * d)
+    return None if out is None else (out.distance, out.payload_radius)
 
 
 def pack_params9(params: TwoBodyParachute) -> np.ndarray:
