@@ -49,6 +49,8 @@ sphinx:
     plain_titles: book/_ext
     # the bibliography labelled as the text cites it ("Eaton, 1983")
     author_year: book/_ext
+    # a chapter opens with what it teaches, where its answer is, and the next page
+    page_guide: book/_ext
   config:
     # MathJax 3 from the npm registry, copied into _build/.mathjax at build time (Makefile);
     # rerun's web viewer, extracted from the installed rerun-sdk into _build/.rerun-web

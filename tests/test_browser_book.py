@@ -31,6 +31,8 @@ which turns a missing book or Chromium into a failure; elsewhere the tier runs o
 from __future__ import annotations
 
 import io
+import json
+import math
 import os
 import re
 import sys
@@ -636,6 +638,88 @@ def test_a_paper_chapter_opens_with_its_verdict(site, page):
     assert order["box"], f"{page}: no result box"
     assert order["first"], f"{page}: the result box does not come before the overview and the first section"
     assert "items of the paper are measured in this chapter" in order["text"] and any(ch.isdigit() for ch in order["text"])
+
+@pytest.mark.parametrize("page", [p for p in PAGES if p.startswith("notebooks/")])
+def test_a_chapter_opens_with_its_guide(site, page):
+    """Issue 34: each chapter opens, under its title and before its answer, with what it teaches,
+    where its answer is, and a link to the next page (book/_ext/page_guide.py)."""
+    base, ctx, _ = site
+    pg = ctx.new_page()
+    try:
+        pg.goto(f"{base}/{page}", wait_until="load")
+        got = pg.evaluate(r"""() => {
+          const art = document.querySelector("article.bd-article");
+          const box = art.querySelector(".page-guide");
+          if (!box) return null;
+          const h1 = art.querySelector("h1");
+          const answer = art.querySelector(".result-box")
+            || Array.from(art.querySelectorAll("p")).find((p) => /^The answer\./.test(p.innerText));
+          const after = (a, b) => !!(a.compareDocumentPosition(b) & Node.DOCUMENT_POSITION_FOLLOWING);
+          const next = box.querySelector("a");
+          return {text: box.innerText, order: after(h1, box) && (!answer || after(box, answer)),
+                  next: next ? next.href : null};
+        }""")
+    finally:
+        pg.close()
+    assert got, f"{page}: no guide box"
+    assert got["order"], f"{page}: the guide box is not between the title and the answer"
+    assert got["text"].startswith("You will learn") and "Next:" in got["text"], got["text"]
+    assert got["next"] and got["next"].startswith(base), f"{page}: the next link {got['next']!r} leaves the book"
+
+
+# ---------------------------------------------------------------- values under the pointer
+
+#: page -> how many figures on it show their values under the pointer (parachute.plots.hover)
+HOVER_PAGES = {"notebooks/03_longitudinal.html": 2, "notebooks/10_atlas.html": 4}
+
+
+def _shown(v: float) -> str:
+    """A value as the tooltip prints it between 1e-3 and 1e5: four significant digits."""
+    return f"{v:.4g}"
+
+
+@pytest.mark.parametrize("width", WIDTHS)
+@pytest.mark.parametrize("page", list(HOVER_PAGES))
+def test_figures_show_their_values_under_the_pointer(site, page, width):
+    """Issue 34: the atlas and the sweeps give a reader the value at a point. Pointing at a grid
+    point (or a curve's point) shows that point's own value from the figure's data."""
+    base, ctx, _ = site
+    pg = ctx.new_page()
+    pg.set_viewport_size({"width": width, "height": HEIGHT})
+    try:
+        pg.goto(f"{base}/{page}", wait_until="load")
+        boxes = pg.locator(".pc-hover")
+        assert boxes.count() == HOVER_PAGES[page], f"{page}: {boxes.count()} figures with values"
+        for n in range(boxes.count()):
+            box = boxes.nth(n)
+            box.scroll_into_view_if_needed()
+            spec = json.loads(box.locator("script.pc-hover-data").text_content().replace("<\\/", "</"))
+            ax = spec["axes"][0]
+            d = ax["data"]
+            if d["kind"] == "grid":  # a point two thirds along each axis, and its value
+                i, j = 2 * len(d["x"]) // 3, 2 * len(d["y"]) // 3
+                x, y, want = d["x"][i], d["y"][j], d["z"][j * len(d["x"]) + i]
+            else:
+                s = d["series"][0]
+                k = len(s["x"]) // 2
+                x, y, want = s["x"][k], s["y"][k], s["y"][k]
+            frac = []
+            for v, lim, scale in ((x, ax["xlim"], ax["xscale"]), (y, ax["ylim"], ax["yscale"])):
+                frac.append(math.log(v / lim[0]) / math.log(lim[1] / lim[0]) if scale == "log"
+                            else (v - lim[0]) / (lim[1] - lim[0]))  # fmt: skip
+            x0, y0, x1, y1 = ax["bbox"]
+            r = box.locator("img").bounding_box()
+            pg.mouse.move(r["x"] + (x0 + frac[0] * (x1 - x0)) * r["width"],
+                          r["y"] + (1 - (y0 + frac[1] * (y1 - y0))) * r["height"])  # fmt: skip
+            tip = box.locator(".pc-hover-tip")
+            assert tip.is_visible(), f"{page}: figure {n} shows no value under the pointer at {width} px"
+            text = tip.inner_text()
+            assert want is None or _shown(want) in text, f"{page}: figure {n}: {text!r} lacks {_shown(want)}"
+            pg.mouse.move(1, 1)
+            assert not tip.is_visible(), f"{page}: the value stays after the pointer left figure {n}"
+    finally:
+        pg.close()
+
 
 # ---------------------------------------------------------------- the embedded viewer
 

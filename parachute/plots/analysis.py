@@ -11,7 +11,8 @@ from typing import Sequence
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["atlas_plot", "paper_cases", "indices_plot", "margin_plot", "AXIS_LABELS", "axis_label", "INPUT_SYMBOLS"]
+__all__ = ["atlas_plot", "atlas_grid", "paper_cases", "indices_plot", "margin_plot", "AXIS_LABELS", "axis_label",
+           "INPUT_SYMBOLS", "PLAIN_LABELS", "plain_label"]
 
 #: Axis labels, symbol and unit, of the parameters an atlas or a sweep can vary.
 AXIS_LABELS = {
@@ -33,6 +34,58 @@ INPUT_SYMBOLS = {
     "ixx": "$I_{xx}$ [kg m²]", "cn_alpha": r"$C_{N_\alpha}$ [1/deg]", "canopy_mass": "canopy mass [kg]",
     "density_scale": r"density scale $\rho/\rho_0$", "z_cg": "$z_{CG}$ [m]", "ct_trim": "$C_{T_t}$",
 }  # fmt: skip
+
+
+#: The same quantities in plain text (Unicode, no TeX), for the values shown under the pointer.
+PLAIN_LABELS = {
+    "mass": "m [kg]", "diameter": "D_P [m]", "density": "ρ [kg/m³]", "gravity": "g [m/s²]",
+    "k11": "K₁₁", "k33": "K₃₃", "k55": "K₅₅", "k15": "K₁₅", "ai_scale": "k", "cn_alpha": "C_Nα [1/deg]",
+    "ct_trim": "C_Tt", "ct_alpha": "C_Tα [1/deg]", "alpha_trim_deg": "α_t [deg]", "z_cg": "z_CG [m]",
+    "ixx": "I_xx [kg m²]", "iyy": "I_yy [kg m²]", "izz": "I_zz [kg m²]", "first_moment": "K₁ [kg m]",
+}  # fmt: skip
+#: What a lateral verdict of :class:`parachute.studies.atlas.Atlas` means, in a reader's words.
+VERDICT_WORDS = {"unstable": "coning", "neutral": "neutral", "stable": "laterally stable",
+                 "divergent": "lateral divergence", "no-glide": "no glide"}  # fmt: skip
+
+
+def plain_label(name: str) -> str:
+    """The plain-text label (symbol and unit) of a parameter field, or the name itself.
+
+    Parameters
+    ----------
+    name : str
+        A parameter field.
+
+    Returns
+    -------
+    str
+    """
+    return PLAIN_LABELS.get(name, name)
+
+
+def atlas_grid(atlas, value: str = "cn_alpha_min"):
+    """The layer that shows an atlas's cell under the pointer (:func:`parachute.plots.hover.hover_figure`).
+
+    Parameters
+    ----------
+    atlas : parachute.studies.atlas.Atlas
+        The map.
+    value : {"cn_alpha_min", "lat_growth"}
+        The value shown: the minimum C_Nα [1/deg] or the live lateral pair's growth rate [1/s].
+
+    Returns
+    -------
+    parachute.plots.hover.Grid
+        With the lateral verdict of each cell as its note.
+    """
+    from .hover import Grid
+
+    labels = {"cn_alpha_min": "minimum C_Nα [1/deg]", "lat_growth": "growth rate [1/s]"}
+    if value not in labels:
+        raise ValueError(f"value must be one of {sorted(labels)}, got {value!r}")
+    notes = np.vectorize(lambda v: VERDICT_WORDS.get(str(v), str(v)))(atlas.lateral)
+    return Grid(atlas.x.values, atlas.y.values, getattr(atlas, value), labels[value],
+                plain_label(atlas.x.name), plain_label(atlas.y.name), notes=notes)
 
 
 def axis_label(name: str) -> str:

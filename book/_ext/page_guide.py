@@ -1,0 +1,97 @@
+"""Sphinx extension: a chapter opens with a guide box, what it teaches and where to go next.
+
+Issue 34 asked for the per-page box of the best executable books ("what you will learn /
+the answer / what's next").  Each chapter named in ``book/page_guide.yml`` gets, under its
+title, a box with three lines:
+
+* **You will learn** the sentence of the YAML file (what the page covers; no result, since
+  the results are computed on the page);
+* **The answer** points at where the page gives it: its verdict box (the paper's chapters,
+  built from the scorecard) or its opening "The answer." paragraph (the chapters beyond the
+  paper); a page with neither gets no such line;
+* **Next** links the page that follows in the table of contents, by its title.
+
+The file must name every chapter of ``_toc.yml`` and nothing else (``tests/test_page_guide.py``),
+so a new chapter cannot go without its box.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+from docutils import nodes
+
+GUIDE = Path(__file__).resolve().parent.parent / "page_guide.yml"
+
+
+def load_guide(path: Path = GUIDE) -> dict[str, str]:
+    """``{docname: sentence}`` from the guide file.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The YAML file.
+
+    Returns
+    -------
+    dict
+    """
+    data = yaml.safe_load(path.read_text(encoding="utf-8")) or {}
+    bad = [k for k, v in data.items() if not isinstance(v, str) or not v.strip()]
+    if bad:
+        raise ValueError(f"{path.name}: entries without a sentence: {bad}")
+    return {str(k): str(v).strip() for k, v in data.items()}
+
+
+def _answer_place(doctree) -> str | None:
+    """Where the page gives its answer, found on the page itself (None where it has none)."""
+    for node in doctree.findall(nodes.paragraph):
+        if node.astext().startswith("The answer."):
+            return "the paragraph under this box."
+    for node in doctree.findall(nodes.Element):
+        if "result-box" in node.get("classes", []):
+            return "the verdict box under this one, computed from the scorecard."
+    return None
+
+
+def add_guide(app, doctree, docname: str) -> None:
+    """Insert the box under the page's title (``doctree-resolved``)."""
+    guide = app.env.page_guide
+    if docname not in guide:
+        return
+    sections = list(doctree.findall(nodes.section))
+    if not sections:
+        return
+    top = sections[0]
+    box = nodes.container(classes=["page-guide"])
+    learn = nodes.paragraph()
+    learn += nodes.strong(text="You will learn ")
+    learn += nodes.Text(guide[docname])
+    box += learn
+    place = _answer_place(doctree)
+    if place:
+        answer = nodes.paragraph()
+        answer += nodes.strong(text="The answer: ")
+        answer += nodes.Text(place)
+        box += answer
+    nxt = app.env.collect_relations().get(docname, [None, None, None])[2]
+    if nxt:
+        para = nodes.paragraph()
+        para += nodes.strong(text="Next: ")
+        ref = nodes.reference("", "", internal=True, refuri=app.builder.get_relative_uri(docname, nxt))
+        ref += nodes.Text(app.env.titles[nxt].astext())
+        para += ref
+        box += para
+    title = top.next_node(nodes.title)
+    top.insert(top.index(title) + 1 if title is not None else 0, box)
+
+
+def _load(app) -> None:
+    app.env.page_guide = load_guide()
+
+
+def setup(app):
+    app.connect("builder-inited", _load)
+    app.connect("doctree-resolved", add_guide)
+    return {"parallel_read_safe": True, "parallel_write_safe": True}
