@@ -321,10 +321,14 @@ def measure(site, page: str, width: int) -> dict:
 
 
 def _image_key(src: str) -> str:
-    """An image's identity: its bytes' hash when the file is in the book, else its URL."""
+    """An image's identity: its bytes' hash when the file is in the book or inline (a data: URL,
+    as parachute.plots.hover writes), else its URL."""
+    import base64
     import hashlib
     from urllib.parse import urlsplit
 
+    if src.startswith("data:") and ";base64," in src:
+        return hashlib.sha1(base64.b64decode(src.split(";base64,", 1)[1])).hexdigest()
     path = HTML / urlsplit(src).path.lstrip("/")
     return hashlib.sha1(path.read_bytes()).hexdigest() if path.is_file() else src
 
@@ -673,9 +677,19 @@ def test_a_chapter_opens_with_its_guide(site, page):
 HOVER_PAGES = {"notebooks/03_longitudinal.html": 2, "notebooks/10_atlas.html": 4}
 
 
-def _shown(v: float) -> str:
-    """A value as the tooltip prints it between 1e-3 and 1e5: four significant digits."""
-    return f"{v:.4g}"
+_SUPERSCRIPT = str.maketrans("⁻⁰¹²³⁴⁵⁶⁷⁸⁹", "-0123456789")
+
+
+def _tip_numbers(text: str) -> list[float]:
+    """The numbers a tooltip prints: plain ("0.01207") or scaled ("1.21 × 10⁻⁴")."""
+    found = re.findall(r"(-?\d+(?:\.\d+)?)(?: × 10([⁻⁰¹²³⁴⁵⁶⁷⁸⁹]+))?", text)
+    return [float(m) * (10.0 ** int(e.translate(_SUPERSCRIPT)) if e else 1.0) for m, e in found]
+
+
+def _shown_as(want: float, numbers: list[float]) -> bool:
+    """Whether ``want`` is among the numbers to the digits shown: three significant digits at
+    least, so half a unit in the last is at most 5e-3 of the value."""
+    return any(abs(n - want) <= 5e-3 * abs(want) for n in numbers)
 
 
 @pytest.mark.parametrize("width", WIDTHS)
@@ -714,7 +728,7 @@ def test_figures_show_their_values_under_the_pointer(site, page, width):
             tip = box.locator(".pc-hover-tip")
             assert tip.is_visible(), f"{page}: figure {n} shows no value under the pointer at {width} px"
             text = tip.inner_text()
-            assert want is None or _shown(want) in text, f"{page}: figure {n}: {text!r} lacks {_shown(want)}"
+            assert want is None or _shown_as(want, _tip_numbers(text)), f"{page}: figure {n}: {text!r} lacks {want}"
             pg.mouse.move(1, 1)
             assert not tip.is_visible(), f"{page}: the value stays after the pointer left figure {n}"
     finally:
