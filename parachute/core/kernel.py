@@ -20,7 +20,11 @@ Layouts (defined here once; :mod:`parachute.model.dynamics` re-exports the state
   ``m, K1, Ixx, Iyy, Izz, A11/ρ, A33/ρ, A55/ρ, A15/ρ, z_CG, S``.
 * Environment ``ep`` (6): ``[atmosphere kind, ρ0, H, gravity kind, g0 or GM, R]``
   with the kinds :data:`ATM_CONSTANT`, :data:`ATM_EXPONENTIAL`,
-  :data:`GRAVITY_CONSTANT`, :data:`GRAVITY_INVERSE_SQUARE`.
+  :data:`GRAVITY_CONSTANT`, :data:`GRAVITY_INVERSE_SQUARE`; in a wind, the wind block
+  ``wp`` follows (:data:`N_ENV` + 1 + 3 n entries in all): ``[n, h_0..h_{n-1},
+  north_0..north_{n-1}, east_0..east_{n-1}]``, the wind [m/s] towards north and east at n
+  increasing altitude knots [m], linear between them and constant beyond the end knots
+  (:func:`wind_at`).  Calm air has no block: a calm ``ep`` is the six numbers alone.
 * Aerodynamics ``ap``: ``[AERO_POLYNOMIAL, C_Nα, C_Tt, C_Tα, α_t]`` (radians) or
   ``[AERO_TABLE, n, α_0..α_{n-1}, C_N pieces (4 (n-1)), C_T pieces (4 (n-1))]``,
   the piecewise cubics of a PCHIP table (coefficients highest power first, as
@@ -42,6 +46,7 @@ __all__ = [
     "exponential_density", "inverse_square_gravity", "density", "gravity",
     "polynomial_aero", "table_aero", "aero_coefficients", "total_alpha", "loads", "rhs", "summarize", "sample_times",
     "aero_force", "impulses", "euler_rotation", "euler_dcm", "kinematics",
+    "wind_at", "air_velocity", "rhs_wind",
 ]  # fmt: skip
 
 #: Names of the state components, in order.
@@ -449,6 +454,134 @@ def rhs(x, p, rho, g, cn, ct, out):
     out[I_R] = f6 / iz
     # 3-2-1 Euler kinematics (Eqs. (38)-(40) when linearized) and the NED position of O
     kinematics(u, v, w, pp, q, r, phi, theta, psi, out)
+
+
+def wind_at(wp, h):
+    """The wind and its altitude rate at ``h`` of the packed wind block ``wp``.
+
+    Parameters
+    ----------
+    wp : array
+        ``[n, h_0..h_{n-1}, north_0.., east_0..]`` (the module docstring), n >= 1 knots
+        in increasing altitude.
+    h : float or complex
+        Altitude [m] (complex-step safe: the segment is chosen on its real part).
+
+    Returns
+    -------
+    tuple
+        ``(w_n, w_e, dw_n/dh, dw_e/dh)`` [m/s, 1/s]: linear between knots, constant (zero
+        slope) below the first and above the last; a knot belongs to the segment above it.
+    """
+    n = int(wp[0])
+    a = h.real
+    if n == 1 or a < wp[1]:
+        return wp[1 + n] + 0.0 * h, wp[1 + 2 * n] + 0.0 * h, 0.0 * h, 0.0 * h
+    if a >= wp[n]:
+        return wp[2 * n] + 0.0 * h, wp[3 * n] + 0.0 * h, 0.0 * h, 0.0 * h
+    lo, hi = 0, n - 2  # last knot <= h (bisection, as _piece)
+    while lo < hi:
+        mid = (lo + hi + 1) // 2
+        if wp[1 + mid] <= a:
+            lo = mid
+        else:
+            hi = mid - 1
+    i = lo
+    dh = wp[2 + i] - wp[1 + i]
+    sn = (wp[2 + n + i] - wp[1 + n + i]) / dh
+    se = (wp[2 + 2 * n + i] - wp[1 + 2 * n + i]) / dh
+    x = h - wp[1 + i]
+    return wp[1 + n + i] + sn * x, wp[1 + 2 * n + i] + se * x, sn + 0.0 * h, se + 0.0 * h
+
+
+def air_velocity(x, wn, we):
+    """The velocity of O relative to the air in body axes, ν_r = ν − Rᵀ (w_n, w_e, 0).
+
+    Parameters
+    ----------
+    x : array, shape (>= 12,)
+        State (its velocity and Euler angles are read).
+    wn, we : float or complex
+        The wind towards north and east [m/s].
+
+    Returns
+    -------
+    tuple
+        ``(u_r, v_r, w_r)`` [m/s].
+    """
+    sf, cf = np.sin(x[I_PHI]), np.cos(x[I_PHI])
+    st, cth = np.sin(x[I_THETA]), np.cos(x[I_THETA])
+    sp, cp = np.sin(x[I_PSI]), np.cos(x[I_PSI])
+    r00, r01, r02, r10, r11, r12, _, _, _ = euler_rotation(sf, cf, st, cth, sp, cp)
+    return (x[I_U] - (r00 * wn + r10 * we), x[I_V] - (r01 * wn + r11 * we), x[I_W] - (r02 * wn + r12 * we))
+
+
+def rhs_wind(x, p, rho, g, cn, ct, wn, we, dwn, dwe, out):
+    """:func:`rhs` in a steady horizontal wind: the air-relative velocity in the loads and the fluid.
+
+    Parameters
+    ----------
+    x : array, shape (12,)
+        State; its velocity is the ground velocity of O in body axes.
+    p : array, shape (11,)
+        From :func:`parachute.model.dynamics.pack_params`.
+    rho, g : float
+        Density [kg/m^3] and gravity [m/s^2] at the canopy.
+    cn, ct : float
+        Aerodynamic coefficients at the air-relative total angle of attack
+        (:func:`air_velocity`, :func:`total_alpha`).
+    wn, we, dwn, dwe : float
+        The wind towards north and east at the canopy [m/s] and their altitude rates [1/s]
+        (:func:`wind_at`).
+    out : array, shape (12,)
+
+    Notes
+    -----
+    The body's impulse is taken in the ground's frame, M_B ν, the fluid's relative to the
+    air, A ν_r with ν_r = ν − (w_b, 0) and w_b = Rᵀ W(h):
+    d/dt(M_B ν + A ν_r) + ω × (...) = F(ν_r), and in the moment equation
+    v × P_B + v_r × P_A.  With ẇ_b = −ω × w_b + Rᵀ W'(h) ḣ this is exactly
+
+        ν̇ = ν̇_calm(ν_r) + (−ω × w_b, 0) + M⁻¹ A (Rᵀ W' ḣ, 0),
+
+    the calm equations (:func:`rhs`) at the air-relative velocity plus the frame's turn of
+    the wind plus the fluid's share of the wind's change along the path; the position
+    rates are the ground velocity.  A uniform wind (W' = 0) is then the calm motion
+    relative to the air (Galilean invariance).  ``analysis.symbolic.wind`` derives
+    the equations from the two impulses and checks this form.
+    """
+    u, v, w, pp, q, r = x[I_U], x[I_V], x[I_W], x[I_P], x[I_Q], x[I_R]
+    phi, theta, psi = x[I_PHI], x[I_THETA], x[I_PSI]
+    sf, cf = np.sin(phi), np.cos(phi)
+    st, cth = np.sin(theta), np.cos(theta)
+    sp, cp = np.sin(psi), np.cos(psi)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = euler_rotation(sf, cf, st, cth, sp, cp)
+    wx, wy, wz = r00 * wn + r10 * we, r01 * wn + r11 * we, r02 * wn + r12 * we
+    xr = x.copy()
+    xr[I_U], xr[I_V], xr[I_W] = u - wx, v - wy, w - wz
+    rhs(xr, p, rho, g, cn, ct, out)
+    # the frame's turn of the wind, d(R^T W)/dt = -omega x w_b (+ the shear's share below)
+    out[I_U] -= q * wz - r * wy
+    out[I_V] -= r * wx - pp * wz
+    out[I_W] -= pp * wy - q * wx
+    hdot = -(r20 * u + r21 * v + r22 * w)
+    ax, ay, az = (r00 * dwn + r10 * dwe) * hdot, (r01 * dwn + r11 * dwe) * hdot, (r02 * dwn + r12 * dwe) * hdot
+    # M^-1 A (a, 0): the fluid's momentum follows the air's change along the path
+    a11, a33, a15 = rho * p[_A11], rho * p[_A33], rho * p[_A15]
+    mx = p[_M] + a11
+    mz = p[_M] + a33
+    ix = p[_IXX] + rho * p[_A55]
+    iy = p[_IYY] + rho * p[_A55]
+    k = p[_K1] + a15
+    b1, b2, b3, b4, b5 = a11 * ax, a11 * ay, a33 * az, -a15 * ay, a15 * ax
+    d_uq = mx * iy - k * k
+    d_vp = mx * ix - k * k
+    out[I_U] += (iy * b1 - k * b5) / d_uq
+    out[I_Q] += (mx * b5 - k * b1) / d_uq
+    out[I_V] += (ix * b2 + k * b4) / d_vp
+    out[I_P] += (mx * b4 + k * b2) / d_vp
+    out[I_W] += b3 / mz
+    kinematics(u, v, w, pp, q, r, phi, theta, psi, out)  # the position moves with the ground velocity
 
 
 def summarize(x, n, t_end, reason, status, out):

@@ -168,6 +168,8 @@ class Model:
         mass_matrix(params)  # raises early if not positive definite
         self._rho_g = cached_environment(self.environment)
         self._p = pack_params(params)
+        #: the packed wind block (:func:`parachute.core.kernel.wind_at`), None in calm air
+        self._wind = self.environment.wind.packed() if self.environment.windy else None
 
     # ------------------------------------------------------------------ pieces
     def mass_matrix(self, density: float) -> np.ndarray:
@@ -303,6 +305,10 @@ class Model:
         (numpy.ndarray, numpy.ndarray)
             Force [N] and moment about O [N m], each shape (3,).
         """
+        if self._wind is not None:  # the loads of the air-relative velocity
+            wn, we, _, _ = kernel.wind_at(self._wind, x[kernel.I_H])
+            x = np.array(x, dtype=np.result_type(x, wn, we))
+            x[kernel.I_U], x[kernel.I_V], x[kernel.I_W] = kernel.air_velocity(x, wn, we)
         cn, ct = self.aero.coefficients(kernel.total_alpha(x[kernel.I_U], x[kernel.I_V], x[kernel.I_W]))
         f = kernel.loads(x, self._p, rho, g, cn, ct)
         return np.array(f[:3]), np.array(f[3:])
@@ -311,7 +317,8 @@ class Model:
         """Time derivative of the 12-state vector (scipy ``fun(t, y)`` order).
 
         Evaluates the shared kernel :func:`parachute.core.kernel.rhs` with this model's
-        aerodynamics and environment.
+        aerodynamics and environment; in a wind (:class:`~parachute.model.environment.Wind`)
+        :func:`parachute.core.kernel.rhs_wind`, at the air-relative angle of attack.
 
         Parameters
         ----------
@@ -325,6 +332,13 @@ class Model:
         numpy.ndarray, shape (12,)
         """
         rho, g = self._env(x)
+        if self._wind is not None:  # :func:`parachute.core.kernel.rhs_wind`
+            wn, we, dwn, dwe = kernel.wind_at(self._wind, x[kernel.I_H])
+            cn, ct = self.aero.coefficients(kernel.total_alpha(*kernel.air_velocity(x, wn, we)))
+            x = np.asarray(x)
+            out = np.empty(N_STATE, dtype=np.result_type(x, cn, ct, wn))
+            kernel.rhs_wind(x.astype(out.dtype, copy=False), self._p, rho, g, cn, ct, wn, we, dwn, dwe, out)
+            return out
         cn, ct = self.aero.coefficients(kernel.total_alpha(x[kernel.I_U], x[kernel.I_V], x[kernel.I_W]))
         out = np.empty(N_STATE, dtype=np.result_type(x, cn, ct))
         kernel.rhs(x, self._p, rho, g, cn, ct, out)

@@ -28,6 +28,7 @@ __all__ = [
     "Gravity",
     "ConstantGravity",
     "InverseSquareGravity",
+    "Wind",
     "Environment",
     "MARS_ATMOSPHERE",
     "MARS_GRAVITY",
@@ -305,9 +306,98 @@ MARS_GRAVITY = InverseSquareGravity(MARS_GM, MARS_RADIUS)
 EARTH_GRAVITY = ConstantGravity(9.80665)
 
 
+@dataclass(frozen=True, eq=False)
+class Wind:
+    """A steady horizontal wind against altitude: north and east [m/s] at altitude knots.
+
+    Linear between the knots and constant beyond the end ones
+    (:func:`parachute.core.kernel.wind_at`); one knot is a uniform wind.  The wind is the
+    air's velocity over the ground (where it blows *towards*).
+
+    Attributes
+    ----------
+    altitude : tuple of float
+        The knots [m], strictly increasing (one or more).
+    north, east : tuple of float
+        The wind towards north and east at each knot [m/s].
+    """
+
+    altitude: tuple
+    north: tuple
+    east: tuple
+
+    def __post_init__(self):
+        import numpy as np
+
+        arrays = {}
+        for name in ("altitude", "north", "east"):
+            try:
+                a = np.atleast_1d(np.asarray(getattr(self, name), dtype=float))
+            except (TypeError, ValueError):
+                raise ValueError(f"wind {name} must be numbers, got {getattr(self, name)!r}") from None
+            if a.ndim != 1 or a.size == 0:
+                raise ValueError(f"wind {name} must be a non-empty sequence of numbers")
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"wind {name} must be finite, got {a.tolist()}")
+            arrays[name] = a
+        n = arrays["altitude"].size
+        for name in ("north", "east"):
+            if arrays[name].size != n:
+                raise ValueError(f"wind {name} has {arrays[name].size} values for {n} altitude knots")
+        if n > 1 and not np.all(np.diff(arrays["altitude"]) > 0):
+            raise ValueError(f"wind altitude knots must be strictly increasing, got {arrays['altitude'].tolist()}")
+        for name, a in arrays.items():
+            object.__setattr__(self, name, tuple(float(v) for v in a))
+        object.__setattr__(self, "_packed", np.concatenate([[float(n)], arrays["altitude"], arrays["north"], arrays["east"]]))
+
+    @classmethod
+    def uniform(cls, north: float, east: float) -> "Wind":
+        """The same wind at every altitude.
+
+        Parameters
+        ----------
+        north, east : float
+            The wind towards north and east [m/s].
+
+        Returns
+        -------
+        Wind
+        """
+        return cls((0.0,), (north,), (east,))
+
+    @property
+    def calm(self) -> bool:
+        """Whether the wind is zero everywhere (it is then left out of the equations)."""
+        return not any(self.north) and not any(self.east)
+
+    def packed(self):
+        """The kernel's wind block ``[n, h.., north.., east..]`` (:mod:`parachute.core.kernel`).
+
+        Returns
+        -------
+        numpy.ndarray, shape (1 + 3 n,)
+        """
+        return self._packed.copy()
+
+    def at(self, h):
+        """``(north, east, d north/dh, d east/dh)`` at altitude ``h`` [m, or complex for the complex step].
+
+        Parameters
+        ----------
+        h : float or complex
+            Altitude [m].
+
+        Returns
+        -------
+        tuple
+            The wind [m/s] and its altitude rates [1/s] (:func:`parachute.core.kernel.wind_at`).
+        """
+        return kernel.wind_at(self._packed, h)
+
+
 @dataclass(frozen=True)
 class Environment:
-    """An atmosphere and a gravity model, evaluated together along a path.
+    """An atmosphere, a gravity model and a wind, evaluated together along a path.
 
     Attributes
     ----------
@@ -315,10 +405,36 @@ class Environment:
         Density against altitude.
     gravity : Gravity
         Gravity against altitude.
+    wind : Wind or None
+        A steady horizontal wind against altitude; None (or a calm :class:`Wind`) for still
+        air, whose equations and packed vector are those of an environment without one.
     """
 
     atmosphere: Atmosphere
     gravity: Gravity
+    wind: Wind | None = None
+
+    def __post_init__(self):
+        if self.wind is not None and not isinstance(self.wind, Wind):
+            raise ValueError(f"wind must be a parachute.model.environment.Wind or None, got {type(self.wind).__name__}")
+
+    @property
+    def windy(self) -> bool:
+        """Whether the environment carries a wind that is not calm."""
+        return self.wind is not None and not self.wind.calm
+
+    def with_wind(self, wind: Wind | None) -> "Environment":
+        """The same atmosphere and gravity with ``wind``.
+
+        Parameters
+        ----------
+        wind : Wind or None
+
+        Returns
+        -------
+        Environment
+        """
+        return dataclasses.replace(self, wind=wind)
 
     @classmethod
     def constant(cls, density: float, gravity: float) -> "Environment":
@@ -368,14 +484,15 @@ class Environment:
             return self
         if not hasattr(self.atmosphere, "scaled"):
             raise ValueError(f"density_scale is not supported for {type(self.atmosphere).__name__}")
-        return Environment(self.atmosphere.scaled(factor), self.gravity)
+        return Environment(self.atmosphere.scaled(factor), self.gravity, self.wind)
 
     def packed(self):
         """The kernel's environment vector (see :mod:`parachute.core.kernel`).
 
         Returns
         -------
-        numpy.ndarray, shape (6,)
+        numpy.ndarray, shape (6,), or (6 + 1 + 3 n,) in a wind of n knots
+            A calm environment packs the six numbers alone, as one without a wind.
 
         Raises
         ------
@@ -392,4 +509,6 @@ class Environment:
                     "(it defines no packed()); use the reference path"
                 )
             parts.extend(model.packed())
+        if self.windy:
+            parts.extend(self.wind.packed())
         return np.array(parts, dtype=float)

@@ -391,6 +391,7 @@ if nb is not None:
     adopt_kernel(kernel9.KERNEL_ID, kernel9.rhs)
     jitable(sys.modules[stiff_coupling.__module__])
     I_H = kernel.I_H
+    N_ENV = kernel.N_ENV
 
     @nb.njit(**JIT)
     def evaluate(rhs, kid, y, pk, ap, ep, out):
@@ -399,6 +400,15 @@ if nb is not None:
         # every kernel's canopy: the first 12 states are the 6-DoF state, so the altitude,
         # the angle of attack and the summary read the same indices for every model
         h = y[I_H]
+        if ep.shape[0] > N_ENV:  # a wind block after the six (calm air has none): the 6-DoF only
+            wn, we, dwn, dwe = kernel.wind_at(ep[N_ENV:], h)
+            ur, vr, wr = kernel.air_velocity(y, wn, we)
+            cn, ct = kernel.aero_coefficients(kernel.total_alpha(ur, vr, wr), ap)
+            rho, g = kernel.density(ep, h), kernel.gravity(ep, h)
+            if rhs is not None or kid != KERNEL6:
+                raise ValueError("a wind is carried by the 6-DoF kernel only")
+            kernel.rhs_wind(y, pk, rho, g, cn, ct, wn, we, dwn, dwe, out)
+            return
         cn, ct = kernel.aero_coefficients(kernel.total_alpha(y[0], y[1], y[2]), ap)
         rho, g = kernel.density(ep, h), kernel.gravity(ep, h)
         if rhs is None:

@@ -71,6 +71,9 @@ class TwoBodyModel:
         self.environment = (
             Environment.constant(params.density, params.gravity) if environment is None else environment
         )
+        if self.environment.windy:
+            raise ValueError("environment.wind: the two-body model carries no wind (its kernel, "
+                             "parachute.core.kernel9, flies still air only); fly the 6-DoF model in a wind")
         self.locked = bool(locked)
         self.split = split(params)
         self._p = pack_params9(params)
