@@ -1,6 +1,7 @@
 """The sympy derivation: Kirchhoff's equations with the axisymmetric tensor, the
 paper's Eqs. (7)-(8) as printed, their errata, and the lateral-stability proof;
-then the two-body (9-DoF) equations of :mod:`parachute.core.kernel9` derived afresh.
+then the two-body (9-DoF) equations of :mod:`parachute.core.kernel9` derived afresh, and
+the 6-DoF equations in a steady wind (:mod:`.wind`, for :func:`parachute.core.kernel.rhs_wind`).
 
 Nothing numerical depends on this module; it is the evidence for the errata in
 ``book/assumptions.md`` and for the two-body kernel, and is exercised by
@@ -13,7 +14,7 @@ SE(3) × SO(3) give the forcing, the spring potential's variation the joint
 torque, and the total energy's rate the power balance.  :func:`two_body_gaps`
 measures all of them against the kernel at a state.
 
-The parts: :mod:`.rigid`, :mod:`.twobody`.
+The parts: :mod:`.rigid`, :mod:`.twobody`, :mod:`.wind`.
 """
 
 from .rigid import (
@@ -25,12 +26,16 @@ from .twobody import (
     TWO_BODY_PARAMS, two_body_symbols, two_body_rotations, two_body_kinetic_energy, two_body_mass_matrix,
     joint_potential, joint_spring_force, joint_spring_residual, two_body_forcing, two_body_energy, two_body_gaps,
 )  # fmt: skip
+from .wind import WIND_SYMBOLS, wind_kirchhoff_lhs, wind_galilean_residual, wind_rhs_gap
 
 # The data of the parts, bound here again with their doc-comments so that the API page
 # documents them under this package's name (autodoc reads doc-comments of assignments only).
 
 #: The symbols, by name, for callers that build on the derivation.
 SYMBOLS = SYMBOLS  # noqa: PLW0127 - from .rigid
+
+#: The wind's symbols (:mod:`.wind`): its body-axes components and their rates.
+WIND_SYMBOLS = WIND_SYMBOLS  # noqa: PLW0127 - from .wind
 
 #: The kernel's parameter order (:mod:`parachute.core.kernel9`); ``a_ij`` is A_ij / ρ.
 TWO_BODY_PARAMS = TWO_BODY_PARAMS  # noqa: PLW0127 - from .twobody
@@ -59,4 +64,8 @@ __all__ = [
     "two_body_forcing",
     "two_body_energy",
     "two_body_gaps",
+    "WIND_SYMBOLS",
+    "wind_kirchhoff_lhs",
+    "wind_galilean_residual",
+    "wind_rhs_gap",
 ]

@@ -1,0 +1,190 @@
+"""A steady wind as an environment input: the derivation, Galilean invariance, both paths, the drift."""
+
+import numpy as np
+import pytest
+
+from parachute.analysis import linear
+from parachute.analysis.symbolic import wind as symbolic_wind
+from parachute.core import kernel
+from parachute.integrate.simulate import simulate
+from parachute.model.dynamics import Model, euler_to_dcm, pack_params
+from parachute.model.environment import Environment, Wind
+from parachute.systems.presets import get_preset
+
+from _bounds import assert_within_global_error, eval_tol
+
+SHEAR = Wind((0.0, 500.0, 1500.0), (2.0, 6.0, 14.0), (-1.0, 3.0, -4.0))
+
+
+def _models(wind, name="baseline"):
+    pr = get_preset(name)
+    env = pr.environment(pr.params)
+    return pr, pr.model(pr.params, None, env), pr.model(pr.params, None, env.with_wind(wind))
+
+
+def _ground_start(x_air, wind):
+    """The state whose velocity relative to the air is ``x_air``'s: ν = ν_r + Rᵀ W(h)."""
+    wn, we, _, _ = wind.at(x_air[kernel.I_H])
+    x = np.array(x_air, dtype=float)
+    x[:3] += euler_to_dcm(*x[6:9]).T @ np.array([wn, we, 0.0])
+    return x
+
+
+def _air_relative(traj, wind):
+    """The speeds relative to the air, the attitude and rates, and the track less the wind's drift."""
+    out = np.array(traj.x[:, :12], dtype=float)
+    for i, s in enumerate(traj.x):
+        wn, we, _, _ = wind.at(s[kernel.I_H])
+        out[i, :3] = kernel.air_velocity(s, wn, we)
+    out[:, kernel.I_NORTH] -= wind.north[0] * traj.t
+    out[:, kernel.I_EAST] -= wind.east[0] * traj.t
+    return out
+
+
+def test_the_derivation_is_galilean():
+    """Symbolically: a uniform wind gives, relative to the air, the still-air equations exactly."""
+    assert all(e == 0 for e in symbolic_wind.wind_galilean_residual())
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_the_kernel_is_the_derivation(seed):
+    """kernel.rhs_wind against the accelerations solved from the two impulses' equations (sympy).
+
+    Both solve the 6x6 mass matrix: the bound is :func:`_bounds.eval_tol` with its condition number.
+    """
+    pr = get_preset("baseline")
+    pk = pack_params(pr.params)
+    rng = np.random.default_rng(seed)
+    x = rng.normal(size=12)
+    x[:3] *= 5.0
+    x[2] += 20.0
+    x[kernel.I_H] = 800.0
+    wind = (rng.normal() * 8, rng.normal() * 8, rng.normal() * 0.02, rng.normal() * 0.02)
+    out = np.empty(12)
+    kernel.rhs_wind(x, pk, 1.1, 9.8, 0.3, 0.7, *wind, out)
+    cond = np.linalg.cond(Model(pr.params).mass_matrix(1.1))
+    assert symbolic_wind.wind_rhs_gap(x, pk, 1.1, 9.8, 0.3, 0.7, wind) <= eval_tol(out[:6], cond)
+
+
+def test_calm_wind_is_still_air_bit_for_bit():
+    """A calm Wind packs the six numbers alone and flies the still-air equations, to the bit."""
+    pr, m0, m1 = _models(Wind.uniform(0.0, 0.0))
+    x0 = m0.initial_state(pr.initial, {"q": 0.1})
+    assert m1.pack()[2].shape == (kernel.N_ENV,)
+    np.testing.assert_array_equal(m0.pack()[2], m1.pack()[2])
+    np.testing.assert_array_equal(m0.rhs(0.0, x0), m1.rhs(0.0, x0))
+    assert m1.pack()[2].shape == (kernel.N_ENV,)
+    windy = Environment.constant(1.2, 9.8).with_wind(SHEAR)
+    assert windy.packed().shape == (kernel.N_ENV + 1 + 3 * 3,)
+    assert windy.scaled(2.0).wind is SHEAR
+
+
+@pytest.mark.parametrize("method", ["DOP853", "compiled"])
+def test_a_uniform_wind_is_the_calm_motion_relative_to_the_air(method):
+    """Galilean invariance: in a uniform W the air-relative state is the calm run's and the track the
+    calm track plus W t, within the global error of the calm run at the same tolerance."""
+    wind = Wind.uniform(6.0, -4.0)
+    pr, m0, m1 = _models(wind)
+    x_air = m0.initial_state(pr.initial, {"p": 0.1, "psi_deg": 30.0})
+    kw = dict(ground=False, method=method)
+    calm = simulate(m0, x_air, 20.0, 0.5, rtol=1e-8, atol=1e-8, **kw)
+    truth = simulate(m0, x_air, 20.0, 0.5, rtol=1e-12, atol=1e-12, **kw)
+    windy = simulate(m1, _ground_start(x_air, wind), 20.0, 0.5, rtol=1e-8, atol=1e-8, **kw)
+    assert_within_global_error(_air_relative(windy, wind), calm.x, truth.x, f"Galilean, {method}")
+    # and the wind does move the ground track, by W t = 120 m north here
+    assert windy.x[-1, kernel.I_NORTH] - calm.x[-1, kernel.I_NORTH] > 100.0
+
+
+def test_compiled_path_matches_the_reference_in_a_shear():
+    """The compiled evaluate carries the wind block: both paths within the global error."""
+    pr, _, m1 = _models(SHEAR)
+    x0 = _ground_start(m1.initial_state(pr.initial, {"q": 0.1}), SHEAR)
+    a = simulate(m1, x0, 30.0, 0.5, rtol=1e-8, atol=1e-8, ground=False, method="compiled")
+    b = simulate(m1, x0, 30.0, 0.5, rtol=1e-8, atol=1e-8, ground=False, method="DOP853")
+    truth = simulate(m1, x0, 30.0, 0.5, rtol=1e-12, atol=1e-12, ground=False, method="DOP853")
+    assert_within_global_error(a.x, b.x, truth.x, "compiled against reference, shear")
+
+
+def test_a_shear_drifts_with_the_wind_at_its_altitude():
+    """Under a linear shear W' the system lags the local wind by the relaxation time V/g times the
+    wind's rate along the path, (V/g) W' |h'|: for a vertical descent exactly (the apparent mass
+    cancels in the steady lag), for Eaton's glide (baseline, which meets the relative wind at
+    its trim angle) 0.86 of it; and the lag is linear in the shear."""
+    lags = []
+    for shear in (0.005, 0.01):
+        wind = Wind((0.0, 2000.0), (0.0, 2000.0 * shear), (0.0, 0.0))
+        pr, m0, m1 = _models(wind)
+        x_air = m0.initial_state(pr.initial)
+        calm = simulate(m0, x_air, 40.0, 0.5, rtol=1e-10, atol=1e-10, ground=False, method="compiled")
+        windy = simulate(m1, _ground_start(x_air, wind), 40.0, 0.5, rtol=1e-10, atol=1e-10, ground=False,
+                         method="compiled")  # fmt: skip
+        s_calm, s_wind = calm.x[-1], windy.x[-1]
+        v_calm = euler_to_dcm(*s_calm[6:9]) @ s_calm[:3]
+        v_wind = euler_to_dcm(*s_wind[6:9]) @ s_wind[:3]
+        lag = v_wind[0] - wind.at(s_wind[kernel.I_H])[0] - v_calm[0]
+        speed = float(np.linalg.norm(s_calm[:3]))
+        bound = speed / pr.params.gravity * shear * abs(v_calm[2])
+        assert 0.5 * bound < lag <= bound, (shear, lag, bound)
+        lags.append(lag)
+    # linear in the shear: the glide's drag is quadratic in the air-relative velocity, so the
+    # next term is of relative size lag / V (twice the shear: 2 lag / V on the ratio 2)
+    assert abs(lags[1] / lags[0] - 2.0) < 2.0 * 2.0 * lags[1] / speed
+
+
+def test_complex_step_jacobian_in_a_wind():
+    """The complex step goes through the wind (the altitude column too) and matches central differences."""
+    pr, _, m1 = _models(SHEAR)
+    x0 = _ground_start(m1.initial_state(pr.initial, {"q": 0.1, "p": 0.05}), SHEAR)
+    x0[kernel.I_H] = 700.0
+    jac = np.empty((12, 12))
+    for j in range(12):
+        xc = x0.astype(complex)
+        xc[j] += 1e-30j
+        jac[:, j] = np.imag(m1.rhs(0.0, xc)) / 1e-30
+    h = 1e-6 * np.maximum(np.abs(x0), 1.0)
+    fd = np.column_stack([(m1.rhs(0.0, x0 + h[j] * np.eye(12)[j]) - m1.rhs(0.0, x0 - h[j] * np.eye(12)[j]))
+                          / (2 * h[j]) for j in range(12)])  # fmt: skip
+    # central differences: truncation ~ h^2 f''' and rounding ~ eps |f| / h
+    f_scale = np.abs(m1.rhs(0.0, x0)).max()
+    np.testing.assert_allclose(jac, fd, atol=1e4 * np.finfo(float).eps * f_scale / 1e-6 + 1e-6)
+    assert np.abs(jac[:3, kernel.I_H]).max() > 1e-5  # the shear makes the altitude enter the dynamics
+    idx = [m1.state_names.index(n) for n in m1.dynamic_states]
+    np.testing.assert_array_equal(linear.jacobian(m1, x0), jac[np.ix_(idx, idx)])
+
+
+@pytest.mark.parametrize("args,field", [
+    (((0.0, 100.0, 50.0), (1.0, 2.0, 3.0), (0.0, 0.0, 0.0)), "altitude"),
+    (((0.0, 0.0), (1.0, 2.0), (0.0, 0.0)), "altitude"),
+    (((0.0,), (float("nan"),), (0.0,)), "north"),
+    (((0.0,), (1.0,), (float("inf"),)), "east"),
+    (((0.0, 1.0), (1.0,), (0.0, 0.0)), "north"),
+    (((), (), ()), "altitude"),
+    ((("a",), (1.0,), (0.0,)), "altitude"),
+])  # fmt: skip
+def test_bad_wind_is_refused_naming_the_field(args, field):
+    """Non-monotonic knots, non-finite values, mismatched lengths and non-numbers name the field."""
+    with pytest.raises(ValueError, match=f"wind {field}"):
+        Wind(*args)
+
+
+def test_environment_refuses_a_wind_that_is_not_one():
+    """Environment's wind must be a Wind."""
+    with pytest.raises(ValueError, match="wind must be"):
+        Environment.constant(1.2, 9.8).with_wind((5.0, 0.0))
+
+
+def test_two_body_model_refuses_a_wind():
+    """The two-body kernel carries no wind yet: it says so, naming the field."""
+    pr = get_preset("baseline-9dof")
+    env = pr.environment(pr.params).with_wind(Wind.uniform(3.0, 0.0))
+    with pytest.raises(ValueError, match="environment.wind: the two-body model"):
+        pr.model(pr.params, None, env)
+
+
+def test_the_wind_profile_is_piecewise_linear():
+    """wind_at: the knots' values, linear between, constant beyond, the slope of the segment above a knot."""
+    np.testing.assert_allclose(SHEAR.at(250.0), (4.0, 1.0, 4.0 / 500.0, 4.0 / 500.0))
+    np.testing.assert_allclose(SHEAR.at(500.0), (6.0, 3.0, 8.0 / 1000.0, -7.0 / 1000.0))
+    np.testing.assert_allclose(SHEAR.at(-10.0), (2.0, -1.0, 0.0, 0.0))
+    np.testing.assert_allclose(SHEAR.at(9000.0), (14.0, -4.0, 0.0, 0.0))
+    np.testing.assert_allclose(Wind.uniform(3.0, -2.0).at(123.0), (3.0, -2.0, 0.0, 0.0))
