@@ -117,6 +117,68 @@ def fly(t, theta, mass: float, inertial: float, env: DescentEnvironment, mass_co
     return y[0], y[1], s[:, 0, :].T, s[:, 1, :].T
 
 
+def fly_wind(t, theta, mass: float, inertial: float, env: DescentEnvironment, wind, mass_column: bool = False):
+    """:func:`fly` in a steady horizontal wind: the air-relative speed sets the drag.
+
+    The point mass also moves horizontally: with the ground velocity (V_d down, v_n, v_e)
+    and the air-relative one r = (v_n − W_n(h), v_e − W_e(h), V_d), the drag is
+    ``1/2 rho |r| r C_D S`` against r, and the one inertial mass ``m + A33`` is used on every
+    axis.  The start moves with the wind at its altitude (r horizontal = 0).  ``wind`` is a
+    :class:`~parachute.model.environment.Wind` (:func:`parachute.core.kernel.wind_at`).
+    Returns what :func:`fly` returns (the altitude, the descent rate and their sensitivities).
+    """
+    from ...core import kernel
+
+    wp = wind.packed()
+    cds, h0, v0 = (float(x) for x in theta)
+    k = 4 if mass_column else 3
+
+    def rhs(_, y):
+        h, vd, vn, ve = y[0], y[1], y[2], y[3]
+        rho, drho, g, dg = env(h)
+        wn, we, dwn, dwe = kernel.wind_at(wp, h)
+        rn, re = vn - wn, ve - we
+        s = math.sqrt(rn * rn + re * re + vd * vd)
+        kk = 0.5 * rho * cds / inertial
+        kh = 0.5 * drho * cds / inertial
+        sh = -(rn * dwn + re * dwe) / s
+        a = np.array([mass * g / inertial - kk * s * vd, -kk * s * rn, -kk * s * re])
+        # Jacobian of (a_d, a_n, a_e) in (h, vd, vn, ve)
+        jac = np.empty((3, 4))
+        for i, (c, dc_h) in enumerate(((vd, 0.0), (rn, -dwn), (re, -dwe))):
+            jac[i, 0] = -kh * s * c - kk * sh * c - kk * s * dc_h
+            jac[i, 1] = -kk * c * vd / s
+            jac[i, 2] = -kk * c * rn / s
+            jac[i, 3] = -kk * c * re / s
+            jac[i, 1 + i] -= kk * s
+        jac[0, 0] += mass * dg / inertial
+        out = np.empty_like(y)
+        out[0] = -vd
+        out[1:4] = a
+        sm = y[4:].reshape(k, 4)
+        ds = out[4:].reshape(k, 4)
+        ds[:, 0] = -sm[:, 1]
+        ds[:, 1:] = sm @ jac.T
+        ds[0, 1:] -= 0.5 * rho / inertial * s * np.array([vd, rn, re])  # d a / d(drag area)
+        if mass_column:
+            ds[3, 1:] -= a / inertial  # d a / d(m + A33)
+        return out
+
+    wn0, we0, dwn0, dwe0 = kernel.wind_at(wp, h0)
+    y0 = np.zeros(4 + 4 * k)
+    y0[:4] = h0, v0, wn0, we0
+    y0[4 + 4] = 1.0  # d h / d h0
+    y0[4 + 6], y0[4 + 7] = dwn0, dwe0  # the start moves with the wind at h0
+    y0[4 + 9] = 1.0  # d V / d V0
+    sol = integrate.solve_ivp(rhs, (t[0], t[-1]), y0, method="DOP853", t_eval=t, rtol=_RTOL,
+                              atol=_ATOL)  # fmt: skip
+    if sol.status != 0 or sol.y.shape[1] != t.size:
+        raise RuntimeError(f"the descent could not be integrated: {sol.message}")
+    y = sol.y
+    sm = y[4:].reshape(k, 4, t.size)
+    return y[0], y[1], sm[:, 0, :].T, sm[:, 1, :].T
+
+
 def start_values(t, z, mass: float, env: DescentEnvironment) -> np.ndarray:
     """Start values: the mean descent rate of a straight line through the altitude."""
     slope, intercept = np.polyfit(t - t[0], z, 1)
@@ -141,9 +203,17 @@ def steady_rate(theta, mass: float, env: DescentEnvironment):
     return v0, -0.5 * v0 / cds, 0.5 * v0 * (dg / g - drho / rho)
 
 
-def solve(t, z, x0, mass: float, inertial: float, env: DescentEnvironment, steady: bool):
-    """Least squares over (drag area, h0[, V0]); returns theta, the solver, h, V and dh/dtheta."""
+def solve(t, z, x0, mass: float, inertial: float, env: DescentEnvironment, steady: bool, wind=None):
+    """Least squares over (drag area, h0[, V0]); returns theta, the solver, h, V and dh/dtheta.
+
+    With a ``wind`` (:class:`~parachute.model.environment.Wind`) the model is :func:`fly_wind`.
+    """
     cache = {}
+
+    def flown(theta):
+        if wind is None:
+            return fly(t, theta, mass, inertial, env)
+        return fly_wind(t, theta, mass, inertial, env, wind)
 
     def model(theta):
         key = tuple(theta)
@@ -151,11 +221,11 @@ def solve(t, z, x0, mass: float, inertial: float, env: DescentEnvironment, stead
             cache.clear()
             if steady:
                 v0, dv_dc, dv_dh = steady_rate(theta, mass, env)
-                h, v, s_h, s_v = fly(t, (theta[0], theta[1], v0), mass, inertial, env)
+                h, v, s_h, s_v = flown((theta[0], theta[1], v0))
                 s_h = s_h[:, :2] + np.outer(s_h[:, 2], [dv_dc, dv_dh])
                 s_v = s_v[:, :2] + np.outer(s_v[:, 2], [dv_dc, dv_dh])
             else:
-                h, v, s_h, s_v = fly(t, theta, mass, inertial, env)
+                h, v, s_h, s_v = flown(theta)
             cache[key] = (h, v, s_h, s_v)
         return cache[key]
 
@@ -228,6 +298,8 @@ class DragAreaFit:
         (its lag window, ``max_lag``, and ``window_found``).
     solver : scipy.optimize.OptimizeResult
         The raw ``scipy.optimize.least_squares`` result.
+    wind : Wind or None
+        The wind the model flew (:class:`~parachute.model.environment.Wind`), None in still air.
     """
 
     drag_area: float
@@ -256,6 +328,7 @@ class DragAreaFit:
     start_rate_model: str
     covariance: ColouredCovariance
     solver: optimize.OptimizeResult
+    wind: object = None
 
     @property
     def interval(self) -> tuple[float, float]:
@@ -297,7 +370,7 @@ class DragAreaFit:
 def drag_area_fit(log_phase, mass: float, atmosphere=None, window=None, *, gravity=None,
                   apparent_mass: float = 0.0, channel: str = "baro.altitude",
                   start_rate: str = "steady",
-                  max_lag: int | None = None) -> DragAreaFit:  # fmt: skip
+                  max_lag: int | None = None, wind=None) -> DragAreaFit:  # fmt: skip
     """Fit the drag area C_D S of a descent under a canopy to its barometric altitude.
 
     Parameters
@@ -329,6 +402,12 @@ def drag_area_fit(log_phase, mass: float, atmosphere=None, window=None, *, gravi
     max_lag : int, optional
         The last residual lag the coloured correction keeps [samples]; default Sokal's
         automatic window (:func:`~parachute.analysis.uncertainty.coloured_covariance`).
+    wind : Wind or WindProfile, optional
+        A steady horizontal wind against altitude as a model input
+        (:class:`~parachute.model.environment.Wind`, or the GNSS estimate
+        :class:`~parachute.studies.descent.WindProfile`, through its ``as_wind()``): the
+        point mass then also moves horizontally and the air-relative speed sets the drag
+        (:func:`fly_wind`).  Default None: still air, the vertical model alone.
 
     Returns
     -------
@@ -342,7 +421,8 @@ def drag_area_fit(log_phase, mass: float, atmosphere=None, window=None, *, gravi
         If ``log_phase`` has no such channel (no ``baro`` table), ``mass`` is not > 0,
         ``apparent_mass`` < 0, ``window`` is empty, longer than the phase or outside it,
         the samples have a gap (the correction counts lags in samples), or fewer than 10
-        samples remain, or ``start_rate`` is neither ``"steady"`` nor ``"free"``.
+        samples remain, ``start_rate`` is neither ``"steady"`` nor ``"free"``, or ``wind`` is
+        neither a Wind nor a WindProfile with an estimate.
 
     Notes
     -----
@@ -375,9 +455,10 @@ def drag_area_fit(log_phase, mass: float, atmosphere=None, window=None, *, gravi
     if start_rate not in ("steady", "free"):
         raise ValueError(f"start_rate must be 'steady' or 'free'; got {start_rate!r}")
     steady = start_rate == "steady"
+    wind = _as_wind(wind)
     x0 = start_values(t, z, m, env)
     inertial = m + ma
-    theta, sol, h, v, s_h = solve(t, z, x0[:2] if steady else x0, m, inertial, env, steady)
+    theta, sol, h, v, s_h = solve(t, z, x0[:2] if steady else x0, m, inertial, env, steady, wind)
     res = z - h
     cc = coloured_covariance(s_h, res, max_lag=max_lag)
     dof = t.size - theta.size
@@ -389,5 +470,18 @@ def drag_area_fit(log_phase, mass: float, atmosphere=None, window=None, *, gravi
         cov_white=cc.cov_white, t=t, measured=z, fitted=h, rate=v, residuals=res,
         noise_sd=float(math.sqrt(res @ res / dof)), mean_altitude=float(z.mean()),
         mean_density=float(env.density(h).mean()), window=span, mass=m, apparent_mass=ma,
-        channel=channel, start_rate_model=start_rate, covariance=cc, solver=sol,
+        channel=channel, start_rate_model=start_rate, covariance=cc, solver=sol, wind=wind,
     )  # fmt: skip
+
+
+def _as_wind(wind):
+    """The model's Wind of ``wind`` (a Wind, a WindProfile estimate, or None); None when calm."""
+    from ...model.environment import Wind
+
+    if wind is None:
+        return None
+    if hasattr(wind, "as_wind"):
+        wind = wind.as_wind()
+    if not isinstance(wind, Wind):
+        raise ValueError(f"wind must be a parachute.model.environment.Wind or a WindProfile; got {type(wind).__name__}")
+    return None if wind.calm else wind

@@ -92,6 +92,30 @@ class WindProfile:
         """The bands with an estimate."""
         return self.table[self.table["estimated"]]
 
+    def as_wind(self):
+        """The estimate as a model input: a :class:`~parachute.model.environment.Wind` with a knot at
+        each estimated band's middle altitude.
+
+        Linear between the bands' middles and constant beyond the highest and the lowest (so
+        above a GNSS outage the wind is the highest band's: no band measures it there).
+
+        Returns
+        -------
+        parachute.model.environment.Wind
+
+        Raises
+        ------
+        ValueError
+            If no band has an estimate.
+        """
+        from ...model.environment import Wind
+
+        est = self.estimated
+        if est.empty:
+            raise ValueError("the wind profile has no estimated band to fly")
+        est = est.assign(h_mid=0.5 * (est.h_low + est.h_high)).sort_values("h_mid")
+        return Wind(tuple(est.h_mid), tuple(est.north), tuple(est.east))
+
 
 def _band_fit(t: np.ndarray, y: np.ndarray, run: np.ndarray):
     """Least squares of ``y = c_run + v t``: v, its coloured and white sd."""
