@@ -188,3 +188,53 @@ def test_the_wind_profile_is_piecewise_linear():
     np.testing.assert_allclose(SHEAR.at(-10.0), (2.0, -1.0, 0.0, 0.0))
     np.testing.assert_allclose(SHEAR.at(9000.0), (14.0, -4.0, 0.0, 0.0))
     np.testing.assert_allclose(Wind.uniform(3.0, -2.0).at(123.0), (3.0, -2.0, 0.0, 0.0))
+
+
+def _cli(capsys, *argv):
+    from parachute.cli.app import main
+
+    rc = main(list(argv))
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def test_cli_simulate_in_a_uniform_wind_drifts_the_track(capsys, tmp_path):
+    """``simulate --wind N,E``: the ground track is the calm one plus W t (Galilean), the start drifting with it."""
+    import pandas as pd
+
+    calm, windy = tmp_path / "calm.csv", tmp_path / "windy.csv"
+    rc, _, _ = _cli(capsys, "simulate", "--duration", "10", "--dt", "0.5", "--out", str(calm))
+    assert rc == 0
+    rc, out, _ = _cli(capsys, "simulate", "--duration", "10", "--dt", "0.5", "--wind", "5,-2", "--out", str(windy))
+    assert rc == 0 and "in a wind of 5 m/s north, -2 m/s east" in out.splitlines()[0]
+    a, b = pd.read_csv(calm), pd.read_csv(windy)
+    # the air-relative motion is the calm one: each run is within DOP853's global error at rtol 1e-9 of
+    # positions of ~100 m (~1e-6 with _bounds' factor 10); 1e-4 m is a hundred times that
+    drift_n = (b["north"] - a["north"]).to_numpy()
+    drift_e = (b["east"] - a["east"]).to_numpy()
+    np.testing.assert_allclose(drift_n, 5.0 * a["t"].to_numpy(), atol=1e-4)
+    np.testing.assert_allclose(drift_e, -2.0 * a["t"].to_numpy(), atol=1e-4)
+    np.testing.assert_allclose(b["h"], a["h"], atol=1e-4)
+
+
+def test_cli_wind_profile_files(capsys, tmp_path):
+    """A CSV and a TOML profile give the same run; a bad profile is exit 2 naming the field, and nothing is written."""
+    csv, toml = tmp_path / "w.csv", tmp_path / "w.toml"
+    csv.write_text("altitude,north,east\n0,1,0\n1000,8,-2\n")
+    toml.write_text("[wind]\naltitude = [0, 1000]\nnorth = [1, 8]\neast = [0, -2]\n")
+    outs = []
+    for f in (csv, toml):
+        rc, out, _ = _cli(capsys, "simulate", "--duration", "3", "--dt", "0.5", "--wind", str(f), "--json")
+        assert rc == 0
+        outs.append(out)
+    assert outs[0] == outs[1]
+    bad = tmp_path / "bad.csv"
+    bad.write_text("altitude,north,east\n100,1,0\n0,8,-2\n")
+    out_file = tmp_path / "never.csv"
+    for wind, words in ((str(bad), "wind altitude knots must be strictly increasing"), ("5,x", "--wind east"),
+                        ("5", "--wind expects NORTH,EAST"), (str(tmp_path / "none.csv"), "no file")):  # fmt: skip
+        rc, _, err = _cli(capsys, "simulate", "--duration", "3", "--wind", wind, "--out", str(out_file))
+        assert rc == 2 and words in err, err
+        assert not out_file.exists()
+    rc, _, err = _cli(capsys, "simulate", "--preset", "baseline-9dof", "--duration", "3", "--wind", "5,0")
+    assert rc == 2 and "two-body model, which carries no wind" in err

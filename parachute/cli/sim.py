@@ -38,6 +38,56 @@ def _parse_disturb(items) -> dict[str, float]:
     return out
 
 
+def _parse_wind(text):
+    """``--wind``: ``NORTH,EAST`` [m/s] (uniform), or a profile file: a CSV with the columns
+    ``altitude, north, east`` [m, m/s, m/s] or a TOML with a ``[wind]`` table of the three arrays."""
+    if text is None:
+        return None
+    from pathlib import Path
+
+    from ..model.environment import Wind
+
+    path = Path(text)
+    try:
+        if path.suffix.lower() in (".csv", ".toml"):
+            if not path.is_file():
+                raise InputError(f"--wind: no file {text!r}")
+            if path.suffix.lower() == ".csv":
+                import pandas as pd
+
+                try:
+                    df = pd.read_csv(path)
+                except (ValueError, UnicodeDecodeError) as exc:
+                    raise InputError(f"--wind {text}: not a readable CSV ({exc})") from None
+                missing = [c for c in ("altitude", "north", "east") if c not in df.columns]
+                if missing:
+                    raise InputError(f"--wind {text}: the CSV has no column {', '.join(missing)} "
+                                     "(it needs altitude [m], north and east [m/s])")  # fmt: skip
+                cols = [df[c].tolist() for c in ("altitude", "north", "east")]
+            else:
+                import tomllib
+
+                try:
+                    table = tomllib.loads(path.read_text(encoding="utf-8")).get("wind")
+                except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+                    raise InputError(f"--wind {text}: not a readable TOML ({exc})") from None
+                if not isinstance(table, dict):
+                    raise InputError(f"--wind {text}: no [wind] table (altitude [m], north and east [m/s])")
+                missing = [c for c in ("altitude", "north", "east") if c not in table]
+                if missing:
+                    raise InputError(f"--wind {text}: the [wind] table has no {', '.join(missing)}")
+                cols = [table[c] for c in ("altitude", "north", "east")]
+            return Wind(*cols)
+        parts = text.split(",")
+        if len(parts) != 2:
+            raise InputError(f"--wind expects NORTH,EAST [m/s] or a .csv or .toml profile, got {text!r}")
+        return Wind.uniform(number(parts[0], "--wind north"), number(parts[1], "--wind east"))
+    except InputError:
+        raise
+    except ValueError as exc:
+        raise InputError(f"--wind: {exc}") from None
+
+
 def _check_spawn() -> None:
     """Fail before any work when ``--spawn`` cannot open a viewer (exit 6)."""
     from ..viewer.rerun import ViewerUnavailable, check_spawn
@@ -84,6 +134,14 @@ def cmd_simulate(args) -> int:
 
     params, _ = resolve_params(args)
     disturb = _parse_disturb(args.disturb)
+    wind = _parse_wind(args.wind)
+    if wind is not None and not wind.calm:
+        from ..systems.presets import get_preset as _preset
+        from ..model.dynamics import Model
+
+        if not issubclass(_preset(args.preset).model, Model):
+            raise InputError(f"--wind: the preset {args.preset} flies the two-body model, which carries no wind; "
+                             "fly a 6-DoF preset in a wind")  # fmt: skip
     from ..integrate.simulate import MAX_DURATION
 
     duration = MAX_DURATION if args.duration is None else positive(args.duration, "--duration")
@@ -104,7 +162,7 @@ def cmd_simulate(args) -> int:
     try:
         with ProgressBar(args.preset, "s") as bar:
             traj = run_preset(args.preset, params=params, disturb=disturb, duration=duration, dt=dt,
-                              progress=bar, method=args.method, **budget)  # fmt: skip
+                              progress=bar, method=args.method, wind=wind, **budget)  # fmt: skip
     except ValueError as exc:
         if "h" in disturb and "ground" in str(exc):
             raise InputError(f"--disturb h={disturb['h']:g}: {exc}") from None
@@ -139,11 +197,11 @@ def cmd_simulate(args) -> int:
 
             log_trajectories([traj], path=tmp_rrd, spawn=args.spawn,
                              shape=get_preset(args.preset).canopy_shape)  # fmt: skip
-    emit(args, summary, _simulate_text(args, traj, summary, duration, dt, disturb))
+    emit(args, summary, _simulate_text(args, traj, summary, duration, dt, disturb, wind))
     return 0
 
 
-def _simulate_text(args, traj, summary: dict, duration: float, dt: float, disturb: dict) -> str:
+def _simulate_text(args, traj, summary: dict, duration: float, dt: float, disturb: dict, wind=None) -> str:
     """The summary of ``parachute simulate`` for people: what was flown, the results with units, a verdict."""
     from ..integrate.simulate import MAX_DURATION
 
@@ -154,6 +212,10 @@ def _simulate_text(args, traj, summary: dict, duration: float, dt: float, distur
     extra = f"{model}, {until}, output every {dt:g} s, {args.method}"
     if disturb:
         extra += ", disturbed by " + ", ".join(f"{k} {v:+g}" for k, v in disturb.items())
+    if wind is not None and not wind.calm:
+        extra += (f", in a wind of {wind.north[0]:g} m/s north, {wind.east[0]:g} m/s east" if len(wind.altitude) == 1
+                  else f", in a wind profile of {len(wind.altitude)} knots from {wind.altitude[0]:g} to "
+                  f"{wind.altitude[-1]:g} m (the start drifting with it)")  # fmt: skip
     names = ["t_end", "V_end", "cone_deg_max", "omega_deg_s_median", "omega_deg_s_p95", "omega_deg_s_max",
              "joint_deg_max", "joint_deg_median", "t_ground_payload", "V_ground_payload"]  # fmt: skip
     lines = [what_was_run(args, "descent", extra), *quantity_lines(summary, names)]
@@ -263,6 +325,10 @@ def register(sub, add_common) -> None:
     add_common(sp)
     sp.add_argument("--disturb", action="append", default=[], metavar="NAME=VALUE,...",
                     help="add to the initial state: u,v,w [m/s], p,q,r [rad/s], phi_deg,theta_deg,psi_deg")
+    sp.add_argument("--wind", default=None, metavar="NORTH,EAST|FILE.csv|FILE.toml",
+                    help="a steady horizontal wind [m/s] towards north and east (6-DoF presets): uniform, or a "
+                         "profile against altitude, a CSV with columns altitude,north,east or a TOML [wind] table "
+                         "of the three arrays, linear between its knots; the start drifts with it")  # fmt: skip
     sp.add_argument("--duration", default=None,
                     help="longest run [s] (default: until the ground, at most 3600 s)")  # fmt: skip
     sp.add_argument("--dt", default="0.05", help="output interval [s] (default 0.05)")

@@ -24,7 +24,7 @@ from .core import (
     IntegrationError, Trajectory, check_keywords, sample_times, simulate, stiffness_note, summarize,
 )  # fmt: skip
 from .starts import (
-    equilibrium_start, initial_state, limit_cycle_amplitude, pitching_amplitude, preset_model, run_preset,
+    drifting_start, equilibrium_start, initial_state, limit_cycle_amplitude, pitching_amplitude, preset_model, run_preset,
     section4_start,
 )  # fmt: skip
 
@@ -45,6 +45,7 @@ __all__ = [
     "LIMIT_CYCLE_DURATION",
     "LIMIT_CYCLE_SETTLE",
     "equilibrium_start",
+    "drifting_start",
     "SECTION4_DENSITY",
     "sample_times",
     "summarize",

@@ -22,6 +22,7 @@ from .core import MAX_DURATION, Trajectory, check_keywords, simulate
 __all__ = [
     "initial_state", "run_preset", "preset_model", "pitching_amplitude", "PITCHING_CASES", "section4_start",
     "limit_cycle_amplitude", "LIMIT_CYCLE_DURATION", "LIMIT_CYCLE_SETTLE", "equilibrium_start", "SECTION4_DENSITY",
+    "drifting_start",
 ]  # fmt: skip
 
 
@@ -60,7 +61,7 @@ def initial_state(
 
 
 def preset_model(preset: Preset | str, params: Parachute | None = None, aero: AeroModel | None = None,
-                 density_scale: float = 1.0):  # fmt: skip
+                 density_scale: float = 1.0, wind=None):  # fmt: skip
     """The model a preset flies: its class, with its aerodynamics and environment.
 
     Parameters
@@ -73,6 +74,9 @@ def preset_model(preset: Preset | str, params: Parachute | None = None, aero: Ae
         Aerodynamics (default the preset's ``aero``, else Eqs. 9-10).
     density_scale : float
         Multiplies the environment's density everywhere.
+    wind : Wind, optional
+        A steady horizontal wind (:class:`~parachute.model.environment.Wind`) added to the
+        preset's environment; default still air.
 
     Returns
     -------
@@ -84,6 +88,8 @@ def preset_model(preset: Preset | str, params: Parachute | None = None, aero: Ae
     if aero is None and preset.aero is not None:
         aero = preset.aero(params)
     env = preset.environment(params)
+    if wind is not None:
+        env = env.with_wind(wind)
     return preset.model(params, aero, env if density_scale == 1.0 else env.scaled(density_scale))
 
 
@@ -95,6 +101,7 @@ def run_preset(
     dt: float = 0.05,
     aero: AeroModel | None = None,
     label: str | None = None,
+    wind=None,
     **kwargs,
 ) -> Trajectory:
     """Simulate a preset from its own starting state (the CLI's ``simulate``).
@@ -116,6 +123,10 @@ def run_preset(
         Aerodynamics (default the preset's ``aero``, else Eqs. 9-10).
     label : str, optional
         Name of the run (default the preset's).
+    wind : Wind, optional
+        A steady horizontal wind (:class:`~parachute.model.environment.Wind`; the 6-DoF
+        presets only).  The start is then the preset's start relative to the air: it drifts
+        with the wind at its altitude, ν = ν_start + Rᵀ W(h0).
     **kwargs
         Passed to :func:`simulate`.
 
@@ -125,11 +136,37 @@ def run_preset(
     """
     check_keywords("run_preset", kwargs, simulate, taken=("model", "x0", "duration", "dt", "label"))
     preset = as_preset(name)
-    model = preset_model(preset, params, aero)
+    model = preset_model(preset, params, aero, wind=wind)
     x0 = model.initial_state(preset.initial, disturb)
+    if model.environment.windy:
+        x0 = drifting_start(x0, model.environment.wind)
     if duration is None:
         duration = MAX_DURATION
     return simulate(model, x0, duration, dt, label=label or preset.name, **kwargs)
+
+
+def drifting_start(x0, wind):
+    """The start whose velocity relative to ``wind`` is ``x0``'s: ν = ν_0 + Rᵀ W(h0).
+
+    Parameters
+    ----------
+    x0 : array_like, shape (>= 12,)
+        A start in still air (its first 12 entries the 6-DoF state).
+    wind : Wind
+        The wind (:class:`~parachute.model.environment.Wind`).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``x0`` with its velocity moved by the wind at its altitude, in body axes.
+    """
+    from ...core import kernel
+    from ...model.dynamics import euler_to_dcm
+
+    x = np.array(x0, dtype=float)
+    wn, we, _, _ = wind.at(float(x[kernel.I_H]))
+    x[:3] += euler_to_dcm(x[kernel.I_PHI], x[kernel.I_THETA], x[kernel.I_PSI]).T @ np.array([wn, we, 0.0])
+    return x
 
 
 #: Section IV: the baseline at a constant density of 1 kg/m^3.

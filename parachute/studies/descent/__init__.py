@@ -27,10 +27,13 @@ The model of the fit (assumptions)
 * **quasi-steady**: one constant drag area over the fitted interval (the windows test it);
   the start descent rate is a free parameter, so a start off the terminal velocity is
   flown, not assumed away;
-* **no wind**: a steady horizontal wind drifts the point mass and leaves its vertical
-  motion as it is; a vertical wind w makes the fitted drag area ``C_D S (1 - w/V)^2``-wrong
-  and is not modelled (the horizontal wind is measured apart, from the GNSS drift:
-  :func:`wind_profile`);
+* **no wind** by default: a steady horizontal wind drifts the point mass and leaves its
+  vertical motion nearly as it is; ``wind=`` flies one (a
+  :class:`~parachute.model.environment.Wind`, or the GNSS drift's estimate,
+  :func:`wind_profile`), the point mass then moving horizontally too and the air-relative
+  speed setting the drag, and :func:`wind_shift` measures what that moves.  A vertical
+  wind w makes the fitted drag area ``C_D S (1 - w/V)^2``-wrong and is not modelled;
+  turbulence is not modelled either (its colour is left to the residuals' correction);
 * **the apparent mass neglected** in the inertia: ``(m + A33) dV/dt`` instead of
   ``m dV/dt``.  In a quasi-steady descent ``dV/dt = 1/2 V^2 d(ln rho)/dh dh/dt``, about
   0.005 g, so a canopy whose A33 is 0.5 % of m moves the drag area by a few parts in a
@@ -64,7 +67,7 @@ References
 """
 
 from .fit import DragAreaFit, drag_area_fit
-from .windows import DescentWindows, drag_area_windows
+from .windows import DescentWindows, WindShift, drag_area_windows, wind_shift
 from .apparent import TABLE6_DEPTH_RATIO, ApparentMass, ApparentMassBound, apparent_mass_bound, canopy_apparent_mass
 from .swing import SwingSpectrum, excursions, swing_spectrum
 from .wind import WindProfile, wind_profile
@@ -75,7 +78,7 @@ from .study import DescentNotReached, DescentStudy, study_descent
 TABLE6_DEPTH_RATIO = TABLE6_DEPTH_RATIO  # noqa: PLW0127 - from .apparent
 
 __all__ = [
-    "TABLE6_DEPTH_RATIO", "DragAreaFit", "drag_area_fit", "DescentWindows", "drag_area_windows",
+    "TABLE6_DEPTH_RATIO", "DragAreaFit", "drag_area_fit", "DescentWindows", "drag_area_windows", "WindShift", "wind_shift",
     "ApparentMass", "canopy_apparent_mass", "ApparentMassBound", "apparent_mass_bound",
     "SwingSpectrum", "swing_spectrum", "excursions", "WindProfile", "wind_profile",
     "DescentNotReached", "DescentStudy", "study_descent",

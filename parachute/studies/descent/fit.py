@@ -455,7 +455,7 @@ def drag_area_fit(log_phase, mass: float, atmosphere=None, window=None, *, gravi
     if start_rate not in ("steady", "free"):
         raise ValueError(f"start_rate must be 'steady' or 'free'; got {start_rate!r}")
     steady = start_rate == "steady"
-    wind = _as_wind(wind)
+    wind = model_wind(wind)
     x0 = start_values(t, z, m, env)
     inertial = m + ma
     theta, sol, h, v, s_h = solve(t, z, x0[:2] if steady else x0, m, inertial, env, steady, wind)
@@ -474,8 +474,23 @@ def drag_area_fit(log_phase, mass: float, atmosphere=None, window=None, *, gravi
     )  # fmt: skip
 
 
-def _as_wind(wind):
-    """The model's Wind of ``wind`` (a Wind, a WindProfile estimate, or None); None when calm."""
+def model_wind(wind):
+    """The model's Wind of ``wind``: a Wind, a WindProfile estimate (its ``as_wind()``) or None.
+
+    Parameters
+    ----------
+    wind : Wind, WindProfile or None
+
+    Returns
+    -------
+    parachute.model.environment.Wind or None
+        None for None or a calm wind.
+
+    Raises
+    ------
+    ValueError
+        For anything else, or a WindProfile without an estimate.
+    """
     from ...model.environment import Wind
 
     if wind is None:

@@ -12,7 +12,7 @@ from ...integrate.simulate import check_keywords
 from .fit import DragAreaFit, drag_area_fit
 from .samples import positive
 
-__all__ = ["DescentWindows", "drag_area_windows"]
+__all__ = ["DescentWindows", "drag_area_windows", "WindShift", "wind_shift"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -158,3 +158,102 @@ def drag_area_windows(log_phase, mass: float, atmosphere=None, window=None, *,
         covariate_label="km of altitude", covariate_step=1000.0,
     )
     return DescentWindows(table, verdict, whole, tuple(fits))
+
+
+@dataclass(frozen=True, eq=False)
+class WindShift:
+    """The drag area with a steady wind as the model's input against without it, window by window.
+
+    Attributes
+    ----------
+    table : pandas.DataFrame
+        One row per window: ``t0``, ``t1`` [s], ``mean_altitude`` [m], ``calm``, ``windy``
+        [m^2] (the drag area without and with the wind), ``change`` [m^2] (``windy - calm``),
+        ``sd`` [m^2] (the calm window's corrected sd) and ``change_sd`` (``change / sd``).
+    calm, windy : DescentWindows
+        The two splits (:func:`drag_area_windows`), the same windows.
+    wind : parachute.model.environment.Wind
+        The wind flown.
+    """
+
+    table: pd.DataFrame
+    calm: DescentWindows
+    windy: DescentWindows
+    wind: object
+
+    @property
+    def whole_change(self) -> float:
+        """The whole record's drag area with the wind less without it [m^2]."""
+        return float(self.windy.whole.drag_area - self.calm.whole.drag_area)
+
+    @property
+    def largest_change(self) -> float:
+        """The largest abs(change) of a window [m^2]."""
+        return float(self.table["change"].abs().max())
+
+    @property
+    def largest_change_sd(self) -> float:
+        """The largest abs(change) of a window in its own corrected sds."""
+        return float(self.table["change_sd"].abs().max())
+
+
+def wind_shift(log_phase, mass: float, wind, atmosphere=None, window=None, *, length: float | None = 10.0,
+               n_windows: int | None = None, calm: DescentWindows | None = None, **fit) -> WindShift:  # fmt: skip
+    """How far the drag area moves when a steady wind is the model's input: every window fitted twice.
+
+    Parameters
+    ----------
+    log_phase : FlightLog
+        The descent phase (as :func:`drag_area_fit`).
+    mass : float
+        System mass [kg] (> 0).
+    wind : Wind or WindProfile
+        The wind (:class:`~parachute.model.environment.Wind`, or the GNSS estimate
+        :func:`~parachute.studies.descent.wind_profile`'s, flown through its ``as_wind()``).
+    atmosphere : Atmosphere, optional
+        As :func:`drag_area_fit`.
+    window : tuple of float, optional
+        ``(t0, t1)`` [s] of the whole record; default the whole phase.
+    length, n_windows : optional
+        The windows, as :func:`drag_area_windows`.
+    calm : DescentWindows, optional
+        The still-air split, if already made (of the same record and windows).
+    **fit
+        Further keywords of :func:`drag_area_fit`, the same for both splits.
+
+    Returns
+    -------
+    WindShift
+
+    Raises
+    ------
+    ValueError
+        As :func:`drag_area_windows`, or for a ``wind`` that is neither a Wind nor a
+        WindProfile with an estimate, or a ``calm`` split of other windows.
+
+    Notes
+    -----
+    A steady horizontal wind reaches the drag only through the air-relative horizontal
+    speed, the lag of the drift behind the wind as the descent crosses a shear: about
+    (V/g) W' V (the relaxation time V/g times the wind's rate along the path), so the speed
+    and the drag area move by a fraction of order (V W' / g)^2 of themselves.  The vertical
+    wind, which moves the drag area by about 2 w/V, is not in the input.
+    """
+    check_keywords("wind_shift", fit, drag_area_fit, taken=("log_phase", "mass", "atmosphere", "window", "wind"))
+    from .fit import model_wind
+
+    flown = model_wind(wind)
+    if flown is None:
+        raise ValueError("wind is calm: there is nothing to compare")
+    split = dict(length=length, n_windows=n_windows)
+    if calm is None:
+        calm = drag_area_windows(log_phase, mass, atmosphere, window, **split, **fit)
+    windy = drag_area_windows(log_phase, mass, atmosphere, calm.whole.window, **split, wind=flown, **fit)
+    a, b = calm.table, windy.table
+    if len(a) != len(b) or not np.allclose(a.t0, b.t0):
+        raise ValueError("calm: its windows are not those of length/n_windows on its own record")
+    change = b.drag_area.to_numpy() - a.drag_area.to_numpy()
+    table = pd.DataFrame({"t0": a.t0, "t1": a.t1, "mean_altitude": a.mean_altitude, "calm": a.drag_area,
+                          "windy": b.drag_area, "change": change, "sd": a.sd,
+                          "change_sd": change / a.sd.to_numpy()})  # fmt: skip
+    return WindShift(table, calm, windy, flown)
