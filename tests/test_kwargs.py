@@ -59,6 +59,8 @@ REFUSE = {
     .montecarlo("baseline", 2, 1, duration=0.5, bogus=1),
     "studies.descent.windows.drag_area_windows": lambda: __import__("parachute.studies.descent").studies.descent
     .drag_area_windows(None, 17.2, bogus=1),
+    "studies.descent.windows.wind_shift": lambda: __import__("parachute.studies.descent").studies.descent
+    .wind_shift(None, 17.2, None, bogus=1),
     "studies.ensemble.summaries.omega_envelope": lambda: __import__("parachute.studies.ensemble").studies.ensemble
     .omega_envelope(None, "baseline", bogus=1),
 }  # fmt: skip

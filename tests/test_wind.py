@@ -237,4 +237,105 @@ def test_cli_wind_profile_files(capsys, tmp_path):
         assert rc == 2 and words in err, err
         assert not out_file.exists()
     rc, _, err = _cli(capsys, "simulate", "--preset", "baseline-9dof", "--duration", "3", "--wind", "5,0")
-    assert rc == 2 and "two-body model, which carries no wind" in err
+    assert rc == 2 and "--wind: environment.wind: the two-body model carries no wind" in err
+
+
+# ------------------------------------------------------------------ the descent fit's wind input
+def _descent_truth(wind, cds=0.55, mass=17.2, h0=4000.0, duration=60.0, fs=20.0):
+    """A point mass flown in ``wind`` by an independent vector integration (rtol 1e-12): its altitude."""
+    from scipy.integrate import solve_ivp
+
+    from parachute.model.environment import ExponentialAtmosphere
+
+    atm, g = ExponentialAtmosphere(1.225, 8500.0, "test"), 9.80665
+    t = np.arange(int(round(duration * fs)) + 1) / fs
+    v0 = np.sqrt(2 * mass * g / (atm.density(h0) * cds))
+
+    def f(_, y):
+        wn, we, _, _ = wind.at(y[0])
+        rel = np.array([y[2] - wn, y[3] - we, y[1]])  # north, east, down
+        drag = 0.5 * atm.density(y[0]) * cds * np.linalg.norm(rel) * rel / mass
+        return [-y[1], g - drag[2], -drag[0], -drag[1]]
+
+    wn0, we0, _, _ = wind.at(h0)
+    sol = solve_ivp(f, (0.0, t[-1]), [h0, v0, wn0, we0], t_eval=t, rtol=1e-12, atol=1e-9, method="DOP853")
+    return atm, t, sol.y[0]
+
+
+def _baro(t, z):
+    import pandas as pd
+    from types import SimpleNamespace
+
+    return SimpleNamespace(tables={"baro": pd.DataFrame({"altitude": z}, index=pd.Index(t, name="t"))})
+
+
+def test_descent_sensitivities_in_a_wind_match_finite_differences(monkeypatch):
+    """fly_wind's hand-written Jacobian: its dh/dtheta and dV/dtheta against central differences.
+
+    Steps of 1e-5 of each parameter err by O(1e-10) of the curvature.  The sensitivities are
+    integrated beside the state, to the fit's atol 1e-9 each: at 800 samples that alone leaves
+    ~1e-5 of the small mass column, so the check runs at rtol 1e-13, atol 1e-12 (a wrong
+    Jacobian term is off by its own size, not by the tolerance): agreement to 1e-6 of the largest.
+    """
+    from parachute.model.environment import EARTH_GRAVITY, ExponentialAtmosphere
+    from parachute.studies.descent import fit as dfit
+
+    monkeypatch.setattr(dfit, "_RTOL", 1e-13)
+    monkeypatch.setattr(dfit, "_ATOL", 1e-12)
+
+    wind = Wind((0.0, 2000.0, 4500.0), (0.0, 60.0, 20.0), (0.0, -45.0, 10.0))  # no knot in 2.9-4 km
+    env = dfit.DescentEnvironment(ExponentialAtmosphere(1.225, 8500.0, "test"), EARTH_GRAVITY, 3000.0, 4200.0)
+    t = np.arange(801) / 20.0
+    theta = np.array([0.55, 4000.0, 27.0])
+    _, _, s_h, s_v = dfit.fly_wind(t, theta, 17.2, 17.3, env, wind, mass_column=True)
+    for j in range(4):
+        step = 1e-5 * (abs(theta[j]) if j < 3 else 17.3)
+        args = []
+        for sign in (1, -1):
+            th, inertial = theta.copy(), 17.3
+            if j < 3:
+                th[j] += sign * step
+            else:
+                inertial += sign * step
+            args.append(dfit.fly_wind(t, th, 17.2, inertial, env, wind))
+        for k, sens in ((0, s_h), (1, s_v)):
+            fd = (args[0][k] - args[1][k]) / (2 * step)
+            np.testing.assert_allclose(sens[:, j], fd, rtol=0, atol=1e-6 * np.abs(fd).max() + 1e-9)
+
+
+def test_a_uniform_wind_leaves_the_drag_area_alone():
+    """Galilean again: in a uniform wind the point mass drifts with the air and the fit is the still-air one."""
+    atm, t, z = _descent_truth(Wind.uniform(0.0, 0.0))
+    calm = descent_fit(_baro(t, z), atm)
+    windy = descent_fit(_baro(t, z), atm, wind=Wind.uniform(12.0, -7.0))
+    assert windy.wind is not None and calm.wind is None
+    # the same residuals to the integrations' 1e-10 of 4 km: the optimum moves by far less than 1e-8
+    assert windy.drag_area == pytest.approx(calm.drag_area, rel=1e-8)
+
+
+def test_a_strong_shear_biases_the_still_air_fit_and_the_wind_input_removes_it():
+    """A descent flown in a strong shear (50 m/s per km): fitted with the wind as input it gives back the
+    drag area; without it the drag area is off by about (V W' / g)^2 of itself, which the wind input removes."""
+    wind = Wind((0.0, 4500.0), (0.0, 225.0), (0.0, 0.0))
+    atm, t, z = _descent_truth(wind)
+    windy = descent_fit(_baro(t, z), atm, wind=wind)
+    calm = descent_fit(_baro(t, z), atm)
+    # noise-free, as test_descent's still-air check: the integrations hold 1e-10 of 4 km
+    assert windy.drag_area == pytest.approx(0.55, rel=1e-7)
+    v = float(np.mean(calm.rate))
+    expected = (v * 0.05 / 9.80665) ** 2  # the lag (V/g) W' V over V, squared
+    bias = abs(calm.drag_area / 0.55 - 1)
+    assert 0.2 * expected < bias < 5 * expected, (bias, expected)
+
+
+def descent_fit(phase, atm, **kw):
+    from parachute.studies.descent import drag_area_fit
+
+    return drag_area_fit(phase, 17.2, atmosphere=atm, **kw)
+
+
+def test_the_fit_refuses_a_wind_that_is_not_one():
+    """drag_area_fit's wind must be a Wind or a WindProfile: the error names it."""
+    atm, t, z = _descent_truth(Wind.uniform(0.0, 0.0), duration=5.0)
+    with pytest.raises(ValueError, match="wind must be"):
+        descent_fit(_baro(t, z), atm, wind=(3.0, 0.0))

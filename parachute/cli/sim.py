@@ -135,13 +135,13 @@ def cmd_simulate(args) -> int:
     params, _ = resolve_params(args)
     disturb = _parse_disturb(args.disturb)
     wind = _parse_wind(args.wind)
-    if wind is not None and not wind.calm:
-        from ..systems.presets import get_preset as _preset
-        from ..model.dynamics import Model
+    if wind is not None and not wind.calm:  # a model that carries no wind refuses it here, before the run
+        from ..integrate.simulate import preset_model
 
-        if not issubclass(_preset(args.preset).model, Model):
-            raise InputError(f"--wind: the preset {args.preset} flies the two-body model, which carries no wind; "
-                             "fly a 6-DoF preset in a wind")  # fmt: skip
+        try:
+            preset_model(args.preset, params, wind=wind)
+        except ValueError as exc:
+            raise InputError(f"--wind: {exc}") from None
     from ..integrate.simulate import MAX_DURATION
 
     duration = MAX_DURATION if args.duration is None else positive(args.duration, "--duration")
