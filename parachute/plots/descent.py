@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["fit_plot", "acf_plot", "windows_plot", "spectrum_plot", "wind_plot"]
+__all__ = ["fit_plot", "acf_plot", "windows_plot", "spectrum_plot", "wind_plot", "wind_shift_plot"]
 
 _Z95 = 1.959963984540054
 
@@ -205,5 +205,44 @@ def wind_plot(wind):
     ax.set_ylabel("barometric altitude [km]", fontsize=9)
     ax.tick_params(labelsize=8)
     ax.legend(fontsize=8, loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def wind_shift_plot(shift):
+    """The windows' drag area against altitude with and without the wind as the model's input.
+
+    Parameters
+    ----------
+    shift : WindShift
+        From :func:`parachute.studies.descent.wind_shift`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Left: each window's drag area in still air (with its 95 % interval) and with the
+        wind flown, against the window's mean altitude [km].  Right: the change, with the wind
+        less without, in units of the window's own corrected sd; the wind's knots marked.
+    """
+    import matplotlib.pyplot as plt
+
+    tab = shift.table
+    h = tab["mean_altitude"].to_numpy() / 1e3
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(8, 4.2), sharey=True, gridspec_kw={"width_ratios": [1.4, 1]})
+    ax.errorbar(tab["calm"], h, xerr=_Z95 * tab["sd"].to_numpy(), fmt="o", ms=5, mfc="none", color="C0",
+                capsize=2, label="still air, 95 % (coloured-corrected)")  # fmt: skip
+    ax.plot(tab["windy"], h, "x", ms=6, color="C3", label="the GNSS wind as the model's input")
+    ax.set_xlabel("drag area C_D S [m²]", fontsize=9)
+    ax.set_ylabel("mean altitude of the window [km]", fontsize=9)
+    ax.legend(fontsize=8, loc="best")
+    bx.plot(tab["change_sd"], h, "o-", ms=4, color="C3")
+    bx.axvline(0.0, color="0.4", lw=0.7)
+    knots = np.asarray(shift.wind.altitude) / 1e3
+    for k, hk in enumerate(knots):
+        bx.axhline(hk, color="0.8", lw=0.7, zorder=0, label="the wind's knots (band middles)" if k == 0 else None)
+    bx.set_xlabel("change with the wind [window sd]", fontsize=9)
+    bx.legend(fontsize=8, loc="best")
+    for a in (ax, bx):
+        a.tick_params(labelsize=8)
     fig.tight_layout()
     return fig
