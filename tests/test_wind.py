@@ -339,3 +339,16 @@ def test_the_fit_refuses_a_wind_that_is_not_one():
     atm, t, z = _descent_truth(Wind.uniform(0.0, 0.0), duration=5.0)
     with pytest.raises(ValueError, match="wind must be"):
         descent_fit(_baro(t, z), atm, wind=(3.0, 0.0))
+
+
+def test_compiled_path_refuses_a_wind_for_another_kernel():
+    """A packed wind block reaches the compiled evaluate: any kernel but the 6-DoF's refuses it."""
+    from parachute.integrate import fast
+    from parachute.integrate.simulate import preset_model
+
+    pr = get_preset("baseline-9dof")
+    m = preset_model(pr)
+    p, ap, ep = m.pack()
+    ep = np.concatenate([ep, Wind.uniform(5.0, 0.0).packed()])
+    with pytest.raises(ValueError, match="a wind is carried by the 6-DoF kernel only"):
+        fast.solve_one(m.initial_state(pr.initial), p, ap, ep, 1.0, 0.5)
