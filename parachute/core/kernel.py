@@ -581,7 +581,9 @@ def rhs_wind(x, p, rho, g, cn, ct, wn, we, dwn, dwe, out):
     out[I_V] += (ix * b2 + k * b4) / d_vp
     out[I_P] += (mx * b4 + k * b2) / d_vp
     out[I_W] += b3 / mz
-    kinematics(u, v, w, pp, q, r, phi, theta, psi, out)  # the position moves with the ground velocity
+    # the position moves with the ground velocity: R nu_r (from rhs) + W = R nu
+    out[I_NORTH] += wn
+    out[I_EAST] += we
 
 
 def summarize(x, n, t_end, reason, status, out):
