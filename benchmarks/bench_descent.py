@@ -8,7 +8,7 @@ log (``parachute.io.flightlog.read_log``, every file, once), the fit of the whol
 from the opening shock to the end of the record (20,632 barometer samples, 206 s; the
 opening's transient included, so the hardest case), the fit of the drogue stretch the
 chapter uses, its 10 s windows with their consistency test, the swing spectrum, the wind
-profile, and the whole study that ``parachute descent`` runs (``study_descent``).
+profile, the drogue fit again with that wind as the model's input, and the whole study that ``parachute descent`` runs (``study_descent``).
 Nothing here asserts.
 """
 
@@ -53,6 +53,9 @@ def main(repeats: int = 3) -> None:
     print(f"swing spectrum: {t_sw:.3f} s")
     t_wind, wp = _best(lambda: descent.wind_profile(phase, window=DROGUE), repeats)
     print(f"wind profile ({int(wp.estimated.shape[0])} bands from {wp.fresh} fresh GNSS fixes): {t_wind:.3f} s")
+    t_wfit, wfit = _best(lambda: descent.drag_area_fit(phase, mass, window=DROGUE, wind=wp), repeats)
+    print(f"drogue-stretch fit with the GNSS wind as input: {t_wfit:.2f} s = {t_wfit / t_drogue:.2f} x the "
+          f"still-air fit; drag area {wfit.drag_area - fit.drag_area:+.2e} m^2 from it")
     total = t_read + t_drogue + t_win + t_sw
     print(f"read + drogue fit + windows + spectrum: {total:.2f} s = {total / LIMIT:.2f} of {LIMIT:.0f} s")
     t_study, study = _best(lambda: descent.study_descent(log), repeats)
