@@ -352,3 +352,16 @@ def test_compiled_path_refuses_a_wind_for_another_kernel():
     ep = np.concatenate([ep, Wind.uniform(5.0, 0.0).packed()])
     with pytest.raises(ValueError, match="a wind is carried by the 6-DoF kernel only"):
         fast.solve_one(m.initial_state(pr.initial), p, ap, ep, 1.0, 0.5)
+
+
+def test_a_zero_padded_environment_row_is_calm():
+    """Rows of one batch padded to the longest (a windy row beside calm ones): a calm row's zeros
+    after the six (n = 0 knots) fly still air, to the bit."""
+    from parachute.integrate import fast
+
+    pr, m0, _ = _models(SHEAR)
+    p, ap, ep = m0.pack()
+    x0 = m0.initial_state(pr.initial, {"q": 0.1})
+    a = fast.solve_one(x0, p, ap, ep, 5.0, 0.5)
+    b = fast.solve_one(x0, p, ap, np.concatenate([ep, np.zeros(10)]), 5.0, 0.5)
+    np.testing.assert_array_equal(a[1], b[1])

@@ -400,7 +400,8 @@ if nb is not None:
         # every kernel's canopy: the first 12 states are the 6-DoF state, so the altitude,
         # the angle of attack and the summary read the same indices for every model
         h = y[I_H]
-        if ep.shape[0] > N_ENV:  # a wind block after the six (calm air has none): the 6-DoF only
+        # a wind block after the six (calm air has none; a zero-padded row, n = 0, is calm): the 6-DoF only
+        if ep.shape[0] > N_ENV and ep[N_ENV] > 0.0:
             wn, we, dwn, dwe = kernel.wind_at(ep[N_ENV:], h)
             ur, vr, wr = kernel.air_velocity(y, wn, we)
             cn, ct = kernel.aero_coefficients(kernel.total_alpha(ur, vr, wr), ap)
