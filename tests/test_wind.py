@@ -365,3 +365,22 @@ def test_a_zero_padded_environment_row_is_calm():
     a = fast.solve_one(x0, p, ap, ep, 5.0, 0.5)
     b = fast.solve_one(x0, p, ap, np.concatenate([ep, np.zeros(10)]), 5.0, 0.5)
     np.testing.assert_array_equal(a[1], b[1])
+
+
+def test_impulse_and_energy_take_the_fluid_relative_to_the_air():
+    """In a uniform W the fluid's impulse is of ν_r, the body's of ν = ν_r + Rᵀ W: the total is the
+    calm one at ν_r plus m W (B's upper-left block is m I), and the energy's fluid share is unchanged."""
+    wind = Wind.uniform(6.0, -4.0)
+    pr, m0, m1 = _models(wind)
+    x_air = m0.initial_state(pr.initial, {"p": 0.1, "psi_deg": 30.0, "theta_deg": 10.0})
+    x = _ground_start(x_air, wind)
+    mass = pr.params.mass
+    # a few products of numbers below 1e4 kg m/s: 1e-9 relative bounds their rounding
+    np.testing.assert_allclose(m1.impulse_ned(x), m0.impulse_ned(x_air) + mass * np.array([6.0, -4.0, 0.0]),
+                               rtol=1e-9, atol=1e-9)  # fmt: skip
+    rho, _ = m0.environment.at(x[kernel.I_H])
+    fluid = 0.5 * x_air[:6] @ (rho * m0.apparent_per_density) @ x_air[:6]
+    body = 0.5 * x[:6] @ m0.rigid @ x[:6]
+    assert m1.energy(x) == pytest.approx(body + fluid, rel=1e-12)
+    # calm air: ½ νᵀ M ν as before, to the bit
+    assert m0.energy(x_air) == 0.5 * x_air[:6] @ m0.mass_matrix(rho) @ x_air[:6]

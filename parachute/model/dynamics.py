@@ -344,8 +344,21 @@ class Model:
         kernel.rhs(x, self._p, rho, g, cn, ct, out)
         return out
 
+    def _speeds(self, x):
+        """The body's speeds ν over the ground and the fluid's ν_r relative to the air (the same in calm air)."""
+        nu = np.asarray(x[:6], dtype=float)
+        if self._wind is None:
+            return nu, nu
+        wn, we, _, _ = kernel.wind_at(self._wind, float(x[kernel.I_H]))
+        nu_r = nu.copy()
+        nu_r[:3] = kernel.air_velocity(np.asarray(x, dtype=float), wn, we)
+        return nu, nu_r
+
     def energy(self, x) -> float:
-        """Kinetic energy of body and fluid, ½ νᵀ M ν [J].
+        """Kinetic energy of body and fluid, ½ νᵀ B ν + ½ ν_rᵀ A ν_r [J].
+
+        The body's share is of its velocity over the ground, the fluid's of the velocity
+        relative to the air (ν_r = ν in calm air, where this is ½ νᵀ M ν).
 
         Parameters
         ----------
@@ -357,11 +370,15 @@ class Model:
         float
         """
         rho, _ = self.environment.at(float(x[kernel.I_H]))
-        nu = np.asarray(x[:6], dtype=float)
-        return 0.5 * nu @ self.mass_matrix(rho) @ nu
+        nu, nu_r = self._speeds(x)
+        if self._wind is None:
+            return 0.5 * nu @ self.mass_matrix(rho) @ nu
+        return 0.5 * nu @ self.rigid @ nu + 0.5 * nu_r @ (rho * self.apparent_per_density) @ nu_r
 
     def impulse_ned(self, x) -> np.ndarray:
-        """Linear impulse of body and fluid, P = (M ν)[:3], in NED axes [kg m/s].
+        """Linear impulse of body and fluid, P = (B ν + A ν_r)[:3], in NED axes [kg m/s].
+
+        The fluid's impulse is of the velocity relative to the air (in calm air P = (M ν)[:3]).
 
         Parameters
         ----------
@@ -373,5 +390,9 @@ class Model:
         numpy.ndarray, shape (3,)
         """
         rho, _ = self.environment.at(float(x[kernel.I_H]))
-        nu = np.asarray(x[:6], dtype=float)
-        return euler_to_dcm(x[kernel.I_PHI], x[kernel.I_THETA], x[kernel.I_PSI]) @ (self.mass_matrix(rho) @ nu)[:3]
+        nu, nu_r = self._speeds(x)
+        if self._wind is None:
+            body = self.mass_matrix(rho) @ nu
+        else:
+            body = self.rigid @ nu + (rho * self.apparent_per_density) @ nu_r
+        return euler_to_dcm(x[kernel.I_PHI], x[kernel.I_THETA], x[kernel.I_PSI]) @ body[:3]
