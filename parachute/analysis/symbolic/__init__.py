@@ -13,13 +13,19 @@ SE(3) × SO(3) give the forcing, the spring potential's variation the joint
 torque, and the total energy's rate the power balance.  :func:`two_body_gaps`
 measures all of them against the kernel at a state.
 
-The parts: :mod:`.rigid`, :mod:`.twobody`.
+The inflating canopy's equations (:mod:`parachute.core.kernel_open`) take the rigid
+derivation with a time-varying tensor M(t) = B + s(t) A: the impulse's rate through s(t)
+is the term Ṁ ν that the paper leaves out (:func:`omitted_term`); :func:`inflating_gaps`
+measures the kernel against them.
+
+The parts: :mod:`.rigid`, :mod:`.twobody`, :mod:`.inflating`.
 """
 
 from .rigid import (
     SYMBOLS, generalized_mass_matrix, kirchhoff_lhs, paper_eq7_8, eq7_8_errata, kinetic_energy, lateral_trace,
     lateral_matrix, lateral_null_residual, lateral_minor_sum, lateral_minor_sum_closed_form, equilibrium_cn0_qs,
 )  # fmt: skip
+from .inflating import inflating_mass_matrix, inflating_kirchhoff_lhs, omitted_term, inflating_gaps
 from .rigid import t, m, A11, A33, A55, A15, K1, Ixx, Iyy, Izz, u, v, w, p, q, r, ud, vd, wd, pd, qd, rd  # the symbols
 from .twobody import (
     TWO_BODY_PARAMS, two_body_symbols, two_body_rotations, two_body_kinetic_energy, two_body_mass_matrix,
@@ -59,4 +65,8 @@ __all__ = [
     "two_body_forcing",
     "two_body_energy",
     "two_body_gaps",
+    "inflating_mass_matrix",
+    "inflating_kirchhoff_lhs",
+    "omitted_term",
+    "inflating_gaps",
 ]

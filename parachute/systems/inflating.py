@@ -1,0 +1,409 @@
+"""The inflating canopy: the 6-DoF model whose drag area and apparent inertia grow over the fill.
+
+A rigid canopy-plus-payload (Eaton's 6-DoF model, :class:`~parachute.systems.rigid.RigidModel`)
+flown from line stretch: its drag area grows as Knacke's power law CdS(t) = CdS_0 (t/t_f)^n
+and its apparent-inertia tensor with it, A(t) = (CdS(t)/CdS_0)^k A, the law of
+:class:`parachute.analysis.opening.Inflation`; an optional reefed stage holds the canopy at a
+drag-area ratio until its disreef time (:class:`parachute.analysis.opening.Reefing`).  The
+equations carry Ṁ ν (:mod:`parachute.core.kernel_open`), which the paper's equations leave
+out; ``mass_rate_term = 0`` leaves it out too, to measure what it does.
+
+The state is the 6-DoF state and the clock ``t_open`` (the time from line stretch), so the
+compiled path flies it like any registered model.  Its glide, start and modes are those of
+the open canopy.  :meth:`InflatingModel.opening_load` is the force the canopy and its air
+exert on the physical system: along a straight vertical opening at zero incidence it is the
+riser force of the axial model (:func:`parachute.analysis.opening.opening_load`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..analysis.opening import Inflation, Reefing, ReefStage
+from ..core import kernel, kernel_open
+from ..model.dynamics import pack_params
+from ..model.inertia import apparent_terms
+from ..model.params import Parachute
+from .contract import Capability
+from .rigid import RigidModel
+
+__all__ = ["InflatingParachute", "InflatingModel", "schedule_pieces", "pack_inflating", "INFLATING_FIELD_DOCS"]
+
+#: One-line description (symbol, unit) of the inflating canopy's fields.
+INFLATING_FIELD_DOCS: dict[str, str] = {
+    "fill_time": "t_f, the fill time to full open (from the reefed stage when reefed) [s]",
+    "fill_exponent": "n, the drag-area growth exponent CdS ~ t^n [-]",
+    "mass_exponent": "k, the apparent-mass law A ~ (CdS/CdS_0)^k [-]",
+    "reef_ratio": "CdS_r/CdS_0 of a reefed stage (0: not reefed) [-]",
+    "reef_fill_time": "the fill time into the reefed stage [s]",
+    "disreef_time": "when the reefing line is cut, from line stretch [s]",
+    "mass_rate_term": "1: the equations carry dM/dt nu; 0: left out, as in the paper",
+}
+
+
+@dataclass(frozen=True, kw_only=True)
+class InflatingParachute(Parachute):
+    """A :class:`~parachute.model.params.Parachute` flown from line stretch while it inflates.
+
+    The inherited fields describe the open canopy and its payload as the 6-DoF model sees
+    them; the apparent inertia they give (Eqs. 4-6) is the full one, reached at the end of
+    the fill.
+
+    Parameters
+    ----------
+    fill_time : float
+        t_f [s], > 0: the fill time of the unreefed opening, or, with a reefed stage, the
+        fill from the reefed stage to full open (:attr:`Reefing.final_fill_time`).
+    fill_exponent : float
+        n [-], > 0 (default 1): CdS(t) = CdS_0 (t/t_f)^n.
+    mass_exponent : float
+        k [-], >= 1 (default 3/2): A(t) = (CdS(t)/CdS_0)^k A.
+    reef_ratio : float
+        CdS_r/CdS_0 of one reefed stage [-], in (0, 1); 0 (the default) for no reefing.
+    reef_fill_time : float
+        The fill time into the reefed stage [s], > 0 when reefed.
+    disreef_time : float
+        The disreef time from line stretch [s], >= ``reef_fill_time`` when reefed.
+    mass_rate_term : float
+        1 (default): the equations carry Ṁ ν; 0: they leave it out (the paper's equations).
+    mass, diameter, density, gravity, k11, k33, k55, k15, ai_scale, cn_alpha, ct_trim, ct_alpha, alpha_trim_deg, z_cg, first_moment, ixx, iyy, izz : float
+        As :class:`~parachute.model.params.Parachute`, of the open canopy and its payload.
+
+    Raises
+    ------
+    ValueError
+        Naming the field: a fill time <= 0, an exponent out of range, a reefed stage out of
+        order (its fill not over by the disreef time, a ratio not in (0, 1)), an exponent for
+        which Ṁ is unbounded at line stretch (n k < 1) or at the disreef (n < 1), or a rigid
+        mass matrix (the closed canopy's) that is not positive definite.
+    """
+
+    fill_time: float  # t_f [s]
+    fill_exponent: float = 1.0  # n [-]
+    mass_exponent: float = 1.5  # k [-]
+    reef_ratio: float = 0.0  # CdS_r / CdS_0 [-]; 0: not reefed
+    reef_fill_time: float = 0.0  # [s]
+    disreef_time: float = 0.0  # [s]
+    mass_rate_term: float = 1.0  # 1 on, 0 off
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if not self.fill_time > 0:
+            raise ValueError(f"fill_time must be > 0 [s], got {self.fill_time!r}")
+        if not self.fill_exponent > 0:
+            raise ValueError(f"fill_exponent must be > 0 [-], got {self.fill_exponent!r}")
+        if not self.mass_exponent >= 1:
+            raise ValueError(f"mass_exponent must be >= 1 [-], got {self.mass_exponent!r}")
+        if self.mass_rate_term not in (0.0, 1.0):
+            raise ValueError(f"mass_rate_term must be 0 or 1, got {self.mass_rate_term!r}")
+        if self.reef_ratio != 0.0:
+            if not 0.0 < self.reef_ratio < 1.0:
+                raise ValueError(f"reef_ratio must be in (0, 1) for a reefed stage, or 0 for none, "
+                                 f"got {self.reef_ratio!r}")  # fmt: skip
+            if not self.reef_fill_time > 0:
+                raise ValueError(f"reef_fill_time must be > 0 [s] with a reefed stage, got {self.reef_fill_time!r}")
+            if not self.disreef_time >= self.reef_fill_time:
+                raise ValueError(f"disreef_time must be >= reef_fill_time = {self.reef_fill_time!r} s (the "
+                                 f"reefed fill must be over by the disreef), got {self.disreef_time!r}")  # fmt: skip
+        elif self.reef_fill_time != 0.0 or self.disreef_time != 0.0:
+            raise ValueError(f"reef_fill_time and disreef_time need a reef_ratio in (0, 1); got reef_ratio = 0 with "
+                             f"reef_fill_time = {self.reef_fill_time!r}, disreef_time = {self.disreef_time!r}")  # fmt: skip
+        if self.ai_scale > 0:
+            nk = self.fill_exponent * self.mass_exponent
+            if nk < 1.0 - 1e-12:
+                raise ValueError(f"fill_exponent must be >= 1/mass_exponent = {1.0 / self.mass_exponent!r} "
+                                 f"(dM/dt ~ t^(n k - 1) is unbounded at line stretch), got {self.fill_exponent!r}")
+            if self.reef_ratio != 0.0 and self.fill_exponent < 1.0:
+                raise ValueError(f"fill_exponent must be >= 1 with a reefed stage (dM/dt ~ s^(n - 1) is "
+                                 f"unbounded at the disreef), got {self.fill_exponent!r}")  # fmt: skip
+        k1 = self.k1
+        for name in ("ixx", "iyy"):
+            if not self.mass * getattr(self, name) - k1 * k1 > 0:
+                raise ValueError(f"{name} must exceed K_1^2/m = {k1 * k1 / self.mass!r} kg m^2: the closed "
+                                 f"canopy (no apparent inertia) has that mass matrix, got {getattr(self, name)!r}")
+
+    @classmethod
+    def from_rigid(cls, params: Parachute, fill_time: float, **schedule: float) -> "InflatingParachute":
+        """The inflating version of a rigid parameter set.
+
+        Parameters
+        ----------
+        params : Parachute
+            The open canopy and its payload (its fields are kept).
+        fill_time : float
+            t_f [s].
+        **schedule : float
+            Other fields of this class (``fill_exponent``, ``reef_ratio``...).
+
+        Returns
+        -------
+        InflatingParachute
+        """
+        base = {f.name: getattr(params, f.name) for f in dataclasses.fields(Parachute)}
+        return cls(**base, fill_time=fill_time, **schedule)
+
+    def rigid(self) -> Parachute:
+        """The open canopy as Eaton's rigid body (the 6-DoF parameters).
+
+        Returns
+        -------
+        Parachute
+        """
+        return Parachute(**{f.name: getattr(self, f.name) for f in dataclasses.fields(Parachute)})
+
+    def reefing(self) -> Reefing | None:
+        """The reefing schedule of the fields, or None when not reefed.
+
+        Returns
+        -------
+        Reefing or None
+        """
+        if self.reef_ratio == 0.0:
+            return None
+        return Reefing((ReefStage(self.reef_ratio, self.reef_fill_time, self.disreef_time),), self.fill_time)
+
+    def axial_inflation(self, drag_area: float) -> Inflation:
+        """The axial model's inflation with the same growth (:func:`parachute.analysis.opening.opening_load`).
+
+        Parameters
+        ----------
+        drag_area : float
+            CdS_0 [m^2], the open canopy's drag area (C_T S at zero incidence).
+
+        Returns
+        -------
+        Inflation
+            Knacke's power law with this fill time and exponents, the full apparent mass
+            ρ A_33 (the axial one, at the parameters' density).
+        """
+        a33 = apparent_terms(self, density=self.density).a33
+        return Inflation(drag_area=drag_area, fill_time=self.fill_time, exponent=self.fill_exponent,
+                         full_apparent_mass=float(a33), mass_exponent=self.mass_exponent)  # fmt: skip
+
+
+def schedule_pieces(fill_time: float, reefing: Reefing | None = None) -> np.ndarray:
+    """The growth pieces of :mod:`parachute.core.kernel_open` for an opening, reefed or not.
+
+    Parameters
+    ----------
+    fill_time : float
+        The unreefed fill time [s] (used when ``reefing`` is None or skips every stage).
+    reefing : Reefing, optional
+        Any number of reefed stages (:meth:`parachute.analysis.opening.Reefing.transitions`).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_pieces, 4)
+        ``t0, fill, r_from, r_to`` per flown stage, the full-open fill last.
+    """
+    if reefing is None:
+        return np.array([[0.0, float(fill_time), 0.0, 1.0]])
+    return np.array([[tr.start, tr.fill, tr.r_from, tr.r_to] for tr in reefing.transitions(fill_time)])
+
+
+def pack_inflating(params: InflatingParachute, reefing: Reefing | None = None) -> np.ndarray:
+    """The kernel's parameter vector of ``params`` (:mod:`parachute.core.kernel_open`).
+
+    Parameters
+    ----------
+    params : InflatingParachute
+    reefing : Reefing, optional
+        A schedule of several reefed stages to fly instead of the fields' one
+        (its ``final_fill_time`` then replaces ``fill_time``).
+
+    Returns
+    -------
+    numpy.ndarray
+        :func:`parachute.model.dynamics.pack_params`, then ``mass_rate_term, n, k``, the number
+        of pieces and the pieces (:func:`schedule_pieces`).
+    """
+    pieces = schedule_pieces(params.fill_time, params.reefing() if reefing is None else reefing)
+    head = [params.mass_rate_term, params.fill_exponent, params.mass_exponent, float(len(pieces))]
+    return np.concatenate([pack_params(params), head, pieces.ravel()])
+
+
+class InflatingModel(RigidModel):
+    """Eaton's 6-DoF model of a canopy that inflates from line stretch (kernel: :mod:`parachute.core.kernel_open`).
+
+    Parameters
+    ----------
+    params : InflatingParachute
+    aero : AeroModel, optional
+        The open canopy's aerodynamics; defaults to Eqs. (9)-(10) from ``params``.
+    environment : Environment, optional
+        Defaults to the constant ``params.density`` and ``params.gravity``.
+    reefing : Reefing, optional
+        Several reefed stages, flown instead of the fields' one (:func:`pack_inflating`).
+    """
+
+    #: The 6-DoF state and the clock ``t_open`` [s].
+    state_names: tuple[str, ...] = kernel_open.STATE_OPEN
+    #: The kernel's id (:data:`parachute.core.kernel_open.KERNEL_ID`).
+    kernel_id: int = kernel_open.KERNEL_ID
+    #: Set up one run at a time.
+    capabilities: Capability = Capability.NONE
+    #: The clock and the growth: ``t_open`` [s], ``drag_area_ratio`` σ and ``apparent_mass_ratio`` s [-].
+    extra_columns: tuple[str, ...] = ("t_open", "drag_area_ratio", "apparent_mass_ratio")
+
+    def __init__(self, params: InflatingParachute, aero=None, environment=None, reefing: Reefing | None = None):
+        if not isinstance(params, InflatingParachute):
+            raise TypeError(f"InflatingModel needs an InflatingParachute, got {type(params).__name__} "
+                            "(make one with InflatingParachute.from_rigid(params, fill_time=...))")  # fmt: skip
+        super().__init__(params, aero, environment)
+        self._p = pack_inflating(params, reefing)
+
+    def rhs(self, t: float, x) -> np.ndarray:
+        """dx/dt of the 13 states (:func:`parachute.core.kernel_open.rhs`); ``t`` is unused (the clock is a state).
+
+        Parameters
+        ----------
+        t : float
+            Time [s] (kept for ``solve_ivp``).
+        x : array_like, shape (13,)
+
+        Returns
+        -------
+        numpy.ndarray, shape (13,)
+        """
+        rho, g = self._env(x)
+        cn, ct = self.aero.coefficients(kernel.total_alpha(x[0], x[1], x[2]))
+        out = np.empty(kernel_open.N_STATE_OPEN, dtype=np.result_type(x, cn, ct))
+        kernel_open.rhs(x, self._p, rho, g, cn, ct, out)
+        return out
+
+    @property
+    def fill_end(self) -> float:
+        """The end of the last fill, from line stretch [s]: from then on the canopy is open."""
+        last = kernel_open.N_PARAMS + kernel_open.PIECE * (int(self._p[kernel_open.I_PIECES]) - 1)
+        return float(self._p[last] + self._p[last + 1])
+
+    def initial_state(self, initial: dict, disturb: dict[str, float] | None = None) -> np.ndarray:
+        """A start as :meth:`parachute.systems.rigid.RigidModel.initial_state`, the clock at line stretch.
+
+        Parameters
+        ----------
+        initial : dict
+            As the rigid model's; ``t_open`` [s] sets the clock (default 0, line stretch).
+        disturb : dict, optional
+            Added after them.
+
+        Returns
+        -------
+        numpy.ndarray, shape (13,)
+        """
+        init = dict(initial)
+        clock = float(init.pop("t_open", 0.0))
+        return np.append(super().initial_state(init, disturb), clock)
+
+    def modes(self) -> np.ndarray:
+        """Eigenvalues of the open canopy's Jacobian at its glide [1/s] (the clock past the fill).
+
+        Returns
+        -------
+        numpy.ndarray, complex, shape (9,)
+        """
+        from ..analysis.linear import jacobian
+
+        return np.linalg.eigvals(jacobian(self, np.append(self.equilibrium().state(h=0.0), self.fill_end)))
+
+    def growth(self, t_open) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """σ, s and ds/dt at the clock values ``t_open`` (:func:`parachute.core.kernel_open.growth`).
+
+        Parameters
+        ----------
+        t_open : float or array_like
+            Time from line stretch [s].
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray, numpy.ndarray)
+        """
+        ts = np.atleast_1d(np.asarray(t_open, dtype=float))
+        g = np.array([kernel_open.growth(float(t), self._p) for t in ts]).reshape(len(ts), 3)
+        return g[:, 0], g[:, 1], g[:, 2]
+
+    def mass_matrix_at(self, x) -> np.ndarray:
+        """B + A(t) about O at the state ``x`` (its clock and altitude) [SI].
+
+        Parameters
+        ----------
+        x : array_like, shape (13,)
+
+        Returns
+        -------
+        numpy.ndarray, shape (6, 6)
+        """
+        rho, _ = self.environment.at(float(np.real(x[kernel.I_H])))
+        _, s, _ = kernel_open.growth(float(np.real(x[kernel_open.I_CLOCK])), self._p)
+        return self.rigid + s * rho * self.apparent_per_density
+
+    def impulse_ned(self, x) -> np.ndarray:
+        """Linear impulse of body and air, (M(t) ν)[:3], in NED axes [kg m/s].
+
+        Parameters
+        ----------
+        x : array_like, shape (13,)
+
+        Returns
+        -------
+        numpy.ndarray, shape (3,)
+        """
+        from ..model.dynamics import euler_to_dcm
+
+        nu = np.asarray(x[:6], dtype=float)
+        r = euler_to_dcm(x[kernel.I_PHI], x[kernel.I_THETA], x[kernel.I_PSI])
+        return r @ (self.mass_matrix_at(x) @ nu)[:3]
+
+    def opening_load(self, x) -> np.ndarray:
+        """The force of the canopy and its air on the physical system, in body axes [N].
+
+        m times the specific force at the centre of mass (gravity taken out): −m (a_G − g),
+        with a_G = v̇ + ω × v + ω̇ × r_G + ω × (ω × r_G), r_G = (0, 0, z_CG).  Along a straight
+        vertical opening at zero incidence its z component, −m (ẇ − g), is the riser force
+        of the axial model.
+
+        Parameters
+        ----------
+        x : array_like, shape (13,) or (n, 13)
+            States.
+
+        Returns
+        -------
+        numpy.ndarray, shape (3,) or (n, 3)
+        """
+        xs = np.atleast_2d(np.asarray(x, dtype=float))
+        out = np.empty((len(xs), 3))
+        zg, m = self.params.z_cg, self.params.mass
+        for i, s in enumerate(xs):
+            d = self.rhs(0.0, s)
+            vel, om, om_dot = s[0:3], s[3:6], d[3:6]
+            r_g = np.array([0.0, 0.0, zg])
+            a_g = d[0:3] + np.cross(om, vel) + np.cross(om_dot, r_g) + np.cross(om, np.cross(om, r_g))
+            _, g = self._env(s)
+            ph, th = s[kernel.I_PHI], s[kernel.I_THETA]
+            g_body = g * np.array([-np.sin(th), np.sin(ph) * np.cos(th), np.cos(ph) * np.cos(th)])
+            out[i] = -m * (a_g - g_body)
+        return out[0] if np.ndim(x) == 1 else out
+
+    @classmethod
+    def frame_columns(cls, x: np.ndarray, params: InflatingParachute) -> dict[str, np.ndarray]:
+        """The clock and the growth, for a trajectory's table.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape (n, 13)
+        params : InflatingParachute
+
+        Returns
+        -------
+        dict
+            ``t_open`` [s], ``drag_area_ratio`` and ``apparent_mass_ratio`` [-]
+            (the fields' schedule).
+        """
+        p = pack_inflating(params)
+        t = x[:, kernel_open.I_CLOCK]
+        g = np.array([kernel_open.growth(float(ti), p)[:2] for ti in t]).reshape(len(t), 2)
+        return {"t_open": t, "drag_area_ratio": g[:, 0], "apparent_mass_ratio": g[:, 1]}
