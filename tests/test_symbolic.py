@@ -122,3 +122,53 @@ def test_two_body_mass_matrix_symmetric_and_quadratic():
     nu = [sy.two_body_symbols()[n] for n in "u v w p q r p_2 q_2 r_2".split()]
     assert all(sp.diff(mm, s) == sp.zeros(9, 9) for s in nu)
 
+
+
+# --------------------------------------------------------------------------- the inflating canopy
+# Kirchhoff's equations with A(t) = s(t) A against parachute.core.kernel_open (issue 36).
+
+#: Largest accepted relative gap between the lambdified derivation and the inflating kernel:
+#: each row is a sum of a few dozen products of O(1) factors evaluated in two operation orders,
+#: so their difference is at most ~1e2 eps of the largest term (2e-14); 1e-12 leaves a margin.
+INFLATING_RTOL = 1e-12
+
+
+def test_inflating_omitted_term_is_sdot_a_nu():
+    """The time-varying tensor adds exactly Mdot nu = sdot A nu to the paper's equations (at the grown tensor)."""
+    from parachute.analysis.symbolic import inflating as si
+
+    nu = sp.Matrix([sy.u, sy.v, sy.w, sy.p, sy.q, sy.r])
+    a = si.inflating_mass_matrix().diff(si.s)  # dM/ds = A
+    assert (sy.omitted_term() - si.s_dot * a * nu).applyfunc(sp.expand) == sp.zeros(6, 1)
+    assert sy.omitted_term() != sp.zeros(6, 1)  # it is not zero: the paper does leave it out
+    # at s = 1 the mass matrix is the open canopy's
+    assert (si.inflating_mass_matrix().subs(si.s, 1) - sy.generalized_mass_matrix()).applyfunc(sp.expand) == sp.zeros(6, 6)
+
+
+def test_inflating_kernel_matches_the_derivation():
+    """The kernel's nu_dot satisfies the derived equations at states inside the fill; without its
+    dM/dt nu term it misses them by about sdot A nu (the check can fail)."""
+    from parachute.core import kernel, kernel_open
+    from parachute.systems.inflating import InflatingModel, InflatingParachute, pack_inflating
+
+    rng = np.random.default_rng(36)
+    missed = 0
+    base = get_preset("baseline").params.replace(k15=-0.02)  # a coupling A_15 too
+    for params in (InflatingParachute.from_rigid(base, fill_time=0.6, fill_exponent=2.0),
+                   InflatingParachute.from_rigid(base, fill_time=0.4, fill_exponent=1.5, reef_ratio=0.25,
+                                                 reef_fill_time=0.2, disreef_time=0.5)):  # fmt: skip
+        pk = pack_inflating(params)
+        aero = InflatingModel(params).aero
+        for _ in range(5):
+            x = np.append(rng.uniform(-1, 1, 12) * [5, 5, 30, 1, 1, 1, 0.5, 0.5, 3, 10, 10, 100],
+                          rng.uniform(0.05, 0.85))  # fmt: skip
+            cn, ct = aero.coefficients(kernel.total_alpha(x[0], x[1], x[2]))
+            rho, g = rng.uniform(0.1, 1.3), rng.uniform(1.0, 10.0)
+            assert sy.inflating_gaps(pk, rho, g, cn, ct, x) < INFLATING_RTOL
+            off = pk.copy()
+            off[kernel_open.I_MASS_RATE_TERM] = 0.0
+            _, s, sdot = kernel_open.growth(x[kernel_open.I_CLOCK], pk)
+            if sdot > 0.1:
+                assert sy.inflating_gaps(off, rho, g, cn, ct, x, rate=sdot) > 1e3 * INFLATING_RTOL
+                missed += 1
+    assert missed >= 3
