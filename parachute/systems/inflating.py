@@ -126,24 +126,26 @@ class InflatingParachute(Parachute):
                                  f"canopy (no apparent inertia) has that mass matrix, got {getattr(self, name)!r}")
 
     @classmethod
-    def from_rigid(cls, params: Parachute, fill_time: float, **schedule: float) -> "InflatingParachute":
+    def from_rigid(cls, params: Parachute, fill_time: float, fill_exponent: float = 1.0, mass_exponent: float = 1.5,
+                   reef_ratio: float = 0.0, reef_fill_time: float = 0.0, disreef_time: float = 0.0,
+                   mass_rate_term: float = 1.0) -> "InflatingParachute":  # fmt: skip
         """The inflating version of a rigid parameter set.
 
         Parameters
         ----------
         params : Parachute
             The open canopy and its payload (its fields are kept).
-        fill_time : float
-            t_f [s].
-        **schedule : float
-            Other fields of this class (``fill_exponent``, ``reef_ratio``...).
+        fill_time, fill_exponent, mass_exponent, reef_ratio, reef_fill_time, disreef_time, mass_rate_term : float
+            The schedule (the class's fields).
 
         Returns
         -------
         InflatingParachute
         """
         base = {f.name: getattr(params, f.name) for f in dataclasses.fields(Parachute)}
-        return cls(**base, fill_time=fill_time, **schedule)
+        return cls(**base, fill_time=fill_time, fill_exponent=fill_exponent, mass_exponent=mass_exponent,
+                   reef_ratio=reef_ratio, reef_fill_time=reef_fill_time, disreef_time=disreef_time,
+                   mass_rate_term=mass_rate_term)  # fmt: skip
 
     def rigid(self) -> Parachute:
         """The open canopy as Eaton's rigid body (the 6-DoF parameters).
@@ -226,7 +228,7 @@ def pack_inflating(params: InflatingParachute, reefing: Reefing | None = None) -
 
 
 class InflatingModel(RigidModel):
-    """Eaton's 6-DoF model of a canopy that inflates from line stretch (kernel: :mod:`parachute.core.kernel_open`).
+    """Eaton's 6-DoF model of a canopy inflating from line stretch (:mod:`parachute.core.kernel_open`).
 
     Parameters
     ----------
@@ -256,7 +258,7 @@ class InflatingModel(RigidModel):
         self._p = pack_inflating(params, reefing)
 
     def rhs(self, t: float, x) -> np.ndarray:
-        """dx/dt of the 13 states (:func:`parachute.core.kernel_open.rhs`); ``t`` is unused (the clock is a state).
+        """dx/dt of the 13 states (:func:`parachute.core.kernel_open.rhs`); the clock is a state.
 
         Parameters
         ----------
