@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["load_plot", "pflanz_plot", "apparent_mass_plot", "log_opening_plot", "peak_load_histogram"]
+__all__ = ["load_plot", "pflanz_plot", "apparent_mass_plot", "log_opening_plot", "peak_load_histogram", "sixdof_opening_plot"]
 
 
 def load_plot(result, *, others=None, title: str | None = None, kilo: bool | None = None):
@@ -249,5 +249,52 @@ def peak_load_histogram(peaks, percentiles: dict, *, nominal=None, unit: str = "
     ax.set_xlabel(f"peak riser load [{unit}]")
     ax.set_ylabel("draws")
     ax.legend(fontsize=8)
+    fig.tight_layout()
+    return fig
+
+
+def sixdof_opening_plot(t, loads: dict, pitch: dict, *, axial=None, fill_time: float | None = None):
+    """The 6-DoF opening: the load with and without Ṁ ν against the axial model's, and the pitch.
+
+    Parameters
+    ----------
+    t : array_like
+        Time from line stretch [s].
+    loads : dict
+        ``{label: F}``: the magnitude of the 6-DoF opening load at ``t`` [N]
+        (:meth:`parachute.systems.inflating.InflatingModel.opening_load`).
+    pitch : dict
+        ``{label: (dtheta_deg, alpha_deg)}``: the pitch change from line stretch and the total
+        angle of attack at ``t`` [deg], per run.
+    axial : OpeningLoad, optional
+        The axial model's opening (:func:`parachute.analysis.opening.opening_load`), dashed.
+    fill_time : float, optional
+        t_f [s], marked by a vertical line.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Two panels: the load [N] and the angles [deg] against t.
+    """
+    import matplotlib.pyplot as plt
+
+    t = np.asarray(t, dtype=float)
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(8.5, 3.6))
+    for k, (label, f) in enumerate(loads.items()):
+        ax.plot(t, np.asarray(f, dtype=float), color=f"C{k}", lw=1.3, label=label)
+    if axial is not None:
+        ax.plot(axial.time, axial.force, "k--", lw=1.0, label="axial model")
+    for k, (label, (dth, alpha)) in enumerate(pitch.items()):
+        ax2.plot(t, np.asarray(dth, dtype=float), color=f"C{k}", lw=1.3, label=f"θ − θ(0), {label}")
+        ax2.plot(t, np.asarray(alpha, dtype=float), color=f"C{k}", lw=0.9, ls=":", label=f"α, {label}")
+    for a in (ax, ax2):
+        if fill_time is not None:
+            a.axvline(fill_time, color="0.5", lw=0.8, ls=":")
+        a.set_xlabel("t from line stretch [s]")
+        a.grid(True, lw=0.3, color="0.85")
+    ax.set_ylabel("opening load [N]")
+    ax2.set_ylabel("angle [deg]")
+    ax.legend(fontsize=7)
+    ax2.legend(fontsize=7)
     fig.tight_layout()
     return fig
