@@ -247,3 +247,101 @@ def test_reefing_out_of_order_is_refused():
         Reefing((ReefStage(0.1, 0.15, 0.5), ReefStage(0.4, 0.2, 0.3)), final_fill_time=0.4)
     with pytest.raises(TypeError, match="needs an InflatingParachute"):
         InflatingModel(BASE)
+
+
+# --------------------------------------------------------------------------- the two-body model
+from parachute.core import kernel9, kernel9_open  # noqa: E402
+from parachute.systems.inflating import TwoBodyInflatingModel, TwoBodyInflatingParachute  # noqa: E402
+from parachute.systems.twobody import TwoBodyModel  # noqa: E402
+
+BASE9 = get_preset("baseline-9dof").params.replace(joint_stiffness=300.0, joint_damping=20.0)
+
+
+def _params9(**kw):
+    """The two-body baseline with a stiff-ish joint inflating over 0.5 s with n = 2, ``kw`` changed."""
+    return TwoBodyInflatingParachute.from_two_body(BASE9, fill_time=0.5, fill_exponent=2.0).replace(**kw)
+
+
+def _swinging_start(model):
+    x = model.initial_state({"u": 5.0, "v": -2.0, "w": 30.0, "p": 0.3, "q": -0.2, "r": 0.1, "theta_deg": 10.0,
+                             "h": 1000.0})  # fmt: skip
+    x[kernel9.I_P2 : kernel9.I_R2 + 1] = [0.2, -0.4, 0.3]  # the payload turning against the canopy
+    return x
+
+
+def test_two_body_momentum_conserved_with_the_forces_off():
+    """Joint spring and damper are internal: with gravity and aerodynamics off the two bodies and the
+    canopy's air keep their linear impulse while the tensor grows, and lose it without dM/dt nu.
+
+    The bound as in the 6-DoF test: 10 n_steps rtol of the impulse.
+    """
+    rtol = 1e-11
+    for term, conserved in ((1.0, True), (0.0, False)):
+        model = TwoBodyInflatingModel(_params9(mass_rate_term=term, fill_exponent=1.0))
+        x0 = _swinging_start(model)
+        out = np.empty(kernel9_open.N_STATE9_OPEN)
+
+        def f(t, x):
+            kernel9_open.rhs(x, model._p, model.params.density, 0.0, 0.0, 0.0, out)
+            return out.copy()
+
+        sol = solve_ivp(f, (0.0, 1.5), x0, method="DOP853", rtol=rtol, atol=rtol * 1e-3, dense_output=True)
+        assert sol.success
+        p0 = model.impulse_ned(x0)
+        drift = max(np.linalg.norm(model.impulse_ned(sol.sol(t)) - p0) for t in np.linspace(0, 1.5, 61))
+        bound = 10 * len(sol.t) * rtol * np.linalg.norm(p0)
+        if conserved:
+            assert drift < bound, (drift, bound)
+        else:
+            assert drift > 1e4 * bound, (drift, bound)
+
+
+def test_two_body_open_canopy_is_kernel9():
+    """Past the fill the kernel does kernel9's floating-point operations exactly."""
+    rng = np.random.default_rng(9)
+    model = TwoBodyInflatingModel(_params9())
+    free = TwoBodyModel(BASE9)
+    for _ in range(10):
+        x = _swinging_start(model)
+        x[: kernel9.N_STATE9] += rng.normal(0.0, 0.2, kernel9.N_STATE9)
+        x[kernel9_open.I_CLOCK9] = model.fill_end + rng.uniform(0.0, 3.0)
+        np.testing.assert_array_equal(model.rhs(0.0, x)[: kernel9.N_STATE9], free.rhs(0.0, x[: kernel9.N_STATE9]))
+    np.testing.assert_allclose(np.sort_complex(model.modes()), np.sort_complex(free.modes()), rtol=1e-9, atol=1e-9)
+
+
+def test_two_body_vertical_opening_is_the_axial_one():
+    """Straight down at zero incidence with the joint straight, both bodies move as one: the axial Eq. (1),
+    for the speed, to the two integrations' errors (1e-8 of V_s; see the 6-DoF test's bound)."""
+    params = _params9()
+    model = TwoBodyInflatingModel(params)
+    x0 = model.initial_state({"w": 30.0, "h": 2000.0})
+    tr = simulate(model, x0, duration=1.5, dt=0.01, rtol=1e-11, atol=1e-11)
+    _, ct = model.aero.coefficients(0.0)
+    infl = InflatingParachute.from_rigid(params.rigid(), fill_time=0.5, fill_exponent=2.0).axial_inflation(ct * params.area)
+    ax = opening_load(params.mass, 30.0, infl, params.density, gravity=params.gravity, duration=1.5, rtol=1e-11)
+    w = tr.solution.sol(ax.time)[2]
+    assert np.max(np.abs(w - ax.speed)) < 1e-8 * 30.0
+
+
+def test_two_body_compiled_path_agrees_with_the_reference_path():
+    pytest.importorskip("numba")
+    model = TwoBodyInflatingModel(_params9())
+    x0 = _swinging_start(model)
+    p, _, _ = model.pack()
+    assert p[0] == kernel9_open.KERNEL_ID and entry_of(model.params).name == "two-body-inflating"
+    assert params_class(["fill_time", "confluence"]) is TwoBodyInflatingParachute
+    ref = simulate(model, x0, duration=1.0, dt=0.05, rtol=1e-10, atol=1e-10)
+    com = simulate(model, x0, duration=1.0, dt=0.05, rtol=1e-10, atol=1e-10, method="compiled")
+    scale = np.maximum(np.abs(ref.x).max(axis=0), 1.0)
+    assert np.all(np.abs(com.x - ref.x) / scale < 1e-6)
+    frame = com.to_frame()
+    assert list(frame.columns[-3:]) == ["t_open", "drag_area_ratio", "apparent_mass_ratio"]
+
+
+def test_two_body_bad_inputs_name_the_field():
+    with pytest.raises(ValueError, match="fill_time must be > 0"):
+        _params9(fill_time=0.0)
+    with pytest.raises(ValueError, match="disreef_time must be >= reef_fill_time"):
+        _params9(reef_ratio=0.3, reef_fill_time=0.4, disreef_time=0.2, fill_exponent=1.5)
+    with pytest.raises(TypeError, match="needs a TwoBodyInflatingParachute"):
+        TwoBodyInflatingModel(BASE9)

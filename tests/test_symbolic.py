@@ -172,3 +172,30 @@ def test_inflating_kernel_matches_the_derivation():
                 assert sy.inflating_gaps(off, rho, g, cn, ct, x, rate=sdot) > 1e3 * INFLATING_RTOL
                 missed += 1
     assert missed >= 3
+
+
+def test_two_body_inflating_term_is_the_canopys():
+    """In the two-body equations the growing tensor adds sdot rho A nu1 to the canopy's rows, nothing to the
+    payload's, and parachute.core.kernel9_open carries exactly that term."""
+    from parachute.analysis.symbolic import inflating as si
+    from parachute.core import kernel9, kernel9_open
+    from parachute.systems.inflating import TwoBodyInflatingModel, TwoBodyInflatingParachute
+
+    term = sy.two_body_omitted_term()
+    syms = sy.two_body_symbols()
+    assert term[6:, 0] == sp.zeros(3, 1)
+    per_rho = {sy.A11: syms["rho"] * syms["a_11"], sy.A33: syms["rho"] * syms["a_33"],
+               sy.A55: syms["rho"] * syms["a_55"], sy.A15: syms["rho"] * syms["a_15"]}  # fmt: skip
+    six = sy.omitted_term().subs(per_rho, simultaneous=True)
+    assert (term[:6, 0] - six).applyfunc(sp.expand) == sp.zeros(6, 1)
+    base = get_preset("baseline-9dof").params.replace(joint_stiffness=300.0, joint_damping=20.0)
+    model = TwoBodyInflatingModel(TwoBodyInflatingParachute.from_two_body(base, fill_time=0.5, fill_exponent=2.0))
+    rng = np.random.default_rng(5)
+    for _ in range(4):
+        x = model.initial_state({"u": 5.0, "w": 30.0, "q": -0.2, "theta_deg": 10.0, "h": 1000.0})
+        x[: kernel9.N_STATE9] += rng.normal(0.0, 0.2, kernel9.N_STATE9)
+        x[kernel9_open.I_CLOCK9] = rng.uniform(0.05, 0.45)
+        cn, ct = model._coefficients(x)
+        # the 9 x 9 solve's rounding: ~1e2 eps of the largest entry relative to the term's; 1e-11 bounds it
+        assert sy.two_body_inflating_gaps(model._p, 1.1, 9.8, cn, ct, x) < 1e-11
+    assert si.s_dot in term[0].free_symbols

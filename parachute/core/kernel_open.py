@@ -48,7 +48,7 @@ import numpy as np
 from . import kernel
 
 __all__ = ["KERNEL_ID", "STATE_OPEN", "N_STATE_OPEN", "I_CLOCK", "N_PARAMS", "I_MASS_RATE_TERM",
-           "I_EXPONENT", "I_MASS_EXPONENT", "I_PIECES", "PIECE", "growth", "rhs"]  # fmt: skip
+           "I_EXPONENT", "I_MASS_EXPONENT", "I_PIECES", "PIECE", "schedule", "growth", "rhs"]  # fmt: skip
 
 #: This kernel's id in ``p[0]`` of a packed vector (registered with its model,
 #: :mod:`parachute.systems.registry`).
@@ -75,15 +75,19 @@ PIECE = 4
 _M, _A11, _A33, _A55, _A15 = 0, 5, 6, 7, 8
 
 
-def growth(t, p):
-    """The schedule at the time ``t`` from line stretch: drag-area ratio, apparent-mass ratio, its rate.
+def schedule(t, p, at):
+    """The schedule packed in ``p`` after its first ``at`` entries, at the time ``t`` from line stretch.
 
     Parameters
     ----------
     t : float or complex
         The clock [s] (complex in a complex-step derivative: its real part picks the piece).
     p : array
-        The kernel's parameters (module docstring).
+        A kernel's parameters: ``at`` entries of its own, then ``mass_rate_term, n, k``, the
+        number of pieces and the pieces (the module docstring's layout).
+    at : int
+        Where the schedule starts (:data:`parachute.core.kernel.N_PARAMS` here,
+        :data:`parachute.core.kernel9.N_PARAMS9` for :mod:`parachute.core.kernel9_open`).
 
     Returns
     -------
@@ -92,18 +96,19 @@ def growth(t, p):
 
     Notes
     -----
-    Hand-written (no scipy) because the compiled kernel calls it at every evaluation.  The
+    Hand-written (no scipy) because the compiled kernels call it at every evaluation.  The
     rate is that of the growth inside a fill, 0 on a hold; at a fill's end it jumps, as
     Knacke's law does.
     """
-    n_pieces = int(p[I_PIECES])
-    n = p[I_EXPONENT]
-    k = p[I_MASS_EXPONENT]
+    n_pieces = int(p[at + 3])
+    n = p[at + 1]
+    k = p[at + 2]
+    first = at + 4
     i = 0
     for j in range(1, n_pieces):
-        if p[N_PARAMS + PIECE * j] <= t.real:
+        if p[first + PIECE * j] <= t.real:
             i = j
-    c = N_PARAMS + PIECE * i
+    c = first + PIECE * i
     t0, fill, r0, r1 = p[c], p[c + 1], p[c + 2], p[c + 3]
     tau = (t - t0) / fill
     rate = 0.0 * tau
@@ -118,6 +123,24 @@ def growth(t, p):
         return 0.0 * sigma, 0.0 * sigma, 0.0 * rate
     s = sigma**k
     return sigma, s, k * s / sigma * rate
+
+
+def growth(t, p):
+    """The schedule of this kernel's parameters at the time ``t`` from line stretch (:func:`schedule`).
+
+    Parameters
+    ----------
+    t : float or complex
+        The clock [s].
+    p : array
+        The kernel's parameters (module docstring).
+
+    Returns
+    -------
+    tuple
+        ``(sigma, s, s_dot)``: σ = S(t)/S, s = σ^k = A(t)/A and ds/dt [1/s].
+    """
+    return schedule(t, p, kernel.N_PARAMS)
 
 
 def rhs(x, p, rho, g, cn, ct, out):

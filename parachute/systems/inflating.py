@@ -23,14 +23,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..analysis.opening import Inflation, Reefing, ReefStage
-from ..core import kernel, kernel_open
+from ..core import kernel, kernel9, kernel9_open, kernel_open
 from ..model.dynamics import pack_params
 from ..model.inertia import apparent_terms
 from ..model.params import Parachute
 from .contract import Capability
 from .rigid import RigidModel
+from .twobody import PAYLOAD_COLUMNS, TwoBodyModel, TwoBodyParachute, pack_params9, payload_columns
 
-__all__ = ["InflatingParachute", "InflatingModel", "schedule_pieces", "pack_inflating", "INFLATING_FIELD_DOCS"]
+__all__ = ["InflatingParachute", "InflatingModel", "schedule_pieces", "pack_inflating", "INFLATING_FIELD_DOCS",
+           "check_schedule", "TwoBodyInflatingParachute", "TwoBodyInflatingModel", "pack_two_body_inflating"]
 
 #: One-line description (symbol, unit) of the inflating canopy's fields.
 INFLATING_FIELD_DOCS: dict[str, str] = {
@@ -42,6 +44,49 @@ INFLATING_FIELD_DOCS: dict[str, str] = {
     "disreef_time": "when the reefing line is cut, from line stretch [s]",
     "mass_rate_term": "1: the equations carry dM/dt nu; 0: left out, as in the paper",
 }
+
+
+def check_schedule(params) -> None:
+    """Refuse a growth schedule no opening can have, naming the field (both inflating parameter classes).
+
+    Parameters
+    ----------
+    params : InflatingParachute or TwoBodyInflatingParachute
+
+    Raises
+    ------
+    ValueError
+        A fill time <= 0, an exponent out of range, a reefed stage out of order, or an
+        exponent for which Ṁ is unbounded (:class:`InflatingParachute`'s Raises).
+    """
+    if not params.fill_time > 0:
+        raise ValueError(f"fill_time must be > 0 [s], got {params.fill_time!r}")
+    if not params.fill_exponent > 0:
+        raise ValueError(f"fill_exponent must be > 0 [-], got {params.fill_exponent!r}")
+    if not params.mass_exponent >= 1:
+        raise ValueError(f"mass_exponent must be >= 1 [-], got {params.mass_exponent!r}")
+    if params.mass_rate_term not in (0.0, 1.0):
+        raise ValueError(f"mass_rate_term must be 0 or 1, got {params.mass_rate_term!r}")
+    if params.reef_ratio != 0.0:
+        if not 0.0 < params.reef_ratio < 1.0:
+            raise ValueError(f"reef_ratio must be in (0, 1) for a reefed stage, or 0 for none, "
+                             f"got {params.reef_ratio!r}")  # fmt: skip
+        if not params.reef_fill_time > 0:
+            raise ValueError(f"reef_fill_time must be > 0 [s] with a reefed stage, got {params.reef_fill_time!r}")
+        if not params.disreef_time >= params.reef_fill_time:
+            raise ValueError(f"disreef_time must be >= reef_fill_time = {params.reef_fill_time!r} s (the "
+                             f"reefed fill must be over by the disreef), got {params.disreef_time!r}")  # fmt: skip
+    elif params.reef_fill_time != 0.0 or params.disreef_time != 0.0:
+        raise ValueError(f"reef_fill_time and disreef_time need a reef_ratio in (0, 1); got reef_ratio = 0 with "
+                         f"reef_fill_time = {params.reef_fill_time!r}, disreef_time = {params.disreef_time!r}")  # fmt: skip
+    if params.ai_scale > 0:
+        nk = params.fill_exponent * params.mass_exponent
+        if nk < 1.0 - 1e-12:
+            raise ValueError(f"fill_exponent must be >= 1/mass_exponent = {1.0 / params.mass_exponent!r} "
+                             f"(dM/dt ~ t^(n k - 1) is unbounded at line stretch), got {params.fill_exponent!r}")
+        if params.reef_ratio != 0.0 and params.fill_exponent < 1.0:
+            raise ValueError(f"fill_exponent must be >= 1 with a reefed stage (dM/dt ~ s^(n - 1) is "
+                             f"unbounded at the disreef), got {params.fill_exponent!r}")  # fmt: skip
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -91,34 +136,7 @@ class InflatingParachute(Parachute):
 
     def __post_init__(self) -> None:
         super().__post_init__()
-        if not self.fill_time > 0:
-            raise ValueError(f"fill_time must be > 0 [s], got {self.fill_time!r}")
-        if not self.fill_exponent > 0:
-            raise ValueError(f"fill_exponent must be > 0 [-], got {self.fill_exponent!r}")
-        if not self.mass_exponent >= 1:
-            raise ValueError(f"mass_exponent must be >= 1 [-], got {self.mass_exponent!r}")
-        if self.mass_rate_term not in (0.0, 1.0):
-            raise ValueError(f"mass_rate_term must be 0 or 1, got {self.mass_rate_term!r}")
-        if self.reef_ratio != 0.0:
-            if not 0.0 < self.reef_ratio < 1.0:
-                raise ValueError(f"reef_ratio must be in (0, 1) for a reefed stage, or 0 for none, "
-                                 f"got {self.reef_ratio!r}")  # fmt: skip
-            if not self.reef_fill_time > 0:
-                raise ValueError(f"reef_fill_time must be > 0 [s] with a reefed stage, got {self.reef_fill_time!r}")
-            if not self.disreef_time >= self.reef_fill_time:
-                raise ValueError(f"disreef_time must be >= reef_fill_time = {self.reef_fill_time!r} s (the "
-                                 f"reefed fill must be over by the disreef), got {self.disreef_time!r}")  # fmt: skip
-        elif self.reef_fill_time != 0.0 or self.disreef_time != 0.0:
-            raise ValueError(f"reef_fill_time and disreef_time need a reef_ratio in (0, 1); got reef_ratio = 0 with "
-                             f"reef_fill_time = {self.reef_fill_time!r}, disreef_time = {self.disreef_time!r}")  # fmt: skip
-        if self.ai_scale > 0:
-            nk = self.fill_exponent * self.mass_exponent
-            if nk < 1.0 - 1e-12:
-                raise ValueError(f"fill_exponent must be >= 1/mass_exponent = {1.0 / self.mass_exponent!r} "
-                                 f"(dM/dt ~ t^(n k - 1) is unbounded at line stretch), got {self.fill_exponent!r}")
-            if self.reef_ratio != 0.0 and self.fill_exponent < 1.0:
-                raise ValueError(f"fill_exponent must be >= 1 with a reefed stage (dM/dt ~ s^(n - 1) is "
-                                 f"unbounded at the disreef), got {self.fill_exponent!r}")  # fmt: skip
+        check_schedule(self)
         k1 = self.k1
         for name in ("ixx", "iyy"):
             if not self.mass * getattr(self, name) - k1 * k1 > 0:
@@ -409,3 +427,240 @@ class InflatingModel(RigidModel):
         t = x[:, kernel_open.I_CLOCK]
         g = np.array([kernel_open.growth(float(ti), p)[:2] for ti in t]).reshape(len(t), 2)
         return {"t_open": t, "drag_area_ratio": g[:, 0], "apparent_mass_ratio": g[:, 1]}
+
+
+# --------------------------------------------------------------------------- the two-body model
+
+
+@dataclass(frozen=True, kw_only=True)
+class TwoBodyInflatingParachute(TwoBodyParachute):
+    """A :class:`~parachute.systems.twobody.TwoBodyParachute` flown from line stretch while its canopy inflates.
+
+    Parameters
+    ----------
+    fill_time, fill_exponent, mass_exponent, reef_ratio, reef_fill_time, disreef_time, mass_rate_term : float
+        The growth schedule, as :class:`InflatingParachute`'s.
+    confluence, joint_stiffness, joint_damping : float
+        As :class:`~parachute.systems.twobody.TwoBodyParachute`.
+    mass, diameter, density, gravity, k11, k33, k55, k15, ai_scale, cn_alpha, ct_trim, ct_alpha, alpha_trim_deg, z_cg, first_moment, ixx, iyy, izz : float
+        As :class:`~parachute.systems.twobody.TwoBodyParachute`, of the open canopy and its payload.
+
+    Raises
+    ------
+    ValueError
+        As :class:`InflatingParachute` for the schedule (:func:`check_schedule`), as
+        :class:`~parachute.systems.twobody.TwoBodyParachute` for the rest.
+    """
+
+    fill_time: float  # t_f [s]
+    fill_exponent: float = 1.0  # n [-]
+    mass_exponent: float = 1.5  # k [-]
+    reef_ratio: float = 0.0  # CdS_r / CdS_0 [-]; 0: not reefed
+    reef_fill_time: float = 0.0  # [s]
+    disreef_time: float = 0.0  # [s]
+    mass_rate_term: float = 1.0  # 1 on, 0 off
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        check_schedule(self)
+
+    @classmethod
+    def from_two_body(cls, params: TwoBodyParachute, fill_time: float, fill_exponent: float = 1.0,
+                      mass_exponent: float = 1.5, reef_ratio: float = 0.0, reef_fill_time: float = 0.0,
+                      disreef_time: float = 0.0, mass_rate_term: float = 1.0) -> "TwoBodyInflatingParachute":  # fmt: skip
+        """The inflating version of a two-body parameter set.
+
+        Parameters
+        ----------
+        params : TwoBodyParachute
+            The open canopy, its payload and their joint (its fields are kept).
+        fill_time, fill_exponent, mass_exponent, reef_ratio, reef_fill_time, disreef_time, mass_rate_term : float
+            The schedule (the class's fields).
+
+        Returns
+        -------
+        TwoBodyInflatingParachute
+        """
+        base = {f.name: getattr(params, f.name) for f in dataclasses.fields(TwoBodyParachute)}
+        return cls(**base, fill_time=fill_time, fill_exponent=fill_exponent, mass_exponent=mass_exponent,
+                   reef_ratio=reef_ratio, reef_fill_time=reef_fill_time, disreef_time=disreef_time,
+                   mass_rate_term=mass_rate_term)  # fmt: skip
+
+    reefing = InflatingParachute.reefing
+
+
+def pack_two_body_inflating(params: TwoBodyInflatingParachute, reefing: Reefing | None = None) -> np.ndarray:
+    """The kernel's parameter vector of ``params`` (:mod:`parachute.core.kernel9_open`).
+
+    Parameters
+    ----------
+    params : TwoBodyInflatingParachute
+    reefing : Reefing, optional
+        Several reefed stages, flown instead of the fields' one.
+
+    Returns
+    -------
+    numpy.ndarray
+        :func:`parachute.systems.twobody.pack_params9`, then the schedule as
+        :func:`pack_inflating` packs it.
+    """
+    pieces = schedule_pieces(params.fill_time, params.reefing() if reefing is None else reefing)
+    head = [params.mass_rate_term, params.fill_exponent, params.mass_exponent, float(len(pieces))]
+    return np.concatenate([pack_params9(params), head, pieces.ravel()])
+
+
+class TwoBodyInflatingModel(TwoBodyModel):
+    """The two-body model of a canopy inflating from line stretch (:mod:`parachute.core.kernel9_open`).
+
+    Parameters
+    ----------
+    params : TwoBodyInflatingParachute
+    aero : AeroModel, optional
+        The open canopy's aerodynamics; defaults to Eqs. (9)-(10) from ``params``.
+    environment : Environment, optional
+        Defaults to the constant ``params.density`` and ``params.gravity``.
+    reefing : Reefing, optional
+        Several reefed stages, flown instead of the fields' one.
+
+    Notes
+    -----
+    The joint is free (no locked form) and its damper is taken explicitly: the compiled
+    path's implicit step inlines the built-in two-body kernel's coupling only, so this
+    kernel registers no stiff part and flies RK45.
+    """
+
+    #: The two-body state and the clock ``t_open`` [s].
+    state_names: tuple[str, ...] = kernel9_open.STATE9_OPEN
+    #: The kernel's id (:data:`parachute.core.kernel9_open.KERNEL_ID`).
+    kernel_id: int = kernel9_open.KERNEL_ID
+    #: Canopy and payload joined; no implicit damper step.
+    capabilities: Capability = Capability.JOINTED
+    #: The payload's columns, then the clock and the growth.
+    extra_columns: tuple[str, ...] = (*PAYLOAD_COLUMNS, "t_open", "drag_area_ratio", "apparent_mass_ratio")
+
+    def __init__(self, params: TwoBodyInflatingParachute, aero=None, environment=None,
+                 reefing: Reefing | None = None):  # fmt: skip
+        if not isinstance(params, TwoBodyInflatingParachute):
+            raise TypeError(f"TwoBodyInflatingModel needs a TwoBodyInflatingParachute, got {type(params).__name__}")
+        super().__init__(params, aero, environment)
+        self._p = pack_two_body_inflating(params, reefing)
+
+    def rhs(self, t: float, x) -> np.ndarray:
+        """dx/dt of the 20 states (:func:`parachute.core.kernel9_open.rhs`); the clock is a state.
+
+        Parameters
+        ----------
+        t : float
+            Time [s] (kept for ``solve_ivp``).
+        x : array_like, shape (20,)
+
+        Returns
+        -------
+        numpy.ndarray, shape (20,)
+        """
+        rho, g = self._env(x)
+        cn, ct = self._coefficients(x)
+        out = np.empty(kernel9_open.N_STATE9_OPEN, dtype=np.result_type(x, cn, ct))
+        kernel9_open.rhs(x, self._p, rho, g, cn, ct, out)
+        return out
+
+    @property
+    def fill_end(self) -> float:
+        """The end of the last fill, from line stretch [s]."""
+        at = kernel9.N_PARAMS9 + 4 + kernel_open.PIECE * (int(self._p[kernel9.N_PARAMS9 + 3]) - 1)
+        return float(self._p[at] + self._p[at + 1])
+
+    def initial_state(self, initial: dict, disturb: dict[str, float] | None = None) -> np.ndarray:
+        """The two-body start (:meth:`parachute.systems.twobody.TwoBodyModel.initial_state`), the clock at line stretch.
+
+        Parameters
+        ----------
+        initial : dict
+            As the two-body model's; ``t_open`` [s] sets the clock (default 0).
+        disturb : dict, optional
+
+        Returns
+        -------
+        numpy.ndarray, shape (20,)
+        """
+        init = dict(initial)
+        clock = float(init.pop("t_open", 0.0))
+        return np.append(super().initial_state(init, disturb), clock)
+
+    def modes(self) -> np.ndarray:
+        """Eigenvalues of the open canopy's Jacobian at the free-joint glide [1/s] (the clock past the fill).
+
+        Returns
+        -------
+        numpy.ndarray, complex, shape (16,)
+        """
+        from ..analysis.linear import jacobian
+
+        return np.linalg.eigvals(jacobian(self, np.append(self.equilibrium().state(h=0.0), self.fill_end)))
+
+    def grown_parameters(self, x) -> tuple[np.ndarray, float]:
+        """kernel9's parameters and the density that give its functions the grown canopy at ``x``.
+
+        Parameters
+        ----------
+        x : array_like, shape (20,)
+
+        Returns
+        -------
+        (numpy.ndarray, float)
+            The first 14 parameters and ρ s (:mod:`parachute.core.kernel9_open`'s device), for
+            :func:`parachute.core.kernel9.energy` and :func:`parachute.core.kernel9.impulse_ned`.
+        """
+        rho, _ = self.environment.at(float(np.real(x[kernel.I_H])))
+        _, s, _ = kernel9_open.growth(float(np.real(x[kernel9_open.I_CLOCK9])), self._p)
+        return self._p[: kernel9.N_PARAMS9], rho * s
+
+    def impulse_ned(self, x) -> np.ndarray:
+        """Linear impulse of the bodies and the canopy's air in NED axes [kg m/s], with the grown tensor.
+
+        Parameters
+        ----------
+        x : array_like, shape (20,)
+
+        Returns
+        -------
+        numpy.ndarray, shape (3,)
+        """
+        p9, rs = self.grown_parameters(x)
+        out = np.zeros(3)
+        kernel9.impulse_ned(np.asarray(x, dtype=float)[: kernel9.N_STATE9], p9, rs, out)
+        return out
+
+    def energy(self, x) -> float:
+        """Kinetic energy of the bodies and the canopy's air plus the spring's [J], with the grown tensor.
+
+        Parameters
+        ----------
+        x : array_like, shape (20,)
+
+        Returns
+        -------
+        float
+        """
+        p9, rs = self.grown_parameters(x)
+        return float(kernel9.energy(np.asarray(x, dtype=float)[: kernel9.N_STATE9], p9, rs))
+
+    @classmethod
+    def frame_columns(cls, x: np.ndarray, params: TwoBodyInflatingParachute) -> dict[str, np.ndarray]:
+        """The payload's columns, the clock and the growth, for a trajectory's table.
+
+        Parameters
+        ----------
+        x : numpy.ndarray, shape (n, 20)
+        params : TwoBodyInflatingParachute
+
+        Returns
+        -------
+        dict
+        """
+        out = payload_columns(x[:, : kernel9.N_STATE9], params)
+        p = pack_two_body_inflating(params)
+        t = x[:, kernel9_open.I_CLOCK9]
+        g = np.array([kernel9_open.growth(float(ti), p)[:2] for ti in t]).reshape(len(t), 2)
+        out.update(t_open=t, drag_area_ratio=g[:, 0], apparent_mass_ratio=g[:, 1])
+        return out

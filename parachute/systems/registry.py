@@ -21,10 +21,10 @@ from collections.abc import Callable
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-from ..core import kernel, kernel9, kernel_open
+from ..core import kernel, kernel9, kernel9_open, kernel_open
 from ..model.params import Parachute, load_toml as _load_parameter_file, read_parameter_table
 from .contract import CONTRACT, Capability
-from .inflating import InflatingModel, InflatingParachute
+from .inflating import InflatingModel, InflatingParachute, TwoBodyInflatingModel, TwoBodyInflatingParachute
 from .rigid import RigidModel
 from .twobody import TwoBodyModel, TwoBodyParachute
 
@@ -283,3 +283,4 @@ _JOINT_DAMPER = StiffPart(kernel9.damper_coupling, kernel9.I_JOINT_DAMPING,
                           (0, 1, 2, 3, 4, 5, kernel9.I_P2, kernel9.I_Q2, kernel9.I_R2))  # fmt: skip
 register(ModelEntry("two-body", TwoBodyParachute, TwoBodyModel, kernel9, _JOINT_DAMPER))
 register(ModelEntry("inflating", InflatingParachute, InflatingModel, kernel_open))
+register(ModelEntry("two-body-inflating", TwoBodyInflatingParachute, TwoBodyInflatingModel, kernel9_open))

@@ -25,7 +25,10 @@ from .rigid import (
     SYMBOLS, generalized_mass_matrix, kirchhoff_lhs, paper_eq7_8, eq7_8_errata, kinetic_energy, lateral_trace,
     lateral_matrix, lateral_null_residual, lateral_minor_sum, lateral_minor_sum_closed_form, equilibrium_cn0_qs,
 )  # fmt: skip
-from .inflating import inflating_mass_matrix, inflating_kirchhoff_lhs, omitted_term, inflating_gaps
+from .inflating import (
+    inflating_mass_matrix, inflating_kirchhoff_lhs, omitted_term, inflating_gaps, two_body_omitted_term,
+    two_body_inflating_gaps,
+)  # fmt: skip
 from .rigid import t, m, A11, A33, A55, A15, K1, Ixx, Iyy, Izz, u, v, w, p, q, r, ud, vd, wd, pd, qd, rd  # the symbols
 from .twobody import (
     TWO_BODY_PARAMS, two_body_symbols, two_body_rotations, two_body_kinetic_energy, two_body_mass_matrix,
@@ -69,4 +72,6 @@ __all__ = [
     "inflating_kirchhoff_lhs",
     "omitted_term",
     "inflating_gaps",
+    "two_body_omitted_term",
+    "two_body_inflating_gaps",
 ]

@@ -19,7 +19,8 @@ import sympy as sp
 
 from .rigid import A11, A15, A33, A55, generalized_mass_matrix, kirchhoff_lhs, p, pd, q, qd, r, rd, u, ud, v, vd, w, wd
 
-__all__ = ["s", "s_dot", "inflating_mass_matrix", "inflating_kirchhoff_lhs", "omitted_term", "inflating_gaps"]
+__all__ = ["s", "s_dot", "inflating_mass_matrix", "inflating_kirchhoff_lhs", "omitted_term", "inflating_gaps",
+           "two_body_omitted_term", "two_body_inflating_gaps"]
 
 #: s, the apparent-inertia ratio A(t)/A, and its rate ṡ [1/s].
 s, s_dot = sp.symbols(r"s \dot{s}", real=True)
@@ -133,3 +134,81 @@ def inflating_gaps(pk, rho, g, cn, ct, x, rate=None) -> float:
     lhs = np.array(_lhs_function()(*pk[:5], *a, s_, sd, *x[:6], *out[:6]), dtype=float)
     scale = max(np.max(np.abs(loads)), np.max(np.abs(lhs)), np.max(np.abs(x[:6])) ** 2 * max(pk[0], 1.0))
     return float(np.max(np.abs(lhs - loads)) / scale)
+
+
+# --------------------------------------------------------------------------- two bodies
+
+
+@lru_cache(maxsize=1)
+def two_body_omitted_term() -> sp.Matrix:
+    """The term a growing canopy tensor adds to the two-body equations: ṡ (∂M9/∂s) ν.
+
+    The apparent inertia enters the two-body kinetic energy
+    (:func:`parachute.analysis.symbolic.twobody.two_body_kinetic_energy`) only as ρ a_ij, so
+    A(t) = s(t) A is ρ → ρ s there; the impulse ∂T/∂ν = M9(s) ν then changes through s at
+    the rate ṡ (∂M9/∂s) ν besides M9 ν̇.
+
+    Returns
+    -------
+    sympy.Matrix
+        Nine rows in the symbols of :func:`parachute.analysis.symbolic.twobody.two_body_symbols`
+        and :data:`s_dot`: ṡ ρ A ν1 on the canopy's six, zero on the payload's three
+        (``tests/test_symbolic.py``).
+    """
+    from .twobody import _nu, two_body_kinetic_energy, two_body_symbols
+
+    rho = two_body_symbols()["rho"]
+    nu = _nu()
+    t_grown = two_body_kinetic_energy().subs(rho, rho * s)
+    m9 = sp.hessian(t_grown, list(nu))
+    return (s_dot * m9.diff(s) * nu).applyfunc(sp.expand)
+
+
+@lru_cache(maxsize=1)
+def _two_body_term_function():
+    from .twobody import TWO_BODY_PARAMS, _nu, two_body_symbols
+
+    sy = two_body_symbols()
+    args = (*(sy[n] for n in TWO_BODY_PARAMS), sy["rho"], s_dot, *_nu())
+    return sp.lambdify(args, list(two_body_omitted_term()), "numpy")
+
+
+def two_body_inflating_gaps(pk, rho, g, cn, ct, x) -> float:
+    """Largest gap between :mod:`parachute.core.kernel9_open`'s Ṁ ν term and the derivation's, relative.
+
+    The kernel's accelerations ν̇ and kernel9's at the same grown tensor and drag area
+    (density ρ s, coefficients C σ/s) differ by the term alone: M9 (ν̇_open − ν̇_9) must be
+    −ṡ (∂M9/∂s) ν of :func:`two_body_omitted_term`.
+
+    Parameters
+    ----------
+    pk : numpy.ndarray
+        The kernel's parameters (:mod:`parachute.core.kernel9_open`).
+    rho, g : float
+        Density [kg/m^3] and gravity [m/s^2].
+    cn, ct : float
+        The open canopy's aerodynamic coefficients at the state's total angle of attack.
+    x : numpy.ndarray, shape (20,)
+        The state, its clock inside a fill.
+
+    Returns
+    -------
+    float
+        max abs(M9 Δν̇ + term) / max abs(term).
+    """
+    from ...core import kernel9, kernel9_open
+
+    out = np.empty(kernel9_open.N_STATE9_OPEN)
+    kernel9_open.rhs(x, pk, rho, g, cn, ct, out)
+    sigma, s_, sd = kernel9_open.growth(x[kernel9_open.I_CLOCK9], pk)
+    p9 = np.array(pk[: kernel9.N_PARAMS9], dtype=float)
+    x9 = np.array(x[: kernel9.N_STATE9], dtype=float)
+    ref = np.empty(kernel9.N_STATE9)
+    kernel9.rhs(x9, p9, rho * s_, g, cn * sigma / s_, ct * sigma / s_, ref)
+    mm, f = np.zeros((9, 9)), np.zeros(9)
+    kernel9.system(x9, p9, rho * s_, g, cn * sigma / s_, ct * sigma / s_, mm, f)
+    speeds = [0, 1, 2, 3, 4, 5, kernel9.I_P2, kernel9.I_Q2, kernel9.I_R2]
+    nu = x9[speeds]
+    term = np.array(_two_body_term_function()(*p9, rho, sd, *nu), dtype=float)
+    resid = mm @ (out[speeds] - ref[speeds]) + term
+    return float(np.max(np.abs(resid)) / np.max(np.abs(term)))
