@@ -434,7 +434,7 @@ class InflatingModel(RigidModel):
 
 @dataclass(frozen=True, kw_only=True)
 class TwoBodyInflatingParachute(TwoBodyParachute):
-    """A :class:`~parachute.systems.twobody.TwoBodyParachute` flown from line stretch while its canopy inflates.
+    """A :class:`~parachute.systems.twobody.TwoBodyParachute` whose canopy inflates from line stretch.
 
     Parameters
     ----------
@@ -571,7 +571,7 @@ class TwoBodyInflatingModel(TwoBodyModel):
         return float(self._p[at] + self._p[at + 1])
 
     def initial_state(self, initial: dict, disturb: dict[str, float] | None = None) -> np.ndarray:
-        """The two-body start (:meth:`parachute.systems.twobody.TwoBodyModel.initial_state`), the clock at line stretch.
+        """The start of :meth:`parachute.systems.twobody.TwoBodyModel.initial_state`, the clock at 0.
 
         Parameters
         ----------

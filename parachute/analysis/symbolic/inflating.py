@@ -139,6 +139,14 @@ def inflating_gaps(pk, rho, g, cn, ct, x, rate=None) -> float:
 # --------------------------------------------------------------------------- two bodies
 
 
+def _nu9() -> sp.Matrix:
+    """ν = (v, ω1, ω2), the two-body generalized speeds, in the two-body derivation's symbols."""
+    from .twobody import two_body_symbols
+
+    sy = two_body_symbols()
+    return sp.Matrix([sy[n] for n in ("u", "v", "w", "p", "q", "r", "p_2", "q_2", "r_2")])
+
+
 @lru_cache(maxsize=1)
 def two_body_omitted_term() -> sp.Matrix:
     """The term a growing canopy tensor adds to the two-body equations: ṡ (∂M9/∂s) ν.
@@ -155,10 +163,10 @@ def two_body_omitted_term() -> sp.Matrix:
         and :data:`s_dot`: ṡ ρ A ν1 on the canopy's six, zero on the payload's three
         (``tests/test_symbolic.py``).
     """
-    from .twobody import _nu, two_body_kinetic_energy, two_body_symbols
+    from .twobody import two_body_kinetic_energy, two_body_symbols
 
     rho = two_body_symbols()["rho"]
-    nu = _nu()
+    nu = _nu9()
     t_grown = two_body_kinetic_energy().subs(rho, rho * s)
     m9 = sp.hessian(t_grown, list(nu))
     return (s_dot * m9.diff(s) * nu).applyfunc(sp.expand)
@@ -166,10 +174,10 @@ def two_body_omitted_term() -> sp.Matrix:
 
 @lru_cache(maxsize=1)
 def _two_body_term_function():
-    from .twobody import TWO_BODY_PARAMS, _nu, two_body_symbols
+    from .twobody import TWO_BODY_PARAMS, two_body_symbols
 
     sy = two_body_symbols()
-    args = (*(sy[n] for n in TWO_BODY_PARAMS), sy["rho"], s_dot, *_nu())
+    args = (*(sy[n] for n in TWO_BODY_PARAMS), sy["rho"], s_dot, *_nu9())
     return sp.lambdify(args, list(two_body_omitted_term()), "numpy")
 
 
