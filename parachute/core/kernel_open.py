@@ -112,7 +112,9 @@ def schedule(t, p, at):
     t0, fill, r0, r1 = p[c], p[c + 1], p[c + 2], p[c + 3]
     tau = (t - t0) / fill
     rate = 0.0 * tau
-    if tau.real >= 1.0:  # the fill is over: the stage's ratio itself (exactly 1 when open)
+    if tau.real >= 1.0:  # the fill is over: the stage's ratio itself
+        if r1 == 1.0:  # open: exactly 1, without a power (the rest of the descent evaluates this)
+            return 1.0 + 0.0 * tau, 1.0 + 0.0 * tau, 0.0 * tau
         sigma = r1 + 0.0 * tau
     elif tau.real <= 0.0:
         sigma = r0 + 0.0 * tau

@@ -16,7 +16,8 @@ __all__ = ["MODEL_WORDS", "describe", "InputError", "Unavailable", "ResultError"
 
 #: How the command line names each registered model (:mod:`parachute.systems.registry`), by
 #: its name there; a model not listed is named by its registry name.
-MODEL_WORDS = {"rigid": "rigid (6-DoF)", "two-body": "two-body (9-DoF)"}
+MODEL_WORDS = {"rigid": "rigid (6-DoF)", "two-body": "two-body (9-DoF)", "inflating": "inflating (6-DoF, growing apparent mass)",
+               "two-body-inflating": "inflating two-body (9-DoF, growing apparent mass)"}
 
 
 def describe(model: type) -> dict[str, str]:
