@@ -85,7 +85,10 @@ def rhs(x, p, rho, g, cn, ct, out):
         scale = 0.0 * s
     t = kernel9.forcing(x, p, rs, g, cn * scale, ct * scale)
     c = p[I_MASS_RATE_TERM9] * s_dot * rho
-    d1, d2, d3, e1, e2, e3 = kernel.impulses(p[_A11], p[_A33], p[_A55], p[_A55], 0.0, p[_A15], u, v, w, pp, q, r)
+    if c != 0.0:  # inside a fill (the open canopy skips it: c * d would be exact zeros)
+        d1, d2, d3, e1, e2, e3 = kernel.impulses(p[_A11], p[_A33], p[_A55], p[_A55], 0.0, p[_A15], u, v, w, pp, q, r)
+    else:
+        d1 = d2 = d3 = e1 = e2 = e3 = 0.0 * u
     acc = kernel9.mass_solve(p, rs, (t[9], t[10], t[11], t[12], t[13], t[14]),
                              (t[0] - c * d1, t[1] - c * d2, t[2] - c * d3, t[3] - c * e1, t[4] - c * e2,
                               t[5] - c * e3, t[6], t[7], t[8]))  # fmt: skip

@@ -181,7 +181,10 @@ def rhs(x, p, rho, g, cn, ct, out):
     p1, p2, p3, h1, h2, h3 = kernel.impulses(mx, mz, ix, iy, iz, k, u, v, w, pp, q, r)
     # Mdot nu = s_dot rho (A/rho) nu: the apparent part of the impulses (A66 = 0)
     c = p[I_MASS_RATE_TERM] * s_dot * rho
-    d1, d2, d3, e1, e2, e3 = kernel.impulses(p[_A11], p[_A33], p[_A55], p[_A55], 0.0, p[_A15], u, v, w, pp, q, r)
+    if c != 0.0:  # inside a fill (the open canopy skips it: c * d would be exact zeros)
+        d1, d2, d3, e1, e2, e3 = kernel.impulses(p[_A11], p[_A33], p[_A55], p[_A55], 0.0, p[_A15], u, v, w, pp, q, r)
+    else:
+        d1 = d2 = d3 = e1 = e2 = e3 = 0.0 * u
     f1 = fx - (q * p3 - r * p2) - c * d1
     f2 = fy - (r * p1 - pp * p3) - c * d2
     f3 = fz - (pp * p2 - q * p1) - c * d3
