@@ -19,10 +19,10 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..analysis.opening import Inflation, Reefing, ReefStage
 from ..core import kernel, kernel9, kernel9_open, kernel_open
 from ..model.dynamics import pack_params
 from ..model.inertia import apparent_terms
@@ -30,6 +30,9 @@ from ..model.params import Parachute
 from .contract import Capability
 from .rigid import RigidModel
 from .twobody import PAYLOAD_COLUMNS, TwoBodyModel, TwoBodyParachute, pack_params9, payload_columns
+
+if TYPE_CHECKING:  # the opening's classes load scipy: imported where a reefed run needs them
+    from ..analysis.opening import Inflation, Reefing
 
 __all__ = ["InflatingParachute", "InflatingModel", "schedule_pieces", "pack_inflating", "INFLATING_FIELD_DOCS",
            "check_schedule", "TwoBodyInflatingParachute", "TwoBodyInflatingModel", "pack_two_body_inflating"]
@@ -183,6 +186,8 @@ class InflatingParachute(Parachute):
         """
         if self.reef_ratio == 0.0:
             return None
+        from ..analysis.opening import Reefing, ReefStage  # scipy: loaded by reefed runs only
+
         return Reefing((ReefStage(self.reef_ratio, self.reef_fill_time, self.disreef_time),), self.fill_time)
 
     def axial_inflation(self, drag_area: float) -> Inflation:
@@ -200,6 +205,8 @@ class InflatingParachute(Parachute):
             ρ A_33 (the axial one, at the parameters' density).
         """
         a33 = apparent_terms(self, density=self.density).a33
+        from ..analysis.opening import Inflation
+
         return Inflation(drag_area=drag_area, fill_time=self.fill_time, exponent=self.fill_exponent,
                          full_apparent_mass=float(a33), mass_exponent=self.mass_exponent)  # fmt: skip
 
