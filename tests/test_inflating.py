@@ -345,3 +345,18 @@ def test_two_body_bad_inputs_name_the_field():
         _params9(reef_ratio=0.3, reef_fill_time=0.4, disreef_time=0.2, fill_exponent=1.5)
     with pytest.raises(TypeError, match="needs a TwoBodyInflatingParachute"):
         TwoBodyInflatingModel(BASE9)
+
+
+def test_energy_and_loads_follow_the_growth():
+    """The model's energy and loads use the tensor and drag area grown to the state's clock."""
+    model = InflatingModel(_params())
+    rigid = RigidModel(BASE)
+    x = np.append(model.initial_state({"u": 3.0, "w": 30.0, "q": 0.2, "h": 100.0})[:12], 0.0)
+    nu = x[:6]
+    assert model.energy(x) == pytest.approx(0.5 * nu @ model.rigid @ nu, rel=1e-14)  # closed: no air
+    x[12] = 10.0
+    assert model.energy(x) == pytest.approx(rigid.energy(x[:12]), rel=1e-14)
+    f_closed = model.loads(np.append(x[:12], 0.0), 1.2, 9.8)[0]
+    np.testing.assert_allclose(f_closed, [-BASE.mass * 9.8 * np.sin(x[7]), 0.0, BASE.mass * 9.8 * np.cos(x[7])], atol=1e-9)
+    for a, b in zip(model.loads(x, 1.2, 9.8), rigid.loads(x[:12], 1.2, 9.8)):
+        np.testing.assert_array_equal(a, b)

@@ -367,6 +367,40 @@ class InflatingModel(RigidModel):
         _, s, _ = kernel_open.growth(float(np.real(x[kernel_open.I_CLOCK])), self._p)
         return self.rigid + s * rho * self.apparent_per_density
 
+    def energy(self, x) -> float:
+        """Kinetic energy of body and air, ½ νᵀ M(t) ν [J], with the tensor grown to the state's clock.
+
+        Parameters
+        ----------
+        x : array_like, shape (13,)
+
+        Returns
+        -------
+        float
+        """
+        nu = np.asarray(x[:6], dtype=float)
+        return float(0.5 * nu @ self.mass_matrix_at(x) @ nu)
+
+    def loads(self, x, rho: float, g: float):
+        """External force and moment about O in body axes, the drag area grown to the state's clock.
+
+        Parameters
+        ----------
+        x : array_like, shape (13,)
+            State; may be complex (complex step).
+        rho, g : float
+            Density [kg/m^3] and gravity [m/s^2] at the canopy.
+
+        Returns
+        -------
+        (numpy.ndarray, numpy.ndarray)
+            Force [N] and moment about O [N m], each shape (3,).
+        """
+        sigma, _, _ = kernel_open.growth(x[kernel_open.I_CLOCK], self._p)
+        cn, ct = self.aero.coefficients(kernel.total_alpha(x[kernel.I_U], x[kernel.I_V], x[kernel.I_W]))
+        f = kernel.loads(x, self._p, rho, g, cn * sigma, ct * sigma)
+        return np.array(f[:3]), np.array(f[3:])
+
     def impulse_ned(self, x) -> np.ndarray:
         """Linear impulse of body and air, (M(t) ν)[:3], in NED axes [kg m/s].
 
