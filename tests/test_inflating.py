@@ -241,6 +241,15 @@ def test_bad_inputs_name_the_field(change, field):
         _params(**change)
 
 
+def test_a_wind_is_refused_naming_the_field():
+    """The inflating kernel flies still air: a windy environment is refused, not ignored."""
+    from parachute.model.environment import Environment, Wind
+
+    env = Environment.constant(BASE.density, BASE.gravity).with_wind(Wind.uniform(5.0, 0.0))
+    with pytest.raises(ValueError, match="environment.wind: the inflating model carries no wind"):
+        InflatingModel(_params(), environment=env)
+
+
 def test_reefing_out_of_order_is_refused():
     """A schedule of several stages is validated by Reefing before the model packs it."""
     with pytest.raises(ValueError, match=r"stages\[1\].disreef_time"):

@@ -280,6 +280,9 @@ class InflatingModel(RigidModel):
             raise TypeError(f"InflatingModel needs an InflatingParachute, got {type(params).__name__} "
                             "(make one with InflatingParachute.from_rigid(params, fill_time=...))")  # fmt: skip
         super().__init__(params, aero, environment)
+        if self.environment.windy:  # its kernel, like kernel9, flies still air only
+            raise ValueError("environment.wind: the inflating model carries no wind (its kernel, "
+                             "parachute.core.kernel_open, flies still air only); fly it in calm air")  # fmt: skip
         self._p = pack_inflating(params, reefing)
 
     def rhs(self, t: float, x) -> np.ndarray:
