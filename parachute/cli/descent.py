@@ -91,7 +91,11 @@ def cmd_descent(args) -> int:
     except RuntimeError as exc:
         raise _NotIntegrated(f"{path}: {exc}") from None
     data = study.to_dict()
-    emit(args, data, report(study))
+    data["reading"] = list(log.notes)
+    text = report(study)
+    if log.notes:  # what the reader left out or reordered, as the description asked
+        text += "\n\nas read (the description's choices):\n" + "\n".join(f"  {n}" for n in log.notes)
+    emit(args, data, text)
     return 0
 
 
@@ -114,7 +118,8 @@ def report(study) -> str:
     f, w, c = study.fit, study.windows, study.windows.consistency
     d = study.to_dict()
     da = d["drag_area"]
-    lines = [f"descent of {study.name}: a point mass in vertical descent fitted to the barometric altitude",
+    what = "the barometric altitude" if f.channel == "baro.altitude" else f"the altitude {f.channel}"
+    lines = [f"descent of {study.name}: a point mass in vertical descent fitted to {what}",
              f"stretch {fmt(study.stretch[0])} to {fmt(study.stretch[1])} s ({f.t.size:,} samples, "
              f"{_km(f.measured.max())} down to {_km(f.measured.min())}), mass {fmt(study.mass)} kg", ""]  # fmt: skip
     lo_w, hi_w = da["interval_white"]

@@ -33,6 +33,9 @@ class ChannelSpec:
         Factor applied to the raw values before the unit conversion.
     quantity : str
         What the unit measures (``"acceleration"``...).
+    occurrence : int or None
+        Which of the columns of that name, counted from 1, where the header repeats it;
+        None where the name must be unique.
     """
 
     key: str
@@ -40,6 +43,7 @@ class ChannelSpec:
     unit: str
     scale: float
     quantity: str
+    occurrence: int | None = None
 
 
 @dataclass(frozen=True)
@@ -58,6 +62,16 @@ class FileSpec:
         ``"s"``, ``"ms"`` or ``"us"``.
     epoch : bool
         Whether the stamps are Unix-epoch times (made relative on reading).
+    skip_lines : int
+        Lines before the header line, skipped.
+    comment : str or None
+        The comment character: the rest of a line after it is ignored, and a leading one
+        is stripped from the header line.
+    repeated_rows : str
+        ``"refuse"`` or ``"drop"``: what to do with a row identical in every field to the
+        row before it.
+    order : str
+        ``"strict"`` (stamps must increase as logged) or ``"sort"`` (rows sorted by stamp).
     """
 
     key: str
@@ -65,6 +79,10 @@ class FileSpec:
     time_column: str
     time_unit: str
     epoch: bool
+    skip_lines: int = 0
+    comment: str | None = None
+    repeated_rows: str = "refuse"
+    order: str = "strict"
 
 
 @dataclass(frozen=True)
@@ -79,11 +97,16 @@ class TableSpec:
         The key of its file.
     channels : tuple of ChannelSpec
         Its channels.
+    drop_held : bool or tuple of str
+        Leave out the rows in which these CSV columns (True: the table's own channels'
+        columns) all repeat the row before's values: rows the logger wrote for another
+        record with this sensor's last values held.
     """
 
     name: str
     file: str
     channels: tuple[ChannelSpec, ...]
+    drop_held: bool | tuple[str, ...] = False
 
 
 @dataclass(frozen=True, eq=False)
@@ -101,12 +124,17 @@ class ImuSpec:
     lever_arm : numpy.ndarray or None
         The IMU's position from the payload's reference point, body axes [m]; None when
         the description does not give it.
+    drop_held : bool or tuple of str
+        Leave out the rows in which these CSV columns (True: the table's own channels'
+        columns) all repeat the row before's values: rows the logger wrote for another
+        record with this sensor's last values held.
     """
 
     file: str
     channels: tuple[ChannelSpec, ...]
     axes: np.ndarray
     lever_arm: np.ndarray | None
+    drop_held: bool | tuple[str, ...] = False
 
 
 @dataclass(frozen=True)
@@ -129,6 +157,10 @@ class BaroSpec:
         ``"barometric"``: rate at which temperature falls with height [K/m].
     ground_duration : float
         ``height`` is zero at the mean altitude over this long from the first sample [s].
+    drop_held : bool or tuple of str
+        Leave out the rows in which these CSV columns (True: the table's own channels'
+        columns) all repeat the row before's values: rows the logger wrote for another
+        record with this sensor's last values held.
     """
 
     file: str
@@ -138,6 +170,7 @@ class BaroSpec:
     reference_temperature: float | None
     lapse_rate: float
     ground_duration: float
+    drop_held: bool | tuple[str, ...] = False
 
     @property
     def model(self) -> str:
@@ -161,10 +194,15 @@ class GnssSpec:
         The key of its file.
     channels : tuple of ChannelSpec
         ``latitude``, ``longitude`` and, if given, ``altitude``.
+    drop_held : bool or tuple of str
+        Leave out the rows in which these CSV columns (True: the table's own channels'
+        columns) all repeat the row before's values: rows the logger wrote for another
+        record with this sensor's last values held.
     """
 
     file: str
     channels: tuple[ChannelSpec, ...]
+    drop_held: bool | tuple[str, ...] = False
 
 
 @dataclass(frozen=True)
@@ -179,11 +217,15 @@ class EventSpec:
         ``"table.column"`` whose largest magnitude is the peak acceleration.
     acceleration_after : str
         ``"start"``: the peak over the whole record; ``"apogee"``: from apogee on.
+    states : ChannelSpec or None
+        The column of state names or event markers (its ``key`` the file's key), each
+        distinct value an event at its first row; None without one.
     """
 
     altitude: str | None
     acceleration: str | None
     acceleration_after: str = "start"
+    states: ChannelSpec | None = None
 
 
 @dataclass(frozen=True)
@@ -225,11 +267,19 @@ class PhaseSpec:
     window : tuple of float or None
         ``(t0, t1)`` [s], when given directly.
     after : str or None
-        ``"start"``, ``"apogee"`` or ``"peak_acceleration"``.
+        ``"start"``, ``"apogee"`` or ``"peak_acceleration"``, or ``"state"`` (then
+        ``after_state`` names it).
     offset : float
         Added to the event's time [s].
     duration : float or None
-        The phase's length [s]; None runs to the end of the record.
+        The phase's length [s]; None runs to the end of the record (or to ``until_state``).
+    after_state : str or None
+        The state (a value of ``[events] states``) whose first row starts the phase.
+    until_state : str or None
+        The state whose first row ends the phase; None runs to the end or ``duration``.
+    altitude : str
+        The altitude channel a descent is fitted to, ``"table.column"`` [m above mean sea
+        level] (default ``"baro.altitude"``).
     """
 
     name: str
@@ -237,6 +287,9 @@ class PhaseSpec:
     after: str | None
     offset: float
     duration: float | None
+    after_state: str | None = None
+    until_state: str | None = None
+    altitude: str = "baro.altitude"
 
 
 @dataclass(frozen=True)
@@ -282,17 +335,18 @@ class LogDescription:
 _TOP_KEYS = ("name", "description", "files", "time", "sensors", "channels", "events", "vehicle",
              "phase")  # fmt: skip
 _TIME_KEYS = ("column", "unit", "epoch")
-_CHANNEL_KEYS = ("column", "unit", "scale")
+_CHANNEL_KEYS = ("column", "unit", "scale", "occurrence")
+_FILE_KEYS = ("path", "time", "skip_lines", "comment", "repeated_rows", "order")
 IMU_ACCEL = ("ax", "ay", "az")
 IMU_GYRO = ("gx", "gy", "gz")
-_IMU_KEYS = ("file", *IMU_ACCEL, *IMU_GYRO, "axes", "lever_arm")
+_IMU_KEYS = ("file", *IMU_ACCEL, *IMU_GYRO, "axes", "lever_arm", "drop_held")
 _BARO_KEYS = ("file", "pressure", "temperature", "atmosphere", "reference_pressure",
-              "reference_temperature", "lapse_rate", "ground_duration")  # fmt: skip
-_GNSS_KEYS = ("file", "latitude", "longitude", "altitude")
+              "reference_temperature", "lapse_rate", "ground_duration", "drop_held")  # fmt: skip
+_GNSS_KEYS = ("file", "latitude", "longitude", "altitude", "drop_held")
 SENSORS = ("imu", "baro", "gnss")
-_EVENT_KEYS = ("altitude", "acceleration", "acceleration_after")
+_EVENT_KEYS = ("altitude", "acceleration", "acceleration_after", "states")
 _VEHICLE_KEYS = tuple(Vehicle.__dataclass_fields__)
-_PHASE_KEYS = ("name", "window", "after", "offset", "until", "duration")
+_PHASE_KEYS = ("name", "window", "after", "offset", "until", "duration", "altitude")
 _PHASE_EVENTS = ("start", "apogee", "peak_acceleration")
 
 
@@ -332,7 +386,22 @@ def _channel(key: str, spec, quantity: str | None, where: str) -> ChannelSpec:
         raise ValueError(f"{here}: column must be a string, got {spec['column']!r}")
     q, _, _ = lookup_unit(spec["unit"], quantity, here)
     scale = _number(spec.get("scale", 1.0), f"{here}.scale")
-    return ChannelSpec(key, spec["column"], UNIT_ALIASES.get(spec["unit"], spec["unit"]), scale, q)
+    occ = spec.get("occurrence")
+    if occ is not None and (isinstance(occ, bool) or not isinstance(occ, int) or occ < 1):
+        raise ValueError(f"{here}.occurrence must be an integer >= 1 (which of the columns named "
+                         f"{spec['column']!r}, counted from 1), got {occ!r}")  # fmt: skip
+    unit = UNIT_ALIASES.get(spec["unit"], spec["unit"])
+    return ChannelSpec(key, spec["column"], unit, scale, q, occ)
+
+
+def _flag(t: dict, key: str, where: str) -> bool | tuple[str, ...]:
+    """``drop_held``: false, true (the table's own columns) or a list of CSV columns."""
+    v = t.get(key, False)
+    if isinstance(v, list) and v and all(isinstance(c, str) and c.strip() for c in v):
+        return tuple(v)
+    if not isinstance(v, bool):
+        raise ValueError(f"{where}.{key} must be true, false or a list of CSV column names, got {v!r}")
+    return v
 
 
 def _file_ref(table: dict, files: Mapping[str, FileSpec], where: str) -> str:
@@ -431,7 +500,8 @@ def _parse_imu(t: dict, files, where: str) -> ImuSpec:
         if not (isinstance(arm, list) and len(arm) == 3):
             raise ValueError(f"{where}.lever_arm must be [x, y, z] in m (body axes), got {arm!r}")
         lever = np.array([_number(v, f"{where}.lever_arm") for v in arm])
-    return ImuSpec(file, tuple(chans), _axes(t.get("axes"), tuple(chans), where), lever)
+    axes = _axes(t.get("axes"), tuple(chans), where)
+    return ImuSpec(file, tuple(chans), axes, lever, _flag(t, "drop_held", where))
 
 
 def _no_lever(t: dict, where: str) -> None:
@@ -470,7 +540,7 @@ def _parse_baro(t: dict, files, where: str) -> BaroSpec:
             )
     lapse = _number(t.get("lapse_rate", ISA_LAPSE), f"{where}.lapse_rate")
     ground = _number(t.get("ground_duration", 0.0), f"{where}.ground_duration", nonnegative=True)
-    return BaroSpec(file, tuple(chans), atm, p_ref, t_ref, lapse, ground)
+    return BaroSpec(file, tuple(chans), atm, p_ref, t_ref, lapse, ground, _flag(t, "drop_held", where))
 
 
 def _parse_gnss(t: dict, files, where: str) -> GnssSpec:
@@ -482,7 +552,7 @@ def _parse_gnss(t: dict, files, where: str) -> GnssSpec:
     chans = [_channel(k, t[k], "angle", where) for k in ("latitude", "longitude")]
     if "altitude" in t:
         chans.append(_channel("altitude", t["altitude"], "length", where))
-    return GnssSpec(_file_ref(t, files, where), tuple(chans))
+    return GnssSpec(_file_ref(t, files, where), tuple(chans), _flag(t, "drop_held", where))
 
 
 def _parse_table(name: str, t: dict, files, where: str) -> TableSpec:
@@ -490,16 +560,32 @@ def _parse_table(name: str, t: dict, files, where: str) -> TableSpec:
         raise ValueError(f"{where} must be a table, got {t!r}")
     _no_lever(t, where)
     file = _file_ref(t, files, where)
-    chans = tuple(_channel(k, v, None, where) for k, v in t.items() if k != "file")
+    chans = tuple(_channel(k, v, None, where) for k, v in t.items() if k not in ("file", "drop_held"))
     if not chans:
         raise ValueError(f"{where} names no channel: add key = {{ column, unit }}")
-    return TableSpec(name, file, chans)
+    return TableSpec(name, file, chans, _flag(t, "drop_held", where))
 
 
-def _parse_phase(t: dict) -> PhaseSpec:
+def _state_ref(value, key: str, where: str) -> str | None:
+    """``{ state = "NAME" }`` -> NAME; a string -> None (a built-in name, checked by the caller)."""
+    if isinstance(value, dict):
+        _check_keys(value, ("state",), f"{where}.{key}")
+        name = value.get("state")
+        if not isinstance(name, str) or not name.strip():
+            raise ValueError(f"{where}.{key} = {value!r}: give {{ state = \"NAME\" }}, a value of "
+                             "the [events] states column")  # fmt: skip
+        return name.strip()
+    return None
+
+
+def _parse_phase(t: dict, has_states: bool) -> PhaseSpec:
     where = "[phase]"
     _check_keys(t, _PHASE_KEYS, where)
     name = t.get("name", "phase")
+    altitude = t.get("altitude", "baro.altitude")
+    if not (isinstance(altitude, str) and altitude.count(".") >= 1 and all(altitude.partition("."))):
+        raise ValueError(f"{where}.altitude must be a channel \"table.column\" (e.g. \"baro.altitude\"), "
+                         f"got {altitude!r}")  # fmt: skip
     if "window" in t:
         clash = [k for k in ("after", "offset", "until", "duration") if k in t]
         if clash:
@@ -510,25 +596,61 @@ def _parse_phase(t: dict) -> PhaseSpec:
         t0, t1 = (_number(v, f"{where}.window") for v in w)
         if not t1 > t0:
             raise ValueError(f"{where}.window = [{t0}, {t1}] s is empty: t1 must exceed t0")
-        return PhaseSpec(name, (t0, t1), None, 0.0, None)
+        return PhaseSpec(name, (t0, t1), None, 0.0, None, altitude=altitude)
     if "after" not in t:
         raise ValueError(
-            f"{where} needs window = [t0, t1] or after = one of: {', '.join(_PHASE_EVENTS)}"
+            f"{where} needs window = [t0, t1] or after = one of: {', '.join(_PHASE_EVENTS)}, or "
+            "{ state = \"NAME\" }"
         )
-    after = t["after"]
-    if after not in _PHASE_EVENTS:
-        raise ValueError(f"{where}.after = {after!r}; accepted: {', '.join(_PHASE_EVENTS)}")
+    after, after_state = t["after"], _state_ref(t["after"], "after", where)
+    if after_state is not None:
+        after = "state"
+    elif after not in _PHASE_EVENTS:
+        raise ValueError(f"{where}.after = {after!r}; accepted: {', '.join(_PHASE_EVENTS)}, or "
+                         "{ state = \"NAME\" }")  # fmt: skip
     offset = _number(t.get("offset", 0.0), f"{where}.offset")
     if "until" in t and "duration" in t:
-        raise ValueError(f"{where}: give until = \"end\" or duration, not both")
-    if "until" in t and t["until"] != "end":
+        raise ValueError(f"{where}: give until or duration, not both")
+    until_state = _state_ref(t["until"], "until", where) if "until" in t else None
+    if "until" in t and until_state is None and t["until"] != "end":
         raise ValueError(
-            f"{where}.until = {t['until']!r}; accepted: \"end\" (or give duration in s)"
+            f"{where}.until = {t['until']!r}; accepted: \"end\" or {{ state = \"NAME\" }} (or give "
+            "duration in s)"
         )
+    if (after_state or until_state) and not has_states:
+        raise ValueError(f"{where} names a state, but [events] has no states column: give "
+                         "[events] states = { file = \"...\", column = \"...\" }")  # fmt: skip
     duration = None
     if "duration" in t:
         duration = _number(t["duration"], f"{where}.duration", positive=True)
-    return PhaseSpec(name, None, after, offset, duration)
+    return PhaseSpec(name, None, after, offset, duration, after_state, until_state, altitude)
+
+
+def _file_entry(key: str, entry, time_default: dict, base: pathlib.Path) -> FileSpec:
+    where = f"[files].{key}"
+    own, opts = None, {}
+    if isinstance(entry, dict):
+        _check_keys(entry, _FILE_KEYS, where)
+        if "path" not in entry:
+            raise ValueError(f"{where} needs a path")
+        opts = {k: v for k, v in entry.items() if k not in ("path", "time")}
+        own, entry = entry.get("time"), entry["path"]
+    if not isinstance(entry, str):
+        raise ValueError(f"{where} must be a path string or {{ path, time, ... }}, got {entry!r}")
+    col, unit, epoch = _time_spec(own, time_default, where if own else "[time]")
+    skip = opts.get("skip_lines", 0)
+    if isinstance(skip, bool) or not isinstance(skip, int) or skip < 0:
+        raise ValueError(f"{where}.skip_lines must be an integer >= 0 (lines before the header), got {skip!r}")
+    comment = opts.get("comment")
+    if comment is not None and not (isinstance(comment, str) and len(comment) == 1 and comment not in ',"\n\r'):
+        raise ValueError(f"{where}.comment must be one character (such as \"#\"), got {comment!r}")
+    repeated = opts.get("repeated_rows", "refuse")
+    if repeated not in ("refuse", "drop"):
+        raise ValueError(f"{where}.repeated_rows = {repeated!r}; accepted: \"refuse\", \"drop\"")
+    order = opts.get("order", "strict")
+    if order not in ("strict", "sort"):
+        raise ValueError(f"{where}.order = {order!r}; accepted: \"strict\", \"sort\"")
+    return FileSpec(key, (base / entry).resolve(), col, unit, epoch, skip, comment, repeated, order)
 
 
 def load_description(path) -> LogDescription:
@@ -568,19 +690,7 @@ def _parse(data: dict, base: pathlib.Path, source: pathlib.Path | None) -> LogDe
         raise ValueError("the log description needs a [files] table naming at least one CSV file")
     if not isinstance(data["files"], dict):
         raise ValueError(f"[files] must be a table of key = \"path\", got {data['files']!r}")
-    files = {}
-    for key, entry in data["files"].items():
-        where = f"[files].{key}"
-        own = None
-        if isinstance(entry, dict):
-            _check_keys(entry, ("path", "time"), where)
-            if "path" not in entry:
-                raise ValueError(f"{where} needs a path")
-            own, entry = entry.get("time"), entry["path"]
-        if not isinstance(entry, str):
-            raise ValueError(f"{where} must be a path string or {{ path, time }}, got {entry!r}")
-        col, unit, epoch = _time_spec(own, time_default, where if own else "[time]")
-        files[key] = FileSpec(key, (base / entry).resolve(), col, unit, epoch)
+    files = {key: _file_entry(key, entry, time_default, base) for key, entry in data["files"].items()}
 
     sensors = data.get("sensors", {})
     _check_keys(sensors, SENSORS, "[sensors]")
@@ -602,7 +712,20 @@ def _parse(data: dict, base: pathlib.Path, source: pathlib.Path | None) -> LogDe
         raise ValueError(f"[events].acceleration_after = {after!r}; accepted: \"start\", \"apogee\"")
     if after == "apogee" and ev.get("altitude", alt_default) is None:
         raise ValueError("[events].acceleration_after = \"apogee\" needs an altitude channel")
-    events = EventSpec(ev.get("altitude", alt_default), ev.get("acceleration", acc_default), after)
+    states = None
+    if "states" in ev:
+        st = ev["states"]
+        if not isinstance(st, dict):
+            raise ValueError(f"[events].states must be {{ file = \"...\", column = \"...\" }}, got {st!r}")
+        _check_keys(st, ("file", "column", "occurrence"), "[events].states")
+        fkey = _file_ref(st, files, "[events].states")
+        if not isinstance(st.get("column"), str):
+            raise ValueError(f"[events].states needs a column (a string), got {st.get('column')!r}")
+        occ = st.get("occurrence")
+        if occ is not None and (isinstance(occ, bool) or not isinstance(occ, int) or occ < 1):
+            raise ValueError(f"[events].states.occurrence must be an integer >= 1, got {occ!r}")
+        states = ChannelSpec(fkey, st["column"], "1", 1.0, "dimensionless", occ)
+    events = EventSpec(ev.get("altitude", alt_default), ev.get("acceleration", acc_default), after, states)
 
     veh = data.get("vehicle", {})
     _check_keys(veh, _VEHICLE_KEYS, "[vehicle]")
@@ -610,7 +733,7 @@ def _parse(data: dict, base: pathlib.Path, source: pathlib.Path | None) -> LogDe
     if vehicle.drag_area_sd is not None and vehicle.drag_area is None:
         raise ValueError("[vehicle].drag_area_sd is given without drag_area (the prior's mean)")
 
-    phase = _parse_phase(data["phase"]) if "phase" in data else None
+    phase = _parse_phase(data["phase"], states is not None) if "phase" in data else None
     name = data.get("name", source.stem if source else "log")
     return LogDescription(source, name, files, imu, baro, gnss, tables, events, vehicle, phase)
 

@@ -2,9 +2,15 @@
 
 from __future__ import annotations
 
+import bz2
+import csv
+import gzip
+import io
+import lzma
 import math
+import zipfile
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
 
 import numpy as np
@@ -37,6 +43,9 @@ class Events:
         The channel the apogee came from (``"table.column"``).
     acceleration_channel : str or None
         The channel the peak acceleration came from.
+    states : Mapping of str to float
+        Each distinct value of the ``[events] states`` column (whitespace stripped), in
+        the order they first appear, and the time of its first row [s]; empty without one.
     """
 
     apogee_time: float | None
@@ -45,6 +54,7 @@ class Events:
     peak_acceleration: float | None
     altitude_channel: str | None
     acceleration_channel: str | None
+    states: Mapping[str, float] = field(default_factory=dict)
 
 
 @dataclass(frozen=True, eq=False)
@@ -69,6 +79,10 @@ class FlightLog:
         The window these tables were cut to, None for the whole record.
     epoch_origin : float or None
         Unix time [s] of the relative times' zero, when the stamps were epoch times.
+    notes : tuple of str
+        What the reading left out or reordered, in words (rows dropped as repeated or
+        held, rows sorted), one line per file or table; empty when every row was kept as
+        logged.
     """
 
     description: LogDescription
@@ -78,6 +92,7 @@ class FlightLog:
     phase_window: tuple[float, float] | None
     window: tuple[float, float] | None = None
     epoch_origin: float | None = None
+    notes: tuple[str, ...] = ()
 
     def phase(self, window=None) -> FlightLog:
         """The log cut to the description's phase (or to ``window``).
@@ -167,25 +182,103 @@ def _check_window(window, span, tables, where: str) -> tuple[float, float]:
     return t0, t1
 
 
-def _read_file(spec: FileSpec) -> pd.DataFrame:
+@dataclass
+class _Table:
+    """One CSV file as read: its data (columns by position), header names and original rows."""
+
+    data: pd.DataFrame
+    names: list[str]
+    rows: np.ndarray
+    notes: list[str]
+
+
+def _where(spec: FileSpec) -> str:
+    return f"file {spec.key!r} ({spec.path.name})"
+
+
+def _open_text(path):
+    """The file as text, decompressed by its suffix as pandas does (.gz, .bz2, .xz, .zip)."""
+    suffix = path.suffix.lower()
+    if suffix == ".gz":
+        return gzip.open(path, "rt", encoding="utf-8-sig", newline="")
+    if suffix == ".bz2":
+        return bz2.open(path, "rt", encoding="utf-8-sig", newline="")
+    if suffix == ".xz":
+        return lzma.open(path, "rt", encoding="utf-8-sig", newline="")
+    if suffix == ".zip":
+        archive = zipfile.ZipFile(path)
+        members = archive.namelist()
+        if len(members) != 1:
+            raise zipfile.BadZipFile(f"{path.name} holds {len(members)} files, not one")
+        return io.TextIOWrapper(archive.open(members[0]), encoding="utf-8-sig", newline="")
+    return open(path, encoding="utf-8-sig", newline="")
+
+
+def _header(spec: FileSpec) -> list[str]:
+    """The header line's column names, stripped (a leading comment character removed)."""
+    with _open_text(spec.path) as fh:
+        for _ in range(spec.skip_lines):
+            if not fh.readline():
+                break
+        line = fh.readline()
+    if not line.strip():
+        raise pd.errors.EmptyDataError(f"no header line after {spec.skip_lines} skipped lines")
+    names = [n.strip() for n in next(csv.reader([line], skipinitialspace=True))]
+    if spec.comment and names and names[0].startswith(spec.comment):
+        names[0] = names[0][len(spec.comment):].strip()
+    return names
+
+
+def _read_file(spec: FileSpec) -> _Table:
     if not spec.path.is_file():
         raise ValueError(f"file {spec.key!r}: {str(spec.path)!r} does not exist")
     try:
-        return pd.read_csv(spec.path)
-    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as e:
-        raise ValueError(
-            f"file {spec.key!r} ({spec.path.name}) is not a readable CSV: {e}"
-        ) from None
+        names = _header(spec)
+        data = pd.read_csv(spec.path, header=None, skiprows=spec.skip_lines + 1,
+                           names=list(range(len(names))), comment=spec.comment,
+                           index_col=False, skipinitialspace=True)  # fmt: skip
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError, OSError, EOFError,
+            zipfile.BadZipFile, lzma.LZMAError, csv.Error) as e:  # fmt: skip
+        raise ValueError(f"{_where(spec)} is not a readable CSV: {e}") from None
+    return _Table(data, names, np.arange(len(data)), [])
 
 
-def _raw_times(spec: FileSpec, df: pd.DataFrame) -> np.ndarray:
-    where = f"file {spec.key!r} ({spec.path.name})"
-    if spec.time_column not in df.columns:
+def _position(table: _Table, spec: FileSpec, column: str, occurrence, where: str) -> int:
+    """The position of ``column`` in the header (its ``occurrence``-th, counted from 1)."""
+    at = [i for i, n in enumerate(table.names) if n == column]
+    if not at:
         raise ValueError(
-            f"{where}: time column {spec.time_column!r} is not in the CSV; its columns are: "
-            f"{', '.join(map(str, df.columns))}"
+            f"{where}: column {column!r} is not in {spec.path.name} (file {spec.key!r}); its "
+            f"columns are: {', '.join(dict.fromkeys(table.names))}"
         )
-    col = df[spec.time_column]
+    if occurrence is None and len(at) > 1:
+        raise ValueError(
+            f"{where}: column {column!r} appears {len(at)} times in {spec.path.name}'s header (at "
+            f"positions {', '.join(str(i + 1) for i in at)}); say which with occurrence = 1 to {len(at)}"
+        )
+    if occurrence is not None and occurrence > len(at):
+        raise ValueError(
+            f"{where}: occurrence = {occurrence}, but column {column!r} appears {len(at)} time"
+            f"{'s' if len(at) > 1 else ''} in {spec.path.name}'s header"
+        )
+    return at[0 if occurrence is None else occurrence - 1]
+
+
+def _same_as_previous(frame: pd.DataFrame) -> np.ndarray:
+    """Rows equal in every column to the row before (NaN equal to NaN); row 0 is False."""
+    if len(frame) < 2:
+        return np.zeros(len(frame), bool)
+    cur, prev = frame.iloc[1:].reset_index(drop=True), frame.iloc[:-1].reset_index(drop=True)
+    eq = (cur == prev) | (cur.isna() & prev.isna())
+    return np.concatenate([[False], eq.all(axis=1).to_numpy()])
+
+
+def _raw_times(spec: FileSpec, table: _Table) -> np.ndarray:
+    """The file's time stamps as logged, with its rows sorted and repeats dropped as described."""
+    where = _where(spec)
+    pos = _position(table, spec, spec.time_column, None, f"{where}: time column")
+    df = table.data
+    col = df[pos]
     if not pd.api.types.is_numeric_dtype(col):
         raise ValueError(f"{where}: time column {spec.time_column!r} is not numeric")
     raw = col.to_numpy()
@@ -196,15 +289,45 @@ def _raw_times(spec: FileSpec, df: pd.DataFrame) -> np.ndarray:
         )
     if raw.size == 0:
         raise ValueError(f"{where} has no data rows")
+    if spec.order == "sort":
+        idx = np.argsort(raw, kind="stable")
+        moved = int(np.sum(idx != np.arange(idx.size)))
+        if moved:
+            back = np.flatnonzero(np.diff(raw) < 0) + 1
+            table.notes.append(
+                f"{where}: order = \"sort\": {moved} of {raw.size} rows moved to sort the stamps, "
+                f"which go backwards at {back.size} rows (the first at data row {int(back[0])})"
+            )
+            df = df.iloc[idx].reset_index(drop=True)
+            table.rows = table.rows[idx]
+            raw = raw[idx]
+    if spec.repeated_rows == "drop":
+        same = _same_as_previous(df)
+        if same.any():
+            table.notes.append(f"{where}: repeated_rows = \"drop\": {int(same.sum())} rows identical in "
+                               "every field to the row before them left out")  # fmt: skip
+            keep = ~same
+            df = df.loc[keep].reset_index(drop=True)
+            table.rows = table.rows[keep]
+            raw = raw[keep]
+    table.data = df
     step = np.diff(raw)
     bad = np.flatnonzero(step <= 0)
     if bad.size:
-        row = int(bad[0]) + 1
+        k = int(bad[0]) + 1
+        r0, r1 = int(table.rows[k - 1]), int(table.rows[k])
         how = "repeats its stamp" if step[bad[0]] == 0 else "goes backwards"
+        hint = ""
+        if step[bad[0]] == 0 and bool(_same_as_previous(df.iloc[k - 1 : k + 1])[1]):
+            hint = ("; the two rows are identical in every field: if the logger writes rows twice, "
+                    f"give repeated_rows = \"drop\" in [files].{spec.key}")  # fmt: skip
+        elif step[bad[0]] < 0:
+            hint = (f"; if the rows are out of order and should be sorted, give order = \"sort\" in "
+                    f"[files].{spec.key}")  # fmt: skip
         raise ValueError(
             f"{where}: time column {spec.time_column!r} is not increasing: it {how} at data row "
-            f"{row} (0-based, after the header): {raw[row - 1]!r} then {raw[row]!r} "
-            f"{spec.time_unit}"
+            f"{r1} (0-based, after the header; the row before is data row {r0}): {raw[k - 1]!r} "
+            f"then {raw[k]!r} {spec.time_unit}{hint}"
         )
     return raw
 
@@ -238,22 +361,23 @@ def _times(specs: Mapping[str, FileSpec], raws: Mapping[str, np.ndarray]):
     return out, origin
 
 
-def _convert(df: pd.DataFrame, spec: FileSpec, chans, where: str) -> dict[str, np.ndarray]:
-    out = {}
+def _convert(table: _Table, spec: FileSpec, chans, where: str):
+    """Each channel in SI, and the raw columns (for ``drop_held``)."""
+    out, raw = {}, {}
     for ch in chans:
-        if ch.column not in df.columns:
-            raise ValueError(
-                f"{where}.{ch.key}: column {ch.column!r} is not in {spec.path.name} (file "
-                f"{spec.key!r}); its columns are: {', '.join(map(str, df.columns))}"
-            )
-        col = df[ch.column]
+        pos = _position(table, spec, ch.column, ch.occurrence, f"{where}.{ch.key}")
+        col = table.data[pos]
         if not pd.api.types.is_numeric_dtype(col):
+            bad = pd.to_numeric(col, errors="coerce").isna() & col.notna()
+            row = int(table.rows[int(np.flatnonzero(bad.to_numpy())[0])]) if bad.any() else 0
             raise ValueError(
-                f"{where}.{ch.key}: column {ch.column!r} of {spec.path.name} is not numeric"
+                f"{where}.{ch.key}: column {ch.column!r} of {spec.path.name} is not numeric (data "
+                f"row {row} holds {str(col[bad].iloc[0]) if bad.any() else '?'!r})"
             )
         _, factor, offset = UNITS[ch.unit]
         out[ch.key] = col.to_numpy(dtype=float) * (ch.scale * factor) + offset
-    return out
+        raw[ch.key] = col
+    return out, raw
 
 
 def _frame(t: np.ndarray, columns: dict[str, np.ndarray], units: dict[str, str]) -> pd.DataFrame:
@@ -325,7 +449,24 @@ def _lookup(tables, ref: str, where: str) -> pd.Series:
     return tables[table][column]
 
 
-def _events(spec: EventSpec, tables) -> Events:
+def _states(spec: EventSpec, frames, specs, times) -> dict[str, float]:
+    if spec.states is None:
+        return {}
+    ch = spec.states
+    fspec, table = specs[ch.key], frames[ch.key]
+    col = table.data[_position(table, fspec, ch.column, ch.occurrence, "[events].states")]
+    values = col.astype("string").str.strip()
+    out: dict[str, float] = {}
+    for v, t in zip(values.to_numpy(), times[ch.key]):
+        if v is pd.NA or v == "" or v in out:
+            continue
+        out[str(v)] = float(t)
+    if not out:
+        raise ValueError(f"[events].states: column {ch.column!r} of {fspec.path.name} holds no value")
+    return out
+
+
+def _events(spec: EventSpec, tables, states=None) -> Events:
     apo_t = apo = pk_t = pk = None
     if spec.altitude is not None:
         s = _lookup(tables, spec.altitude, "[events].altitude")
@@ -339,20 +480,31 @@ def _events(spec: EventSpec, tables) -> Events:
         if s.notna().any():
             i = int(np.nanargmax(np.abs(s.to_numpy(dtype=float))))
             pk_t, pk = float(s.index[i]), float(s.iloc[i])
-    return Events(apo_t, apo, pk_t, pk, spec.altitude, spec.acceleration)
+    return Events(apo_t, apo, pk_t, pk, spec.altitude, spec.acceleration, dict(states or {}))
 
 
 def _phase_window(spec: PhaseSpec, events: Events, span, tables) -> tuple[float, float]:
     if spec.window is not None:
         return _check_window(spec.window, span, tables, f"[phase] {spec.name!r} window")
+    known = ", ".join(repr(k) for k in events.states)
+    for key, state in (("after", spec.after_state), ("until", spec.until_state)):
+        if state is not None and state not in events.states:
+            raise ValueError(f"[phase] {key} = {{ state = {state!r} }}: the log's states column holds no "
+                             f"such state; its states are: {known}")  # fmt: skip
     start = {"start": span[0], "apogee": events.apogee_time,
-             "peak_acceleration": events.peak_acceleration_time}[spec.after]  # fmt: skip
+             "peak_acceleration": events.peak_acceleration_time,
+             "state": events.states.get(spec.after_state)}[spec.after]  # fmt: skip
     if start is None:
         need = "an altitude channel ([events].altitude)" if spec.after == "apogee" else \
             "an acceleration channel ([events].acceleration)"  # fmt: skip
         raise ValueError(f"[phase] after = {spec.after!r} needs {need}, and this log has none")
     t0 = start + spec.offset
     t1 = span[1] if spec.duration is None else t0 + spec.duration
+    if spec.until_state is not None:
+        t1 = events.states[spec.until_state]
+        if not t1 > t0:
+            raise ValueError(f"[phase] {spec.name!r}: its end, state {spec.until_state!r} at {t1:.6g} s, "
+                             f"does not follow its start at {t0:.6g} s")  # fmt: skip
     return _check_window((t0, t1), span, tables, f"[phase] {spec.name!r} window")
 
 
@@ -389,6 +541,8 @@ def read_log(description) -> FlightLog:
     for spec in desc.files.values():  # every named file must exist, read or not
         if not spec.path.is_file():
             raise ValueError(f"file {spec.key!r}: {str(spec.path)!r} does not exist")
+    if desc.events.states is not None:
+        users.setdefault(desc.events.states.key, [])
     specs = {k: desc.files[k] for k in users}
     if not specs:
         raise ValueError("the log description names no sensor and no [channels] table to read")
@@ -396,12 +550,25 @@ def read_log(description) -> FlightLog:
     raws = {k: _raw_times(specs[k], frames[k]) for k in specs}
     times, origin = _times(specs, raws)
 
-    tables = {}
+    tables, notes = {}, [n for f in frames.values() for n in f.notes]
     for key, uses in users.items():
         for name, spec in uses:
             where = f"[sensors.{name}]" if name in SENSORS else f"[channels.{name}]"
-            data = _convert(frames[key], specs[key], spec.channels, where)
+            data, raw = _convert(frames[key], specs[key], spec.channels, where)
             t = times[key]
+            if spec.drop_held:
+                if spec.drop_held is True:
+                    compare = pd.DataFrame(raw)
+                else:
+                    f = frames[key]
+                    compare = pd.DataFrame({c: f.data[_position(f, specs[key], c, None, f"{where}.drop_held")]
+                                            for c in spec.drop_held})  # fmt: skip
+                held = _same_as_previous(compare)
+                if held.any():
+                    notes.append(f"{where}: drop_held: {int(held.sum())} of {held.size} rows repeat the row "
+                                 f"before's {', '.join(compare.columns)} and are left out of its table")  # fmt: skip
+                    data = {k: v[~held] for k, v in data.items()}
+                    t = t[~held]
             if name == "imu":
                 tables[name] = _imu_table(spec, data, t)
             elif name == "baro":
@@ -412,6 +579,6 @@ def read_log(description) -> FlightLog:
                 units = {c.key: SI_NAME[c.quantity] for c in spec.channels}
                 tables[name] = _frame(t, data, units)
     span = (min(float(times[k][0]) for k in times), max(float(times[k][-1]) for k in times))
-    events = _events(desc.events, tables)
+    events = _events(desc.events, tables, _states(desc.events, frames, specs, times))
     window = _phase_window(desc.phase, events, span, tables) if desc.phase else None
-    return FlightLog(desc, tables, events, span, window, None, origin)
+    return FlightLog(desc, tables, events, span, window, None, origin, tuple(notes))

@@ -234,10 +234,16 @@ def study_descent(log, mass: float | None = None, *, length: float = 10.0, settl
     positive("settle", settle, zero=True)
     phase = log.phase()
     tables = phase_tables(phase)
-    if "baro" not in tables or "altitude" not in tables["baro"].columns:
-        raise ValueError("the log has no barometric altitude (a [sensors.baro] with a pressure channel): "
-                         "the drag area is fitted to it")  # fmt: skip
-    t_first, t_last = (float(v) for v in tables["baro"]["altitude"].dropna().index[[0, -1]])
+    spec = getattr(log.description, "phase", None)
+    alt = getattr(spec, "altitude", "baro.altitude")  # [phase] altitude: the channel to fit
+    table, _, column = alt.partition(".")
+    if table not in tables or column not in tables[table].columns:
+        what = ("no barometric altitude (a [sensors.baro] with a pressure channel)" if alt == "baro.altitude"
+                else f"no channel {alt!r} ([phase] altitude)")  # fmt: skip
+        raise ValueError(f"the log has {what}: the drag area is fitted to it")
+    if tables[table][column].dropna().empty:
+        raise ValueError(f"the log's {alt!r} holds no sample in the phase {phase.window}: the drag area is fitted to it")
+    t_first, t_last = (float(v) for v in tables[table][column].dropna().index[[0, -1]])
     has_imu = "imu" in tables and "specific_force" in tables["imu"].columns
     ex = excursions(phase, threshold=threshold, duration=running) if has_imu else \
         pd.DataFrame(columns=["t_start", "t_end", "t_peak", "peak"])  # fmt: skip
@@ -251,7 +257,7 @@ def study_descent(log, mass: float | None = None, *, length: float = 10.0, settl
     stretch, event, after = (start, t_last), None, None
     later = ex[ex.t_start > start]
     if len(later):
-        scan = drag_area_windows(phase, m, window=(start, t_last), length=length)
+        scan = drag_area_windows(phase, m, window=(start, t_last), length=length, channel=alt)
         k = int(np.argmax(np.abs(np.diff(scan.table.drag_area))))
         t_step = float(scan.table.t1[k])
         row = later.iloc[int(np.argmin(np.abs(later.t_peak - t_step)))]
@@ -262,14 +268,15 @@ def study_descent(log, mass: float | None = None, *, length: float = 10.0, settl
                      "peak": float(row.peak), "step_time": t_step}  # fmt: skip
             stretch = (start, cut)
             if tail[1] - tail[0] >= length:
-                after = _checked(drag_area_fit(phase, m, window=tail))
-    fit = _checked(drag_area_fit(phase, m, window=stretch))
-    windows = drag_area_windows(phase, m, window=stretch, whole=fit, length=length)
+                after = _checked(drag_area_fit(phase, m, window=tail, channel=alt))
+    fit = _checked(drag_area_fit(phase, m, window=stretch, channel=alt))
+    windows = drag_area_windows(phase, m, window=stretch, whole=fit, length=length, channel=alt)
     for f in windows.fits:
         _checked(f)
     wind = wind_missing = None
     try:
-        wind = wind_profile(phase, window=stretch if after is None else (stretch[0], t_last), band=band)
+        wind = wind_profile(phase, window=stretch if after is None else (stretch[0], t_last), band=band,
+                            altitude=alt)
     except ValueError as exc:
         wind_missing = str(exc)
     swing = swing_missing = None
