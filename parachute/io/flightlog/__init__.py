@@ -25,7 +25,28 @@ Top level
     One entry per CSV file, ``key = "path"`` (relative to the TOML file's folder; ``.gz``,
     ``.bz2``, ``.zip``, ``.xz`` are read compressed), or
     ``key = { path = "...", time = { column = "...", unit = "...", epoch = ... } }``
-    to give that file its own time column.
+    to give that file its own time column.  The table form takes, besides ``path`` and
+    ``time``, the file's layout and what to do with rows that are not samples; each
+    is off unless the description names it, and what it dropped or moved is reported
+    in ``FlightLog.notes`` (and by ``parachute descent``):
+
+    * ``skip_lines`` (int, default 0): lines before the header line, skipped.
+    * ``comment`` (one character, e.g. ``"#"``): the rest of a line after it is
+      ignored (a line that holds only a comment is skipped), and a leading one is
+      stripped from the header line (AltOS writes ``#version,serial,...``).
+    * ``repeated_rows``: ``"refuse"`` (default: equal stamps are refused) or ``"drop"``:
+      a row identical in every field, stamp included, to the row before it is dropped
+      (a logger that writes a record twice).
+    * ``order``: ``"strict"`` (default: stamps must increase as logged; the error names
+      the data rows where they do not) or ``"sort"``: the rows are sorted by stamp (a
+      stable sort) before anything else, for a file whose stamps go backwards (a
+      pre-launch buffer written out ahead of the flight).  With ``repeated_rows =
+      "drop"`` the copies that the sort brings together are then dropped; equal stamps
+      whose rows differ are still refused.
+
+    Header names are stripped of surrounding spaces, and so are the fields (padded
+    columns read as numbers).  A name the header repeats (AltOS's two ``altitude``
+    columns) must be read with a channel's ``occurrence``.
 
 ``[time]``
     The time column shared by every file unless the file overrides it:
@@ -35,12 +56,17 @@ Top level
     arithmetic where the column holds integers, then converted to float64 seconds), so
     epoch stamps keep their resolution.  Without it, stamps are kept as logged (a log
     whose zero is lift-off keeps that zero).  Stamps must increase strictly (the error
-    names the first row where they do not); they need not be uniform.
+    names the first row where they do not, counted from 0 after the header, in the file's
+    own order); they need not be uniform.
 
 A channel
     ``{ column = "Ax", unit = "m/s^2", scale = 1.0 }``: the CSV column, the unit of
     ``scale * raw value`` and an optional ``scale`` (default 1; ``-1`` flips a sign,
-    ``0.01`` turns centi-units into units).  Units, with their exact factors to SI
+    ``0.01`` turns centi-units into units), and ``occurrence`` (an integer from 1)
+    where the header repeats the column's name: which of them, counted from the left
+    (without it a repeated name is refused, with the positions it stands at).  A column
+    that holds text where a number is expected is refused, naming its first such row.
+    Units, with their exact factors to SI
     (NIST SP 811, 2008 edition, Appendix B):
 
     =================  =====================================================
@@ -109,13 +135,26 @@ A channel
     converted to SI under its own key (for instance the flight computer's own height and
     velocity estimates).  Output table ``NAME``.
 
+``drop_held`` (in any sensor or ``[channels.NAME]`` table; default ``false``)
+    A logger that writes one file with a row for every record (sensor, GNSS,
+    telemetry) holds each sensor's last values on the rows of the others; those rows
+    are no new sample of the sensor.  ``drop_held = true`` leaves out of that table
+    each row whose channels all repeat the row before's raw values;
+    ``drop_held = ["pressure", "acceleration", ...]`` compares these CSV columns
+    instead (a barometer reading that repeats its last pressure while the others
+    change is then kept).  Nothing is interpolated; the table keeps the other rows at
+    their own stamps.
+
 ``[events]``
     ``altitude``: the channel whose maximum is the apogee, as ``"table.column"`` (default
     ``"baro.height"`` when there is a barometer); ``acceleration``: the channel whose
     largest magnitude is the peak acceleration (default ``"imu.specific_force"`` when the
     IMU has an accelerometer); ``acceleration_after``: ``"start"`` (default, the whole
     record) or ``"apogee"`` (the largest after apogee: a canopy's opening shock where
-    the boost pulls harder).
+    the boost pulls harder); ``states = { file = "...", column = "..." }`` (optional,
+    ``occurrence`` too): a column of the flight computer's state names or event markers
+    (``boost``, ``drogue``, ``main``...); each distinct value, whitespace stripped, is
+    an event at the first row that holds it (``Events.states``).
 
 ``[vehicle]``
     All optional: ``mass`` (total suspended mass [kg]), ``payload_mass``,
@@ -124,13 +163,23 @@ A channel
 
 ``[phase]``
     ``name`` (optional) and either ``window = [t0, t1]`` [s], or ``after`` (``"start"``,
-    ``"apogee"`` or ``"peak_acceleration"``), ``offset`` [s] (default 0, added to that
-    event's time), and ``until = "end"`` (default) or ``duration`` [s].  The window must
-    lie within the record and hold samples.
+    ``"apogee"``, ``"peak_acceleration"`` or ``{ state = "NAME" }``, a value of the
+    ``[events] states`` column), ``offset`` [s] (default 0, added to that event's time),
+    and ``until = "end"`` (default), ``until = { state = "NAME" }`` (the phase ends at
+    that state's first row) or ``duration`` [s].  The window must lie within the record
+    and hold samples; a state the log does not hold is refused, listing those it does.
+    ``altitude`` (default ``"baro.altitude"``): the altitude channel a descent is fitted
+    to, ``"table.column"`` in m above mean sea level (the density is the standard
+    atmosphere's at it), e.g. a GNSS altitude where the barometer stopped at apogee.
 
 Examples
 --------
-The shipped Hedy log (``data/flightlogs/hedy/hedy.toml`` in the repository)::
+The shipped logs, in ``data/flightlogs/`` in the repository, each with its README and
+description: ``hedy/hedy.toml`` (CATS Vega: four files, an IMU), ``prometheus/prometheus.toml``
+(Altus Metrum TeleMega: one padded file with a comment header, repeated rows and names,
+held rows, flight states) and ``juno3/juno3.toml`` (an RRC3 altimeter with pressure in
+hPa and a GNSS file whose stamps go backwards; the descent fitted to the GNSS altitude).
+The Hedy log::
 
     log = read_log("data/flightlogs/hedy/hedy.toml")
     log.events.apogee_altitude          # 5230.4 m, at 33.29 s
