@@ -557,3 +557,87 @@ def test_hedy_sampling(hedy):
         assert s.loc[k, "median_dt"] == pytest.approx(0.01, abs=1e-9) and s.loc[k, "gaps"] == 0
     assert s.loc["gnss", "median_dt"] == pytest.approx(0.2, abs=1e-9) and s.loc["gnss", "max_dt"] == pytest.approx(4.0, abs=1e-9)
     assert hedy.description.vehicle.mass == 17.2 and hedy.description.vehicle.drag_area_sd is None
+
+
+# ------------------------------------------------------------------ the layout options other loggers need
+LAYOUT_CSV = """exported by some logger
+#  ts , P ,  alt, state , alt
+0.0,  100000, 1.0,  pad , 10.0
+0.1,  100000, 1.0,  pad , 10.0
+0.1,  100000, 1.0,  pad , 10.0
+0.2,   99990, 2.0, boost, 11.0
+0.3,   99990, 2.0, boost, 12.0  # GNSS row: the barometer's values held
+0.4,   99980, 3.0, drogue, 13.0
+0.5,   99970, 4.0, drogue, 14.0
+"""
+LAYOUT_TOML = """
+[files]
+log = { path = "log.csv", skip_lines = 1, comment = "#", repeated_rows = "drop" }
+[time]
+column = "ts"
+[sensors.baro]
+file = "log"
+pressure = { column = "P", unit = "hPa", scale = 0.01 }
+drop_held = true
+[channels.alts]
+file = "log"
+first = { column = "alt", occurrence = 1, unit = "m" }
+second = { column = "alt", occurrence = 2, unit = "ft" }
+[events]
+states = { file = "log", column = "state" }
+[phase]
+after = { state = "boost" }
+until = { state = "drogue" }
+"""
+
+
+def test_layout_options_comment_header_padding_repeats_held_rows_and_states(tmp_path):
+    log = read_log(_log(tmp_path, LAYOUT_TOML, log=LAYOUT_CSV))
+    alts = log.tables["alts"]
+    np.testing.assert_array_equal(alts.index, [0.0, 0.1, 0.2, 0.3, 0.4, 0.5])  # one 0.1 row dropped
+    np.testing.assert_array_equal(alts["first"], [1.0, 1.0, 2.0, 2.0, 3.0, 4.0])
+    np.testing.assert_array_equal(alts["second"], np.array([10, 10, 11, 12, 13, 14]) * 0.3048)
+    baro = log.tables["baro"]  # the rows that hold the last pressure are left out of its table only
+    np.testing.assert_array_equal(baro.index, [0.0, 0.2, 0.4, 0.5])
+    np.testing.assert_array_equal(baro["pressure"], [100000.0, 99990.0, 99980.0, 99970.0])
+    assert log.events.states == {"pad": 0.0, "boost": 0.2, "drogue": 0.4}
+    assert log.phase_window == (0.2, 0.4)
+    assert len(log.notes) == 2 and "1 rows identical" in log.notes[0] and "2 of 6 rows" in log.notes[1]
+
+
+@pytest.mark.parametrize("edit, words", [
+    (lambda s: s.replace("occurrence = 2, ", ""), r"\[channels.alts\].second: column 'alt' appears 2 times in log.csv's header \(at positions 3, 5\); say which with occurrence = 1 to 2"),
+    (lambda s: s.replace("occurrence = 2", "occurrence = 3"), r"occurrence = 3, but column 'alt' appears 2 times"),
+    (lambda s: s.replace('repeated_rows = "drop"', 'repeated_rows = "keep"'), r"\[files\].log.repeated_rows = 'keep'; accepted: \"refuse\", \"drop\""),
+    (lambda s: s.replace(', repeated_rows = "drop"', ""), r"repeats its stamp at data row 2 .*identical in every field.*repeated_rows = \"drop\" in \[files\].log"),
+    (lambda s: s.replace('skip_lines = 1, ', ""), r"log.csv\) is not a readable CSV: its header line \(1: exported by some logger\) has 1 names, and a data row has more fields"),
+    (lambda s: s.replace('comment = "#"', 'comment = "##"'), r"\[files\].log.comment must be one character"),
+    (lambda s: s.replace('{ state = "boost" }', '{ state = "coast" }'), r"\[phase\] after = \{ state = 'coast' \}: the log's states column holds no such state; its states are: 'pad', 'boost', 'drogue'"),
+    (lambda s: s.replace('after = { state = "boost" }\nuntil = { state = "drogue" }', 'after = { state = "drogue" }\nuntil = { state = "boost" }'),
+     r"its end, state 'boost' at 0.2 s, does not follow its start at 0.4 s"),
+    (lambda s: s.replace('states = { file = "log", column = "state" }', ""), r"\[phase\] names a state, but \[events\] has no states column"),
+    (lambda s: s.replace("drop_held = true", 'drop_held = "yes"'), r"\[sensors.baro\].drop_held must be true, false or a list of CSV column names"),
+    (lambda s: s.replace("drop_held = true", 'drop_held = ["P", "Q"]'), r"\[sensors.baro\].drop_held: column 'Q' is not in log.csv"),
+    (lambda s: s + 'altitude = "baro"\n', r"\[phase\].altitude must be a channel \"table.column\""),
+])  # fmt: skip
+def test_layout_options_bad_input_is_named(tmp_path, edit, words):
+    with pytest.raises(ValueError, match=words):
+        read_log(_log(tmp_path, edit(LAYOUT_TOML), log=LAYOUT_CSV))
+
+
+def test_backwards_stamps_are_refused_unless_the_description_sorts(tmp_path):
+    csv = "ts,P\n0.2,99990\n0.0,100000\n0.1,99995\n0.3,99985\n"
+    toml = '[files]\nb = "b.csv"\n[time]\ncolumn = "ts"\n[sensors.baro]\nfile = "b"\npressure = { column = "P", unit = "Pa" }\n'
+    with pytest.raises(ValueError, match=r"goes backwards at data row 1 .*data row 0\): 0.2 then 0.0 s; .*order = \"sort\" in \[files\].b"):
+        read_log(_log(tmp_path, toml, b=csv))
+    log = read_log(_log(tmp_path, toml.replace('b = "b.csv"', 'b = { path = "b.csv", order = "sort" }'), b=csv))
+    np.testing.assert_array_equal(log.tables["baro"].index, [0.0, 0.1, 0.2, 0.3])
+    np.testing.assert_array_equal(log.tables["baro"]["pressure"], [100000, 99995, 99990, 99985])  # rows moved whole
+    assert "2 of 4 rows moved" in log.notes[0] or "3 of 4 rows moved" in log.notes[0]
+
+
+def test_text_in_a_numeric_column_names_the_row(tmp_path):
+    csv = "ts,P\n0.0,100000\n0.1,99x95\n"
+    toml = '[files]\nb = "b.csv"\n[time]\ncolumn = "ts"\n[sensors.baro]\nfile = "b"\npressure = { column = "P", unit = "Pa" }\n'
+    with pytest.raises(ValueError, match=r"\[sensors.baro\].pressure: column 'P' of b.csv is not numeric \(data row 1 holds '99x95'\)"):
+        read_log(_log(tmp_path, toml, b=csv))

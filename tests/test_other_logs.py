@@ -190,7 +190,7 @@ def _swap(i, j):
     (None, lambda s: s.replace("occurrence = 2, ", ""), r"\[channels\.gnss_fix\]\.altitude: column 'altitude' appears 2 times .*positions 10, 37"),
     (None, lambda s: s.replace('after = { state = "drogue" }', 'after = { state = "apogee" }'),
      r"no such state; its states are: 'boost', 'coast', 'drogue'"),
-    (None, lambda s: s.replace("offset = 15.0", "offset = 40.0"), r"\[phase\] 'drogue' window \[68.5, 83.5\] s lies outside the record \[-0.3, 60\] s"),
+    (None, lambda s: s.replace("offset = 15.0", "offset = 40.0"), r"\[phase\] 'drogue' window \[68.5, 83.5\] s lies outside the record \[-0.3, 59.91\] s"),
     (_field(2000, 8, " 55x00.00"), None, r"column 'pressure' of telemega\.csv is not numeric \(data row 1999"),
     (None, lambda s: s.replace('"baro.altitude"\n', '"baro.elevation"\n'), r"no channel 'baro\.elevation' \(\[phase\] altitude\)"),
 ])  # fmt: skip

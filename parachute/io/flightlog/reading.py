@@ -8,6 +8,7 @@ import gzip
 import io
 import lzma
 import math
+import warnings
 import zipfile
 from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
@@ -234,9 +235,16 @@ def _read_file(spec: FileSpec) -> _Table:
         raise ValueError(f"file {spec.key!r}: {str(spec.path)!r} does not exist")
     try:
         names = _header(spec)
-        data = pd.read_csv(spec.path, header=None, skiprows=spec.skip_lines + 1,
-                           names=list(range(len(names))), comment=spec.comment,
-                           index_col=False, skipinitialspace=True)  # fmt: skip
+        with warnings.catch_warnings():  # pandas would drop the fields beyond the header's: refuse
+            warnings.simplefilter("error", pd.errors.ParserWarning)
+            try:
+                data = pd.read_csv(spec.path, header=None, skiprows=spec.skip_lines + 1,
+                                   names=list(range(len(names))), comment=spec.comment,
+                                   index_col=False, skipinitialspace=True)  # fmt: skip
+            except pd.errors.ParserWarning:
+                raise pd.errors.ParserError(
+                    f"its header line ({spec.skip_lines + 1}: {', '.join(names)}) has {len(names)} "
+                    "names, and a data row has more fields (is skip_lines right?)") from None
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError, OSError, EOFError,
             zipfile.BadZipFile, lzma.LZMAError, csv.Error) as e:  # fmt: skip
         raise ValueError(f"{_where(spec)} is not a readable CSV: {e}") from None
@@ -326,8 +334,8 @@ def _raw_times(spec: FileSpec, table: _Table) -> np.ndarray:
                     f"[files].{spec.key}")  # fmt: skip
         raise ValueError(
             f"{where}: time column {spec.time_column!r} is not increasing: it {how} at data row "
-            f"{r1} (0-based, after the header; the row before is data row {r0}): {raw[k - 1]!r} "
-            f"then {raw[k]!r} {spec.time_unit}{hint}"
+            f"{r1} (0-based, after the header; the row before is data row {r0}): {raw[k - 1].item()!r} "
+            f"then {raw[k].item()!r} {spec.time_unit}{hint}"
         )
     return raw
 
