@@ -641,3 +641,28 @@ def test_text_in_a_numeric_column_names_the_row(tmp_path):
     toml = '[files]\nb = "b.csv"\n[time]\ncolumn = "ts"\n[sensors.baro]\nfile = "b"\npressure = { column = "P", unit = "Pa" }\n'
     with pytest.raises(ValueError, match=r"\[sensors.baro\].pressure: column 'P' of b.csv is not numeric \(data row 1 holds '99x95'\)"):
         read_log(_log(tmp_path, toml, b=csv))
+
+
+def test_semicolons_decimal_commas_and_an_offset(tmp_path):
+    """A European export (";" between fields, "," as the decimal mark) and a height above a
+    pad at 1401 m read as an altitude above sea level: 1401 + 0.3048 * 12.5 m."""
+    csv = "t;h_agl;P\n0,0;12,5;850,25\n0,1;13,0;850,20\n"
+    toml = """
+    [files]
+    x = { path = "x.csv", delimiter = ";", decimal = "," }
+    [time]
+    column = "t"
+    [channels.flight]
+    file = "x"
+    altitude = { column = "h_agl", unit = "feet", offset = 1401.0 }
+    pressure = { column = "P", unit = "mb" }
+    """
+    log = read_log(_log(tmp_path, toml, x=csv))
+    flight = log.tables["flight"]
+    np.testing.assert_array_equal(flight.index, [0.0, 0.1])
+    assert flight["altitude"].iloc[0] == 12.5 * 0.3048 + 1401.0
+    assert flight["pressure"].iloc[0] == 850.25 * 100.0
+    with pytest.raises(ValueError, match=r"\[files\].x: delimiter ';', decimal ';' and comment None must differ"):
+        load_description(_log(tmp_path, toml.replace('decimal = ","', 'decimal = ";"')))
+    with pytest.raises(ValueError, match=r"\[channels.flight\].altitude.offset must be a finite number"):
+        load_description(_log(tmp_path, toml.replace("offset = 1401.0", 'offset = "1401 m"')))

@@ -193,6 +193,7 @@ def _swap(i, j):
     (None, lambda s: s.replace("offset = 15.0", "offset = 40.0"), r"\[phase\] 'drogue' window \[68.5, 83.5\] s lies outside the record \[-0.3, 59.91\] s"),
     (_field(2000, 8, " 55x00.00"), None, r"column 'pressure' of telemega\.csv is not numeric \(data row 1999"),
     (None, lambda s: s.replace('"baro.altitude"\n', '"baro.elevation"\n'), r"no channel 'baro\.elevation' \(\[phase\] altitude\)"),
+    (None, lambda s: s.replace("mass = 16.911\n", ""), r"--mass: the log description's \[vehicle\] gives no mass"),
 ])  # fmt: skip
 def test_a_hostile_variant_exits_2_naming_it_and_writes_nothing(tmp_path, capsys, edit_csv, edit_toml, words):
     from parachute.cli.app import main

@@ -37,6 +37,9 @@ Top level
     * ``repeated_rows``: ``"refuse"`` (default: equal stamps are refused) or ``"drop"``:
       a row identical in every field, stamp included, to the row before it is dropped
       (a logger that writes a record twice).
+    * ``delimiter`` (one character, default ``","``; ``";"`` or ``"\t"`` for other
+      exports) and ``decimal`` (the decimal mark, default ``"."``; ``","`` where a
+      locale writes ``1,5``): the two must differ, and differ from ``comment``.
     * ``order``: ``"strict"`` (default: stamps must increase as logged; the error names
       the data rows where they do not) or ``"sort"``: the rows are sorted by stamp (a
       stable sort) before anything else, for a file whose stamps go backwards (a
@@ -66,6 +69,11 @@ A channel
     where the header repeats the column's name: which of them, counted from the left
     (without it a repeated name is refused, with the positions it stands at).  A column
     that holds text where a number is expected is refused, naming its first such row.
+    ``offset`` (optional, default 0) is added after the conversion, in the quantity's SI
+    unit: ``{ column = "alt_agl", unit = "ft", offset = 1401.0 }`` is an altitude above
+    sea level [m] from a height above a pad at 1401 m.  Other spellings accepted:
+    ``m/s2``, ``m/s**2``, ``m/s/s``, ``dps``, ``deg/sec``, ``°/s``, ``°``, ``°C``,
+    ``µs``, ``sec``, ``mb``, ``millibar``, ``feet``, ``meters``, ``metres``.
     Units, with their exact factors to SI
     (NIST SP 811, 2008 edition, Appendix B):
 

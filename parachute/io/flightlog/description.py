@@ -36,6 +36,9 @@ class ChannelSpec:
     occurrence : int or None
         Which of the columns of that name, counted from 1, where the header repeats it;
         None where the name must be unique.
+    offset : float
+        Added after the conversion, in the quantity's SI unit (a site's elevation turns a
+        height above the ground into an altitude above sea level).
     """
 
     key: str
@@ -44,6 +47,7 @@ class ChannelSpec:
     scale: float
     quantity: str
     occurrence: int | None = None
+    offset: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -72,6 +76,10 @@ class FileSpec:
         row before it.
     order : str
         ``"strict"`` (stamps must increase as logged) or ``"sort"`` (rows sorted by stamp).
+    delimiter : str
+        The field separator (default ``","``).
+    decimal : str
+        The decimal mark (default ``"."``).
     """
 
     key: str
@@ -83,6 +91,8 @@ class FileSpec:
     comment: str | None = None
     repeated_rows: str = "refuse"
     order: str = "strict"
+    delimiter: str = ","
+    decimal: str = "."
 
 
 @dataclass(frozen=True)
@@ -335,8 +345,8 @@ class LogDescription:
 _TOP_KEYS = ("name", "description", "files", "time", "sensors", "channels", "events", "vehicle",
              "phase")  # fmt: skip
 _TIME_KEYS = ("column", "unit", "epoch")
-_CHANNEL_KEYS = ("column", "unit", "scale", "occurrence")
-_FILE_KEYS = ("path", "time", "skip_lines", "comment", "repeated_rows", "order")
+_CHANNEL_KEYS = ("column", "unit", "scale", "occurrence", "offset")
+_FILE_KEYS = ("path", "time", "skip_lines", "comment", "repeated_rows", "order", "delimiter", "decimal")
 IMU_ACCEL = ("ax", "ay", "az")
 IMU_GYRO = ("gx", "gy", "gz")
 _IMU_KEYS = ("file", *IMU_ACCEL, *IMU_GYRO, "axes", "lever_arm", "drop_held")
@@ -391,7 +401,8 @@ def _channel(key: str, spec, quantity: str | None, where: str) -> ChannelSpec:
         raise ValueError(f"{here}.occurrence must be an integer >= 1 (which of the columns named "
                          f"{spec['column']!r}, counted from 1), got {occ!r}")  # fmt: skip
     unit = UNIT_ALIASES.get(spec["unit"], spec["unit"])
-    return ChannelSpec(key, spec["column"], unit, scale, q, occ)
+    offset = _number(spec.get("offset", 0.0), f"{here}.offset")
+    return ChannelSpec(key, spec["column"], unit, scale, q, occ, offset)
 
 
 def _flag(t: dict, key: str, where: str) -> bool | tuple[str, ...]:
@@ -642,7 +653,7 @@ def _file_entry(key: str, entry, time_default: dict, base: pathlib.Path) -> File
     if isinstance(skip, bool) or not isinstance(skip, int) or skip < 0:
         raise ValueError(f"{where}.skip_lines must be an integer >= 0 (lines before the header), got {skip!r}")
     comment = opts.get("comment")
-    if comment is not None and not (isinstance(comment, str) and len(comment) == 1 and comment not in ',"\n\r'):
+    if comment is not None and not (isinstance(comment, str) and len(comment) == 1 and comment not in '"\n\r'):
         raise ValueError(f"{where}.comment must be one character (such as \"#\"), got {comment!r}")
     repeated = opts.get("repeated_rows", "refuse")
     if repeated not in ("refuse", "drop"):
@@ -650,7 +661,15 @@ def _file_entry(key: str, entry, time_default: dict, base: pathlib.Path) -> File
     order = opts.get("order", "strict")
     if order not in ("strict", "sort"):
         raise ValueError(f"{where}.order = {order!r}; accepted: \"strict\", \"sort\"")
-    return FileSpec(key, (base / entry).resolve(), col, unit, epoch, skip, comment, repeated, order)
+    delimiter, decimal = opts.get("delimiter", ","), opts.get("decimal", ".")
+    for name, v in (("delimiter", delimiter), ("decimal", decimal)):
+        if not (isinstance(v, str) and len(v) == 1 and v not in '"\n\r'):
+            raise ValueError(f"{where}.{name} must be one character (such as \",\", \";\" or \"\\t\"), got {v!r}")
+    if delimiter == decimal or comment in (delimiter, decimal):
+        raise ValueError(f"{where}: delimiter {delimiter!r}, decimal {decimal!r} and comment {comment!r} "
+                         "must differ")  # fmt: skip
+    return FileSpec(key, (base / entry).resolve(), col, unit, epoch, skip, comment, repeated, order,
+                    delimiter, decimal)  # fmt: skip
 
 
 def load_description(path) -> LogDescription:

@@ -224,7 +224,7 @@ def _header(spec: FileSpec) -> list[str]:
         line = fh.readline()
     if not line.strip():
         raise pd.errors.EmptyDataError(f"no header line after {spec.skip_lines} skipped lines")
-    names = [n.strip() for n in next(csv.reader([line], skipinitialspace=True))]
+    names = [n.strip() for n in next(csv.reader([line], delimiter=spec.delimiter, skipinitialspace=True))]
     if spec.comment and names and names[0].startswith(spec.comment):
         names[0] = names[0][len(spec.comment):].strip()
     return names
@@ -240,7 +240,8 @@ def _read_file(spec: FileSpec) -> _Table:
             try:
                 data = pd.read_csv(spec.path, header=None, skiprows=spec.skip_lines + 1,
                                    names=list(range(len(names))), comment=spec.comment,
-                                   index_col=False, skipinitialspace=True)  # fmt: skip
+                                   sep=spec.delimiter, decimal=spec.decimal, index_col=False,
+                                   skipinitialspace=True)  # fmt: skip
             except pd.errors.ParserWarning:
                 raise pd.errors.ParserError(
                     f"its header line ({spec.skip_lines + 1}: {', '.join(names)}) has {len(names)} "
@@ -384,6 +385,8 @@ def _convert(table: _Table, spec: FileSpec, chans, where: str):
             )
         _, factor, offset = UNITS[ch.unit]
         out[ch.key] = col.to_numpy(dtype=float) * (ch.scale * factor) + offset
+        if ch.offset:  # guarded: a channel without one keeps exactly the operations it had
+            out[ch.key] = out[ch.key] + ch.offset
         raw[ch.key] = col
     return out, raw
 

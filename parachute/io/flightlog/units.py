@@ -37,7 +37,8 @@ UNITS: dict[str, tuple[str, float, float]] = {
 UNIT_ALIASES = {
     "m/s2": "m/s^2", "m/s**2": "m/s^2", "ft/s2": "ft/s^2", "ft/s**2": "ft/s^2",
     "dps": "deg/s", "°/s": "deg/s", "°": "deg", "µs": "us", "μs": "us", "°C": "degC",
-    "sec": "s",
+    "sec": "s", "m/s/s": "m/s^2", "ft/s/s": "ft/s^2", "deg/sec": "deg/s", "rad/sec": "rad/s",
+    "millibar": "mbar", "mb": "mbar", "feet": "ft", "meters": "m", "metres": "m",
 }  # fmt: skip
 #: Time units exactly, for epoch stamps (subtracted before any rounding).
 TIME_EXACT = {"s": Fraction(1), "ms": Fraction(1, 1000), "us": Fraction(1, 1_000_000)}
