@@ -22,6 +22,7 @@ from parachute.io.flightlog import read_log
 
 ROOT = pathlib.Path(__file__).resolve().parents[1] / "data" / "flightlogs"
 PROMETHEUS = ROOT / "prometheus" / "prometheus.toml"
+TELEMETRUM = ROOT / "prometheus" / "prometheus_telemetrum.toml"
 JUNO = ROOT / "juno3" / "juno3.toml"
 R_GEOPOTENTIAL = 6356766.0  # m, the ICAO's Earth radius for geopotential height
 
@@ -130,6 +131,19 @@ def test_descent_study_agrees_with_the_flight_computers_own_velocity(studies, na
     assert (c.interval is not None) == w.consistent
     if not w.consistent:
         assert math.isfinite(w.drift_per_km) and w.drift_sd_per_km > 0
+
+
+def test_two_flight_computers_on_one_descent_give_one_drag_area(studies):
+    """Prometheus carried a TeleMega and a TeleMetrum, each with its own barometer: the same
+    descent measured twice. What the model leaves out (wind, the atmosphere's temperature,
+    the drag area's drift) is common to both, so their drag areas differ by far less than
+    either interval: here the difference is held to the combined coloured 95 % bound."""
+    from parachute.studies.descent import study_descent
+
+    log = read_log(TELEMETRUM)
+    assert log.events.states["drogue"] == 29.93 and len(log.tables["flight"]) == 7081 - 1369
+    a, b = studies["prometheus"][1].fit, study_descent(log).fit
+    assert abs(a.drag_area - b.drag_area) < 1.96 * math.hypot(a.sd, b.sd)
 
 
 def test_descent_command_on_both_logs(capsys):

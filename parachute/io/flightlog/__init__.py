@@ -185,7 +185,8 @@ Examples
 The shipped logs, in ``data/flightlogs/`` in the repository, each with its README and
 description: ``hedy/hedy.toml`` (CATS Vega: four files, an IMU), ``prometheus/prometheus.toml``
 (Altus Metrum TeleMega: one padded file with a comment header, repeated rows and names,
-held rows, flight states) and ``juno3/juno3.toml`` (an RRC3 altimeter with pressure in
+held rows, flight states; ``prometheus/prometheus_telemetrum.toml``, the same flight's
+TeleMetrum) and ``juno3/juno3.toml`` (an RRC3 altimeter with pressure in
 hPa and a GNSS file whose stamps go backwards; the descent fitted to the GNSS altitude).
 The Hedy log::
 
