@@ -208,6 +208,7 @@ def _swap(i, j):
     (_field(2000, 8, " 55x00.00"), None, r"column 'pressure' of telemega\.csv is not numeric \(data row 1999"),
     (None, lambda s: s.replace('"baro.altitude"\n', '"baro.elevation"\n'), r"no channel 'baro\.elevation' \(\[phase\] altitude\)"),
     (None, lambda s: s.replace("mass = 16.911\n", ""), r"--mass: the log description's \[vehicle\] gives no mass"),
+    (None, lambda s: s[: s.index("[phase]")], r"the log description has no \[phase\] table: give one"),
 ])  # fmt: skip
 def test_a_hostile_variant_exits_2_naming_it_and_writes_nothing(tmp_path, capsys, edit_csv, edit_toml, words):
     from parachute.cli.app import main

@@ -117,7 +117,8 @@ class FlightLog:
         """
         if window is None:
             if self.phase_window is None:
-                raise ValueError("the log description has no [phase] table; pass window=(t0, t1)")
+                raise ValueError("the log description has no [phase] table: give one (window = [t0, t1] "
+                                 "in s, or after = an event), or pass window=(t0, t1)")  # fmt: skip
             window = self.phase_window
         t0, t1 = _check_window(tuple(float(v) for v in window), self.span, self.tables, "window")
         cut = {k: df.loc[(df.index >= t0) & (df.index <= t1)] for k, df in self.tables.items()}

@@ -240,7 +240,8 @@ def study_descent(log, mass: float | None = None, *, length: float = 10.0, settl
     if table not in tables or column not in tables[table].columns:
         what = ("no barometric altitude (a [sensors.baro] with a pressure channel)" if alt == "baro.altitude"
                 else f"no channel {alt!r} ([phase] altitude)")  # fmt: skip
-        raise ValueError(f"the log has {what}: the drag area is fitted to it")
+        raise ValueError(f"the log has {what}: the drag area is fitted to it (name another altitude "
+                         "above sea level with [phase] altitude = \"table.column\")")  # fmt: skip
     if tables[table][column].dropna().empty:
         raise ValueError(f"the log's {alt!r} holds no sample in the phase {phase.window}: the drag area is fitted to it")
     t_first, t_last = (float(v) for v in tables[table][column].dropna().index[[0, -1]])
