@@ -536,9 +536,13 @@ def read_log(description) -> FlightLog:
     Raises
     ------
     ValueError
-        If a file is missing, a column is not in its CSV, a time column does not increase
-        (the message gives the row), the phase window lies outside the record or is
-        empty, or the description is invalid (see :func:`load_description`).
+        If a file is missing or not a CSV (a data row with more fields than its header), a
+        column is not in its CSV (or its name repeats without an ``occurrence``), a channel
+        holds text (the message gives the row), a time column does not increase as logged
+        (the message gives the rows, and names ``repeated_rows`` or ``order`` where they
+        would apply), a phase's state is not in the log (the message lists its states),
+        the phase window lies outside the record or is empty, or the description is
+        invalid (see :func:`load_description`).
     """
     desc = description if isinstance(description, LogDescription) else load_description(description)
     users: dict[str, list] = {}
