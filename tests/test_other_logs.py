@@ -28,7 +28,7 @@ R_GEOPOTENTIAL = 6356766.0  # m, the ICAO's Earth radius for geopotential height
 
 
 def _readme_hashes(folder: pathlib.Path) -> dict[str, str]:
-    rows = re.findall(r"^\| `([^`]+\.gz)` \| `[^`]+` \| `([0-9a-f]{64})` \|$", (folder / "README.md").read_text(), re.M)
+    rows = re.findall(r"^\| `([^`]+\.gz)` \| `[^`]+` \| `([0-9a-f]{64})` \|$", (folder / "README.md").read_text(), re.MULTILINE)
     return dict(rows)
 
 
