@@ -229,3 +229,25 @@ def test_the_swapped_rows_read_once_the_description_asks_for_a_sort(tmp_path):
     log = read_log(path)
     assert np.all(np.diff(log.tables["flight"].index) > 0)
     assert any("2 of" in n and "rows moved" in n for n in log.notes)
+
+
+def test_a_phase_that_runs_on_after_touchdown_ends_its_stretch_at_the_ground(tmp_path):
+    """The TeleMega's main phase up to AltOS's "landed" state (237.94 s) holds 15 s on the
+    ground; a window there has no descent to fit. The stretch ends where the altitude comes
+    within 5 m of the ground's for good, and a record that ends in the air keeps its end."""
+    from parachute.studies.descent import study_descent
+    from parachute.studies.descent.study import _touchdown
+
+    text = PROMETHEUS.read_text().replace('"telemega.csv.gz"', f'"{(PROMETHEUS.parent / "telemega.csv.gz").as_posix()}"')
+    text = text.replace('after = { state = "drogue" }', 'after = { state = "main" }').replace("offset = 15.0", "offset = 5.0")
+    text = text.replace('until = { state = "main" }', 'until = { state = "landed" }')
+    (tmp_path / "main.toml").write_text(text)
+    log = read_log(tmp_path / "main.toml")
+    s = study_descent(log)
+    alt = log.tables["baro"]["altitude"]
+    ground = float(alt.loc[s.stretch[1] :].median())
+    assert s.stretch[1] < log.events.states["landed"] - 10.0
+    assert abs(float(alt.loc[s.stretch[1]]) - ground) <= 5.0 < float(alt.loc[: s.stretch[1]].iloc[-2]) - ground
+    assert s.fit.solver.success and s.fit.drag_area > 0
+    airborne = alt.loc[100.0:150.0]  # under the drogue: falls 25 m/s, never on the ground
+    assert _touchdown(airborne, float(airborne.index[-1])) == float(airborne.index[-1])

@@ -184,6 +184,26 @@ def _checked(fit: DragAreaFit) -> DragAreaFit:
     return fit
 
 
+#: A record that ends on the ground: its last ``_GROUND_HOLD`` s stay within ``_GROUND_BAND`` m
+#: of their median.  Under any canopy the altitude falls by more than twice the band in that
+#: time (a descent faster than 1 m/s), so an airborne end never qualifies.
+_GROUND_HOLD, _GROUND_BAND = 10.0, 5.0
+
+
+def _touchdown(altitude: pd.Series, t_last: float) -> float:
+    """``t_last``, or the first stamp of the time on the ground that ends the record."""
+    t = altitude.index.to_numpy(dtype=float)
+    z = altitude.to_numpy(dtype=float)
+    tail = t >= t_last - _GROUND_HOLD
+    if t[0] > t_last - _GROUND_HOLD or not tail.any():
+        return t_last
+    ground = float(np.median(z[tail]))
+    off = np.flatnonzero(np.abs(z - ground) > _GROUND_BAND)
+    if off.size == 0 or t[off[-1]] > t_last - _GROUND_HOLD:
+        return t_last  # still falling within the last _GROUND_HOLD s: no landing in the record
+    return float(t[off[-1] + 1])
+
+
 def study_descent(log, mass: float | None = None, *, length: float = 10.0, settle: float = 3.0,
                   opening: float = 15.0, threshold: float = 1.4, running: float = 2.0,
                   band: float = 500.0) -> DescentStudy:  # fmt: skip
@@ -245,6 +265,7 @@ def study_descent(log, mass: float | None = None, *, length: float = 10.0, settl
     if tables[table][column].dropna().empty:
         raise ValueError(f"the log's {alt!r} holds no sample in the phase {phase.window}: the drag area is fitted to it")
     t_first, t_last = (float(v) for v in tables[table][column].dropna().index[[0, -1]])
+    t_last = _touchdown(tables[table][column].dropna(), t_last)
     has_imu = "imu" in tables and "specific_force" in tables["imu"].columns
     ex = excursions(phase, threshold=threshold, duration=running) if has_imu else \
         pd.DataFrame(columns=["t_start", "t_end", "t_peak", "peak"])  # fmt: skip
