@@ -140,6 +140,21 @@ def test_free_start_rate_flies_a_start_off_the_terminal_rate():
     assert steady.noise_sd > 1.0  # metres of misfit where "free" leaves none
 
 
+def test_a_stiff_trial_stops_with_its_reason_instead_of_crawling():
+    """A drag area that stops the body within a step makes the explicit flight stiff (a window on
+    the ground drives the fit there): the evaluation budget ends it with the reason, not after
+    many minutes. A quasi-steady flight of the same stamps stays far inside the budget."""
+    env = d.fit.DescentEnvironment(ATM, EARTH_GRAVITY, 3000.0, 4200.0)
+    t = T[: int(40 * FS) + 1]
+    with pytest.raises(RuntimeError, match=r"over 400000 evaluations by t = .* \(a stiff descent"):
+        d.fit.fly(t, np.array([1e12 * CDS, H0, 27.0]), M, M + 0.1, env)
+    counted = d.fit._Budget(lambda _t, y: np.zeros_like(y))
+    counted(0.0, np.zeros(2))
+    assert counted.n == 1 and d.fit.MAX_EVALUATIONS == 400_000
+    h, _, _, _ = d.fit.fly(t, np.array([CDS, H0, 27.0]), M, M + 0.1, env)  # the normal flight: no refusal
+    assert h.shape == t.shape
+
+
 def test_sensitivities_match_finite_differences():
     """The integrated dh/dtheta against central differences of the altitude.
 

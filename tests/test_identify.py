@@ -567,3 +567,37 @@ def test_a_multiple_shooting_run_that_fails_is_reported_where_it_stopped(measure
     assert rc == 4 and "a run for the multiple-shooting Jacobian (segment 1, from t = 0 s) failed" in err, err
     assert "steps (a stiff or runaway run" in err
     assert float(re.search(r"\) at t = ([0-9.e+-]+) s", err).group(1)) > 0.0
+
+
+# ---------------------------------------------------------------- the experiment design of chapter 14
+
+
+def test_with_mass_ratio_scales_only_the_ratio():
+    base = get_preset("baseline").params
+    p = ident.with_mass_ratio(base, 40.0)
+    # one division and one product per field: a few ulps
+    assert ident.mass_ratio(p) == pytest.approx(40.0, rel=1e-12)
+    assert p.z_cg == base.z_cg and p.diameter == base.diameter
+    for name in ("ixx", "iyy", "izz"):  # the radii of gyration stay
+        assert getattr(p, name) / p.mass == pytest.approx(getattr(base, name) / base.mass, rel=1e-12)
+    for bad in (0.0, -1.0, float("nan"), "40"):
+        with pytest.raises(ValueError, match="ratio must be a finite number > 0"):
+            ident.with_mass_ratio(base, bad)
+
+
+def test_more_sensors_never_bound_a_parameter_worse():
+    """Informations add: IMU + attitude holds both the accelerometers' and the gyros + attitude
+    channels, so its Fisher matrix dominates theirs and no parameter's bound can be wider."""
+    df = ident.mass_ratio_design([0.6, 40.0])
+    for ratio, g in df.groupby("ratio"):
+        sd = g.set_index("sensors")
+        for col in ("sd_k11", "sd_k33", "sd_cn_alpha"):
+            # the inverse of a larger information: equal at most, to the rounding of two inversions
+            assert sd.loc["IMU + attitude", col] <= (1 + 1e-9) * sd.loc["accelerometers", col], (ratio, col)
+            assert sd.loc["IMU + attitude", col] <= (1 + 1e-9) * sd.loc["gyros + attitude", col], (ratio, col)
+    # the default system is the baseline: the same numbers as design() itself
+    base = ident.design(channels=ident.SENSOR_SETS["IMU + attitude"])
+    row = df[(df.sensors == "IMU + attitude") & np.isclose(df.ratio, ident.mass_ratio(get_preset("baseline").params))]
+    assert row.empty or row.sd_k33.iloc[0] == pytest.approx(base["sd_rel"]["k33"], rel=1e-9)
+    with pytest.raises(ValueError, match="sensor_sets"):
+        ident.mass_ratio_design([1.0], sensor_sets=("sonar",))

@@ -22,6 +22,26 @@ __all__ = ["DragAreaFit", "drag_area_fit"]
 #: Integration tolerances of the fit (DOP853): a descent of 5 km is flown to 1e-10 of itself,
 #: far below the barometer's noise of a metre.
 _RTOL, _ATOL = 1e-10, 1e-9
+#: The most right-hand-side evaluations one flight of a fit may take.  A quasi-steady descent
+#: of 200 s takes a few thousand; a trial drag area that stops the body within a step (a
+#: window on the ground, say) makes the explicit step stiff, and without a cap it crawls for
+#: many minutes (helper L's TeleMega main phase ran over 10 minutes).
+MAX_EVALUATIONS = 400_000
+
+
+class _Budget:
+    """Counts a flight's evaluations and stops it, with a reason, past :data:`MAX_EVALUATIONS`."""
+
+    def __init__(self, rhs):
+        self.rhs, self.n = rhs, 0
+
+    def __call__(self, t, y):
+        self.n += 1
+        if self.n > MAX_EVALUATIONS:
+            raise RuntimeError(f"the descent could not be integrated: over {MAX_EVALUATIONS} evaluations by "
+                               f"t = {t:.6g} s (a stiff descent: the drag area stops the body within a step; is the "
+                               "window on the ground, or the record not a descent?)")  # fmt: skip
+        return self.rhs(t, y)
 _Z95 = float(stats.norm.isf(0.025))
 
 
@@ -108,7 +128,7 @@ def fly(t, theta, mass: float, inertial: float, env: DescentEnvironment, mass_co
     y0[:2] = h0, v0
     y0[2 + 2] = 1.0  # d h / d h0
     y0[2 + 5] = 1.0  # d V / d V0
-    sol = integrate.solve_ivp(rhs, (t[0], t[-1]), y0, method="DOP853", t_eval=t, rtol=_RTOL,
+    sol = integrate.solve_ivp(_Budget(rhs), (t[0], t[-1]), y0, method="DOP853", t_eval=t, rtol=_RTOL,
                               atol=_ATOL)  # fmt: skip
     if sol.status != 0 or sol.y.shape[1] != t.size:
         raise RuntimeError(f"the descent could not be integrated: {sol.message}")
@@ -170,7 +190,7 @@ def fly_wind(t, theta, mass: float, inertial: float, env: DescentEnvironment, wi
     y0[4 + 4] = 1.0  # d h / d h0
     y0[4 + 6], y0[4 + 7] = dwn0, dwe0  # the start moves with the wind at h0
     y0[4 + 9] = 1.0  # d V / d V0
-    sol = integrate.solve_ivp(rhs, (t[0], t[-1]), y0, method="DOP853", t_eval=t, rtol=_RTOL,
+    sol = integrate.solve_ivp(_Budget(rhs), (t[0], t[-1]), y0, method="DOP853", t_eval=t, rtol=_RTOL,
                               atol=_ATOL)  # fmt: skip
     if sol.status != 0 or sol.y.shape[1] != t.size:
         raise RuntimeError(f"the descent could not be integrated: {sol.message}")

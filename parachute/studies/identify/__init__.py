@@ -62,7 +62,7 @@ from .fit import Identification, identify, information
 from .shooting import ShootingIdentification, identify_shooting, SHOOTING_STAGES
 from .bayes import profile, Posterior, posterior
 from .twins import twin, IMU_NOISE
-from .chapter import RELEASE, SHORT_CASE, SENSOR_SETS, study, design, CONING_START, CONING_OFF, STUDY_SETTINGS, study_spec, study_compute, study_result
+from .chapter import RELEASE, SHORT_CASE, SENSOR_SETS, study, design, mass_ratio, with_mass_ratio, mass_ratio_design, CONING_START, CONING_OFF, STUDY_SETTINGS, study_spec, study_compute, study_result
 
 # The data of the parts, bound here again with their doc-comments so that the API page
 # documents them under this package's name (autodoc reads doc-comments of assignments only).
@@ -135,6 +135,9 @@ __all__ = [
     "SENSOR_SETS",
     "study",
     "design",
+    "mass_ratio",
+    "with_mass_ratio",
+    "mass_ratio_design",
     "ShootingIdentification",
     "identify_shooting",
     "SHOOTING_STAGES",

@@ -16,7 +16,7 @@ from .problems import param_value, problem
 from .shooting import identify_shooting
 from .twins import IMU_NOISE, twin
 
-__all__ = ["RELEASE", "SHORT_CASE", "SENSOR_SETS", "study", "design", "CONING_START", "CONING_OFF", "STUDY_SETTINGS", "study_spec", "study_compute", "study_result"]
+__all__ = ["RELEASE", "SHORT_CASE", "SENSOR_SETS", "study", "design", "mass_ratio", "with_mass_ratio", "mass_ratio_design", "CONING_START", "CONING_OFF", "STUDY_SETTINGS", "study_spec", "study_compute", "study_result"]
 
 
 # ------------------------------------------------------------------ the chapter's study
@@ -39,12 +39,12 @@ SENSOR_SETS = {
 
 
 def design(free=("k11", "k33", "cn_alpha"), *, channels=SENSOR_SETS["IMU + attitude"], theta_deg: float = 30.0,
-           densities=(1.225,), duration: float = 20.0, dt: float = 0.05) -> dict:  # fmt: skip
+           densities=(1.225,), duration: float = 20.0, dt: float = 0.05, params: Parachute | None = None) -> dict:  # fmt: skip
     """Cramér-Rao bounds of one drop (or one per density, pooled) at the truth.
 
-    The baseline is released as :data:`~parachute.studies.identify.RELEASE` but at pitch ``theta_deg``; each
-    density gives one flight (the atmosphere constant at it) and their informations
-    add.  The start is known and the noise is :data:`~parachute.studies.identify.IMU_NOISE`.
+    The baseline (or ``params``) is released as :data:`~parachute.studies.identify.RELEASE` but at
+    pitch ``theta_deg``; each density gives one flight (the atmosphere constant at it) and their
+    informations add.  The start is known and the noise is :data:`~parachute.studies.identify.IMU_NOISE`.
 
     Parameters
     ----------
@@ -58,6 +58,9 @@ def design(free=("k11", "k33", "cn_alpha"), *, channels=SENSOR_SETS["IMU + attit
         Air density of each flight [kg/m³].
     duration, dt : float
         Length and sample interval of each flight [s].
+    params : Parachute, optional
+        The system dropped (default the Table 1 baseline); flown with the baseline's
+        aerodynamics, Eqs. (9)-(10) at its own coefficients.
 
     Returns
     -------
@@ -67,7 +70,7 @@ def design(free=("k11", "k33", "cn_alpha"), *, channels=SENSOR_SETS["IMU + attit
     """
     from dataclasses import replace
 
-    base = get_preset("baseline").params
+    base = get_preset("baseline").params if params is None else params
     total = 0.0
     for rho in densities:
         params = replace(base, density=float(rho))
@@ -81,6 +84,91 @@ def design(free=("k11", "k33", "cn_alpha"), *, channels=SENSOR_SETS["IMU + attit
     lam, vec = np.linalg.eigh(total * np.outer(v, v))
     return {"sd_rel": dict(zip(free, sd / np.abs(v))), "corr": cov / np.outer(sd, sd),
             "eig": (lam[::-1], vec[:, ::-1])}  # fmt: skip
+
+
+def mass_ratio(params: Parachute) -> float:
+    """The system's mass over the air a sphere of the canopy's diameter holds, m / (ρ π D_P³ / 6).
+
+    Parameters
+    ----------
+    params : Parachute
+
+    Returns
+    -------
+    float
+        [-]; the Table 1 baseline's is about 0.6.  The apparent mass's share of the inertia
+        falls as it grows (Kidane's K₃₃ ρ π D_P³ / 6 against m).
+    """
+    return params.mass / (params.density * np.pi * params.diameter**3 / 6)
+
+
+def with_mass_ratio(params: Parachute, ratio: float) -> Parachute:
+    """``params`` with its mass, first moment and moments of inertia scaled to a mass ratio.
+
+    One factor on all five keeps the centre of mass and the radii of gyration where they are
+    (the same system, denser), so only the ratio of body to air changes.
+
+    Parameters
+    ----------
+    params : Parachute
+    ratio : float
+        The :func:`mass_ratio` wanted, > 0.
+
+    Returns
+    -------
+    Parachute
+    """
+    if not (isinstance(ratio, (int, float)) and np.isfinite(ratio) and ratio > 0):
+        raise ValueError(f"ratio must be a finite number > 0, got {ratio!r}")
+    f = float(ratio) / mass_ratio(params)
+    scaled = {name: f * getattr(params, name) for name in ("mass", "ixx", "iyy", "izz")}
+    if params.first_moment is not None:  # else K_1 = m z_CG follows the mass
+        scaled["first_moment"] = f * params.first_moment
+    return with_updates(params, scaled)
+
+
+def mass_ratio_design(ratios, sensor_sets=("accelerometers", "gyros + attitude", "IMU + attitude"),
+                      free=("k11", "k33", "cn_alpha"), *, duration: float = 20.0, dt: float = 0.05,
+                      params: Parachute | None = None):  # fmt: skip
+    """The Cramér-Rao bounds of one drop (:func:`design`) against the mass ratio and the sensors.
+
+    The design question of chapter 14: how light must a system be, for its canopy, and what
+    must it carry, for one drop to measure K₁₁ and K₃₃?  Each row is the baseline (or
+    ``params``) scaled by :func:`with_mass_ratio` and dropped from the Table 3 release.
+
+    Parameters
+    ----------
+    ratios : sequence of float
+        Mass ratios (:func:`mass_ratio`), each > 0.
+    sensor_sets : sequence of str
+        Keys of :data:`SENSOR_SETS`.
+    free : sequence of str
+        The parameters fitted.
+    duration, dt : float
+        Length and sample interval of the drop [s].
+    params : Parachute, optional
+        The system scaled (default the Table 1 baseline).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per ratio and sensor set: ``ratio``, ``sensors``, ``mass`` [kg] and ``sd_<name>``,
+        the relative standard deviation of each free parameter.
+    """
+    import pandas as pd
+
+    unknown = [s for s in sensor_sets if s not in SENSOR_SETS]
+    if unknown:
+        raise ValueError(f"sensor_sets: {unknown} are not among {sorted(SENSOR_SETS)}")
+    base = get_preset("baseline").params if params is None else params
+    rows = []
+    for ratio in ratios:
+        p = with_mass_ratio(base, ratio)
+        for name in sensor_sets:
+            d = design(free, channels=SENSOR_SETS[name], densities=(p.density,), duration=duration, dt=dt, params=p)
+            rows.append({"ratio": float(ratio), "sensors": name, "mass": p.mass,
+                         **{f"sd_{k}": float(v) for k, v in d["sd_rel"].items()}})  # fmt: skip
+    return pd.DataFrame(rows)
 
 
 def _coning(free, mp: Parachute, mtruth: np.ndarray) -> dict:
