@@ -161,6 +161,9 @@ _IMAGES_JS = """
   captioned: !!(img.closest("figure") && img.closest("figure").querySelector("figcaption")),
   in_output: !!img.closest(".cell_output"),
   shown: img.getBoundingClientRect().width > 0,
+  // drawn against natural proportions: a squashed figure's two ratios differ
+  drawn: img.getBoundingClientRect().width / Math.max(img.getBoundingClientRect().height, 1),
+  natural: img.naturalWidth / Math.max(img.naturalHeight, 1),
 }))
 """
 
@@ -476,6 +479,17 @@ def test_no_link_made_from_a_word(site, page):
              if a["text"] and a["href"].rstrip("/") in (f"http://{a['text']}", f"https://{a['text']}")
              and "://" not in a["text"] and not a["text"].startswith("www.")]
     assert not bogus, f"{page}: links made from words: {bogus[:5]}"
+
+
+@pytest.mark.parametrize("width", WIDTHS)
+@pytest.mark.parametrize("page", PAGES)
+def test_figures_keep_their_proportions(site, page, width):
+    """A figure narrowed to the column keeps its aspect ratio (the review found every retina PNG
+    squashed about 2x at 400 px: its inline height stayed while max-width shrank its width)."""
+    images = [i for i in measure(site, page, width)["images"] if i["shown"] and i["natural"] > 0]
+    # a pixel of rounding in either dimension of a figure at least 100 px tall: under 2 %
+    bad = sorted({Path(i["src"]).name[:40] for i in images if abs(i["drawn"] / i["natural"] - 1) > 0.02})
+    assert not bad, f"{page} at {width} px: figures drawn out of proportion: {bad[:5]}"
 
 
 @pytest.mark.parametrize("width", WIDTHS)

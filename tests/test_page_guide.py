@@ -33,3 +33,28 @@ def test_an_entry_without_a_sentence_is_refused(tmp_path):
     bad.write_text("notebooks/01_model:\nnotebooks/02_equilibrium: fine.\n")
     with pytest.raises(ValueError, match="without a sentence: \\['notebooks/01_model'\\]"):
         page_guide.load_guide(bad)
+
+
+def test_the_landing_page_lists_every_chapter():
+    """The review found the landing page's table of chapters beyond the paper missing the two
+    newest: every chapter's label must appear there as a {ref}."""
+    intro = (ROOT / "book" / "intro.md").read_text(encoding="utf-8")
+    missing = []
+    for chapter in _chapters():
+        first = (ROOT / f"{chapter}.ipynb").read_text(encoding="utf-8")
+        label = first.split("(", 2)[1].split(")=", 1)[0]  # the notebook's first line, "(label)="
+        if f"{{ref}}`{label}`" not in intro:
+            missing.append(label)
+    assert not missing, f"book/intro.md does not list: {missing}"
+
+
+def test_a_corporate_author_is_labelled_without_its_braces():
+    """BibTeX keeps a corporate author whole in braces; the label must not show them (the review
+    found "[{International Civil Aviation Organization}, 1993]")."""
+    import author_year
+    from pybtex.database import parse_file
+
+    entries = parse_file(str(ROOT / "book" / "references.bib")).entries
+    names = {key: author_year._names(e) for key, e in entries.items()}
+    assert names["icao1993"] == "International Civil Aviation Organization"
+    assert not [k for k, v in names.items() if "{" in v or "}" in v]

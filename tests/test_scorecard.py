@@ -222,6 +222,6 @@ def test_a_chapter_verdict_box_lists_its_items_with_their_statuses():
     for source in mine.source.unique():
         assert f"**{source}**" in box
     for status, n in mine.status.value_counts().items():
-        assert f"{n} {status}" in box
+        assert f"{status} ({n})" in box  # not "2 holds in the model's range"
     with pytest.raises(ValueError, match="no scorecard item"):
         S.result_box(card, {"no-such-label"})

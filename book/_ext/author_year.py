@@ -14,7 +14,9 @@ from pybtex.style.labels import BaseLabelStyle
 
 def _names(entry) -> str:
     people = entry.persons.get("author") or entry.persons.get("editor") or []
-    last = [" ".join(p.last_names) for p in people]
+    # a corporate author is written in braces ({International Civil Aviation Organization}) so
+    # that BibTeX keeps it whole; the braces are markup, not part of the name
+    last = [" ".join(p.last_names).replace("{", "").replace("}", "") for p in people]
     if not last:
         return entry.fields.get("organization") or entry.fields.get("title", entry.key).split(":")[0]
     if len(last) == 1:

@@ -97,7 +97,8 @@
       if (i < 0 || j < 0) return null;
       const k = j * d.x.length + i;
       const note = d.notes ? " (" + d.words[d.notes[k]] + ")" : "";
-      return lv(d.xLabel, d.x[i]) + ", " + lv(d.yLabel, d.y[j]) + ": " + lv(d.label, d.z[k]) + note;
+      const value = d.z[k] === null ? d.missing : lv(d.label, d.z[k]);
+      return lv(d.xLabel, d.x[i]) + ", " + lv(d.yLabel, d.y[j]) + ": " + value + note;
     }
     // curves: the nearest point in pixels
     const wpx = (b[2] - b[0]) * rect.width, hpx = (b[3] - b[1]) * rect.height;

@@ -81,11 +81,14 @@ def atlas_grid(atlas, value: str = "cn_alpha_min"):
     from .hover import Grid
 
     labels = {"cn_alpha_min": "minimum C_Nα [1/deg]", "lat_growth": "growth rate [1/s]"}
+    # what a cell without a value means: the boundary search's range, or no glide to linearize
+    missing = {"cn_alpha_min": "no stability boundary in the search range",
+               "lat_growth": "no glide, so no lateral modes"}  # fmt: skip
     if value not in labels:
         raise ValueError(f"value must be one of {sorted(labels)}, got {value!r}")
     notes = np.vectorize(lambda v: VERDICT_WORDS.get(str(v), str(v)))(atlas.lateral)
     return Grid(atlas.x.values, atlas.y.values, getattr(atlas, value), labels[value],
-                plain_label(atlas.x.name), plain_label(atlas.y.name), notes=notes)
+                plain_label(atlas.x.name), plain_label(atlas.y.name), notes=notes, missing=missing[value])
 
 
 def axis_label(name: str) -> str:

@@ -59,6 +59,8 @@ class Grid:
         A word per point shown beside the value (a verdict such as "coning").
     digits : int
         Significant digits shown (default 4).
+    missing : str
+        What a point without a value (NaN) shows instead of it (default "no value").
     """
 
     x: Sequence[float]
@@ -69,6 +71,7 @@ class Grid:
     y_label: str
     notes: Sequence | None = None
     digits: int = 4
+    missing: str = "no value"
 
     def __post_init__(self):
         x, y = np.asarray(self.x, float), np.asarray(self.y, float)
@@ -92,7 +95,7 @@ class Grid:
         """The layer as the page's script reads it (plain JSON types)."""
         out = {"kind": "grid", "x": _finite_list(self.x, 10), "y": _finite_list(self.y, 10),
                "z": _finite_list(self.z, self.digits), "label": self.label, "xLabel": self.x_label,
-               "yLabel": self.y_label}  # fmt: skip
+               "yLabel": self.y_label, "missing": self.missing}  # fmt: skip
         if self.notes is not None:
             # each distinct word once, then one index per point
             words, codes = np.unique(np.asarray(self.notes).astype(str).ravel(), return_inverse=True)

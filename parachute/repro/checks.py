@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["Checks", "ChecksFailed", "sci", "shown", "SUMMARY_LABELS", "summary_table"]
+__all__ = ["Checks", "ChecksFailed", "sci", "significant", "shown", "SUMMARY_LABELS", "summary_table"]
 
 
 class ChecksFailed(AssertionError):
@@ -118,6 +118,39 @@ def sci(x: float, digits: int = 1) -> str:
     if e == 0:
         return _Text(mantissa)
     return _Text(f"{mantissa} × 10{str(e).translate(_SUPERSCRIPT)}")
+
+
+def significant(x: float, digits: int = 2) -> str:
+    """A small number with ``digits`` significant digits, in plain decimals down to 10⁻⁴ and
+    :func:`sci` below, so that it never reads as ``0.000`` (a fixed number of decimals did).
+
+    Parameters
+    ----------
+    x : float
+        The value (finite).
+    digits : int, optional
+        Significant digits, >= 1.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> print(significant(0.00042), significant(0.0123), significant(3.4e-7), significant(0.0))
+    0.00042 0.012 3.4 × 10⁻⁷ 0
+    """
+    x = float(x)
+    if not math.isfinite(x):
+        raise ValueError(f"x must be finite, got {x!r}")
+    if digits < 1:
+        raise ValueError(f"digits must be >= 1, got {digits!r}")
+    if x == 0.0:
+        return _Text("0")
+    if abs(x) < 1e-4:
+        return sci(x, digits - 1)
+    decimals = max(0, digits - 1 - math.floor(math.log10(abs(x))))
+    return _Text(f"{x:.{decimals}f}")
 
 
 def shown(x, digits: int = 4, thousands: bool = False) -> str:

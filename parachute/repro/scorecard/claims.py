@@ -92,7 +92,7 @@ CLAIMS = {
     "fig03": Claim(_0, "fig03.ok", ("fig03.theta_span", "fig03.V_span_pct"),
                    "theta spans {fig03.theta_span:.1f} deg, V {fig03.V_span_pct:.1f} %, alpha {fig03.alpha_span_pct:.1f} %; "
                    "theta = {fig03.theta_at_k11:eng} deg at K33 = K11", "fig3-claims"),
-    "fig05": Claim(_0, "fig05.ok", ("fig05.ptp",), "alpha, theta vary by {fig05.ptp:eng} deg over the sweep", "equilibrium"),
+    "fig05": Claim(_0, "fig05.ok", ("fig05.ptp",), "largest change of alpha and theta over the sweep: {fig05.ptp:eng} deg", "equilibrium"),
     "fig06": Claim(_B, "fig06.ok", ("fig06.rise",), "rises monotonically, x{fig06.rise:.2f} from rho = 0.05 to 1.5",
                    "fig6-fig7-claims"),
     "fig07": Claim(_B, "fig07.ok", ("fig07.residual_pct", "fig07.at_k0"),
@@ -108,13 +108,13 @@ CLAIMS = {
                    "t = {fig09.exit:.1f} s", "fig9-linear-exit", "run longer, it joins the Fig. 11 limit cycle"),
     "fig10": Claim(_B, "fig10.ok", ("fig10.slowdown", "fig10.slower_pct", "fig10.period_change_pct"),
                    "over 2.5-12 s the envelope decays {fig10.slowdown:.4f} /s slower than Fig. 8's "
-                   "({fig10.slower_pct:.1f} % of |Re lambda|); period {fig10.period_change_pct:.2f} % longer",
+                   "({fig10.slower_pct:.1f} % of |Re lambda|); period changed by {fig10.period_change_pct:+.2f} %",
                    "decay-rates",
                    "'somewhat slower' read as 1-25 % of the linear |Re lambda| slower, with the period within 5 %, "
                    "measured while the 10 deg run is still large: the two rates' difference over the same window "
                    "(where the decaying modes mix into both runs alike), not their ratio"),
     "fig11": Claim(_B, "fig11.ok", ("sec4.theta_amplitude_deg", "fig11.cycle_change_pct"),
-                   "limit cycle +-{sec4.theta_amplitude_deg:.1f} deg, amplitude steady to {fig11.cycle_change_pct:eng} %",
+                   "limit cycle ±{sec4.theta_amplitude_deg:.1f} deg, amplitude steady to {fig11.cycle_change_pct:eng} %",
                    "sensitivity-gaps"),
     "fig12": Claim(_B, "fig12.ok", ("fig12.theta_1deg_at", "fig12.cone_max", "fig12.V_rise_pct"),
                    "theta' reaches 1 deg at {fig12.theta_1deg_at:.1f} s (lateral linear until "
@@ -166,7 +166,7 @@ CLAIMS = {
         "model's range it never binds", in_range="lateral.in_range_ok"),
     "text.ringsail_unstable": Claim(
         _M, "mars.lat_ok", ("mars.lat_re",),
-        "growing pair {mars.lat_re:.4f} +- {mars.lat_im:.4f}i /s; a run started at {mars.lat_start_deg:eng} deg "
+        "growing pair {mars.lat_re:.4f} ± {mars.lat_im:.4f}i /s; a run started at {mars.lat_start_deg:eng} deg "
         "follows it within 1 % for three periods ({mars.lat_duration:.0f} s, growing to {mars.lat_end_deg:.2f} deg), "
         "period {mars.sim_period:.2f} s", "mars-lateral"),
     "text.k11_halved": Claim(_0, "table6.ok", ("table6.K11",),

@@ -199,13 +199,14 @@ def result_box(card: pd.DataFrame, labels) -> str:
     if rows.empty:
         raise ValueError("no scorecard item has its evidence in these labels")
     counts = rows.status.value_counts().reindex(list(STATUSES)).dropna().astype(int)
-    head = ", ".join(f"{n} {s}" for s, n in counts.items())
+    # "status (count)": a status is a phrase ("holds in the model's range"), not a plural noun
+    head = ", ".join(f"{s} ({n})" for s, n in counts.items())
     lines = [":::{admonition} The verdict, from the scorecard", ":class: tip result-box", "",
              f"**{len(rows)} items of the paper are measured in this chapter:** {head}.", ""]  # fmt: skip
     for source, g in rows.groupby("source", sort=False):
         st = g.status.value_counts()
         verdict = (f"all {st.index[0]}" if len(st) == 1 and len(g) > 1 else
-                   " · ".join(f"{n} {s}" if len(g) > 1 else s for s, n in st.items()))  # fmt: skip
+                   " · ".join(f"{s} ({n})" if len(g) > 1 else s for s, n in st.items()))  # fmt: skip
         one = g.iloc[0]
         at = one.get("ours_at_point", "")
         what = "" if len(g) > 1 else (f"at gap point {int(one.point)}: {_md(at)}" if at else _md(one.ours or ""))
