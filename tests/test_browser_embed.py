@@ -170,3 +170,14 @@ def test_extension_finds_embedded_recordings(tmp_path):
     (tmp_path / "_static").mkdir()
     (tmp_path / "_static" / "q.html").write_text(webviewer.iframe_html("ignored.rrd"))
     assert rerun_web.embedded_recordings(tmp_path) == {"a.rrd": ["notebooks/p.html"]}
+
+
+def test_the_still_draws_each_run_in_its_viewer_colour():
+    """The poster's still and the viewer name the same run by the same colour (the review found
+    "without" orange on the poster and green in the viewer)."""
+    from matplotlib.colors import to_rgb
+
+    from parachute.plots.paper import STILL_COLORS
+
+    for still, viewer in zip(STILL_COLORS, webviewer.RUN_COLORS):
+        assert np.allclose(to_rgb(still), np.array(viewer) / 255, atol=1 / 255), (still, viewer)

@@ -276,7 +276,8 @@ def joint_map_plot(frame, rigid_growth: float, rigid_omega: float):
     ----------
     frame : pandas.DataFrame
         :func:`parachute.studies.rigidity.joint_map` (columns ``stiffness_ratio``,
-        ``damping_fraction``, ``growth``, ``omega_deg_s_median``).
+        ``damping_fraction``, ``growth``, ``omega_deg_s_median``; its ``attrs``
+        ``riser_bound`` and ``gravity_stiffness`` name the riser bound's row).
     rigid_growth : float
         The rigid body's growth rate [1/s] (its coning pair; the ratio's denominator).
     rigid_omega : float
@@ -290,6 +291,10 @@ def joint_map_plot(frame, rigid_growth: float, rigid_omega: float):
     """
     ks = sorted(frame["stiffness_ratio"].unique())
     fs = sorted(frame["damping_fraction"].unique())
+    # the row of the riser's bound, named, where the map's attrs give it (parachute.studies.rigidity.joint_map)
+    attrs = getattr(frame, "attrs", {})
+    riser = (attrs["riser_bound"] / attrs["gravity_stiffness"]
+             if {"riser_bound", "gravity_stiffness"} <= set(attrs) else None)  # fmt: skip
     # one panel above the other, each the column's width: the cells' labels stay readable at phone width
     fig, axes = plt.subplots(2, 1, figsize=(7.2, 6.6), constrained_layout=True, sharex=True)
     panels = (("growth", rigid_growth, "fastest growth / rigid (8 km glide)"), ("omega_deg_s_median", rigid_omega,
@@ -309,7 +314,8 @@ def joint_map_plot(frame, rigid_growth: float, rigid_omega: float):
         ax.set_xticks(range(len(fs)), [f"{f:g}" for f in fs], fontsize=10)
         ax.set_title(title, fontsize=11)
         fig.colorbar(im, ax=ax, shrink=0.9).ax.tick_params(labelsize=9)
-        ax.set_yticks(range(len(ks)), ["riser bound" if 0 < k < 1e-3 else f"{k:g}" for k in ks], fontsize=10)
+        ax.set_yticks(range(len(ks)), ["riser bound" if riser is not None and np.isclose(k, riser, rtol=1e-9, atol=0)
+                                       else f"{k:g}" for k in ks], fontsize=10)  # fmt: skip
         ax.set_ylabel("K_j / (m_p g L₂)", fontsize=10)
     axes[-1].set_xlabel("joint damping D_j / critical", fontsize=10)
     return fig

@@ -21,7 +21,11 @@ __all__ = [
     "time_histories",
     "compare_histories",
     "still_3d",
+    "STILL_COLORS",
 ]
+#: The runs' colours in a still, in the order the embedded viewer gives them
+#: (:data:`parachute.viewer.web.RUN_COLORS`: tab10 without its orange, the canopy's colour).
+STILL_COLORS = ("tab:blue", "tab:green", "tab:purple", "tab:red", "tab:brown", "tab:pink", "tab:gray", "tab:cyan")
 
 
 def body_frame(params, equilibrium, canopy_mass: float, title: str = "Fig. 1"):
@@ -253,8 +257,9 @@ def still_3d(frames: Mapping[str, pd.DataFrame], length: float, every: int = 10,
         for i in range(0, len(sel), every):
             z = euler_to_dcm(*ang[i])[:, 2] * length  # NED components of body z
             ax.plot([pos[i, 0], pos[i, 0] + z[0]], [pos[i, 1], pos[i, 1] + z[1]],
-                    [pos[i, 2], pos[i, 2] - z[2]], color=f"C{k}", lw=0.7, alpha=0.8)  # fmt: skip
-        ax.plot(pos[:, 0], pos[:, 1], pos[:, 2], color=f"C{k}", lw=1.2, label=name)
+                    [pos[i, 2], pos[i, 2] - z[2]], color=STILL_COLORS[k % len(STILL_COLORS)], lw=0.7,
+                    alpha=0.8)  # fmt: skip
+        ax.plot(pos[:, 0], pos[:, 1], pos[:, 2], color=STILL_COLORS[k % len(STILL_COLORS)], lw=1.2, label=name)
     ax.set(xlabel="north [m]", ylabel="east [m]", zlabel="altitude [m]", title=title)
     if len(frames) > 1:
         ax.legend(fontsize=8)
