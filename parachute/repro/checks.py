@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 
-__all__ = ["Checks", "ChecksFailed", "sci", "significant", "shown", "SUMMARY_LABELS", "summary_table"]
+__all__ = ["Checks", "ChecksFailed", "sci", "significant", "shown", "MODE_LABELS", "modes_table", "SUMMARY_LABELS", "summary_table"]
 
 
 class ChecksFailed(AssertionError):
@@ -183,6 +183,31 @@ def shown(x, digits: int = 4, thousands: bool = False) -> str:
         return "—"
     r = round(x, digits) + 0.0  # + 0.0 turns -0.0 into 0.0
     return f"{r:,.{digits}f}" if thousands else f"{r:.{digits}f}"
+
+
+#: The columns of :meth:`parachute.analysis.linear.Mode.to_dict` as a reader's headers: symbol and unit.
+MODE_LABELS = {
+    "re": "Re λ [1/s]", "im": "Im λ [rad/s]", "wn": "ω_n [rad/s]", "zeta": "ζ", "period": "period [s]",
+    "time_to_double_or_half": "time to double or halve [s]", "kind": "mode",
+}  # fmt: skip
+
+
+def modes_table(modes):
+    """Modes as a reader's table: symbols and units, 4 decimals, "—" where undefined, no index.
+
+    Parameters
+    ----------
+    modes : sequence of parachute.analysis.linear.Mode
+
+    Returns
+    -------
+    pandas.io.formats.style.Styler
+    """
+    import pandas as pd
+
+    df = pd.DataFrame([m.to_dict() for m in modes]).rename(columns=MODE_LABELS)
+    number = list(df.select_dtypes("number").columns)
+    return df.style.format(shown, subset=number, na_rep="—").hide(axis="index")
 
 
 #: A descent summary's fields as a reader's rows: symbol and unit.  ``ground`` (a flag) and
