@@ -253,3 +253,19 @@ def test_a_runaway_run_stops_on_its_evaluation_budget(section4):
     with pytest.raises(IntegrationError, match="more than 50 right-hand-side evaluations"):
         simulate(Model(section4), eq.state(h=5000.0), duration=60.0, max_evaluations=50)
     assert MAX_EVALUATIONS >= 50 * 20_655  # 50x the baseline's whole descent to the ground
+
+
+def test_developed_maximum_skips_the_start():
+    """A start that decays into a growing oscillation: the developed maximum is the oscillation's
+    largest peak, not the start; a signal that only falls ends at its own last value."""
+    from parachute.analysis.response import developed_maximum
+
+    t = np.linspace(0.0, 60.0, 6001)
+    y = 50.0 * np.exp(-t / 2.0) + 5.0 + 3.0 * (t / 60.0) * np.sin(t)  # start 50, late peaks near 8
+    d = developed_maximum(t, y)
+    late = y[t > 20.0].max()
+    assert d.start == 55.0 and d.value == late and d.t_value > 20.0 and d.t_settled < 20.0
+    falling = developed_maximum(t, 50.0 * np.exp(-t))
+    assert falling.value == falling.start * np.exp(-60.0) and falling.t_settled == 60.0
+    with pytest.raises(ValueError, match="1-D of one length"):
+        developed_maximum(t, y[:-1])

@@ -19,6 +19,8 @@ from scipy.linalg import expm
 __all__ = [
     "EnvelopeFit",
     "extrema",
+    "Developed",
+    "developed_maximum",
     "envelope_fit",
     "Slowdown",
     "slowdown",
@@ -89,6 +91,59 @@ def extrema(t: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         tp.append(t[k] + s * h)
         ap.append(y1 - 0.25 * (y0 - y2) * s)
     return np.asarray(tp), np.asarray(ap)
+
+
+@dataclass(frozen=True)
+class Developed:
+    """The largest value a signal reaches after its start's transient.
+
+    Attributes
+    ----------
+    t_settled : float
+        End of the transient: the signal's first local minimum [s] (the last sample where it
+        only falls).
+    value : float
+        The largest value from ``t_settled`` on.
+    t_value : float
+        When it is reached [s].
+    start : float
+        The value at the first sample (what a plain maximum reports when the start is largest).
+    """
+
+    t_settled: float
+    value: float
+    t_value: float
+    start: float
+
+
+def developed_maximum(t: np.ndarray, y: np.ndarray) -> Developed:
+    """The largest value of ``y`` after its first local minimum: what develops, not the start.
+
+    A descent started at a cone angle of 50° has its largest cone angle at the start, so a
+    plain maximum reports the initial condition (issue 34).  After the first local minimum the
+    start's transient has decayed, and the largest value from then on is the coning the motion
+    develops.  A signal that only falls has its minimum at the end: its developed maximum is
+    its last value.
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (n,)
+        Sample times [s], increasing, n >= 2.
+    y : numpy.ndarray, shape (n,)
+        The signal (a cone angle, say).
+
+    Returns
+    -------
+    Developed
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if t.ndim != 1 or t.shape != y.shape or t.size < 2:
+        raise ValueError(f"t and y must be 1-D of one length >= 2, got {t.shape} and {y.shape}")
+    rising = np.nonzero(np.diff(y) > 0)[0]
+    k = int(rising[0]) if rising.size else y.size - 1  # the first sample after which y rises
+    j = k + int(np.argmax(y[k:]))
+    return Developed(float(t[k]), float(y[j]), float(t[j]), float(y[0]))
 
 
 def envelope_fit(
