@@ -21,10 +21,11 @@ from collections.abc import Callable
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-from ..core import kernel, kernel9
+from ..core import kernel, kernel9, kernel_riser
 from ..model.params import Parachute, load_toml as _load_parameter_file, read_parameter_table
 from .contract import CONTRACT, Capability
 from .rigid import RigidModel
+from .riser import RiserModel, RiserParachute
 from .twobody import TwoBodyModel, TwoBodyParachute
 
 __all__ = ["StiffPart", "ModelEntry", "MODELS", "register", "entry_of", "entry_of_kernel", "model_class", "params_class",
@@ -281,3 +282,4 @@ register(ModelEntry("rigid", Parachute, RigidModel, kernel))
 _JOINT_DAMPER = StiffPart(kernel9.damper_coupling, kernel9.I_JOINT_DAMPING,
                           (0, 1, 2, 3, 4, 5, kernel9.I_P2, kernel9.I_Q2, kernel9.I_R2))  # fmt: skip
 register(ModelEntry("two-body", TwoBodyParachute, TwoBodyModel, kernel9, _JOINT_DAMPER))
+register(ModelEntry("riser", RiserParachute, RiserModel, kernel_riser))
