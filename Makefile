@@ -124,6 +124,7 @@ bench: venv
 	$(PY) benchmarks/bench_simulate.py
 	$(PY) benchmarks/bench_identify.py
 	$(PY) benchmarks/bench_kernels.py
+	$(PY) benchmarks/bench_riser.py
 	$(PY) benchmarks/bench_commands.py
 
 clean:

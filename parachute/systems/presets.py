@@ -314,6 +314,22 @@ def _build() -> dict:
             PRESETS[rigid], name=f"{rigid}-9dof", params=params, tables=tables, description=description,
             initial=dict(PRESETS[rigid].initial), model=TwoBodyModel,
         )  # fmt: skip
+    # the elastic riser (parachute.systems.riser): Table 4's split as for the two-body preset, the
+    # riser from the confluence 35 m below O to the payload's centre (12.4 m); k = 1e6 N/m is
+    # EA = 1.24e7 N over that length (a Kevlar-class bridle strained 2.4 % at 300 kN, the peak
+    # load class of a 21.5 m disk-gap-band, issue 36), 5 % of critical axial damping, and a
+    # confluence damper of 300 N m s/rad, which damps the canopy's swing about the confluence
+    # (about 38 rad/s at 8 km) by 5 % of critical, as the two-body benchmark's joint damper.
+    from .riser import RiserModel, RiserParachute
+
+    PRESETS["mars-ringsail-riser"] = dataclasses.replace(
+        PRESETS["mars-ringsail"], name="mars-ringsail-riser",
+        params=RiserParachute.from_rigid(MARS_RINGSAIL, confluence=35.0, riser_stiffness=1e6,
+                                         riser_damping_ratio=0.05, confluence_damping=300.0),
+        tables="Tables 4-7, split into canopy and a point-mass payload on an elastic riser",
+        description="Mars ringsail with the payload on a 12.4 m elastic riser (k = 1e6 N/m) below the confluence",
+        initial=dict(PRESETS["mars-ringsail"].initial), model=RiserModel,
+    )  # fmt: skip
     return {"K55_ESTIMATE": K55_ESTIMATE, "BASELINE": BASELINE, "MARS_RINGSAIL": MARS_RINGSAIL, "PRESETS": PRESETS}
 
 

@@ -1,0 +1,190 @@
+"""The elastic-riser model (issue 36, point 2): glide, invariants, the two paths, the stiff limit, bad input.
+
+* the glide: residual about zero, the riser stretched by the payload's weight (T = m_p g, e = T / k);
+* with the aerodynamics off and no damping: the energy of bodies, fluid and riser is conserved,
+  and without gravity the linear impulse too; with damping the energy only falls;
+* the compiled path (RK45 through the registered kernel) agrees with scipy's RK45 on the
+  reference right-hand side within the global-error bound of ``_bounds``;
+* the stiff limit: as k grows the run approaches the two-body model's with a free joint (the
+  riser a rigid link), the difference falling like 1/k;
+* bad inputs are refused naming the field, before any work.
+"""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from _bounds import assert_within_global_error
+from parachute.core import kernel, kernel_riser
+from parachute.integrate import fast
+from parachute.systems import registry
+from parachute.systems.presets import get_preset
+from parachute.systems.riser import (MIN_RISER_TIME_SCALE, RiserModel, RiserParachute, pack_riser_params,
+                                     riser_equilibrium, riser_time_scale)  # fmt: skip
+from parachute.systems.twobody import TwoBodyModel, TwoBodyParachute, split
+
+PRESET = get_preset("mars-ringsail-riser")
+RISER = PRESET.params
+MARS = get_preset("mars-ringsail").params
+
+
+def test_registered_and_loaded_by_its_keys(tmp_path):
+    entry = registry.entry_of(RISER)
+    assert entry.model is RiserModel and entry.kernel_id == kernel_riser.KERNEL_ID
+    assert registry.params_class({"confluence", "riser_stiffness"}) is RiserParachute
+    f = tmp_path / "riser.toml"
+    lines = ["[parachute]"] + [f"{k} = {v!r}" for k, v in RISER.to_dict().items() if v is not None]
+    f.write_text("\n".join(lines) + "\n")
+    assert registry.load_toml(f) == RISER
+    p, _, _ = RiserModel(RISER).pack()
+    assert p[0] == kernel_riser.KERNEL_ID and p.size == 1 + kernel_riser.N_PARAMS_R
+
+
+def test_glide_residual_and_static_stretch():
+    eq = riser_equilibrium(RISER)
+    assert eq.residual <= 1e-10
+    s = split(TwoBodyParachute.from_rigid(RISER.rigid(), confluence=RISER.confluence))
+    weight = s.payload_mass * RISER.gravity
+    # no payload drag: the riser carries the payload's weight, e = T / k, and the payload
+    # hangs its loaded length L2 below the confluence
+    assert eq.tension == pytest.approx(weight, rel=1e-9)
+    x = eq.state(h=0.0)
+    t, nn, ne, nd, e, edot, *_ = kernel_riser.riser(x, pack_riser_params(RISER))
+    assert abs(edot) <= 1e-9 * eq.V
+    assert e == pytest.approx(weight / RISER.riser_stiffness, rel=1e-8)
+    assert e + pack_riser_params(RISER)[kernel_riser.I_L0] == pytest.approx(s.hang, rel=1e-12)
+    assert nd == pytest.approx(1.0, abs=1e-9)  # hanging straight down
+
+
+def _kernel_run(p, x0, rho, g, t_end):
+    def f(t, x):
+        out = np.empty(x.size)
+        kernel_riser.rhs(x, p, rho, g, 0.0, 0.0, out)  # aerodynamics off
+        return out
+
+    return solve_ivp(f, (0.0, t_end), x0, method="DOP853", rtol=1e-12, atol=1e-12, dense_output=False,
+                     t_eval=np.linspace(0.0, t_end, 101))  # fmt: skip
+
+
+def _swinging_start(params):
+    m = RiserModel(params)
+    x = m.start(np.array([3.0, -2.0, 60.0, 0.2, -0.1, 0.05, 0.1, 0.2, 0.0, 0.0, 0.0, 1000.0]))
+    x[kernel_riser.I_DN] += 0.5  # the payload off the canopy's axis: the riser swings and stretches
+    x[kernel_riser.I_VE] += 1.0
+    return x
+
+
+def test_energy_conserved_without_aerodynamics_and_damping():
+    params = dataclasses.replace(RISER, riser_damping_ratio=0.0, confluence_damping=0.0, riser_stiffness=2e4)
+    p = pack_riser_params(params)
+    x0 = _swinging_start(params)
+    rho, g = 0.01, 3.71
+    sol = _kernel_run(p, x0, rho, g, 3.0)
+    e = np.array([kernel_riser.energy(x, p, rho, g) for x in sol.y.T])
+    kin = e[0] - g * (p[0] * x0[kernel.I_H] + p[kernel_riser.I_MP] * (x0[kernel.I_H] - x0[kernel_riser.I_DD]))
+    # DOP853 at rtol 1e-12 over ~1e4 steps: the energy drifts by at most steps * rtol of its terms
+    assert np.abs(e - e[0]).max() <= 1e-8 * (abs(kin) + abs(e[0]))
+    assert np.ptp([kernel_riser.riser(x, p)[4] for x in sol.y.T]) > 1e-3  # the riser did stretch and ring
+
+
+def test_impulse_conserved_without_gravity_and_energy_falls_with_damping():
+    params = dataclasses.replace(RISER, riser_stiffness=2e4)
+    p = pack_riser_params(params)
+    x0 = _swinging_start(params)
+    rho = 0.01
+    sol = _kernel_run(p, x0, rho, 0.0, 3.0)
+    imp = np.array([_impulse(x, p, rho) for x in sol.y.T])
+    assert np.abs(imp - imp[0]).max() <= 1e-9 * np.abs(imp[0]).max()
+    e = np.array([kernel_riser.energy(x, p, rho, 0.0) for x in sol.y.T])
+    assert (np.diff(e) <= 1e-9 * e[0]).all() and e[-1] < e[0] * (1 - 1e-6)  # the dampers dissipate
+
+
+def _impulse(x, p, rho):
+    out = np.zeros(3)
+    kernel_riser.impulse_ned(x, p, rho, out)
+    return out
+
+
+def test_compiled_path_agrees_with_the_reference_right_hand_side():
+    env = PRESET.environment(RISER)
+    m = RiserModel(RISER, None, env)
+    x0 = m.initial_state(PRESET.initial)
+    p, ap, ep = m.pack()
+    t_end, dt = 1.0, 0.05
+    t, x, _, _, status = fast.solve_one(x0, p, ap, ep, t_end, dt, rtol=1e-8, atol=1e-8, ground=False)
+    assert status == 0
+    ref = solve_ivp(m.rhs, (0.0, t_end), x0, method="RK45", rtol=1e-8, atol=1e-8, t_eval=t)
+    truth = solve_ivp(m.rhs, (0.0, t_end), x0, method="DOP853", rtol=1e-12, atol=1e-12, t_eval=t)
+    assert_within_global_error(x, ref.y.T, truth.y.T, "compiled against reference", rtol=1e-8)
+    # and the snatch: the tension rises well past the payload's weight in the first second
+    tension = RiserModel.frame_columns(x, RISER)["riser_tension"]
+    assert tension.max() > 3.0 * tension[0]
+
+
+def _thin_payload(params):
+    """Mars with the payload's own inertia made negligible (the riser's point mass has none)."""
+    izz = params.izz
+    for _ in range(50):  # izz = the canopy shell's own (2/3) m_c R^2 (+ 1e-9 of it), by fixed point
+        d = (params.iyy - izz) / params.k1
+        mc = params.mass - params.k1 / d
+        izz = 2.0 / 3.0 * mc * (params.diameter / 2) ** 2 * (1 + 1e-9)
+    return dataclasses.replace(params, izz=izz)
+
+
+def test_stiff_riser_approaches_the_free_joint_two_body_run():
+    base = _thin_payload(MARS)
+    two = TwoBodyParachute.from_rigid(base, confluence=35.0)
+    x6 = np.array([2.0, 1.0, 150.0, 0.0, 0.05, 0.0, 0.02, 0.1, 0.0, 0.0, 0.0, 8000.0])
+    env = PRESET.environment(base)
+    m9 = TwoBodyModel(two, None, env)
+    p9, ap, ep = m9.pack()
+    t_end, dt = 2.0, 0.1
+    _, x9, _, _, st = fast.solve_one(m9.start(x6), p9, ap, ep, t_end, dt, rtol=1e-10, atol=1e-10, ground=False)
+    assert st == 0
+    diffs = []
+    for k in (1e6, 1e7):
+        rp = RiserParachute.from_rigid(base, confluence=35.0, riser_stiffness=k, riser_damping_ratio=0.0)
+        mr = RiserModel(rp, None, env)
+        pr, _, _ = mr.pack()
+        _, xr, _, _, st = fast.solve_one(mr.start(x6), pr, ap, ep, t_end, dt, rtol=1e-10, atol=1e-10,
+                                         ground=False, step_budget=fast.MAX_STEPS)  # fmt: skip
+        assert st == 0
+        diffs.append(np.abs(xr[:, :12] - x9[:, :12]).max(axis=0))
+    v = np.abs(x9[:, :3]).max()
+    # the riser's extension and its effect on the bodies fall like 1/k: ten times stiffer, at
+    # least three times closer (first order gives ten); and at 1e7 N/m within 1e-3 of the speed
+    assert (diffs[1][:3] <= diffs[0][:3] / 3.0).all(), diffs
+    assert diffs[1][:3].max() <= 1e-3 * v
+
+
+@pytest.mark.parametrize(
+    "field, value, words",
+    [
+        ("riser_stiffness", 0.0, "riser_stiffness must be"),
+        ("riser_stiffness", -1.0, "riser_stiffness must be"),
+        ("riser_stiffness", math.nan, "riser_stiffness must be"),
+        ("riser_stiffness", 100.0, "riser_stiffness = 100"),  # the payload's weight would break it
+        ("riser_stiffness", 1e12, "riser_stiffness = 1e+12"),  # beyond what the step resolves
+        ("riser_damping_ratio", -0.1, "riser_damping_ratio"),
+        ("riser_damping_ratio", 11.0, "riser_damping_ratio"),
+        ("payload_drag_area", -1.0, "payload_drag_area"),
+        ("confluence_damping", math.inf, "confluence_damping"),
+        ("confluence", 0.0, "confluence"),
+        ("confluence", 60.0, "confluence"),
+    ],
+)
+def test_bad_inputs_name_the_field(field, value, words):
+    with pytest.raises(ValueError, match=words.replace("+", r"\+")):
+        dataclasses.replace(RISER, **{field: value})
+
+
+def test_stiffness_limit_is_the_time_scale():
+    tau = riser_time_scale(RISER)
+    k_edge = RISER.riser_stiffness * (tau / MIN_RISER_TIME_SCALE) ** 2
+    ok = dataclasses.replace(RISER, riser_stiffness=0.99 * k_edge)
+    assert riser_time_scale(ok) >= MIN_RISER_TIME_SCALE
+    with pytest.raises(ValueError, match="time scale"):
+        dataclasses.replace(RISER, riser_stiffness=1.01 * k_edge)
