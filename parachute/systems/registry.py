@@ -11,7 +11,7 @@ A model joins the package by one call, :func:`register`, with a :class:`ModelEnt
   where the model declares one
   (:attr:`~parachute.systems.contract.Capability.STIFF_DAMPER`).
 
-The two models of the package are registered below; ``book/extending.md`` registers a
+The package's models (rigid, two-body, riser) are registered below; ``book/extending.md`` registers a
 third.
 """
 

@@ -30,7 +30,7 @@ from ..model.environment import Environment
 from ..model.inertia import apparent_terms
 from ..model.params import Parachute
 from .contract import Capability
-from .twobody.parameters import _split_values
+from .twobody.parameters import TwoBodyParachute, split
 
 __all__ = ["RiserParachute", "RiserModel", "RiserEquilibrium", "riser_equilibrium", "pack_riser_params",
            "riser_time_scale", "MIN_RISER_TIME_SCALE", "RISER_COLUMNS", "RISER_FIELD_DOCS"]  # fmt: skip
@@ -104,9 +104,7 @@ class RiserParachute(Parachute):
                 raise ValueError(f"{name} must be a finite number >= 0, got {a!r}")
         if abs(self.ixx - self.iyy) > 1e-12 * self.iyy:
             raise ValueError(f"ixx must equal iyy for the axisymmetric split, got ixx={self.ixx!r}, iyy={self.iyy!r}")
-        s, why = _split_values(self.mass, self.k1, self.iyy, self.izz, self.diameter / 2, self.confluence)
-        if s is None:
-            raise ValueError(why)
+        s = _split(self)  # the two-body split's own checks, naming the field
         stretch = s.payload_mass * self.gravity / self.riser_stiffness
         if not stretch < s.hang:
             raise ValueError(f"riser_stiffness = {self.riser_stiffness:.6g} N/m: the payload's weight would stretch the "
@@ -160,10 +158,8 @@ class RiserParachute(Parachute):
 
 
 def _split(params: RiserParachute):
-    s, why = _split_values(params.mass, params.k1, params.iyy, params.izz, params.diameter / 2, params.confluence)
-    if s is None:  # pragma: no cover - refused at construction
-        raise ValueError(why)
-    return s
+    """The two-body model's split of the same system (:func:`parachute.systems.twobody.split`)."""
+    return split(TwoBodyParachute.from_rigid(params.rigid(), confluence=params.confluence))
 
 
 def _reduced_mass(params: RiserParachute, s) -> float:
