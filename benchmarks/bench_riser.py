@@ -11,6 +11,11 @@ ground (about 60 s), rtol = atol = 1e-8, RK45 through the registered kernel's fu
 The issue's target is at most 5 x a rigid run.  Also printed: the same riser without the
 confluence damper, and a softer riser (k = 2e4 N/m) with a heavy one, which show what sets
 the riser run's steps (the canopy's swing about the confluence, not the riser's stiffness).
+
+``--scipy`` (not run by ``make bench``: about a minute) counts the steps of scipy's RK45, DOP853
+and Radau (implicit, order 5, the whole Jacobian) on the reference right-hand sides of both
+presets at the same tolerances, and Radau's steps per time window of the riser run: what an
+ideal stiff step could save, and where the steps go (the snatch's ringing in the first seconds).
 """
 
 from __future__ import annotations
@@ -67,5 +72,31 @@ def main() -> None:
         print(f"{label:<70} {f'{steps} ({steps / n_rigid:.1f} x)':>14} {r:7.2f} x   per run, target <= 5 x")
 
 
+def scipy_steps() -> None:
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    from parachute.systems.presets import get_preset
+
+    def ground(t, x):
+        return x[11]
+
+    ground.terminal = True
+    for name in ("mars-ringsail", "mars-ringsail-riser"):
+        pr = get_preset(name)
+        m = pr.model(pr.params, None, pr.environment(pr.params))
+        y0 = m.initial_state(pr.initial)
+        for method in ("RK45", "DOP853", "Radau"):
+            sol = solve_ivp(m.rhs, (0.0, 400.0), y0, method=method, rtol=1e-8, atol=1e-8, events=ground)
+            print(f"{name:<22} scipy {method:<7} {len(sol.t) - 1:>7} steps to t = {sol.t[-1]:.2f} s")
+            if method == "Radau" and name.endswith("riser"):
+                edges = [0, 1, 2, 5, 10, 20, 40, 60]
+                counts = np.histogram(sol.t[1:], bins=edges)[0]
+                print("  its steps in the windows " + ", ".join(f"{a}-{b} s: {c}" for a, b, c in
+                                                              zip(edges, edges[1:], counts)))  # fmt: skip
+
+
 if __name__ == "__main__":
     main()
+    if "--scipy" in sys.argv:
+        scipy_steps()

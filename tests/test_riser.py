@@ -153,11 +153,11 @@ def test_stiff_riser_approaches_the_free_joint_two_body_run():
                                          ground=False, step_budget=fast.MAX_STEPS)  # fmt: skip
         assert st == 0
         diffs.append(np.abs(xr[:, :12] - x9[:, :12]).max(axis=0))
-    v = np.abs(x9[:, :3]).max()
-    # the riser's extension and its effect on the bodies fall like 1/k: ten times stiffer, at
-    # least three times closer (first order gives ten); and at 1e7 N/m within 1e-3 of the speed
-    assert (diffs[1][:3] <= diffs[0][:3] / 3.0).all(), diffs
-    assert diffs[1][:3].max() <= 1e-3 * v
+    # the riser's extension, and with it the displacement of the bodies (attitude and position of
+    # O), falls like 1/k: ten times stiffer, at least three times closer (first order gives ten).
+    # The speeds are not compared: the start's tension mismatch rings undamped with a speed
+    # amplitude of only k^(-1/2).
+    assert (diffs[1][6:] <= diffs[0][6:] / 3.0).all(), diffs
 
 
 @pytest.mark.parametrize(
