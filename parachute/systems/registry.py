@@ -11,7 +11,7 @@ A model joins the package by one call, :func:`register`, with a :class:`ModelEnt
   where the model declares one
   (:attr:`~parachute.systems.contract.Capability.STIFF_DAMPER`).
 
-The two models of the package are registered below; ``book/extending.md`` registers a
+The package's models (rigid, two-body, riser) are registered below; ``book/extending.md`` registers a
 third.
 """
 
@@ -21,11 +21,12 @@ from collections.abc import Callable
 from dataclasses import dataclass, fields
 from pathlib import Path
 
-from ..core import kernel, kernel9, kernel9_open, kernel_open
+from ..core import kernel, kernel9, kernel9_open, kernel_open, kernel_riser
 from ..model.params import Parachute, load_toml as _load_parameter_file, read_parameter_table
 from .contract import CONTRACT, Capability
 from .inflating import InflatingModel, InflatingParachute, TwoBodyInflatingModel, TwoBodyInflatingParachute
 from .rigid import RigidModel
+from .riser import RiserModel, RiserParachute
 from .twobody import TwoBodyModel, TwoBodyParachute
 
 __all__ = ["StiffPart", "ModelEntry", "MODELS", "register", "entry_of", "entry_of_kernel", "model_class", "params_class",
@@ -284,3 +285,4 @@ _JOINT_DAMPER = StiffPart(kernel9.damper_coupling, kernel9.I_JOINT_DAMPING,
 register(ModelEntry("two-body", TwoBodyParachute, TwoBodyModel, kernel9, _JOINT_DAMPER))
 register(ModelEntry("inflating", InflatingParachute, InflatingModel, kernel_open))
 register(ModelEntry("two-body-inflating", TwoBodyInflatingParachute, TwoBodyInflatingModel, kernel9_open))
+register(ModelEntry("riser", RiserParachute, RiserModel, kernel_riser))
