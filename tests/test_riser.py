@@ -91,11 +91,13 @@ def test_energy_conserved_without_aerodynamics_and_damping():
 
 
 def test_impulse_conserved_without_gravity_and_energy_falls_with_damping():
-    params = dataclasses.replace(RISER, riser_stiffness=2e4)
+    # a tenth of the preset's confluence damper: the preset's makes this explicit run stiff (minutes
+    # of DOP853 at rtol 1e-12), and any damper shows the dissipation
+    params = dataclasses.replace(RISER, riser_stiffness=2e4, confluence_damping=0.1 * RISER.confluence_damping)
     p = pack_riser_params(params)
     x0 = _swinging_start(params)
     rho = 0.01
-    sol = _kernel_run(p, x0, rho, 0.0, 3.0)
+    sol = _kernel_run(p, x0, rho, 0.0, 1.0)
     imp = np.array([_impulse(x, p, rho) for x in sol.y.T])
     assert np.abs(imp - imp[0]).max() <= 1e-9 * np.abs(imp[0]).max()
     e = np.array([kernel_riser.energy(x, p, rho, 0.0) for x in sol.y.T])
