@@ -24,7 +24,7 @@ __all__ = [
     "STILL_COLORS",
 ]
 #: The runs' colours in a still, in the order the embedded viewer gives them
-#: (:data:`parachute.viewer.web.RUN_COLORS`: tab10 without its orange, the canopy's colour).
+#: (``parachute.viewer.web.RUN_COLORS``: tab10 without its orange, the canopy's colour).
 STILL_COLORS = ("tab:blue", "tab:green", "tab:purple", "tab:red", "tab:brown", "tab:pink", "tab:gray", "tab:cyan")
 
 

@@ -104,7 +104,7 @@ class InflatingParachute(Parachute):
     ----------
     fill_time : float
         t_f [s], > 0: the fill time of the unreefed opening, or, with a reefed stage, the
-        fill from the reefed stage to full open (:attr:`Reefing.final_fill_time`).
+        fill from the reefed stage to full open (``Reefing.final_fill_time``).
     fill_exponent : float
         n [-], > 0 (default 1): CdS(t) = CdS_0 (t/t_f)^n.
     mass_exponent : float

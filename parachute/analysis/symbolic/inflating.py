@@ -7,7 +7,7 @@ T = ½ νᵀ M(t) ν, and Kirchhoff's equations dP/dt + ω × P = F, dH/dt + ω 
 hold for it (they are the body-axes form of d/dt(R P) = R F, the momentum balance of body
 and air); but now dP/dt has a part ∂P/∂t = ṡ A ν that does not come through ν̇.  Written
 as M(t) ν̇ = f − Ṁ ν, the kernel's form (:func:`parachute.core.kernel_open.rhs`), the term
-Ṁ ν = ṡ A ν is the one the paper's equations leave out (:func:`omitted_term`).
+Ṁ ν = ṡ A ν is the one the paper's equations leave out (:func:`parachute.analysis.symbolic.omitted_term`).
 """
 
 from __future__ import annotations
@@ -41,7 +41,7 @@ def inflating_mass_matrix() -> sp.Matrix:
     Returns
     -------
     sympy.Matrix
-        6 x 6, in the symbols of :mod:`parachute.analysis.symbolic.rigid` and :data:`s`.
+        6 x 6, in the symbols of :mod:`parachute.analysis.symbolic.rigid` and ``s``.
     """
     m = generalized_mass_matrix()
     return m.subs({A11: 0, A33: 0, A55: 0, A15: 0}) + s * _apparent_part()
@@ -52,7 +52,7 @@ def inflating_kirchhoff_lhs() -> sp.Matrix:
     """Left-hand side of Kirchhoff's equations with M(t), equal to (ΣF, ΣM_O).
 
     The impulses P = ∂T/∂v, H = ∂T/∂ω of T = ½ νᵀ M(t) ν; their time derivative by the
-    chain rule through ν (the rates ν̇) and through s(t) (the rate :data:`s_dot`), then
+    chain rule through ν (the rates ν̇) and through s(t) (the rate ``s_dot``), then
     dP/dt + ω × P and dH/dt + ω × H + v × P.
 
     Returns
@@ -77,7 +77,7 @@ def inflating_kirchhoff_lhs() -> sp.Matrix:
 def omitted_term() -> sp.Matrix:
     """What the time-varying tensor adds: the full left-hand side minus the paper's at the grown tensor.
 
-    The paper's Kirchhoff equations (:func:`parachute.analysis.symbolic.rigid.kirchhoff_lhs`) with
+    The paper's Kirchhoff equations (:func:`parachute.analysis.symbolic.kirchhoff_lhs`) with
     A replaced by s A are what a model gets that lets A change only as a parameter; the
     difference to :func:`inflating_kirchhoff_lhs` is Ṁ ν = ṡ A ν.
 
@@ -152,15 +152,15 @@ def two_body_omitted_term() -> sp.Matrix:
     """The term a growing canopy tensor adds to the two-body equations: ṡ (∂M9/∂s) ν.
 
     The apparent inertia enters the two-body kinetic energy
-    (:func:`parachute.analysis.symbolic.twobody.two_body_kinetic_energy`) only as ρ a_ij, so
+    (:func:`parachute.analysis.symbolic.two_body_kinetic_energy`) only as ρ a_ij, so
     A(t) = s(t) A is ρ → ρ s there; the impulse ∂T/∂ν = M9(s) ν then changes through s at
     the rate ṡ (∂M9/∂s) ν besides M9 ν̇.
 
     Returns
     -------
     sympy.Matrix
-        Nine rows in the symbols of :func:`parachute.analysis.symbolic.twobody.two_body_symbols`
-        and :data:`s_dot`: ṡ ρ A ν1 on the canopy's six, zero on the payload's three
+        Nine rows in the symbols of :func:`parachute.analysis.symbolic.two_body_symbols`
+        and ``s_dot``: ṡ ρ A ν1 on the canopy's six, zero on the payload's three
         (``tests/test_symbolic.py``).
     """
     from .twobody import two_body_kinetic_energy, two_body_symbols

@@ -8,9 +8,9 @@ axes and ν_r = (v − w_b, ω), w_b = Rᵀ W the wind in body axes,
     P = ∂T_B/∂v + ∂T_A/∂v_r,   H = ∂T_B/∂ω + ∂T_A/∂ω,
     dP/dt + ω × P = F,   dH/dt + ω × H + v × P_B + v_r × P_A = M_O,
 
-where d/dt of ν_r is ν̇ − ẇ_b (:func:`wind_kirchhoff_lhs`).  :func:`wind_galilean_residual`
+where d/dt of ν_r is ν̇ − ẇ_b (:func:`parachute.analysis.symbolic.wind_kirchhoff_lhs`).  :func:`parachute.analysis.symbolic.wind_galilean_residual`
 shows that a uniform wind, ẇ_b = −ω × w_b, gives the still-air equations in ν_r exactly,
-and :func:`wind_rhs_gap` measures :func:`parachute.core.kernel.rhs_wind` against the
+and :func:`parachute.analysis.symbolic.wind_rhs_gap` measures :func:`parachute.core.kernel.rhs_wind` against the
 derived equations at a state.
 """
 

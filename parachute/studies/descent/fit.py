@@ -226,7 +226,7 @@ def steady_rate(theta, mass: float, env: DescentEnvironment):
 def solve(t, z, x0, mass: float, inertial: float, env: DescentEnvironment, steady: bool, wind=None):
     """Least squares over (drag area, h0[, V0]); returns theta, the solver, h, V and dh/dtheta.
 
-    With a ``wind`` (:class:`~parachute.model.environment.Wind`) the model is :func:`fly_wind`.
+    With a ``wind`` (:class:`~parachute.model.environment.Wind`) the model is ``fly_wind``.
     """
     cache = {}
 
@@ -427,7 +427,7 @@ def drag_area_fit(log_phase, mass: float, atmosphere=None, window=None, *, gravi
         (:class:`~parachute.model.environment.Wind`, or the GNSS estimate
         :class:`~parachute.studies.descent.WindProfile`, through its ``as_wind()``): the
         point mass then also moves horizontally and the air-relative speed sets the drag
-        (:func:`fly_wind`).  Default None: still air, the vertical model alone.
+        (``fly_wind``).  Default None: still air, the vertical model alone.
 
     Returns
     -------
